@@ -1,0 +1,150 @@
+// vilivo calib show|check|import: the rig file as a person reads it, and its checks.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "vilivo/core/bev_grid.h"
+#include "vilivo/core/error.h"
+#include "vilivo/core/rig.h"
+#include "vilivo/core/rig_check.h"
+#include "vilivo/core/rig_import.h"
+#include "vilivo/core/se3.h"
+
+namespace vilivo::cli {
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+void printRig(const Rig& rig, const std::string& path, const RigCheckReport& report) {
+  const VehicleParams& v = rig.vehicle;
+  std::printf("rig %s (%s)\n", rig.name.c_str(), path.c_str());
+  std::printf("vehicle: wheelbase %.3f m, track %.3f m, length %.3f m, width %.3f m, "
+              "rear overhang %.3f m, max steering %.1f deg\n",
+              v.wheelbase, v.track, v.length, v.width, v.rear_overhang, v.max_steering_angle_deg);
+  std::printf("%-8s %-15s %-10s %6s  %-26s %7s %7s %7s %8s\n", "camera", "model", "resolution",
+              "fov", "position in B (m)", "yaw", "pitch", "roll", "ground");
+  for (size_t i = 0; i < rig.cameras.size(); ++i) {
+    const RigCamera& c = rig.cameras[i];
+    const Eigen::Vector3d& t = c.T_B_C.translation();
+    // The optical axis in B: its heading, and its angle below the horizon.
+    const Eigen::Vector3d z = c.T_B_C.linear().col(2);
+    const double yaw = std::atan2(z.y(), z.x());
+    const double pitch_down = std::asin(std::clamp(-z.z(), -1.0, 1.0));
+    // Roll: the image x axis against the horizontal to the right of the heading.
+    const Eigen::Vector3d x_ref = lookDirection(yaw, pitch_down).col(0);
+    const Eigen::Vector3d x = c.T_B_C.linear().col(0);
+    const double roll = std::atan2(x_ref.cross(x).dot(z), x_ref.dot(x));
+    char res[32];
+    std::snprintf(res, sizeof res, "%dx%d", c.model->width(), c.model->height());
+    char pos[64];
+    std::snprintf(pos, sizeof pos, "(%.3f, %.3f, %.3f)", t.x(), t.y(), t.z());
+    std::printf("%-8s %-15s %-10s %6.1f  %-26s %7.1f %7.1f %7.1f %7.1f%%\n", c.name.c_str(),
+                c.model->modelName().c_str(), res, c.model->fovDeg(), pos, yaw * kDeg,
+                pitch_down * kDeg, std::abs(roll) < 5e-4 ? 0.0 : roll * kDeg, 100.0 * report.coverage_per_camera[i]);
+    std::printf("         intrinsics:");
+    for (const auto& [k, val] : c.model->params()) std::printf(" %s=%.6g", k.c_str(), val);
+    std::printf("\n");
+  }
+  const BevGrid grid(v.footprintCentre());
+  std::printf("surround view: %d x %d px, %.2f m square, %.5f m/px, centred at x = %.3f m in B\n",
+              grid.size(), grid.size(), grid.size() * grid.metresPerPixel(),
+              grid.metresPerPixel(), grid.centre_B().x());
+  std::printf("ground around the car seen by >= 1 camera: %.1f %%, by >= 2 cameras: %.1f %%\n",
+              100.0 * report.coverage_one, 100.0 * report.coverage_two);
+}
+
+}  // namespace
+
+void addCalibCommands(CLI::App& app, Action* action) {
+  CLI::App* calib = app.add_subcommand("calib", "Rig calibration: show, check and import rig files");
+  calib->require_subcommand(1);
+
+  auto rig_path = std::make_shared<std::string>();
+  CLI::App* show = calib->add_subcommand("show", "Print a rig file as a table");
+  show->add_option("RIG", *rig_path, "Rig YAML file (docs/rig-format.md)")->required();
+  show->callback([=] {
+    *action = [=] {
+      const Rig rig = loadRig(*rig_path);
+      printRig(rig, *rig_path, checkRig(rig));
+      return 0;
+    };
+  });
+
+  CLI::App* check = calib->add_subcommand(
+      "check", "Validate a rig file; exits 0 when it can feed a surround view, 1 when it cannot, "
+               "2 when the file is malformed");
+  auto min_coverage = std::make_shared<double>(95.0);
+  check->add_option("RIG", *rig_path, "Rig YAML file")->required();
+  check->add_option("--min-coverage", *min_coverage,
+                    "Least share of the ground around the car, in percent, that the cameras must see")
+      ->check(CLI::Range(0.0, 100.0));
+  check->callback([=] {
+    *action = [=] {
+      const Rig rig = loadRig(*rig_path);
+      const RigCheckReport report = checkRig(rig, *min_coverage / 100.0);
+      for (const std::string& p : report.problems)
+        std::cerr << *rig_path << ": " << p << "\n";
+      if (!report.ok()) return 1;
+      std::printf("%s: ok: %zu cameras, ground around the car seen by >= 1 camera: %.1f %%, "
+                  "by >= 2: %.1f %%\n",
+                  rig_path->c_str(), rig.cameras.size(), 100.0 * report.coverage_one,
+                  100.0 * report.coverage_two);
+      return 0;
+    };
+  });
+
+  struct ImportArgs {
+    std::vector<std::string> woodscape;
+    std::string kalibr;
+    std::string vehicle_from;
+    std::string name = "imported";
+    std::vector<std::string> names;
+    std::vector<double> T_B_I{0, 0, 0, 1, 0, 0, 0};
+    double fov_deg = 190.0;
+    std::string output;
+  };
+  auto args = std::make_shared<ImportArgs>();
+  CLI::App* import = calib->add_subcommand(
+      "import", "Make a rig file from WoodScape per-camera JSON files or a Kalibr camchain");
+  auto* ws = import->add_option("--woodscape", args->woodscape, "WoodScape calibration JSON files");
+  auto* kb = import->add_option("--kalibr", args->kalibr, "Kalibr camchain YAML");
+  ws->excludes(kb);
+  import->add_option("--vehicle-from", args->vehicle_from,
+                     "Rig file whose vehicle block the new rig takes")
+      ->required();
+  import->add_option("--name", args->name, "Name of the new rig");
+  import->add_option("--names", args->names, "Kalibr: camera names in camchain order")
+      ->delimiter(',');
+  import->add_option("--T-B-I", args->T_B_I,
+                     "Kalibr: the IMU in B as qx qy qz qw tx ty tz (default identity)")
+      ->expected(7);
+  import->add_option("--fov-deg", args->fov_deg, "Field of view of the lenses");
+  import->add_option("-o,--output", args->output, "Rig YAML to write")->required();
+  import->callback([=] {
+    *action = [=] {
+      if (args->woodscape.empty() && args->kalibr.empty())
+        throw InputError("", "--woodscape or --kalibr", "one calibration source", "none");
+      Rig rig;
+      rig.name = args->name;
+      rig.vehicle = loadRig(args->vehicle_from).vehicle;
+      if (!args->woodscape.empty()) {
+        for (const auto& f : args->woodscape) rig.cameras.push_back(importWoodScapeCamera(f, args->fov_deg));
+      } else {
+        const auto& q = args->T_B_I;
+        const Eigen::Isometry3d T_B_I =
+            makeIsometry(Eigen::Quaterniond(q[3], q[0], q[1], q[2]), {q[4], q[5], q[6]});
+        rig.cameras = importKalibrCamchain(args->kalibr, T_B_I, args->fov_deg, args->names);
+      }
+      saveRig(args->output, rig);
+      // Read back what was written: the same checks as any rig file.
+      const Rig back = loadRig(args->output);
+      std::printf("wrote %s: %zu cameras\n", args->output.c_str(), back.cameras.size());
+      return 0;
+    };
+  });
+}
+
+}  // namespace vilivo::cli

@@ -1,0 +1,15 @@
+// The subcommands of the `vilivo` program. Each adds itself to the app and is a thin layer over
+// a library: parsing arguments, calling the library, printing, choosing the exit code.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace vilivo::cli {
+
+// The action of the chosen subcommand; returns the process exit code.
+using Action = std::function<int()>;
+
+void addCalibCommands(CLI::App& app, Action* action);
+
+}  // namespace vilivo::cli

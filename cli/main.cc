@@ -1,0 +1,28 @@
+// vilivo: the one command-line program of the harness, with git-style subcommands.
+#include <iostream>
+
+#include "cli/commands.h"
+#include "vilivo/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ViLiVO: virtual LiDAR-visual odometry for a surround-view fisheye rig, and the "
+               "simulator that tests it"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "vilivo 0.1.0");
+  vilivo::cli::Action action;
+  vilivo::cli::addCalibCommands(app, &action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action ? action() : 0;
+  } catch (const vilivo::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return 3;
+  }
+}

@@ -1,0 +1,1 @@
+# The evaluator: Relative Error and ATE on TUM trajectories (issue 7).

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs the Debian packages ViLiVO needs. Non-interactive and idempotent:
+# a package already installed is not touched, and nothing runs when all are present.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config ninja-build
+  libembree-dev            # Embree 3 ray tracing (sim renderer)
+  libosmesa6-dev           # OSMesa offscreen rasteriser (sim cross-check backend)
+  libopencv-dev            # OpenCV 4.6: images, ORB, fisheye cross-check, DNN
+  libeigen3-dev            # Eigen 3.4
+  libceres-dev             # Ceres 2.1 (pose solve, local BA)
+  libgtest-dev libgmock-dev googletest
+  libbenchmark-dev         # Google Benchmark
+  libtinygltf-dev libstb-dev nlohmann-json3-dev
+  libyaml-cpp-dev          # rig and scenario files
+  libcli11-dev             # the vilivo command line
+  libtbb-dev               # parallel loops in the renderer
+  python3 python3-matplotlib python3-numpy   # eval plots
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install-deps: done"

@@ -1,0 +1,21 @@
+add_library(vilivo_core
+  camera_factory.cc
+  camera_model.cc
+  double_sphere.cc
+  file_io.cc
+  kannala_brandt.cc
+  pinhole.cc
+  radial_poly.cc
+  rig.cc
+  rig_check.cc
+  rig_import.cc
+  tum.cc
+)
+target_include_directories(vilivo_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vilivo_core
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+
+vilivo_add_test(vilivo_core_test
+  SOURCES camera_model_test.cc rig_test.cc se2_test.cc tum_test.cc
+  LIBS vilivo_core)

@@ -1,0 +1,244 @@
+#include "vilivo/core/rig.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "vilivo/core/camera_factory.h"
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/core/se3.h"
+
+namespace vilivo {
+
+double VehicleParams::maxSteeringAngle() const { return max_steering_angle_deg * M_PI / 180.0; }
+
+const RigCamera* Rig::find(const std::string& camera_name) const {
+  for (const auto& c : cameras)
+    if (c.name == camera_name) return &c;
+  return nullptr;
+}
+
+Rig Rig::scaled(double s) const {
+  Rig out = *this;
+  for (auto& c : out.cameras) c.model = c.model->scaled(s);
+  return out;
+}
+
+namespace {
+
+// Where a YAML node sits: "file:line".
+std::string at(const std::string& where, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  return m.line >= 0 ? where + ":" + std::to_string(m.line + 1) : where;
+}
+
+void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
+               const std::string& where, const std::string& field) {
+  for (const auto& kv : map) {
+    const std::string key = kv.first.as<std::string>();
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError(at(where, kv.first), field.empty() ? key : field + "." + key,
+                       "one of the keys " + list, "unknown key '" + key + "'");
+    }
+  }
+}
+
+YAML::Node required(const YAML::Node& map, const std::string& key, const std::string& where,
+                    const std::string& field) {
+  const YAML::Node n = map[key];
+  if (!n) throw InputError(at(where, map), field + key, "a value", "nothing (missing)");
+  return n;
+}
+
+double number(const YAML::Node& n, const std::string& where, const std::string& field) {
+  if (!n.IsScalar()) throw InputError(at(where, n), field, "a number", "a list or map");
+  const std::string s = n.Scalar();
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || end == s.c_str() || *end != '\0') {
+    // YAML spellings of special values, which strtod does not read.
+    if (s == ".nan" || s == ".NaN" || s == ".NAN")
+      throw InputError(at(where, n), field, "a finite number", "NaN");
+    if (s == ".inf" || s == "-.inf" || s == ".Inf" || s == "-.Inf")
+      throw InputError(at(where, n), field, "a finite number", s);
+    throw InputError(at(where, n), field, "a number", "'" + s + "'");
+  }
+  if (!std::isfinite(v)) throw InputError(at(where, n), field, "a finite number", s);
+  return v;
+}
+
+std::vector<double> numbers(const YAML::Node& n, size_t count, const std::string& where,
+                            const std::string& field) {
+  if (!n.IsSequence() || n.size() != count)
+    throw InputError(at(where, n), field, "a list of " + std::to_string(count) + " numbers");
+  std::vector<double> v;
+  for (size_t i = 0; i < count; ++i)
+    v.push_back(number(n[i], where, field + "[" + std::to_string(i) + "]"));
+  return v;
+}
+
+double positive(const YAML::Node& map, const std::string& key, const std::string& where,
+                const std::string& prefix) {
+  const YAML::Node n = required(map, key, where, prefix);
+  const double v = number(n, where, prefix + key);
+  if (!(v > 0.0)) throw InputError(at(where, n), prefix + key, "a positive number", std::to_string(v));
+  return v;
+}
+
+VehicleParams parseVehicle(const YAML::Node& n, const std::string& where) {
+  if (!n.IsMap()) throw InputError(at(where, n), "vehicle", "a map of vehicle dimensions");
+  checkKeys(n, {"wheelbase", "track", "length", "width", "rear_overhang", "max_steering_angle_deg"},
+            where, "vehicle");
+  VehicleParams v;
+  v.wheelbase = positive(n, "wheelbase", where, "vehicle.");
+  v.track = positive(n, "track", where, "vehicle.");
+  v.length = positive(n, "length", where, "vehicle.");
+  v.width = positive(n, "width", where, "vehicle.");
+  v.rear_overhang = number(required(n, "rear_overhang", where, "vehicle."), where,
+                           "vehicle.rear_overhang");
+  v.max_steering_angle_deg = positive(n, "max_steering_angle_deg", where, "vehicle.");
+  if (v.rear_overhang < 0.0 || v.rear_overhang + v.wheelbase > v.length)
+    throw InputError(at(where, n["rear_overhang"]), "vehicle.rear_overhang",
+                     "0 <= rear_overhang and rear_overhang + wheelbase <= length",
+                     std::to_string(v.rear_overhang));
+  if (v.track > v.width)
+    throw InputError(at(where, n["track"]), "vehicle.track", "a track no wider than the vehicle",
+                     std::to_string(v.track) + " > width " + std::to_string(v.width));
+  if (!(v.max_steering_angle_deg < 90.0))
+    throw InputError(at(where, n["max_steering_angle_deg"]), "vehicle.max_steering_angle_deg",
+                     "an angle below 90 degrees", std::to_string(v.max_steering_angle_deg));
+  return v;
+}
+
+RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& where) {
+  if (!n.IsMap())
+    throw InputError(at(where, n), "cameras[" + std::to_string(index) + "]", "a map");
+  RigCamera cam;
+  const YAML::Node name = n["name"];
+  if (!name || !name.IsScalar() || name.Scalar().empty())
+    throw InputError(at(where, n), "cameras[" + std::to_string(index) + "].name",
+                     "a camera name");
+  cam.name = name.Scalar();
+  const std::string prefix = "cameras[" + cam.name + "].";
+  checkKeys(n, {"name", "model", "resolution", "fov_deg", "intrinsics", "T_B_C"}, where,
+            "cameras[" + cam.name + "]");
+  const YAML::Node model = required(n, "model", where, prefix);
+  const std::vector<double> res = numbers(required(n, "resolution", where, prefix), 2, where,
+                                          prefix + "resolution");
+  if (res[0] != std::floor(res[0]) || res[1] != std::floor(res[1]) || res[0] < 1 || res[1] < 1)
+    throw InputError(at(where, n["resolution"]), prefix + "resolution",
+                     "two positive integers [width, height]");
+  const double fov_deg = number(required(n, "fov_deg", where, prefix), where, prefix + "fov_deg");
+  const YAML::Node intr = required(n, "intrinsics", where, prefix);
+  if (!intr.IsMap()) throw InputError(at(where, intr), prefix + "intrinsics", "a map of numbers");
+  std::map<std::string, double> k;
+  for (const auto& kv : intr)
+    k[kv.first.as<std::string>()] =
+        number(kv.second, where, prefix + "intrinsics." + kv.first.as<std::string>());
+  cam.model = makeCameraModel(model.as<std::string>(), static_cast<int>(res[0]),
+                              static_cast<int>(res[1]), fov_deg, k, at(where, intr), prefix);
+
+  const YAML::Node T = required(n, "T_B_C", where, prefix);
+  if (!T.IsMap()) throw InputError(at(where, T), prefix + "T_B_C", "a map with quaternion_xyzw and translation");
+  checkKeys(T, {"quaternion_xyzw", "translation"}, where, prefix + "T_B_C");
+  const std::vector<double> q = numbers(required(T, "quaternion_xyzw", where, prefix + "T_B_C."), 4,
+                                        where, prefix + "T_B_C.quaternion_xyzw");
+  const std::vector<double> t = numbers(required(T, "translation", where, prefix + "T_B_C."), 3,
+                                        where, prefix + "T_B_C.translation");
+  const Eigen::Quaterniond quat(q[3], q[0], q[1], q[2]);
+  if (std::abs(quat.norm() - 1.0) > 1e-4) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "norm %.6f", quat.norm());
+    throw InputError(at(where, T["quaternion_xyzw"]), prefix + "T_B_C.quaternion_xyzw",
+                     "a unit quaternion (norm within 1e-4 of 1)", buf);
+  }
+  cam.T_B_C = makeIsometry(quat, Eigen::Vector3d(t[0], t[1], t[2]));
+  return cam;
+}
+
+}  // namespace
+
+Rig parseRig(const std::string& yaml_text, const std::string& where) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
+  }
+  if (!root.IsMap()) throw InputError(where, "", "a YAML map with name, vehicle and cameras");
+  checkKeys(root, {"name", "vehicle", "cameras"}, where, "");
+  Rig rig;
+  try {
+    const YAML::Node name = required(root, "name", where, "");
+    rig.name = name.as<std::string>();
+    rig.vehicle = parseVehicle(required(root, "vehicle", where, ""), where);
+    const YAML::Node cams = required(root, "cameras", where, "");
+    if (!cams.IsSequence() || cams.size() == 0)
+      throw InputError(at(where, cams), "cameras", "a non-empty list of cameras");
+    std::set<std::string> names;
+    for (size_t i = 0; i < cams.size(); ++i) {
+      RigCamera c = parseCamera(cams[i], i, where);
+      if (!names.insert(c.name).second)
+        throw InputError(at(where, cams[i]), "cameras[" + c.name + "].name",
+                         "a name used by one camera only", "a second camera '" + c.name + "'");
+      rig.cameras.push_back(std::move(c));
+    }
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "a well-formed rig file",
+                     e.msg);
+  }
+  return rig;
+}
+
+Rig loadRig(const std::string& path) { return parseRig(readFile(path), path); }
+
+std::string formatRig(const Rig& rig) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  out << YAML::Comment("ViLiVO rig file, see docs/rig-format.md");
+  out << YAML::BeginMap;
+  out << YAML::Key << "name" << YAML::Value << rig.name;
+  const VehicleParams& v = rig.vehicle;
+  out << YAML::Key << "vehicle" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "wheelbase" << YAML::Value << v.wheelbase;
+  out << YAML::Key << "track" << YAML::Value << v.track;
+  out << YAML::Key << "length" << YAML::Value << v.length;
+  out << YAML::Key << "width" << YAML::Value << v.width;
+  out << YAML::Key << "rear_overhang" << YAML::Value << v.rear_overhang;
+  out << YAML::Key << "max_steering_angle_deg" << YAML::Value << v.max_steering_angle_deg;
+  out << YAML::EndMap;
+  out << YAML::Key << "cameras" << YAML::Value << YAML::BeginSeq;
+  for (const RigCamera& c : rig.cameras) {
+    out << YAML::BeginMap;
+    out << YAML::Key << "name" << YAML::Value << c.name;
+    out << YAML::Key << "model" << YAML::Value << c.model->modelName();
+    out << YAML::Key << "resolution" << YAML::Value << YAML::Flow << YAML::BeginSeq
+        << c.model->width() << c.model->height() << YAML::EndSeq;
+    out << YAML::Key << "fov_deg" << YAML::Value << c.model->fovDeg();
+    out << YAML::Key << "intrinsics" << YAML::Value << YAML::BeginMap;
+    for (const auto& [k, val] : c.model->params()) out << YAML::Key << k << YAML::Value << val;
+    out << YAML::EndMap;
+    const Eigen::Quaterniond q(c.T_B_C.linear());
+    const Eigen::Vector3d& t = c.T_B_C.translation();
+    out << YAML::Key << "T_B_C" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "quaternion_xyzw" << YAML::Value << YAML::Flow << YAML::BeginSeq << q.x()
+        << q.y() << q.z() << q.w() << YAML::EndSeq;
+    out << YAML::Key << "translation" << YAML::Value << YAML::Flow << YAML::BeginSeq << t.x()
+        << t.y() << t.z() << YAML::EndSeq;
+    out << YAML::EndMap;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+void saveRig(const std::string& path, const Rig& rig) { writeFileAtomic(path, formatRig(rig)); }
+
+}  // namespace vilivo

@@ -1,0 +1,56 @@
+// The camera rig and the vehicle it is mounted on, as a rig file describes them (docs/rig-format.md).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "vilivo/core/camera_model.h"
+
+namespace vilivo {
+
+// The vehicle's geometry in the base frame B (origin on the ground below the rear axle centre,
+// x forward, y left). The footprint is the rectangle [-rear_overhang, length - rear_overhang] x
+// [-width / 2, width / 2].
+struct VehicleParams {
+  double wheelbase = 0.0;
+  double track = 0.0;
+  double length = 0.0;
+  double width = 0.0;
+  double rear_overhang = 0.0;
+  double max_steering_angle_deg = 0.0;
+
+  // The centre of the footprint in B: the centre of the bird's-eye view.
+  Eigen::Vector2d footprintCentre() const { return {0.5 * length - rear_overhang, 0.0}; }
+  double maxSteeringAngle() const;  // radians
+};
+
+struct RigCamera {
+  std::string name;
+  std::shared_ptr<const CameraModel> model;
+  Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+};
+
+struct Rig {
+  std::string name;
+  VehicleParams vehicle;
+  std::vector<RigCamera> cameras;
+
+  // The camera of that name, or nullptr.
+  const RigCamera* find(const std::string& camera_name) const;
+  // The same rig with every image scaled by s (e.g. 0.5 for the 640x400 variant).
+  Rig scaled(double s) const;
+};
+
+// Parses rig YAML. `where` names the source in errors. Throws InputError naming the file, the
+// line, the camera and the field for a missing field, an unknown key, a NaN, a quaternion that is
+// not unit, a lens mapping that is not monotonic over the declared field of view, an unknown
+// model, impossible vehicle dimensions or two cameras with one name.
+Rig parseRig(const std::string& yaml_text, const std::string& where);
+Rig loadRig(const std::string& path);
+
+std::string formatRig(const Rig& rig);
+void saveRig(const std::string& path, const Rig& rig);  // atomic
+
+}  // namespace vilivo
