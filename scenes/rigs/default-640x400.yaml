@@ -17,7 +17,7 @@ cameras:
     resolution: [640, 400]
     fov_deg: 190.0
     intrinsics:
-      k1: 169.875
+      k1: 169.8745
       k2: -15.994
       k3: 24.1375
       k4: -3.6005
@@ -32,7 +32,7 @@ cameras:
     resolution: [640, 400]
     fov_deg: 190.0
     intrinsics:
-      k1: 169.875
+      k1: 169.8745
       k2: -15.994
       k3: 24.1375
       k4: -3.6005
@@ -47,7 +47,7 @@ cameras:
     resolution: [640, 400]
     fov_deg: 190.0
     intrinsics:
-      k1: 169.875
+      k1: 169.8745
       k2: -15.994
       k3: 24.1375
       k4: -3.6005
@@ -62,7 +62,7 @@ cameras:
     resolution: [640, 400]
     fov_deg: 190.0
     intrinsics:
-      k1: 169.875
+      k1: 169.8745
       k2: -15.994
       k3: 24.1375
       k4: -3.6005

@@ -18,4 +18,4 @@ target_link_libraries(vilivo_core
 
 vilivo_add_test(vilivo_core_test
   SOURCES camera_model_test.cc rig_test.cc se2_test.cc tum_test.cc
-  LIBS vilivo_core)
+  LIBS vilivo_core opencv_core opencv_calib3d)

@@ -19,14 +19,18 @@ std::unique_ptr<CameraModel> DoubleSphere::scaled(double s) const {
                                         static_cast<int>(std::lround(height() * s)), fovDeg(), k);
 }
 
+double DoubleSphere::projectionDomainW2() const {
+  const double alpha = k_.alpha, xi = k_.xi;
+  const double w1 = alpha <= 0.5 ? alpha / (1.0 - alpha) : (1.0 - alpha) / alpha;
+  return (w1 + xi) / std::sqrt(2.0 * w1 * xi + xi * xi + 1.0);
+}
+
 bool DoubleSphere::project(const Eigen::Vector3d& p, Eigen::Vector2d* px, Jacobian23* J) const {
   const double xi = k_.xi, alpha = k_.alpha;
   const double d1 = p.norm();
   if (!(d1 > 0.0)) return false;
   if (std::atan2(std::hypot(p.x(), p.y()), p.z()) > maxTheta()) return false;
-  const double w1 = alpha <= 0.5 ? alpha / (1.0 - alpha) : (1.0 - alpha) / alpha;
-  const double w2 = (w1 + xi) / std::sqrt(2.0 * w1 * xi + xi * xi + 1.0);
-  if (!(p.z() > -w2 * d1)) return false;
+  if (!(p.z() > -projectionDomainW2() * d1)) return false;
   const double k = xi * d1 + p.z();
   const double d2 = std::sqrt(p.x() * p.x() + p.y() * p.y() + k * k);
   const double s = alpha * d2 + (1.0 - alpha) * k;
@@ -55,10 +59,10 @@ bool DoubleSphere::unprojectBearing(const Eigen::Vector2d& px, Eigen::Vector3d* 
   const double scale = (mz * xi + std::sqrt(disc)) / (mz * mz + r2);
   const Eigen::Vector3d b = Eigen::Vector3d(scale * mx, scale * my, scale * mz - xi).normalized();
   if (!b.allFinite()) return false;
-  if (std::atan2(std::hypot(b.x(), b.y()), b.z()) > maxTheta()) return false;
+  // Up to rounding at the edge of the field of view.
+  if (std::atan2(std::hypot(b.x(), b.y()), b.z()) > maxTheta() + 1e-12) return false;
   // The inverse is only the inverse on the projection's domain.
-  Eigen::Vector2d back;
-  if (!project(b, &back)) return false;
+  if (!(b.z() > -projectionDomainW2())) return false;
   *bearing = b;
   return true;
 }

@@ -31,6 +31,9 @@ class DoubleSphere final : public CameraModel {
   bool unprojectBearing(const Eigen::Vector2d& px, Eigen::Vector3d* bearing) const override;
 
  private:
+  // Points with z > -w2 |p| project (the paper's w2).
+  double projectionDomainW2() const;
+
   Intrinsics k_;
 };
 

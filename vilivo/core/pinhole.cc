@@ -33,7 +33,8 @@ bool Pinhole::project(const Eigen::Vector3d& p, Eigen::Vector2d* px, Jacobian23*
 bool Pinhole::unprojectBearing(const Eigen::Vector2d& px, Eigen::Vector3d* bearing) const {
   const Eigen::Vector3d b =
       Eigen::Vector3d((px.x() - k_.cx) / k_.fx, (px.y() - k_.cy) / k_.fy, 1.0).normalized();
-  if (std::atan2(std::hypot(b.x(), b.y()), b.z()) > maxTheta()) return false;
+  // Up to rounding at the edge of the field of view.
+  if (std::atan2(std::hypot(b.x(), b.y()), b.z()) > maxTheta() + 1e-12) return false;
   *bearing = b;
   return true;
 }

@@ -51,7 +51,13 @@ bool solveTheta(const Lens& lens, double m, double max_theta, double* theta) {
     return true;
   }
   double lo = 0.0, hi = max_theta;
-  if (m > lens.g(hi)) return false;
+  const double g_hi = lens.g(hi);
+  if (m > g_hi) {
+    // The edge of the field of view itself, up to rounding.
+    if (m > g_hi * (1.0 + 1e-12)) return false;
+    *theta = hi;
+    return true;
+  }
   double t = std::min(hi, m / lens.dg(0.0) > 0.0 ? m / lens.dg(0.0) : 0.5 * hi);
   for (int it = 0; it < 100; ++it) {
     const double f = lens.g(t) - m;

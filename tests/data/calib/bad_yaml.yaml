@@ -1,0 +1,3 @@
+name: broken
+vehicle: {wheelbase: 2.8
+cameras: [
