@@ -16,6 +16,7 @@ PACKAGES=(
   libyaml-cpp-dev          # rig and scenario files
   libcli11-dev             # the vilivo command line
   libtbb-dev               # parallel loops in the renderer
+  clang-14 libclang-rt-14-dev   # libFuzzer for the scene loader fuzz target
   python3 python3-matplotlib python3-numpy   # eval plots
 )
 

@@ -1,0 +1,42 @@
+// The semantic classes of the simulator's scenes and label images.
+//
+// Every mesh of a scene has one class (docs/scene-format.md says how a glTF file gives it). Label
+// images hold the class id of the surface a pixel sees; docs/sim-outputs.md has the palette.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace vilivo::sim {
+
+enum class SemanticClass : uint8_t {
+  kInvalid = 0,        // outside the lens's field of view (label images only)
+  kDrivableGround = 1,
+  kLaneMarking = 2,
+  kCurb = 3,
+  kWall = 4,
+  kPillar = 5,
+  kVehicle = 6,
+  kVegetation = 7,
+  kOtherObstacle = 8,
+  kCeiling = 9,
+  kSky = 10,
+};
+
+inline constexpr int kNumSemanticClasses = 11;
+
+// Free space is where a car may drive: the drivable classes.
+inline bool isFreeSpace(SemanticClass c) {
+  return c == SemanticClass::kDrivableGround || c == SemanticClass::kLaneMarking;
+}
+
+// The names used in scene files: invalid, drivable_ground, lane_marking, curb, wall, pillar,
+// vehicle, vegetation, other_obstacle, ceiling, sky.
+const char* semanticClassName(SemanticClass c);
+std::optional<SemanticClass> semanticClassFromName(const std::string& name);
+// The colour of a class in label visualisations, RGB.
+std::array<uint8_t, 3> semanticClassColour(SemanticClass c);
+
+}  // namespace vilivo::sim
