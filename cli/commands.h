@@ -11,5 +11,6 @@ namespace vilivo::cli {
 using Action = std::function<int()>;
 
 void addCalibCommands(CLI::App& app, Action* action);
+void addEvalCommands(CLI::App& app, Action* action);
 
 }  // namespace vilivo::cli

@@ -1,0 +1,70 @@
+// The accuracy dashboard: reads a results tree (scenario / mode / run, each run stamped with a
+// commit and a time; layout in docs/dashboard.md) and writes one self-contained static HTML page:
+// a table of ATE and RE per scenario and mode (the latest run of each) with pass/fail against a
+// baseline, trend plots across runs, top-down trajectories, RE box plots, error over time and the
+// front end's inspection images. Images are embedded as base64 data URIs: the page needs no
+// network and no companion files. Plots come from eval/plots.py (matplotlib); without Python the
+// page is still written, stating that the plots are missing.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "eval/regression.h"
+
+namespace vilivo::eval {
+
+struct RunRecord {
+  std::string scenario, mode, run_id;  // the three directory names
+  std::string commit = "unknown", time;  // from run.json
+  std::filesystem::path dir;
+  bool has_metrics = false;
+  bool metrics_computed = false;  // evaluated here from the TUM files (no metrics.json)
+  nlohmann::json metrics;
+  MetricValues values;
+  std::string groundtruth, trajectory;        // groundtruth.tum / trajectory.tum, when present
+  std::vector<std::string> inspection_images;  // inspect/*.png|*.jpg, sorted
+  std::string entry() const { return scenario + "/" + mode; }
+};
+
+struct ResultsTree {
+  std::vector<RunRecord> runs;  // sorted by scenario, mode, time, run id
+  std::vector<std::string> warnings;
+  // The latest run of each scenario/mode, in table order.
+  std::vector<const RunRecord*> latest() const;
+};
+
+// Scans `root`. Throws InputError when it is not a folder or a run.json / metrics.json is
+// malformed; a run folder without metrics is listed (and is a failure against a baseline).
+ResultsTree scanResults(const std::string& root);
+
+// A baseline from the latest run of each scenario/mode: the given metrics (default:
+// defaultRegressionMetrics()) with the given default tolerance.
+Baseline baselineFromResults(const ResultsTree& tree, const Tolerance& tolerance,
+                             const std::vector<std::string>& metrics = {});
+
+struct DashboardOptions {
+  std::string output;              // the HTML file to write
+  const Baseline* baseline = nullptr;
+  bool plots = true;
+  std::string python = "/usr/bin/python3";
+  std::string plots_script;        // default: $VILIVO_PLOTS_PY, else the source tree's eval/plots.py
+  std::string title = "ViLiVO accuracy dashboard";
+};
+
+struct DashboardSummary {
+  int rows = 0;
+  int images = 0;
+  std::vector<MetricCheck> checks;
+  bool regression = false;
+  std::vector<std::string> warnings;
+};
+
+DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions& options);
+
+// The default plotting script.
+std::string defaultPlotsScript();
+
+}  // namespace vilivo::eval

@@ -1,0 +1,110 @@
+#include "eval/dashboard.h"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+
+#include "eval/testing.h"
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+
+namespace vilivo::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+int count(const std::string& hay, const std::string& needle) {
+  int n = 0;
+  for (std::size_t p = hay.find(needle); p != std::string::npos; p = hay.find(needle, p + 1)) ++n;
+  return n;
+}
+
+class Dashboard : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = testing::freshDir("dashboard");
+    testing::makeRun(root_, "outdoor-park", "scan+feature", "20250101T000000Z-aaaa", "aaaa111", "2025-01-01T00:00:00Z", 0.001);
+    testing::makeRun(root_, "outdoor-park", "scan+feature", "20250102T000000Z-bbbb", "bbbb222", "2025-01-02T00:00:00Z", 0.002, true, true);
+    testing::makeRun(root_, "outdoor-park", "odometry", "20250102T000000Z-bbbb", "bbbb222", "2025-01-02T00:00:00Z", 0.01);
+    testing::makeRun(root_, "indoor-navi", "scan-only", "20250102T000000Z-bbbb", "bbbb222", "2025-01-02T00:00:00Z", 0.003, false);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+  fs::path root_;
+};
+
+TEST_F(Dashboard, ScansTheTreeInOrderAndPicksTheLatestRun) {
+  const ResultsTree t = scanResults(root_.string());
+  ASSERT_EQ(t.runs.size(), 4u);
+  EXPECT_EQ(t.runs[0].scenario, "indoor-navi");
+  EXPECT_TRUE(t.runs[0].metrics_computed);  // no metrics.json: evaluated from the TUM files
+  const auto latest = t.latest();
+  ASSERT_EQ(latest.size(), 3u);
+  EXPECT_EQ(latest[2]->entry(), "outdoor-park/scan+feature");
+  EXPECT_EQ(latest[2]->commit, "bbbb222");
+  EXPECT_EQ(latest[2]->inspection_images.size(), 1u);
+}
+
+TEST_F(Dashboard, TableHasOneRowPerScenarioAndModeWithPassAndFail) {
+  const ResultsTree t = scanResults(root_.string());
+  Baseline b = baselineFromResults(t, Tolerance{0.1, 0.0});
+  ASSERT_EQ(b.entries.size(), 3u);
+  // Tighten one entry so the latest run fails it, and add an entry with no run.
+  b.entries["outdoor-park/odometry"]["summary.ate_trans_m_rmse"] *= 0.5;
+  const fs::path html = root_ / "out" / "index.html";
+  DashboardOptions o;
+  o.output = html.string();
+  o.baseline = &b;
+  o.plots = false;
+  DashboardSummary s = writeDashboard(t, o);
+  EXPECT_EQ(s.rows, 3);
+  EXPECT_EQ(s.images, 1);  // the inspection image
+  EXPECT_TRUE(s.regression);
+  const std::string page = readFile(html.string());
+  EXPECT_EQ(count(page, "<tr class=\"result-row"), 3);
+  EXPECT_EQ(count(page, "data-status=\"fail\""), 1);
+  EXPECT_EQ(count(page, "data-status=\"pass\""), 2);
+  EXPECT_NE(page.find("data-scenario=\"outdoor-park\" data-mode=\"odometry\" data-status=\"fail\""), std::string::npos);
+  EXPECT_NE(page.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(page.find("http://"), std::string::npos);  // nothing from the network
+  EXPECT_EQ(page.find("https://"), std::string::npos);
+  EXPECT_NE(page.find("data-regression=\"true\""), std::string::npos);
+
+  // The untouched baseline passes; one naming a missing scenario fails.
+  const Baseline good = baselineFromResults(t, Tolerance{0.1, 0.0});
+  o.baseline = &good;
+  EXPECT_FALSE(writeDashboard(t, o).regression);
+  Baseline extra = good;
+  extra.entries["gone/mode"]["summary.ate_trans_m_rmse"] = 1.0;
+  o.baseline = &extra;
+  s = writeDashboard(t, o);
+  EXPECT_TRUE(s.regression);
+  EXPECT_NE(readFile(html.string()).find("missing-entry"), std::string::npos);
+}
+
+TEST_F(Dashboard, WithoutABaselineEveryRowSaysSo) {
+  DashboardOptions o;
+  o.output = (root_ / "plain.html").string();
+  o.plots = false;
+  const DashboardSummary s = writeDashboard(scanResults(root_.string()), o);
+  EXPECT_FALSE(s.regression);
+  EXPECT_EQ(count(readFile(o.output), "data-status=\"nobaseline\""), 3);
+}
+
+TEST_F(Dashboard, MalformedInputIsAnInputError) {
+  EXPECT_THROW(scanResults((root_ / "nope").string()), InputError);
+  writeFileAtomic((root_ / "outdoor-park" / "odometry" / "20250102T000000Z-bbbb" / "run.json").string(), "{commit");
+  EXPECT_THROW(scanResults(root_.string()), InputError);
+}
+
+TEST_F(Dashboard, ARunWithNothingToScoreIsAWarning) {
+  const fs::path d = root_ / "indoor-park" / "scan-only" / "r1";
+  fs::create_directories(d);
+  writeFileAtomic((d / "run.json").string(), R"({"commit": "c", "time": "2025-01-03T00:00:00Z"})");
+  const ResultsTree t = scanResults(root_.string());
+  bool warned = false;
+  for (const auto& w : t.warnings) warned |= w.find("no metrics.json") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+}  // namespace
+}  // namespace vilivo::eval
