@@ -1,0 +1,60 @@
+// Renderer speed: frames/s for four cameras with labels (and the bird's-eye free space), Mrays/s,
+// and the BVH build time of 100k triangles. Run: build/sim/vilivo_sim_bench
+#include <benchmark/benchmark.h>
+
+#include "sim/embree_scene.h"
+#include "sim/renderer.h"
+#include "sim/test_scenes.h"
+#include "vilivo/core/rig.h"
+#include "vilivo/core/se3.h"
+
+namespace {
+
+using namespace vilivo;
+
+void renderFrames(benchmark::State& state, const char* rig_path) {
+  const Rig rig = loadRig(rig_path);
+  const sim::Scene scene = sim::test_scenes::parkingLot();
+  sim::RenderOptions opt;
+  opt.sensor.exposure = 1.6f;
+  const sim::Renderer renderer(scene, rig, opt);
+  uint64_t frame = 0;
+  sim::RenderStats stats;
+  for (auto _ : state) {
+    // Drive slowly along the lane so that every frame differs.
+    const Eigen::Isometry3d T_W_B = makeIsometry(
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.002 * frame, Eigen::Vector3d::UnitZ())),
+        {-10.0 + 0.04 * frame, 0.0, 0.0});
+    for (size_t c = 0; c < rig.cameras.size(); ++c) {
+      sim::CameraImages img = renderer.renderCamera(c, T_W_B, frame, &stats);
+      benchmark::DoNotOptimize(img.rgb.data);
+    }
+    cv::Mat fs = renderer.freeSpace(T_W_B);
+    benchmark::DoNotOptimize(fs.data);
+    ++frame;
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frame), benchmark::Counter::kIsRate);
+  state.counters["Mrays/s"] = benchmark::Counter(
+      static_cast<double>(stats.primary_rays + stats.shadow_rays) * 1e-6, benchmark::Counter::kIsRate);
+  state.counters["shadow/primary"] =
+      static_cast<double>(stats.shadow_rays) / static_cast<double>(std::max<uint64_t>(stats.primary_rays, 1));
+}
+
+void BM_Render640x400(benchmark::State& state) { renderFrames(state, "scenes/rigs/default-640x400.yaml"); }
+void BM_Render1280x800(benchmark::State& state) { renderFrames(state, "scenes/rigs/default.yaml"); }
+BENCHMARK(BM_Render640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_Render1280x800)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+void BM_BvhBuild100k(benchmark::State& state) {
+  const sim::Scene scene = sim::test_scenes::parkingLot(224);  // 224^2 * 2 = 100k ground triangles
+  for (auto _ : state) {
+    const sim::EmbreeScene bvh(scene);
+    benchmark::DoNotOptimize(bvh.handle());
+  }
+  state.counters["triangles"] = static_cast<double>(scene.triangleCount());
+}
+BENCHMARK(BM_BvhBuild100k)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

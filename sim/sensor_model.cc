@@ -1,0 +1,55 @@
+#include "sim/sensor_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/texture.h"
+
+namespace vilivo::sim {
+
+namespace {
+
+// An approximately standard normal value from one 64-bit draw: the sum of four 16-bit uniforms
+// (Irwin-Hall), scaled to unit variance. Its tails end at 3.46 sigma, which sensor noise never
+// needs to pass; it costs one hash instead of a logarithm and a cosine.
+float approxNormal(uint64_t r) {
+  const float s = static_cast<float>((r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) +
+                                     (r >> 48));
+  // mean 4 * 32767.5, variance 4 * (65536^2 - 1) / 12
+  return (s - 131070.0f) * (1.0f / 37837.2f);
+}
+
+// round(255 * sRGB(s)) for s in [0, 1], tabulated at 1/65536 steps (the steepest part of the
+// curve, near black, moves 0.05 DN a step).
+struct SrgbEncoder {
+  static constexpr int kSteps = 65536;
+  uint8_t table[kSteps + 1];
+  SrgbEncoder() {
+    for (int i = 0; i <= kSteps; ++i)
+      table[i] = static_cast<uint8_t>(std::lround(255.0f * linearToSrgb(static_cast<float>(i) / kSteps)));
+  }
+  uint8_t operator()(float s) const {
+    const float x = std::clamp(s, 0.0f, 1.0f) * kSteps + 0.5f;
+    return table[static_cast<int>(x)];
+  }
+};
+
+const SrgbEncoder kSrgb;
+
+}  // namespace
+
+void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
+                         const uint64_t noise_draws[3], uint8_t rgb[3]) const {
+  const float r = theta_max > 0.0f ? theta / theta_max : 0.0f;
+  const float gain = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
+  for (int c = 0; c < 3; ++c) {
+    float s = gain * radiance[c];
+    if (noise) {
+      const float sigma = std::sqrt(std::max(s, 0.0f) / full_well + read_noise * read_noise);
+      s += sigma * approxNormal(noise_draws[c]);
+    }
+    rgb[c] = kSrgb(s);
+  }
+}
+
+}  // namespace vilivo::sim
