@@ -29,8 +29,13 @@ vilivo_add_test(vilivo_eval_test
     relative_error_test.cc
     statistics_test.cc
   LIBS vilivo_eval)
-if(TARGET vilivo_eval_test)
-  target_compile_definitions(vilivo_eval_test PRIVATE
-    VILIVO_EVAL_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
-    VILIVO_CLI_BINARY="${PROJECT_BINARY_DIR}/bin/vilivo")
+
+# The programs: `vilivo eval` / `vilivo dashboard` exit codes and files, and the dashboard in
+# headless Chromium (skips when chromium is not installed).
+vilivo_add_test(vilivo_eval_cli_test SOURCES eval_cli_test.cc LIBS vilivo_eval LABELS cli)
+if(TARGET vilivo_eval_cli_test)
+  target_compile_definitions(vilivo_eval_cli_test PRIVATE
+    VILIVO_CLI="$<TARGET_FILE:vilivo_cli>"
+    VILIVO_EVAL_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(vilivo_eval_cli_test vilivo_cli)
 endif()

@@ -256,13 +256,20 @@ std::map<std::string, fs::path> makePlots(const ResultsTree& tree, const Dashboa
       figures.push_back({{"id", "ate_" + s}, {"kind", "error_over_time"},
                          {"title", scenario + ": position error after alignment"}, {"series", metric_series}});
     }
-    // Trends across runs, per mode.
+    // Trends across runs, per mode, on one axis of every run of the scenario (by time, commit).
+    std::vector<std::pair<std::string, std::string>> keys;  // (time, commit)
+    for (const RunRecord& r : tree.runs)
+      if (r.scenario == scenario && r.has_metrics) keys.emplace_back(r.time, r.commit);
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    json run_labels = json::array();
+    for (const auto& [time, commit] : keys) run_labels.push_back(commit.substr(0, 8) + "\n" + time.substr(0, 10));
     json trend = json::array();
     for (const RunRecord* latest : runs) {
-      json x = json::array(), y_ate = json::array(), y_re = json::array();
+      json xi = json::array(), y_ate = json::array(), y_re = json::array();
       for (const RunRecord& r : tree.runs) {
         if (r.entry() != latest->entry() || !r.has_metrics) continue;
-        x.push_back(r.commit.substr(0, 8) + "\n" + r.time.substr(0, 10));
+        xi.push_back(std::lower_bound(keys.begin(), keys.end(), std::make_pair(r.time, r.commit)) - keys.begin());
         auto get = [&](const char* k) {
           const auto it = r.values.find(k);
           return it == r.values.end() ? json(nullptr) : json(it->second);
@@ -270,10 +277,11 @@ std::map<std::string, fs::path> makePlots(const ResultsTree& tree, const Dashboa
         y_ate.push_back(get("summary.ate_trans_m_rmse"));
         y_re.push_back(get("summary.re_trans_perc_mean"));
       }
-      trend.push_back({{"label", latest->mode}, {"x", x}, {"ate", y_ate}, {"re", y_re}});
+      trend.push_back({{"label", latest->mode}, {"xi", xi}, {"ate", y_ate}, {"re", y_re}});
     }
-    figures.push_back({{"id", "trend_" + s}, {"kind", "trend"},
-                       {"title", scenario + ": trend across runs"}, {"series", trend}});
+    if (!keys.empty())
+      figures.push_back({{"id", "trend_" + s}, {"kind", "trend"}, {"runs", run_labels},
+                         {"title", scenario + ": trend across runs"}, {"series", trend}});
   }
   if (figures.empty()) return out;
   for (json& f : figures) f["out"] = (work / (f["id"].get<std::string>() + ".png")).string();
