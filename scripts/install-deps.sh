@@ -18,6 +18,8 @@ PACKAGES=(
   libtbb-dev               # parallel loops in the renderer
   clang-14 libclang-rt-14-dev   # libFuzzer for the scene loader fuzz target
   python3 python3-matplotlib python3-numpy   # eval plots
+  # --- added for issue 7 (eval dashboard) ---
+  chromium                 # headless browser test of the dashboard page (skips when absent)
 )
 
 missing=()
