@@ -4,7 +4,9 @@ find_package(TinyGLTF REQUIRED)
 find_package(TBB REQUIRED)
 
 add_library(vilivo_sim
+  gltf_loader.cc
   scene.cc
+  scene_builder.cc
   semantic_class.cc
 )
 target_include_directories(vilivo_sim PUBLIC ${PROJECT_SOURCE_DIR})
@@ -12,3 +14,15 @@ target_link_libraries(vilivo_sim
   PUBLIC vilivo_core Eigen3::Eigen opencv_core
   PRIVATE embree TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 target_include_directories(vilivo_sim PRIVATE /usr/include/stb)
+
+# glTF scenes: the loader decodes textures with stb_image (libstb, which tinygltf uses too).
+target_link_libraries(vilivo_sim PRIVATE stb)
+vilivo_add_test(vilivo_sim_scene_test
+  SOURCES gltf_loader_test.cc scene_builder_test.cc
+  LIBS vilivo_sim opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
+if(VILIVO_BUILD_FUZZERS)
+  add_executable(gltf_loader_fuzz gltf_loader_fuzz.cc)
+  target_link_libraries(gltf_loader_fuzz PRIVATE vilivo_sim)
+  target_compile_options(gltf_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(gltf_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()
