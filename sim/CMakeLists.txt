@@ -4,16 +4,30 @@ find_package(TinyGLTF REQUIRED)
 find_package(TBB REQUIRED)
 
 add_library(vilivo_sim
+  embree_scene.cc
+  fisheye_rays.cc
   gltf_loader.cc
+  renderer.cc
   scene.cc
   scene_builder.cc
   semantic_class.cc
+  sensor_model.cc
+  test_scenes.cc
+  texture.cc
 )
 target_include_directories(vilivo_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_sim
   PUBLIC vilivo_core Eigen3::Eigen opencv_core
   PRIVATE embree TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 target_include_directories(vilivo_sim PRIVATE /usr/include/stb)
+
+add_executable(render_preview tools/render_preview.cc)
+target_link_libraries(render_preview PRIVATE vilivo_sim opencv_imgcodecs)
+
+if(VILIVO_BUILD_BENCHMARKS)
+  add_executable(vilivo_sim_bench renderer_bench.cc)
+  target_link_libraries(vilivo_sim_bench PRIVATE vilivo_sim embree benchmark::benchmark)
+endif()
 
 # glTF scenes: the loader decodes textures with stb_image (libstb, which tinygltf uses too).
 target_link_libraries(vilivo_sim PRIVATE stb)
@@ -26,3 +40,7 @@ if(VILIVO_BUILD_FUZZERS)
   target_compile_options(gltf_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(gltf_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
 endif()
+
+vilivo_add_test(vilivo_sim_render_test
+  SOURCES renderer_test.cc sensor_model_test.cc texture_test.cc
+  LIBS vilivo_sim TBB::tbb)

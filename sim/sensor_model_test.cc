@@ -1,0 +1,63 @@
+#include "sim/sensor_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/texture.h"
+#include "vilivo/core/counter_rng.h"
+
+namespace vilivo::sim {
+namespace {
+
+TEST(SensorModelTest, NoiselessExposureIsSrgbOfTheSignal) {
+  SensorModel s;
+  s.noise = false;
+  s.vignetting = 0.0f;
+  s.exposure = 2.0f;
+  const uint64_t draws[3] = {0, 0, 0};
+  uint8_t rgb[3];
+  s.expose(Eigen::Vector3f(0.1f, 0.25f, 0.6f), 0.0f, 1.0f, draws, rgb);
+  EXPECT_EQ(rgb[0], static_cast<uint8_t>(std::lround(255 * linearToSrgb(0.2f))));
+  EXPECT_EQ(rgb[1], static_cast<uint8_t>(std::lround(255 * linearToSrgb(0.5f))));
+  EXPECT_EQ(rgb[2], 255);  // clipped
+}
+
+TEST(SensorModelTest, VignettingDarkensTheEdge) {
+  SensorModel s;
+  s.noise = false;
+  s.vignetting = 0.4f;
+  const uint64_t draws[3] = {0, 0, 0};
+  uint8_t centre[3], edge[3];
+  s.expose(Eigen::Vector3f::Constant(0.5f), 0.0f, 1.6f, draws, centre);
+  s.expose(Eigen::Vector3f::Constant(0.5f), 1.6f, 1.6f, draws, edge);
+  EXPECT_EQ(edge[0], static_cast<uint8_t>(std::lround(255 * linearToSrgb(0.3f))));
+  EXPECT_GT(centre[0], edge[0]);
+}
+
+// The spread of the noise matches the model: sigma^2 = signal / full_well + read_noise^2.
+TEST(SensorModelTest, NoiseHasTheModelledSpread) {
+  SensorModel s;
+  s.vignetting = 0.0f;
+  s.full_well = 2000.0f;
+  s.read_noise = 0.01f;
+  const float signal = 0.3f;
+  double sum = 0, sum2 = 0;
+  const int n = 40000;
+  for (int i = 0; i < n; ++i) {
+    const CounterRng r(3, RandomStream::kSensorNoise, 0, 0, i);
+    const uint64_t draws[3] = {r.at(0), r.at(1), r.at(2)};
+    uint8_t rgb[3];
+    s.expose(Eigen::Vector3f::Constant(signal), 0.0f, 1.0f, draws, rgb);
+    const double lin = srgbToLinear(rgb[0] / 255.0f);
+    sum += lin;
+    sum2 += lin * lin;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  const double expected = std::sqrt(signal / 2000.0 + 0.01 * 0.01);
+  EXPECT_NEAR(mean, signal, 0.003);
+  EXPECT_NEAR(sd, expected, 0.1 * expected);
+}
+
+}  // namespace
+}  // namespace vilivo::sim
