@@ -12,10 +12,21 @@ endif()
 option(VILIVO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VILIVO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VILIVO_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# libFuzzer targets (clang only; scripts/fuzz.sh): everything is compiled for fuzzing with ASan and
+# UBSan, and the fuzz programs link libFuzzer. Build only the fuzz targets in such a tree.
+option(VILIVO_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(VILIVO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(VILIVO_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VILIVO_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -242,6 +242,30 @@ TEST(GltfLoader, TriangleStripAndFanAreConverted) {
   EXPECT_EQ(s.meshes[1].semantic_class, SemanticClass::kCurb);
 }
 
+// A .glb that SceneBuilder wrote (kept as a file: older scene files must keep loading; also a
+// fuzzing seed). Made by a SceneBuilder with a textured floor, two boxes, a sun and a lamp.
+TEST(GltfLoader, CommittedBuilderGlbStillLoads) {
+  Scene s = loadGltfScene(kData + "builder_garage.glb");
+  EXPECT_EQ(s.name, "seed_garage");
+  ASSERT_EQ(s.meshes.size(), 3u);
+  EXPECT_EQ(s.triangleCount(), 26u);
+  EXPECT_EQ(s.meshes[0].name, "floor/floor/0");
+  EXPECT_EQ(s.meshes[0].semantic_class, SemanticClass::kDrivableGround);
+  EXPECT_EQ(s.meshes[1].semantic_class, SemanticClass::kPillar);
+  EXPECT_EQ(s.meshes[2].semantic_class, SemanticClass::kCeiling);
+  ASSERT_EQ(s.textures.size(), 1u);
+  ASSERT_EQ(s.textures[0].pixels.size(), 8u * 8u * 3u);
+  for (size_t i = 0; i < s.textures[0].pixels.size(); ++i)
+    ASSERT_EQ(s.textures[0].pixels[i], static_cast<uint8_t>((i * 37) & 0xff)) << i;
+  EXPECT_EQ(s.materials[0].wrap_t, WrapMode::kMirroredRepeat);
+  EXPECT_EQ(s.materials[1].emissive, Eigen::Vector3f(20, 20, 18));
+  ASSERT_EQ(s.suns.size(), 1u);
+  expectNear(s.suns[0].direction_to_light, Eigen::Vector3f(0.2f, 0.3f, 0.9f).normalized(), 1e-6f);
+  ASSERT_EQ(s.lamps.size(), 1u);
+  EXPECT_EQ(s.lamps[0].position, Eigen::Vector3f(0, 0, 2.9f));
+  EXPECT_EQ(s.lamps[0].range, 10.0f);
+}
+
 TEST_F(GltfLoaderTest, SixteenBitPngIsReducedToEightBits) {
   cv::Mat img(1, 2, CV_16UC1);
   img.at<uint16_t>(0, 0) = 0x1234;
