@@ -1,0 +1,62 @@
+// Reads a dataset in the layout of docs/dataset-format.md: what the odometry needs (images,
+// calibration, CAN odometry) and, where present, the simulator's ground truth. It knows nothing
+// of sim/, so real recordings in the same layout read the same way.
+//
+// (Interface fixed here so that the front end, the back end and the dataset writer agree;
+// implemented with the dataset writer, issue 4.)
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vilivo/core/rig.h"
+#include "vilivo/core/tum.h"
+
+namespace vilivo {
+
+// One CAN message (30 Hz): measured, noisy and biased.
+struct CanSample {
+  double timestamp = 0.0;
+  double wheel_speed = 0.0;     // m/s at the rear axle centre, negative when reversing
+  double steering_angle = 0.0;  // rad, the bicycle model's front-wheel angle, positive left
+  double yaw_rate = 0.0;        // rad/s, the gyro
+};
+
+class DatasetReader final {
+ public:
+  // Throws InputError naming the file and field for a missing or malformed part. An incomplete
+  // dataset (no manifest.json) is an error unless allow_incomplete.
+  explicit DatasetReader(const std::string& dir, bool allow_incomplete = false);
+
+  const std::string& dir() const { return dir_; }
+  const Rig& rig() const { return rig_; }
+  size_t frameCount() const { return timestamps_.size(); }
+  double timestamp(size_t frame) const { return timestamps_.at(frame); }
+  const std::vector<CanSample>& odometry() const { return odometry_; }
+  // Empty for a recording without ground truth.
+  const Trajectory& groundTruth() const { return ground_truth_; }
+
+  // The images of a frame. Throw InputError naming the file for a missing or corrupt image or
+  // one of the wrong size; label/freeSpace return an empty Mat when the dataset has none.
+  cv::Mat rgb(const std::string& camera, size_t frame) const;    // CV_8UC3, BGR
+  cv::Mat label(const std::string& camera, size_t frame) const;  // CV_8UC1
+  cv::Mat freeSpace(size_t frame) const;                         // CV_8UC1, 384 x 384
+
+  std::string rgbPath(const std::string& camera, size_t frame) const;
+
+ private:
+  std::string dir_;
+  Rig rig_;
+  std::vector<double> timestamps_;
+  std::vector<CanSample> odometry_;
+  Trajectory ground_truth_;
+  std::string rgb_extension_ = ".png";
+};
+
+// "000042": the file stem of a frame.
+std::string frameStem(size_t frame);
+
+}  // namespace vilivo
