@@ -6,6 +6,7 @@
 # Usage: scripts/fuzz.sh   (env: FUZZ_SECONDS, FUZZ_JOBS)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
 dir=build-fuzz
 cxx="$(command -v clang++-14 || command -v clang++)"
 gen=()
