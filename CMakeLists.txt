@@ -46,18 +46,22 @@ if(VILIVO_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
-# vilivo_add_test(NAME src.cc... LIBS lib...): one GoogleTest binary, labelled "unit".
+# vilivo_add_test(NAME SOURCES src.cc... LIBS lib... [LABEL label]): one GoogleTest binary whose
+# tests carry one ctest label: "unit" unless LABEL says otherwise ("cli", "e2e", "browser").
+# The sanitizer run (scripts/test-sanitizers.sh) leaves out "e2e" and "browser".
 function(vilivo_add_test name)
   if(NOT VILIVO_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  set(labels unit ${ARG_LABELS})
   gtest_discover_tests(${name}
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-    PROPERTIES LABELS "${labels}"
+    PROPERTIES LABELS ${ARG_LABEL}
     DISCOVERY_TIMEOUT 60)
 endfunction()
 

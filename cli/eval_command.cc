@@ -75,20 +75,6 @@ eval::Baseline loadBaselineArgs(const BaselineArgs& a) {
   return b;
 }
 
-// Writes an output file atomically, except where the path is something other than a regular file
-// (/dev/null, /dev/stdout, a FIFO): an atomic rename would replace that device with a file.
-void writeOutput(const std::string& path, const std::string& content) {
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
-    std::ofstream f(path, std::ios::binary);
-    f << content;
-    if (!f.flush()) throw InputError(path, "", "a writable output", "a write error");
-    return;
-  }
-  writeFileAtomic(path, content);
-}
-
 }  // namespace
 
 void addEvalCommands(CLI::App& app, Action* action) {
@@ -144,7 +130,7 @@ void addEvalCommands(CLI::App& app, Action* action) {
       jo.samples = !a->no_samples;
       const nlohmann::json j = eval::metricsToJson(r, jo);
       if (!a->output.empty()) {
-        writeOutput(a->output, j.dump(1) + "\n");
+        writeFileAtomic(a->output, j.dump(1) + "\n");
         std::printf("wrote %s\n", a->output.c_str());
       }
       if (!baseline) return 0;
@@ -205,7 +191,7 @@ void addEvalCommands(CLI::App& app, Action* action) {
         eval::Tolerance tol;
         if (d->baseline.tolerance >= 0) tol.relative = d->baseline.tolerance;
         if (d->baseline.tolerance_abs >= 0) tol.absolute = d->baseline.tolerance_abs;
-        writeOutput(d->write_baseline,
+        writeFileAtomic(d->write_baseline,
                         eval::baselineToJson(eval::baselineFromResults(tree, tol)).dump(1) + "\n");
         std::printf("wrote baseline %s\n", d->write_baseline.c_str());
       }

@@ -32,7 +32,7 @@ vilivo_add_test(vilivo_eval_test
 
 # The programs: `vilivo eval` / `vilivo dashboard` exit codes and files, and the dashboard in
 # headless Chromium (skips when chromium is not installed).
-vilivo_add_test(vilivo_eval_cli_test SOURCES eval_cli_test.cc LIBS vilivo_eval)
+vilivo_add_test(vilivo_eval_cli_test SOURCES eval_cli_test.cc LIBS vilivo_eval LABEL cli)
 if(TARGET vilivo_eval_cli_test)
   target_compile_definitions(vilivo_eval_cli_test PRIVATE
     VILIVO_CLI="$<TARGET_FILE:vilivo_cli>"

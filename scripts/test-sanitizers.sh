@@ -8,4 +8,4 @@ bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVILIVO_SANI
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 cd build-asan
-ctest --output-on-failure -j "$(nproc)" -L unit
+ctest --output-on-failure -j "$(nproc)" -LE "e2e|browser"

@@ -57,49 +57,53 @@ MipTexture::MipTexture(const TextureImage& image) {
 
 namespace {
 
-// Wraps a texel index that lies at most one period outside [0, n).
+// The texel that index i stands for under the wrap mode, for any i.
 inline int wrapIndex(int i, int n, WrapMode mode) {
-  if (i >= 0 && i < n) return i;
+  if (static_cast<unsigned>(i) < static_cast<unsigned>(n)) return i;
   switch (mode) {
     case WrapMode::kClampToEdge:
       return i < 0 ? 0 : n - 1;
-    case WrapMode::kMirroredRepeat:
-      return i < 0 ? -1 - i : 2 * n - 1 - i;
-    case WrapMode::kRepeat:
-    default:
-      return i < 0 ? i + n : i - n;
-  }
-}
-
-// Brings a texture coordinate into the range the wrap mode repeats: [0, 1) for repeat, [0, 2)
-// for mirrored repeat (one period of the mirror), [0, 1] for clamp.
-inline float wrapCoordinate(float u, WrapMode mode) {
-  switch (mode) {
-    case WrapMode::kClampToEdge:
-      return std::clamp(u, 0.0f, 1.0f);
     case WrapMode::kMirroredRepeat: {
-      const float m = u - 2.0f * std::floor(0.5f * u);
-      return m >= 2.0f ? 0.0f : m;
+      int m = i % (2 * n);
+      if (m < 0) m += 2 * n;
+      return m < n ? m : 2 * n - 1 - m;
     }
     case WrapMode::kRepeat:
     default: {
-      const float m = u - std::floor(u);
-      return m >= 1.0f ? 0.0f : m;
+      const int m = i % n;
+      return m < 0 ? m + n : m;
     }
+  }
+}
+
+// The same point of the texture with a coordinate of small magnitude: repeat has period 1,
+// mirrored repeat period 2; clamping needs no more than [-1, 2].
+inline float reduceCoordinate(float u, WrapMode mode) {
+  switch (mode) {
+    case WrapMode::kClampToEdge:
+      return std::clamp(u, -1.0f, 2.0f);
+    case WrapMode::kMirroredRepeat:
+      return u - 2.0f * std::floor(0.5f * u);
+    case WrapMode::kRepeat:
+    default:
+      return u - std::floor(u);
   }
 }
 
 }  // namespace
 
-Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv_in, WrapMode wrap_s,
+Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                                      WrapMode wrap_t) const {
+  return bilinearReduced(level, reduceCoordinate(uv.x(), wrap_s), reduceCoordinate(uv.y(), wrap_t),
+                         wrap_s, wrap_t);
+}
+
+// uv within a few periods of [0, 1): the texel indices stay far from overflow.
+Eigen::Vector3f MipTexture::bilinearReduced(int level, float u, float v, WrapMode wrap_s,
+                                            WrapMode wrap_t) const {
   const Level& L = levels_[level];
-  const Eigen::Vector2f uv(wrapCoordinate(uv_in.x(), wrap_s), wrapCoordinate(uv_in.y(), wrap_t));
   // Texel centres sit at half-integer coordinates.
-  float x = uv.x() * L.width - 0.5f, y = uv.y() * L.height - 0.5f;
-  // Mirrored repeat spans two periods: fold the second into the first, mirrored.
-  if (wrap_s == WrapMode::kMirroredRepeat && x > L.width - 0.5f) x = 2.0f * L.width - 1.0f - x;
-  if (wrap_t == WrapMode::kMirroredRepeat && y > L.height - 0.5f) y = 2.0f * L.height - 1.0f - y;
+  const float x = u * L.width - 0.5f, y = v * L.height - 0.5f;
   const float fx0 = std::floor(x), fy0 = std::floor(y);
   const float ax = x - fx0, ay = y - fy0;
   const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
@@ -122,16 +126,18 @@ Eigen::Vector3f MipTexture::trilinear(float lod, const Eigen::Vector2f& uv, Wrap
                                       WrapMode t) const {
   const float max_level = static_cast<float>(levels_.size() - 1);
   lod = std::clamp(lod, 0.0f, max_level);
-  const int l0 = static_cast<int>(std::floor(lod));
+  const int l0 = static_cast<int>(lod);
   const float f = lod - l0;
-  const Eigen::Vector3f a = bilinear(l0, uv, s, t);
-  if (f <= 0.0f || l0 + 1 >= levels()) return a;
-  return a + f * (bilinear(l0 + 1, uv, s, t) - a);
+  const Eigen::Vector3f a = bilinearReduced(l0, uv.x(), uv.y(), s, t);
+  // Below 1/512 the second level changes no 8-bit value.
+  if (f < 1.0f / 512.0f || l0 + 1 >= levels()) return a;
+  return a + f * (bilinearReduced(l0 + 1, uv.x(), uv.y(), s, t) - a);
 }
 
-Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv, const Eigen::Vector2f& duv_dx,
+Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv_in, const Eigen::Vector2f& duv_dx,
                                    const Eigen::Vector2f& duv_dy, WrapMode wrap_s,
                                    WrapMode wrap_t) const {
+  const Eigen::Vector2f uv(reduceCoordinate(uv_in.x(), wrap_s), reduceCoordinate(uv_in.y(), wrap_t));
   const Eigen::Vector2f size(static_cast<float>(width()), static_cast<float>(height()));
   // The footprint's axes in texels of level 0.
   const Eigen::Vector2f ax = duv_dx.cwiseProduct(size), ay = duv_dy.cwiseProduct(size);
@@ -147,7 +153,9 @@ Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv, const Eigen::Vecto
   const int taps = std::clamp(static_cast<int>(std::ceil(major / minor - 1e-3f)), 1, kMaxAnisotropy);
   const float lod = std::log2(std::max(minor, 1e-8f));
   if (taps == 1) return trilinear(lod, uv, wrap_s, wrap_t);
-  const Eigen::Vector2f major_uv = x_major ? duv_dx : duv_dy;
+  Eigen::Vector2f major_uv = x_major ? duv_dx : duv_dy;
+  // Beyond a period the taps land on the coarsest levels anyway; keep them near uv.
+  if (major_uv.norm() > 1.0f) major_uv.normalize();
   Eigen::Vector3f sum = Eigen::Vector3f::Zero();
   for (int i = 0; i < taps; ++i) {
     const float s = (i + 0.5f) / taps - 0.5f;  // spread over the footprint's length

@@ -45,6 +45,7 @@ class MipTexture final {
     std::vector<std::array<uint8_t, 4>> texels;
   };
   Eigen::Vector3f trilinear(float lod, const Eigen::Vector2f& uv, WrapMode s, WrapMode t) const;
+  Eigen::Vector3f bilinearReduced(int level, float u, float v, WrapMode s, WrapMode t) const;
 
   std::vector<Level> levels_;
   float to_linear_[256];

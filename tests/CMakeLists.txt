@@ -1,5 +1,5 @@
 # Tests of the `vilivo` program as a whole, and (issue 8) end-to-end tests on rendered sequences.
-vilivo_add_test(vilivo_cli_test SOURCES cli_test.cc)
+vilivo_add_test(vilivo_cli_test SOURCES cli_test.cc LABEL cli)
 if(TARGET vilivo_cli_test)
   target_compile_definitions(vilivo_cli_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
   add_dependencies(vilivo_cli_test vilivo_cli)

@@ -16,10 +16,29 @@ namespace vilivo {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// Writes in place, for targets that a rename must not replace.
+void writeInPlace(const std::string& path, const std::string& content) {
+  std::ofstream f(path, std::ios::binary);
+  f << content;
+  if (!f.flush()) throw InputError(path, "", "a writable output", std::strerror(errno));
+}
+
+}  // namespace
+
 void writeFileAtomic(const std::string& path, const std::string& content) {
   static std::atomic<unsigned> counter{0};
   const fs::path target(path);
   std::error_code ec;
+  // A device or FIFO (/dev/null, /dev/stdout, a pipe) is written to, never renamed over: the
+  // rename would put a regular file in its place.
+  const fs::file_status st = fs::status(target, ec);
+  if (!ec && fs::exists(st) && !fs::is_regular_file(st)) {
+    if (fs::is_directory(st)) throw InputError(path, "", "a file path", "a directory");
+    writeInPlace(path, content);
+    return;
+  }
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
   const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." +
                           std::to_string(counter.fetch_add(1));
