@@ -262,6 +262,8 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
   std::atomic<uint64_t> primary{0}, shadow{0};
   const Impl& impl = *impl_;
   const RenderOptions& opt = options_;
+  const uint64_t noise_prefix =
+      CounterRng::prefix(opt.seed, RandomStream::kSensorNoise, frame_index, camera);
 
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
     FlushDenormals ftz;
@@ -361,7 +363,7 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
             L += kInvPi * s.albedo.cwiseProduct(E);
           }
           const uint64_t pixel = static_cast<uint64_t>(y) * W + x;
-          const CounterRng rng(opt.seed, RandomStream::kSensorNoise, frame_index, camera, pixel);
+          const CounterRng rng = CounterRng::fromPrefix(noise_prefix, pixel);
           const uint64_t draws[3] = {rng.at(0), rng.at(1), rng.at(2)};
           uint8_t rgb[3];
           opt.sensor.expose(L, rays.theta(x, y), theta_max, draws, rgb);

@@ -33,12 +33,20 @@ inline uint64_t splitmix64(uint64_t x) {
 class CounterRng final {
  public:
   CounterRng(uint64_t seed, RandomStream stream, uint64_t frame = 0, uint64_t camera = 0,
-             uint64_t pixel = 0) {
+             uint64_t pixel = 0)
+      : key_(splitmix64(prefix(seed, stream, frame, camera) ^ pixel)) {}
+
+  // The part of the key without the pixel, for loops over many pixels of one image:
+  // CounterRng::fromPrefix(prefix(seed, stream, frame, camera), pixel) equals
+  // CounterRng(seed, stream, frame, camera, pixel).
+  static uint64_t prefix(uint64_t seed, RandomStream stream, uint64_t frame, uint64_t camera) {
     uint64_t h = splitmix64(seed);
     h = splitmix64(h ^ static_cast<uint64_t>(stream));
     h = splitmix64(h ^ frame);
-    h = splitmix64(h ^ (camera << 40));
-    key_ = splitmix64(h ^ pixel);
+    return splitmix64(h ^ (camera << 40));
+  }
+  static CounterRng fromPrefix(uint64_t prefix, uint64_t pixel) {
+    return CounterRng(splitmix64(prefix ^ pixel));
   }
 
   // The i-th 64-bit draw of this key.
@@ -55,6 +63,8 @@ class CounterRng final {
   }
 
  private:
+  explicit CounterRng(uint64_t key) : key_(key) {}
+
   uint64_t key_ = 0;
   uint64_t counter_ = 0;
 };

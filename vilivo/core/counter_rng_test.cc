@@ -15,6 +15,13 @@ TEST(CounterRngTest, SameKeySameDraws) {
             CounterRng(42, RandomStream::kSensorNoise, 7, 2, 1234).at(5));
 }
 
+TEST(CounterRngTest, PrefixGivesTheSameDraws) {
+  const uint64_t p = CounterRng::prefix(42, RandomStream::kSensorNoise, 7, 2);
+  for (uint64_t pixel : {0ull, 1ull, 99999ull})
+    EXPECT_EQ(CounterRng::fromPrefix(p, pixel).at(3),
+              CounterRng(42, RandomStream::kSensorNoise, 7, 2, pixel).at(3));
+}
+
 TEST(CounterRngTest, EveryKeyPartMatters) {
   const uint64_t base = CounterRng(1, RandomStream::kSensorNoise, 2, 3, 4).at(0);
   std::set<uint64_t> seen = {base};
