@@ -4,10 +4,14 @@ find_package(TinyGLTF REQUIRED)
 find_package(TBB REQUIRED)
 
 add_library(vilivo_sim
+  ackermann_path.cc
+  can_model.cc
+  collision.cc
   embree_scene.cc
   fisheye_rays.cc
   gltf_loader.cc
   renderer.cc
+  scenario.cc
   scene.cc
   scene_builder.cc
   semantic_class.cc
@@ -17,8 +21,8 @@ add_library(vilivo_sim
 )
 target_include_directories(vilivo_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_sim
-  PUBLIC vilivo_core Eigen3::Eigen opencv_core
-  PRIVATE embree TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+  PUBLIC vilivo_core vilivo_dataset Eigen3::Eigen opencv_core
+  PRIVATE yaml-cpp embree TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 target_include_directories(vilivo_sim PRIVATE /usr/include/stb)
 
 add_executable(render_preview tools/render_preview.cc)
@@ -44,3 +48,7 @@ endif()
 vilivo_add_test(vilivo_sim_render_test
   SOURCES renderer_test.cc sensor_model_test.cc texture_test.cc
   LIBS vilivo_sim TBB::tbb)
+
+vilivo_add_test(vilivo_sim_scenario_test
+  SOURCES ackermann_path_test.cc
+  LIBS vilivo_sim)

@@ -1,0 +1,27 @@
+// The text files of a dataset (docs/dataset-format.md), formatted and parsed in one place so that
+// the simulator's writer and DatasetReader agree byte for byte; and SHA-256 for the manifest.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vilivo/dataset/dataset_reader.h"
+
+namespace vilivo {
+
+inline constexpr const char* kDatasetFormat = "vilivo-dataset";
+inline constexpr int kDatasetVersion = 1;
+
+// frames.csv: "frame,timestamp" then one line a frame.
+std::string formatFramesCsv(const std::vector<double>& timestamps);
+std::vector<double> parseFramesCsv(const std::string& text, const std::string& where);
+// odometry.csv: "timestamp,wheel_speed,steering_angle,yaw_rate" then one line a message.
+std::string formatOdometryCsv(const std::vector<CanSample>& samples);
+std::vector<CanSample> parseOdometryCsv(const std::string& text, const std::string& where);
+
+// The SHA-256 of bytes, as 64 lower-case hex digits (OpenSSL's EVP interface).
+std::string sha256Hex(const std::string& bytes);
+// The SHA-256 of a file's content; throws InputError naming the file when it cannot be read.
+std::string sha256File(const std::string& path);
+
+}  // namespace vilivo

@@ -1,0 +1,106 @@
+#include "vilivo/dataset/dataset_reader.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/dataset/dataset_files.h"
+
+namespace vilivo {
+
+namespace fs = std::filesystem;
+
+std::string frameStem(size_t frame) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%06zu", frame);
+  return buf;
+}
+
+DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete) : dir_(dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir, "", "a dataset folder (docs/dataset-format.md)", "no such folder");
+  const std::string manifest_path = (fs::path(dir) / "manifest.json").string();
+  bool have_manifest = fs::exists(manifest_path);
+  if (!have_manifest && !allow_incomplete)
+    throw InputError(manifest_path, "", "a complete dataset (manifest.json is written last)",
+                     "no manifest: an interrupted render? run `vilivo sim` again to resume it");
+  size_t manifest_frames = 0;
+  if (have_manifest) {
+    nlohmann::json m;
+    try {
+      m = nlohmann::json::parse(readFile(manifest_path));
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(manifest_path, "", "valid JSON", e.what());
+    }
+    if (!m.is_object() || m.value("format", std::string()) != kDatasetFormat)
+      throw InputError(manifest_path, "format", std::string("\"") + kDatasetFormat + "\"");
+    if (!m.contains("version") || !m["version"].is_number_integer() || m["version"].get<int>() != kDatasetVersion)
+      throw InputError(manifest_path, "version", std::to_string(kDatasetVersion));
+    if (!m.contains("frames") || !m["frames"].is_number_unsigned())
+      throw InputError(manifest_path, "frames", "a frame count");
+    manifest_frames = m["frames"].get<size_t>();
+    const std::string fmt = m.value("rgb_format", std::string("png"));
+    if (fmt != "png" && fmt != "jpg") throw InputError(manifest_path, "rgb_format", "png or jpg", fmt);
+    rgb_extension_ = "." + fmt;
+  }
+  rig_ = loadRig((fs::path(dir) / "calibration" / "rig.yaml").string());
+  const std::string frames_path = (fs::path(dir) / "frames.csv").string();
+  timestamps_ = parseFramesCsv(readFile(frames_path), frames_path);
+  if (have_manifest && manifest_frames != timestamps_.size())
+    throw InputError(manifest_path, "frames", std::to_string(timestamps_.size()) + " (the lines of frames.csv)",
+                     std::to_string(manifest_frames));
+  const std::string odo_path = (fs::path(dir) / "odometry.csv").string();
+  if (fs::exists(odo_path)) odometry_ = parseOdometryCsv(readFile(odo_path), odo_path);
+  const std::string gt_path = (fs::path(dir) / "groundtruth.tum").string();
+  if (fs::exists(gt_path)) ground_truth_ = readTum(gt_path);
+  if (!have_manifest && !rig_.cameras.empty()) {
+    const fs::path jpg = fs::path(dir) / "cameras" / rig_.cameras[0].name / "rgb" / (frameStem(0) + ".jpg");
+    if (fs::exists(jpg)) rgb_extension_ = ".jpg";
+  }
+}
+
+std::string DatasetReader::rgbPath(const std::string& camera, size_t frame) const {
+  return (fs::path(dir_) / "cameras" / camera / "rgb" / (frameStem(frame) + rgb_extension_)).string();
+}
+
+namespace {
+
+cv::Mat readImage(const std::string& path, int flags, int type, int width, int height) {
+  if (!fs::exists(path)) throw InputError(path, "", "an image file", "missing");
+  cv::Mat m = cv::imread(path, flags);
+  if (m.empty()) throw InputError(path, "", "a readable image", "corrupt or unreadable");
+  if (m.type() != type) throw InputError(path, "", "an image of the dataset's pixel type", "another type");
+  if (m.cols != width || m.rows != height)
+    throw InputError(path, "", std::to_string(width) + "x" + std::to_string(height) + " pixels",
+                     std::to_string(m.cols) + "x" + std::to_string(m.rows));
+  return m;
+}
+
+}  // namespace
+
+cv::Mat DatasetReader::rgb(const std::string& camera, size_t frame) const {
+  const RigCamera* c = rig_.find(camera);
+  if (!c) throw InputError(dir_, "camera", "a camera of the rig", "'" + camera + "'");
+  if (frame >= frameCount()) throw InputError(dir_, "frame", "a frame below " + std::to_string(frameCount()), std::to_string(frame));
+  return readImage(rgbPath(camera, frame), cv::IMREAD_COLOR, CV_8UC3, c->model->width(), c->model->height());
+}
+
+cv::Mat DatasetReader::label(const std::string& camera, size_t frame) const {
+  const RigCamera* c = rig_.find(camera);
+  if (!c) throw InputError(dir_, "camera", "a camera of the rig", "'" + camera + "'");
+  const fs::path d = fs::path(dir_) / "cameras" / camera / "label";
+  if (!fs::is_directory(d)) return {};
+  return readImage((d / (frameStem(frame) + ".png")).string(), cv::IMREAD_UNCHANGED, CV_8UC1,
+                   c->model->width(), c->model->height());
+}
+
+cv::Mat DatasetReader::freeSpace(size_t frame) const {
+  const fs::path d = fs::path(dir_) / "free_space";
+  if (!fs::is_directory(d)) return {};
+  return readImage((d / (frameStem(frame) + ".png")).string(), cv::IMREAD_UNCHANGED, CV_8UC1, 384, 384);
+}
+
+}  // namespace vilivo
