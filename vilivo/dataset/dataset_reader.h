@@ -12,18 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "vilivo/core/can_sample.h"
 #include "vilivo/core/rig.h"
 #include "vilivo/core/tum.h"
 
 namespace vilivo {
-
-// One CAN message (30 Hz): measured, noisy and biased.
-struct CanSample {
-  double timestamp = 0.0;
-  double wheel_speed = 0.0;     // m/s at the rear axle centre, negative when reversing
-  double steering_angle = 0.0;  // rad, the bicycle model's front-wheel angle, positive left
-  double yaw_rate = 0.0;        // rad/s, the gyro
-};
 
 class DatasetReader final {
  public:
