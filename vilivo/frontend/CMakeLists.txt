@@ -1,0 +1,24 @@
+# vilivo_frontend: surround view, free-space segmentation stage, virtual LiDAR, ground features.
+# It takes images, calibration and odometry as from a real car: no dependency on sim/.
+add_library(vilivo_frontend
+  free_space_segmenter.cc
+  ground_features.cc
+  laser_scan.cc
+  noisy_segmenter.cc
+  surround_view.cc
+  virtual_lidar.cc
+)
+target_include_directories(vilivo_frontend PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vilivo_frontend
+  PUBLIC vilivo_core Eigen3::Eigen opencv_core
+  PRIVATE opencv_imgproc opencv_features2d nlohmann_json::nlohmann_json)
+
+vilivo_add_test(vilivo_frontend_test
+  SOURCES ground_features_test.cc laser_scan_test.cc noisy_segmenter_test.cc surround_view_test.cc
+          virtual_lidar_test.cc
+  LIBS vilivo_frontend opencv_imgproc nlohmann_json::nlohmann_json)
+
+if(VILIVO_BUILD_BENCHMARKS)
+  add_executable(vilivo_frontend_bench surround_view_bench.cc)
+  target_link_libraries(vilivo_frontend_bench PRIVATE vilivo_frontend benchmark::benchmark)
+endif()

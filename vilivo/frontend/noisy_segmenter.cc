@@ -1,0 +1,184 @@
+#include "vilivo/frontend/noisy_segmenter.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "vilivo/core/counter_rng.h"
+#include "vilivo/core/error.h"
+
+namespace vilivo {
+
+namespace {
+
+enum Substream : uint64_t { kSlowField = 0, kFlickerField = 1, kBlobs = 2, kMisses = 3 };
+
+double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
+
+// A smooth random field of unit variance at every pixel: normal values on a grid of nodes
+// `spacing` px apart, blended with smoothstep weights and renormalised by the weights' norm.
+cv::Mat smoothField(int n, double spacing, uint64_t seed, uint64_t key, uint64_t substream) {
+  const int g = static_cast<int>(std::floor((n - 1) / spacing)) + 2;
+  std::vector<double> z(static_cast<size_t>(g) * g);
+  for (size_t i = 0; i < z.size(); ++i)
+    z[i] = CounterRng(seed, RandomStream::kSegmentationNoise, key, substream, i).normal();
+  cv::Mat f(n, n, CV_32F);
+  std::vector<int> i0(n);
+  std::vector<double> w1(n);
+  for (int u = 0; u < n; ++u) {
+    const double x = u / spacing;
+    i0[u] = std::min(static_cast<int>(std::floor(x)), g - 2);
+    w1[u] = smoothstep(x - i0[u]);
+  }
+  for (int v = 0; v < n; ++v) {
+    float* row = f.ptr<float>(v);
+    const int j = i0[v];
+    const double b1 = w1[v], b0 = 1.0 - b1;
+    for (int u = 0; u < n; ++u) {
+      const int i = i0[u];
+      const double a1 = w1[u], a0 = 1.0 - a1;
+      const double* z0 = &z[static_cast<size_t>(j) * g + i];
+      const double* z1 = z0 + g;
+      const double s = b0 * (a0 * z0[0] + a1 * z0[1]) + b1 * (a0 * z1[0] + a1 * z1[1]);
+      const double norm = std::sqrt((a0 * a0 + a1 * a1) * (b0 * b0 + b1 * b1));
+      row[u] = static_cast<float>(s / norm);
+    }
+  }
+  return f;
+}
+
+int poisson(double mean, CounterRng* rng) {
+  if (mean <= 0.0) return 0;
+  const double u = rng->uniform();
+  double p = std::exp(-mean), cdf = p;
+  int k = 0;
+  while (u > cdf && k < 1000) {
+    ++k;
+    p *= mean / k;
+    cdf += p;
+  }
+  return k;
+}
+
+}  // namespace
+
+SegmentationNoiseParams SegmentationNoiseParams::none() {
+  SegmentationNoiseParams p;
+  p.boundary_bias_px = 0.0;
+  p.boundary_sigma_px = 0.0;
+  p.flicker_sigma_px = 0.0;
+  p.false_blobs_per_frame = 0.0;
+  p.miss_probability = 0.0;
+  return p;
+}
+
+cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
+  VILIVO_CHECK(mask.type() == CV_8UC1 && mask.rows == mask.cols);
+  const SegmentationNoiseParams& P = params_;
+  const int n = mask.rows;
+  cv::Mat obstacle = mask == kMaskObstacle;  // 255 where obstacle
+
+  // 1. Missed thin obstacles.
+  if (P.miss_probability > 0.0) {
+    cv::Mat dist_in;  // distance from an obstacle pixel to the nearest free one
+    cv::distanceTransform(obstacle, dist_in, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    cv::Mat labels;
+    const int count = cv::connectedComponents(obstacle, labels, 8, CV_32S);
+    std::vector<float> max_dist(count, 0.0f);
+    std::vector<int64_t> first(count, -1);
+    for (int v = 0; v < n; ++v) {
+      const int* l = labels.ptr<int>(v);
+      const float* d = dist_in.ptr<float>(v);
+      for (int u = 0; u < n; ++u) {
+        if (!l[u]) continue;
+        max_dist[l[u]] = std::max(max_dist[l[u]], d[u]);
+        if (first[l[u]] < 0) first[l[u]] = static_cast<int64_t>(v) * n + u;
+      }
+    }
+    std::vector<uint8_t> missed(count, 0);
+    bool any = false;
+    for (int c = 1; c < count; ++c) {
+      // A one-pixel line has max distance 1: thickness = 2 * max_dist - 1.
+      if (2.0 * max_dist[c] - 1.0 > P.thin_obstacle_px) continue;
+      CounterRng rng(P.seed, RandomStream::kSegmentationNoise, frame, kMisses,
+                     static_cast<uint64_t>(first[c]));
+      if (rng.uniform() < P.miss_probability) missed[c] = any = 1;
+    }
+    if (any)
+      for (int v = 0; v < n; ++v) {
+        const int* l = labels.ptr<int>(v);
+        uint8_t* o = obstacle.ptr<uint8_t>(v);
+        for (int u = 0; u < n; ++u)
+          if (missed[l[u]]) o[u] = 0;
+      }
+  }
+
+  // 2. Boundary displacement on the signed distance.
+  cv::Mat out(n, n, CV_8UC1);
+  const bool displace = P.boundary_bias_px != 0.0 || P.boundary_sigma_px > 0.0 ||
+                        P.flicker_sigma_px > 0.0;
+  if (displace) {
+    cv::Mat freebin;
+    cv::bitwise_not(obstacle, freebin);
+    cv::Mat d_free, d_obst;  // distance to the nearest pixel of the other kind
+    cv::distanceTransform(freebin, d_free, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    cv::Mat d_field(n, n, CV_32F, cv::Scalar(P.boundary_bias_px));
+    if (P.boundary_sigma_px > 0.0) {
+      const int period = std::max(1, P.boundary_period_frames);
+      const uint64_t epoch = frame / period;
+      const double a = smoothstep(static_cast<double>(frame % period) / period);
+      const double norm = std::sqrt((1 - a) * (1 - a) + a * a);
+      const cv::Mat f0 = smoothField(n, P.boundary_length_px, P.seed, epoch, kSlowField);
+      const cv::Mat f1 = smoothField(n, P.boundary_length_px, P.seed, epoch + 1, kSlowField);
+      d_field += (f0 * ((1 - a) / norm) + f1 * (a / norm)) * P.boundary_sigma_px;
+    }
+    if (P.flicker_sigma_px > 0.0)
+      d_field += smoothField(n, P.flicker_length_px, P.seed, frame, kFlickerField) *
+                 P.flicker_sigma_px;
+    const bool any_obstacle = cv::countNonZero(obstacle) > 0;
+    if (any_obstacle) cv::distanceTransform(obstacle, d_obst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    for (int v = 0; v < n; ++v) {
+      const uint8_t* o = obstacle.ptr<uint8_t>(v);
+      const float* df = d_free.ptr<float>(v);
+      const float* dfield = d_field.ptr<float>(v);
+      uint8_t* dst = out.ptr<uint8_t>(v);
+      for (int u = 0; u < n; ++u) {
+        float sd;
+        if (!any_obstacle) sd = 1e9f;
+        else sd = o[u] ? -(d_obst.ptr<float>(v)[u] - 0.5f) : df[u] - 0.5f;
+        dst[u] = sd > dfield[u] ? kMaskFree : kMaskObstacle;
+      }
+    }
+  } else {
+    for (int v = 0; v < n; ++v) {
+      const uint8_t* o = obstacle.ptr<uint8_t>(v);
+      uint8_t* dst = out.ptr<uint8_t>(v);
+      for (int u = 0; u < n; ++u) dst[u] = o[u] ? kMaskObstacle : kMaskFree;
+    }
+  }
+
+  // 3. False obstacle blobs, centred in free space.
+  CounterRng blob_rng(P.seed, RandomStream::kSegmentationNoise, frame, kBlobs, 0);
+  const int blobs = poisson(P.false_blobs_per_frame, &blob_rng);
+  for (int b = 0; b < blobs; ++b) {
+    CounterRng r(P.seed, RandomStream::kSegmentationNoise, frame, kBlobs,
+                 static_cast<uint64_t>(b) + 1);
+    const int u = std::min(n - 1, static_cast<int>(r.uniform() * n));
+    const int v = std::min(n - 1, static_cast<int>(r.uniform() * n));
+    const double span = P.blob_radius_max_px - P.blob_radius_min_px;
+    const double ra = P.blob_radius_min_px + span * r.uniform();
+    const double rb = P.blob_radius_min_px + span * r.uniform();
+    const double angle = 180.0 * r.uniform();
+    if (mask.at<uint8_t>(v, u) != kMaskFree || out.at<uint8_t>(v, u) != kMaskFree) continue;
+    cv::ellipse(out, cv::Point(u, v), cv::Size(static_cast<int>(std::lround(ra)),
+                                               static_cast<int>(std::lround(rb))),
+                angle, 0.0, 360.0, cv::Scalar(kMaskObstacle), cv::FILLED, cv::LINE_8);
+  }
+
+  // The footprint and unseen ground stay as they were.
+  out.setTo(cv::Scalar(kMaskUnobserved), mask == kMaskUnobserved);
+  return out;
+}
+
+}  // namespace vilivo

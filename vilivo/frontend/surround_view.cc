@@ -1,0 +1,264 @@
+#include "vilivo/frontend/surround_view.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vilivo/core/error.h"
+
+namespace vilivo {
+
+namespace {
+
+constexpr int kQ = 14;  // fixed-point bits of the bilinear-blend weights
+constexpr uint8_t kFootprint = 0xFF;  // tap_count_ marker
+
+double smoothstep01(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+}  // namespace
+
+void requireSurroundCameras(const Rig& rig, const std::string& where) {
+  for (const char* name : kSurroundCameras)
+    if (!rig.find(name))
+      throw InputError(where, "cameras",
+                       "the four cameras front, rear, left and right of a surround view",
+                       std::string("no camera '") + name + "'");
+}
+
+SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
+    : grid_(rig.vehicle.footprintCentre(), options.size, options.extent_m),
+      options_(options),
+      vehicle_(rig.vehicle) {
+  for (const char* name : kSurroundCameras)
+    VILIVO_CHECK_MSG(rig.find(name), "the surround view needs a camera named " << name);
+  VILIVO_CHECK(rig.cameras.size() < 255);
+  for (const RigCamera& c : rig.cameras) {
+    cameras_.push_back({c.name, c.model->width(), c.model->height()});
+    VILIVO_CHECK(static_cast<uint64_t>(c.model->width()) * c.model->height() * 3 < (1ULL << 32));
+  }
+
+  const int N = grid_.size();
+  tap_count_.assign(static_cast<size_t>(N) * N, 0);
+  first_tap_.assign(static_cast<size_t>(N) * N + 1, 0);
+  observed_ = cv::Mat(N, N, CV_8UC1, cv::Scalar(kMaskFree));
+
+  std::vector<Eigen::Isometry3d> T_C_B;
+  for (const RigCamera& c : rig.cameras) T_C_B.push_back(c.T_B_C.inverse());
+
+  struct Candidate {
+    int camera;
+    Eigen::Vector2d px;
+    double weight;
+  };
+  std::vector<Candidate> cand;
+  for (int v = 0; v < N; ++v) {
+    for (int u = 0; u < N; ++u) {
+      const size_t p = static_cast<size_t>(v) * N + u;
+      first_tap_[p] = static_cast<uint32_t>(taps_.size());
+      if (inFootprint(u, v)) {
+        tap_count_[p] = kFootprint;
+        observed_.at<uint8_t>(v, u) = kMaskUnobserved;
+        continue;
+      }
+      const Eigen::Vector2d g = grid_.pixelToBase(Eigen::Vector2d(u, v));
+      const Eigen::Vector3d p_B(g.x(), g.y(), 0.0);
+      cand.clear();
+      for (size_t ci = 0; ci < rig.cameras.size(); ++ci) {
+        const CameraModel& m = *rig.cameras[ci].model;
+        const Eigen::Vector3d p_C = T_C_B[ci] * p_B;
+        Eigen::Vector2d px;
+        CameraModel::Jacobian23 J;
+        if (!m.project(p_C, &px, &J)) continue;
+        // Bilinear interpolation needs the pixel and its right and lower neighbours.
+        if (!(px.x() >= 0.0 && px.y() >= 0.0 && px.x() <= m.width() - 1.0 &&
+              px.y() <= m.height() - 1.0))
+          continue;
+        // Ground resolution: |det| of d px / d (x, y) on the ground, pixels^2 per m^2.
+        Eigen::Matrix<double, 3, 2> G;
+        G.col(0) = T_C_B[ci].linear().col(0);
+        G.col(1) = T_C_B[ci].linear().col(1);
+        const double res2 = std::abs((J * G).determinant());
+        // Distance to the image border and to the lens's edge (along the same azimuth).
+        const double d_img = std::min({px.x(), px.y(), m.width() - 1.0 - px.x(),
+                                       m.height() - 1.0 - px.y()});
+        double d_lens = d_img;
+        const double th_max = m.maxTheta() - 1e-9;
+        const Eigen::Vector3d b = p_C.normalized();
+        const double phi = std::atan2(b.y(), b.x());
+        Eigen::Vector2d px_edge;
+        if (m.project(Eigen::Vector3d(std::sin(th_max) * std::cos(phi),
+                                      std::sin(th_max) * std::sin(phi), std::cos(th_max)),
+                      &px_edge))
+          d_lens = (px_edge - px).norm();
+        const double f = smoothstep01(d_img / options_.feather_px) *
+                         smoothstep01(d_lens / options_.feather_px);
+        const double w = res2 * f * f;
+        if (w > 0.0 && std::isfinite(w)) cand.push_back({static_cast<int>(ci), px, w});
+      }
+      std::sort(cand.begin(), cand.end(),
+                [](const Candidate& a, const Candidate& b) { return a.weight > b.weight; });
+      if (cand.size() > kMaxCamerasPerPixel) cand.resize(kMaxCamerasPerPixel);
+      double sum = 0.0;
+      for (const Candidate& c : cand) sum += c.weight;
+      while (cand.size() > 1 && cand.back().weight / sum < options_.min_weight) {
+        sum -= cand.back().weight;
+        cand.pop_back();
+      }
+      if (cand.empty()) {
+        observed_.at<uint8_t>(v, u) = kMaskUnobserved;
+        continue;
+      }
+      tap_count_[p] = static_cast<uint8_t>(cand.size());
+
+      // Fixed-point weights: all 4 * n bilinear-blend weights of the pixel, rounded, with the
+      // rounding residue given to the largest so that they sum to exactly 1 << kQ.
+      std::vector<double> wd;
+      std::vector<PackedTap> pt(cand.size());
+      for (size_t k = 0; k < cand.size(); ++k) {
+        const Candidate& c = cand[k];
+        const CameraInfo& cam = cameras_[c.camera];
+        const double bw = c.weight / sum;
+        int x0 = static_cast<int>(std::floor(c.px.x()));
+        int y0 = static_cast<int>(std::floor(c.px.y()));
+        x0 = std::min(x0, cam.width - 2);
+        y0 = std::min(y0, cam.height - 2);
+        const double fx = c.px.x() - x0, fy = c.px.y() - y0;
+        wd.push_back(bw * (1 - fx) * (1 - fy));
+        wd.push_back(bw * fx * (1 - fy));
+        wd.push_back(bw * (1 - fx) * fy);
+        wd.push_back(bw * fx * fy);
+        pt[k].offset = static_cast<uint32_t>((static_cast<size_t>(y0) * cam.width + x0) * 3);
+        pt[k].camera = static_cast<uint8_t>(c.camera);
+
+        LabelTap lt;
+        const int xn = std::clamp(static_cast<int>(std::lround(c.px.x())), 0, cam.width - 1);
+        const int yn = std::clamp(static_cast<int>(std::lround(c.px.y())), 0, cam.height - 1);
+        lt.offset = static_cast<uint32_t>(static_cast<size_t>(yn) * cam.width + xn);
+        lt.weight = static_cast<uint16_t>(std::lround(bw * 32768.0));
+        lt.camera = static_cast<uint8_t>(c.camera);
+        label_taps_.push_back(lt);
+        taps_.push_back({c.camera, c.px, bw});
+      }
+      std::vector<int> wi(wd.size());
+      int total = 0;
+      size_t largest = 0;
+      for (size_t i = 0; i < wd.size(); ++i) {
+        wi[i] = static_cast<int>(std::lround(wd[i] * (1 << kQ)));
+        total += wi[i];
+        if (wd[i] > wd[largest]) largest = i;
+      }
+      wi[largest] += (1 << kQ) - total;
+      for (size_t k = 0; k < cand.size(); ++k) {
+        for (int j = 0; j < 4; ++j) pt[k].w[j] = static_cast<uint16_t>(wi[4 * k + j]);
+        packed_.push_back(pt[k]);
+      }
+    }
+  }
+  first_tap_.back() = static_cast<uint32_t>(taps_.size());
+}
+
+bool SurroundView::inFootprint(int u, int v) const {
+  const Eigen::Vector2d p = grid_.pixelToBase(Eigen::Vector2d(u, v));
+  return p.x() >= -vehicle_.rear_overhang && p.x() <= vehicle_.length - vehicle_.rear_overhang &&
+         std::abs(p.y()) <= 0.5 * vehicle_.width;
+}
+
+std::vector<SurroundView::Tap> SurroundView::taps(int u, int v) const {
+  VILIVO_CHECK(u >= 0 && v >= 0 && u < size() && v < size());
+  const size_t p = static_cast<size_t>(v) * size() + u;
+  return std::vector<Tap>(taps_.begin() + first_tap_[p], taps_.begin() + first_tap_[p + 1]);
+}
+
+void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) const {
+  VILIVO_CHECK(images.size() == cameras_.size());
+  std::vector<cv::Mat> continuous;  // only for images that are not continuous
+  const uint8_t* base[256];
+  size_t stride[256];
+  for (size_t i = 0; i < images.size(); ++i) {
+    const cv::Mat& im = images[i];
+    VILIVO_CHECK_MSG(im.type() == CV_8UC3 && im.cols == cameras_[i].width &&
+                         im.rows == cameras_[i].height,
+                     "camera " << cameras_[i].name << ": expected a " << cameras_[i].width << "x"
+                               << cameras_[i].height << " CV_8UC3 image");
+    if (im.isContinuous()) {
+      base[i] = im.data;
+    } else {
+      continuous.push_back(im.clone());
+      base[i] = continuous.back().data;
+    }
+    stride[i] = static_cast<size_t>(cameras_[i].width) * 3;
+  }
+  const int N = size();
+  if (out->rows != N || out->cols != N || out->type() != CV_8UC3 || !out->isContinuous())
+    out->create(N, N, CV_8UC3);
+  uint8_t* dst = out->data;
+  const PackedTap* t = packed_.data();
+  const uint8_t* count = tap_count_.data();
+  const cv::Vec3b fp = options_.footprint_colour, un = options_.unobserved_colour;
+  constexpr uint32_t kHalf = 1u << (kQ - 1);
+  const size_t n_px = static_cast<size_t>(N) * N;
+  for (size_t p = 0; p < n_px; ++p, dst += 3) {
+    const uint8_t n = count[p];
+    if (n == 0 || n == kFootprint) {
+      const cv::Vec3b& c = n == 0 ? un : fp;
+      dst[0] = c[0];
+      dst[1] = c[1];
+      dst[2] = c[2];
+      continue;
+    }
+    uint32_t a0 = kHalf, a1 = kHalf, a2 = kHalf;
+    for (uint8_t k = 0; k < n; ++k, ++t) {
+      const uint8_t* s = base[t->camera] + t->offset;
+      const uint8_t* s2 = s + stride[t->camera];
+      const uint32_t w0 = t->w[0], w1 = t->w[1], w2 = t->w[2], w3 = t->w[3];
+      a0 += s[0] * w0 + s[3] * w1 + s2[0] * w2 + s2[3] * w3;
+      a1 += s[1] * w0 + s[4] * w1 + s2[1] * w2 + s2[4] * w3;
+      a2 += s[2] * w0 + s[5] * w1 + s2[2] * w2 + s2[5] * w3;
+    }
+    dst[0] = static_cast<uint8_t>(a0 >> kQ);
+    dst[1] = static_cast<uint8_t>(a1 >> kQ);
+    dst[2] = static_cast<uint8_t>(a2 >> kQ);
+  }
+}
+
+cv::Mat SurroundView::render(const std::vector<cv::Mat>& images) const {
+  cv::Mat out;
+  render(images, &out);
+  return out;
+}
+
+cv::Mat SurroundView::labelsToMask(const std::vector<cv::Mat>& labels,
+                                   const std::array<bool, 256>& free_class) const {
+  VILIVO_CHECK(labels.size() == cameras_.size());
+  std::vector<cv::Mat> cont(labels.size());
+  for (size_t i = 0; i < labels.size(); ++i) {
+    VILIVO_CHECK_MSG(labels[i].type() == CV_8UC1 && labels[i].cols == cameras_[i].width &&
+                         labels[i].rows == cameras_[i].height,
+                     "camera " << cameras_[i].name << ": expected a " << cameras_[i].width << "x"
+                               << cameras_[i].height << " CV_8UC1 label image");
+    cont[i] = labels[i].isContinuous() ? labels[i] : labels[i].clone();
+  }
+  const int N = size();
+  cv::Mat out(N, N, CV_8UC1);
+  uint8_t* dst = out.data;
+  const LabelTap* t = label_taps_.data();
+  const size_t n_px = static_cast<size_t>(N) * N;
+  for (size_t p = 0; p < n_px; ++p) {
+    const uint8_t n = tap_count_[p];
+    if (n == 0 || n == kFootprint) {
+      dst[p] = kMaskUnobserved;
+      continue;
+    }
+    uint32_t free_w = 0, all_w = 0;
+    for (uint8_t k = 0; k < n; ++k, ++t) {
+      all_w += t->weight;
+      if (free_class[cont[t->camera].data[t->offset]]) free_w += t->weight;
+    }
+    dst[p] = 2 * free_w > all_w ? kMaskFree : kMaskObstacle;
+  }
+  return out;
+}
+
+}  // namespace vilivo

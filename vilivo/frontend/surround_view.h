@@ -1,0 +1,124 @@
+// The surround view: the four fisheye images warped onto the ground plane as one bird's-eye image
+// (the paper's "undistort all images ... and warp to generate the surround-view image").
+//
+// A lookup table is built once from the rig (lenses and T_B_C). For every bird's-eye pixel (the
+// BevGrid of the rig: 384 x 384 px, 15.3 m, centred on the footprint) it holds the ground point
+// z = 0 in B, the cameras that see it (at most two, the best by weight), the fisheye pixel in each
+// and the blending weights. A camera's weight is its ground resolution squared (pixels per metre,
+// from the projection's Jacobian) times a feather that falls to zero at the image border and at
+// the edge of the lens's field of view, so that a seam is a smooth cross-fade and the sharper
+// view dominates. The vehicle's footprint is masked. Per frame the table is applied as a
+// fixed-point bilinear remap with the weights folded in (one pass, no per-frame trigonometry).
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vilivo/core/bev_grid.h"
+#include "vilivo/core/rig.h"
+
+namespace vilivo {
+
+// The values of a bird's-eye free-space mask (as the simulator's exact free space).
+inline constexpr uint8_t kMaskObstacle = 0;
+inline constexpr uint8_t kMaskUnobserved = 128;  // the vehicle's footprint, or seen by no camera
+inline constexpr uint8_t kMaskFree = 255;
+
+// The cameras the surround view needs, in this order.
+inline const std::array<const char*, 4> kSurroundCameras = {"front", "rear", "left", "right"};
+
+// Throws InputError(where, "cameras", ...) naming the first of front, rear, left and right that
+// the rig lacks.
+void requireSurroundCameras(const Rig& rig, const std::string& where);
+
+struct SurroundViewOptions {
+  int size = BevGrid::kPaperSize;
+  double extent_m = BevGrid::kPaperExtent;
+  // Width in fisheye pixels over which a camera's weight falls to zero at the image border and
+  // at the edge of the lens's field of view.
+  double feather_px = 24.0;
+  // Cameras with a normalised weight below this are dropped from a pixel (then renormalised).
+  double min_weight = 0.02;
+  cv::Vec3b footprint_colour{40, 40, 40};   // BGR
+  cv::Vec3b unobserved_colour{0, 0, 0};     // BGR, ground that no camera sees
+};
+
+class SurroundView final {
+ public:
+  static constexpr int kMaxCamerasPerPixel = 2;
+
+  // One camera's contribution to a bird's-eye pixel.
+  struct Tap {
+    int camera = -1;          // index into the rig's cameras
+    Eigen::Vector2d px;       // the fisheye pixel of the ground point
+    double weight = 0.0;      // blending weight; the taps of a pixel sum to 1
+  };
+
+  // Needs front, rear, left and right (VILIVO_CHECK; loaders call requireSurroundCameras()).
+  // Uses every camera of the rig, in rig order.
+  explicit SurroundView(const Rig& rig, const SurroundViewOptions& options = {});
+
+  const BevGrid& grid() const { return grid_; }
+  int size() const { return grid_.size(); }
+  const SurroundViewOptions& options() const { return options_; }
+  size_t cameraCount() const { return cameras_.size(); }
+  const std::string& cameraName(size_t i) const { return cameras_[i].name; }
+  int cameraWidth(size_t i) const { return cameras_[i].width; }
+  int cameraHeight(size_t i) const { return cameras_[i].height; }
+
+  // The bird's-eye image of one frame. `images` are CV_8UC3, one per rig camera in rig order, each
+  // of its camera's resolution (VILIVO_CHECK; the dataset reader checks files). `out` is reused
+  // when it already has the right size and type.
+  void render(const std::vector<cv::Mat>& images, cv::Mat* out) const;
+  cv::Mat render(const std::vector<cv::Mat>& images) const;
+
+  // Carries per-camera label images (CV_8UC1, one per rig camera) into the bird's-eye view
+  // through the same table: per pixel the blend of the cameras' verdicts free_class[label] at the
+  // nearest fisheye pixel; free where that blend exceeds 1/2. Returns a mask with kMaskFree,
+  // kMaskObstacle, and kMaskUnobserved on the footprint and where no camera sees the ground.
+  cv::Mat labelsToMask(const std::vector<cv::Mat>& labels,
+                       const std::array<bool, 256>& free_class) const;
+
+  // CV_8UC1: kMaskUnobserved on the footprint and on ground no camera sees, kMaskFree elsewhere.
+  const cv::Mat& observedMask() const { return observed_; }
+  // The taps of one bird's-eye pixel (u = column, v = row), as the table stores them (weights
+  // before fixed-point rounding). Empty on the footprint and on unseen ground.
+  std::vector<Tap> taps(int u, int v) const;
+  bool inFootprint(int u, int v) const;
+
+ private:
+  struct CameraInfo {
+    std::string name;
+    int width = 0, height = 0;
+  };
+  // Fixed-point bilinear tap: the top-left source pixel and four weights (Q14, the blend folded
+  // in; the four weights of all taps of a pixel sum to exactly 1 << 14).
+  struct PackedTap {
+    uint32_t offset;    // byte offset of the top-left pixel in a continuous CV_8UC3 image
+    uint16_t w[4];      // top-left, top-right, bottom-left, bottom-right
+    uint8_t camera;
+  };
+  struct LabelTap {
+    uint32_t offset;    // pixel offset of the nearest fisheye pixel in a continuous CV_8UC1 image
+    uint16_t weight;    // Q15 blend weight
+    uint8_t camera;
+  };
+
+  BevGrid grid_;
+  SurroundViewOptions options_;
+  VehicleParams vehicle_;
+  std::vector<CameraInfo> cameras_;
+  std::vector<uint8_t> tap_count_;   // per bird's-eye pixel, row-major
+  std::vector<PackedTap> packed_;    // in pixel order
+  std::vector<LabelTap> label_taps_; // in pixel order, parallel to packed_
+  std::vector<Tap> taps_;            // in pixel order, parallel to packed_
+  std::vector<uint32_t> first_tap_;  // per pixel, index of its first tap; size + 1 entries
+  cv::Mat observed_;
+};
+
+}  // namespace vilivo

@@ -1,0 +1,100 @@
+// Surround view per frame on one core: four 640x400 fisheye images into the 384x384 bird's-eye
+// view (target: <= 2 ms a frame), and the other per-frame steps of the front end for scale.
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+
+#include "vilivo/core/counter_rng.h"
+#include "vilivo/frontend/free_space_segmenter.h"
+#include "vilivo/frontend/ground_features.h"
+#include "vilivo/frontend/noisy_segmenter.h"
+#include "vilivo/frontend/surround_view.h"
+#include "vilivo/frontend/virtual_lidar.h"
+
+namespace vilivo {
+namespace {
+
+const Rig& smallRig() {
+  static const Rig rig = loadRig("scenes/rigs/default-640x400.yaml");
+  return rig;
+}
+
+std::vector<cv::Mat> noiseImages(const Rig& rig) {
+  std::vector<cv::Mat> out;
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    cv::Mat img(rig.cameras[c].model->height(), rig.cameras[c].model->width(), CV_8UC3);
+    cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(255));
+    out.push_back(img);
+  }
+  return out;
+}
+
+void BM_SurroundView640x400(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  const std::vector<cv::Mat> images = noiseImages(rig);
+  cv::Mat out;
+  for (auto _ : state) {
+    sv.render(images, &out);
+    benchmark::DoNotOptimize(out.data);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_SurroundView640x400)->Unit(benchmark::kMillisecond);
+
+void BM_SurroundViewTableBuild(benchmark::State& state) {
+  const Rig& rig = smallRig();
+  for (auto _ : state) {
+    SurroundView sv(rig);
+    benchmark::DoNotOptimize(&sv);
+  }
+}
+BENCHMARK(BM_SurroundViewTableBuild)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+cv::Mat parkingMask() {
+  cv::Mat m(384, 384, CV_8UC1, cv::Scalar(kMaskFree));
+  m(cv::Rect(162, 132, 60, 120)).setTo(kMaskUnobserved);
+  m(cv::Rect(0, 0, 384, 40)).setTo(kMaskObstacle);
+  m(cv::Rect(40, 150, 50, 110)).setTo(kMaskObstacle);
+  m(cv::Rect(290, 120, 50, 110)).setTo(kMaskObstacle);
+  return m;
+}
+
+void BM_VirtualLidar(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const VirtualLidar lidar(BevGrid(Eigen::Vector2d(1.35, 0.0)));
+  const cv::Mat m = parkingMask();
+  for (auto _ : state) benchmark::DoNotOptimize(lidar.scan(m).range.data());
+}
+BENCHMARK(BM_VirtualLidar)->Unit(benchmark::kMillisecond);
+
+class Fixed final : public FreeSpaceSegmenter {
+ public:
+  std::string name() const override { return "fixed"; }
+  cv::Mat segment(const SegmentationInput&) const override { return parkingMask(); }
+};
+
+void BM_NoisySegmenter(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const Fixed base;
+  const NoisySegmenter n(base, SegmentationNoiseParams{});
+  const cv::Mat m = parkingMask();
+  uint64_t f = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(n.corrupt(m, f++).data);
+}
+BENCHMARK(BM_NoisySegmenter)->Unit(benchmark::kMillisecond);
+
+void BM_GroundFeatures(benchmark::State& state) {
+  cv::setNumThreads(1);
+  cv::Mat bev(384, 384, CV_8UC3);
+  cv::randu(bev, cv::Scalar::all(0), cv::Scalar::all(255));
+  const GroundFeatureExtractor fx(BevGrid(Eigen::Vector2d(1.35, 0.0)));
+  const cv::Mat m = parkingMask();
+  for (auto _ : state) benchmark::DoNotOptimize(fx.extract(bev, m).features.data());
+}
+BENCHMARK(BM_GroundFeatures)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace vilivo
+
+BENCHMARK_MAIN();

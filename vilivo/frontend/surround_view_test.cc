@@ -1,0 +1,194 @@
+#include "vilivo/frontend/surround_view.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "vilivo/core/error.h"
+
+namespace vilivo {
+namespace {
+
+const Rig& smallRig() {
+  static const Rig rig = loadRig("scenes/rigs/default-640x400.yaml");
+  return rig;
+}
+
+// A smooth colour pattern on the ground, one phase per channel.
+cv::Vec3d groundColour(const Eigen::Vector2d& g) {
+  return {128 + 90 * std::sin(2 * M_PI * g.x() / 1.7) * std::cos(2 * M_PI * g.y() / 2.3),
+          128 + 90 * std::cos(2 * M_PI * (g.x() + g.y()) / 2.9),
+          128 + 90 * std::sin(2 * M_PI * g.y() / 1.9 + 0.5)};
+}
+
+// The image each camera would see of that ground (grey sky above the horizon), from the camera
+// model's unprojection: independent of the surround view's table.
+std::vector<cv::Mat> syntheticImages(const Rig& rig) {
+  std::vector<cv::Mat> out;
+  for (const RigCamera& c : rig.cameras) {
+    cv::Mat img(c.model->height(), c.model->width(), CV_8UC3, cv::Scalar(200, 200, 200));
+    const Eigen::Vector3d o = c.T_B_C.translation();
+    for (int v = 0; v < img.rows; ++v)
+      for (int u = 0; u < img.cols; ++u) {
+        Eigen::Vector3d b;
+        if (!c.model->unproject(Eigen::Vector2d(u, v), &b)) continue;
+        const Eigen::Vector3d d = c.T_B_C.linear() * b;
+        if (d.z() >= -1e-9) continue;
+        const double t = -o.z() / d.z();
+        const cv::Vec3d col = groundColour((o + t * d).head<2>());
+        for (int k = 0; k < 3; ++k)
+          img.at<cv::Vec3b>(v, u)[k] = cv::saturate_cast<uint8_t>(col[k]);
+      }
+    out.push_back(img);
+  }
+  return out;
+}
+
+// Every tap points at the fisheye pixel whose ray meets the ground at the pixel's ground point
+// (checked with the models' unprojection, the inverse of what built the table), at most two
+// cameras a pixel, weights summing to one; the footprint and nothing else near it is masked.
+TEST(SurroundViewTest, TableMatchesTheGroundGeometry) {
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  ASSERT_EQ(sv.size(), 384);
+  size_t observed = 0, overlaps = 0, outside_footprint = 0;
+  double worst = 0.0;
+  for (int v = 0; v < sv.size(); ++v)
+    for (int u = 0; u < sv.size(); ++u) {
+      const auto taps = sv.taps(u, v);
+      if (sv.inFootprint(u, v)) {
+        EXPECT_TRUE(taps.empty());
+        EXPECT_EQ(sv.observedMask().at<uint8_t>(v, u), kMaskUnobserved);
+        continue;
+      }
+      ++outside_footprint;
+      EXPECT_EQ(sv.observedMask().at<uint8_t>(v, u), taps.empty() ? kMaskUnobserved : kMaskFree);
+      if (taps.empty()) continue;
+      ++observed;
+      overlaps += taps.size() == 2;
+      ASSERT_LE(taps.size(), 2u);
+      double sum = 0.0;
+      for (const auto& t : taps) {
+        sum += t.weight;
+        if ((u * 7 + v * 13) % 29) continue;  // unproject a sample of the taps
+        const RigCamera& c = rig.cameras[t.camera];
+        Eigen::Vector3d b;
+        ASSERT_TRUE(c.model->unproject(t.px, &b));
+        const Eigen::Vector3d d = c.T_B_C.linear() * b, o = c.T_B_C.translation();
+        ASSERT_LT(d.z(), 0.0);
+        const Eigen::Vector2d g = (o - o.z() / d.z() * d).head<2>();
+        worst = std::max(worst, (g - sv.grid().pixelToBase(Eigen::Vector2d(u, v))).norm());
+      }
+      EXPECT_NEAR(sum, 1.0, 1e-12);
+    }
+  EXPECT_LT(worst, 1e-6) << "metres between the tap's ground point and the pixel's";
+  // The default rig sees 99.6 % of the ground around the car (vilivo calib show); overlaps at the
+  // four corners.
+  EXPECT_GT(static_cast<double>(observed) / outside_footprint, 0.99);
+  EXPECT_GT(overlaps, 10000u);
+}
+
+// A constant image stays exactly constant (the fixed-point weights of a pixel sum to exactly
+// 1 << 14), and the footprint gets its colour.
+TEST(SurroundViewTest, ConstantImagesGiveAConstantView) {
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  std::vector<cv::Mat> images;
+  for (const RigCamera& c : rig.cameras)
+    images.emplace_back(c.model->height(), c.model->width(), CV_8UC3, cv::Scalar(17, 133, 251));
+  const cv::Mat bev = sv.render(images);
+  ASSERT_EQ(bev.type(), CV_8UC3);
+  for (int v = 0; v < bev.rows; ++v)
+    for (int u = 0; u < bev.cols; ++u) {
+      const cv::Vec3b p = bev.at<cv::Vec3b>(v, u);
+      if (sv.inFootprint(u, v)) {
+        EXPECT_EQ(p, sv.options().footprint_colour);
+      } else if (sv.observedMask().at<uint8_t>(v, u) == kMaskFree) {
+        ASSERT_EQ(p, cv::Vec3b(17, 133, 251)) << u << "," << v;
+      }
+    }
+}
+
+// The surround view of a painted ground reproduces the paint at every pixel's ground point.
+// Measured: median 0.49 grey levels; 99th percentile 0.86 within 5 m of the centre, 9.0 over the
+// whole view (in the far corners a fisheye pixel covers decimetres of ground, and bilinear
+// interpolation of a 1.7 m wavelength pattern sampled that coarsely errs by that much).
+TEST(SurroundViewTest, ReproducesAPaintedGround) {
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  const cv::Mat bev = sv.render(syntheticImages(rig));
+  std::vector<double> err, err_near;
+  for (int v = 0; v < bev.rows; ++v)
+    for (int u = 0; u < bev.cols; ++u) {
+      if (sv.observedMask().at<uint8_t>(v, u) != kMaskFree) continue;
+      const Eigen::Vector2d g = sv.grid().pixelToBase(Eigen::Vector2d(u, v));
+      const cv::Vec3d want = groundColour(g);
+      const bool near = (g - sv.grid().centre_B()).norm() < 5.0;
+      for (int k = 0; k < 3; ++k) {
+        const double e = std::abs(bev.at<cv::Vec3b>(v, u)[k] - want[k]);
+        err.push_back(e);
+        if (near) err_near.push_back(e);
+      }
+    }
+  std::sort(err.begin(), err.end());
+  std::sort(err_near.begin(), err_near.end());
+  const double median = err[err.size() / 2], p99 = err[err.size() * 99 / 100];
+  const double p99_near = err_near[err_near.size() * 99 / 100];
+  std::printf("painted ground: median %.2f, p99 %.2f, p99 within 5 m %.2f grey levels\n", median,
+              p99, p99_near);
+  EXPECT_LT(median, 1.0);
+  EXPECT_LT(p99_near, 2.0);
+  EXPECT_LT(p99, 12.0);
+  // Reusing the output buffer gives the same image.
+  cv::Mat again = bev.clone();
+  sv.render(syntheticImages(rig), &again);
+  EXPECT_EQ(cv::norm(again, bev, cv::NORM_INF), 0.0);
+}
+
+// Labels go through the same table: free where the blended verdict of the cameras is free.
+TEST(SurroundViewTest, LabelsToMaskUsesTheSameTable) {
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  std::array<bool, 256> free_class{};
+  free_class[1] = true;
+  std::vector<cv::Mat> labels;
+  for (const RigCamera& c : rig.cameras)
+    labels.emplace_back(c.model->height(), c.model->width(), CV_8UC1, cv::Scalar(1));
+  // The left camera calls everything an obstacle: pixels where it dominates become obstacles,
+  // those it does not see stay free.
+  labels[2].setTo(cv::Scalar(6));
+  const cv::Mat mask = sv.labelsToMask(labels, free_class);
+  size_t checked = 0;
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u) {
+      const auto taps = sv.taps(u, v);
+      if (taps.empty()) {
+        ASSERT_EQ(mask.at<uint8_t>(v, u), kMaskUnobserved);
+        continue;
+      }
+      double w_left = 0.0;
+      for (const auto& t : taps) w_left += t.camera == 2 ? t.weight : 0.0;
+      if (std::abs(w_left - 0.5) < 1e-3) continue;  // a tie, decided by rounding
+      ASSERT_EQ(mask.at<uint8_t>(v, u), w_left > 0.5 ? kMaskObstacle : kMaskFree) << u << "," << v;
+      ++checked;
+    }
+  EXPECT_GT(checked, 100000u);
+}
+
+TEST(SurroundViewTest, RequireSurroundCamerasNamesTheMissingCamera) {
+  Rig rig = smallRig();
+  EXPECT_NO_THROW(requireSurroundCameras(rig, "rig.yaml"));
+  rig.cameras.erase(rig.cameras.begin() + 2);  // left
+  try {
+    requireSurroundCameras(rig, "rig.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "rig.yaml");
+    EXPECT_NE(std::string(e.what()).find("'left'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vilivo
