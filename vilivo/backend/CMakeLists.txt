@@ -1,0 +1,19 @@
+# vilivo_backend: motion prediction, matchers, RANSAC, the Ceres pose solve and local BA, the
+# keyframe rule and the tracker. Like the front end, no dependency on sim/.
+find_package(Ceres REQUIRED)
+
+add_library(vilivo_backend
+  local_bundle_adjustment.cc
+  motion_prediction.cc
+  pose_solver.cc
+  ransac.cc
+  scan_matcher.cc
+)
+target_include_directories(vilivo_backend PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vilivo_backend
+  PUBLIC vilivo_core vilivo_frontend Eigen3::Eigen
+  PRIVATE Ceres::ceres)
+
+vilivo_add_test(vilivo_backend_test
+  SOURCES backend_solvers_test.cc motion_prediction_test.cc ransac_test.cc scan_matcher_test.cc
+  LIBS vilivo_backend)

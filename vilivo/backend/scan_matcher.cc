@@ -1,0 +1,308 @@
+#include "vilivo/backend/scan_matcher.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+namespace vilivo {
+
+bool solvePointToLine(const std::vector<Eigen::Vector2d>& p, const std::vector<Eigen::Vector2d>& q,
+                      const std::vector<Eigen::Vector2d>& n, SE2* T) {
+  // Residual i: A_i x - b_i with x = (tx, ty, cos, sin),
+  // A_i = (nx, ny, nx px + ny py, ny px - nx py), b_i = n . q.
+  Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+  Eigen::Vector4d g = Eigen::Vector4d::Zero();
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector4d a(n[i].x(), n[i].y(), n[i].x() * p[i].x() + n[i].y() * p[i].y(),
+                            n[i].y() * p[i].x() - n[i].x() * p[i].y());
+    M += a * a.transpose();
+    g += a * n[i].dot(q[i]);
+  }
+  if (p.size() < 3) return false;
+  const Eigen::Matrix2d Mtt = M.topLeftCorner<2, 2>(), Mtr = M.topRightCorner<2, 2>();
+  const Eigen::Matrix2d Mrr = M.bottomRightCorner<2, 2>();
+  if (std::abs(Mtt.determinant()) < 1e-9 * std::max(1.0, Mtt.squaredNorm())) return false;
+  const Eigen::Matrix2d Mtt_inv = Mtt.inverse();
+  // t = Mtt^-1 (g_t - Mtr r); what is left is min r^T S r - 2 h^T r subject to |r| = 1.
+  const Eigen::Matrix2d S = Mrr - Mtr.transpose() * Mtt_inv * Mtr;
+  const Eigen::Vector2d h = g.tail<2>() - Mtr.transpose() * Mtt_inv * g.head<2>();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (S + S.transpose()));
+  const Eigen::Vector2d e = es.eigenvalues();  // increasing
+  const Eigen::Vector2d hp = es.eigenvectors().transpose() * h;
+  // The minimum has (S + lambda I) r = h with lambda >= -e_min, where
+  // f(lambda) = sum hp_k^2 / (e_k + lambda)^2 falls from +inf to 0: one root.
+  const auto f = [&](double lambda) {
+    const double a = hp.x() / (e.x() + lambda), b = hp.y() / (e.y() + lambda);
+    return a * a + b * b - 1.0;
+  };
+  const double hn = h.norm();
+  Eigen::Vector2d r;
+  double lo = -e.x(), hi = hn - e.x();
+  if (hn < 1e-15 || !(f(lo + 1e-12 * std::max(1.0, std::abs(lo))) > 0.0)) {
+    // The "hard case": the constraint is met at lambda = -e_min, along the first eigenvector.
+    const double d = e.y() - e.x();
+    const double r2 = d > 1e-15 ? hp.y() / d : 0.0;
+    const double r1 = std::sqrt(std::max(0.0, 1.0 - r2 * r2));
+    r = es.eigenvectors() * Eigen::Vector2d(r1, r2);
+  } else {
+    for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      (f(mid) > 0.0 ? lo : hi) = mid;
+    }
+    const double lambda = 0.5 * (lo + hi);
+    r = es.eigenvectors() *
+        Eigen::Vector2d(hp.x() / (e.x() + lambda), hp.y() / (e.y() + lambda));
+  }
+  if (!r.allFinite() || r.norm() < 1e-12) return false;
+  r.normalize();
+  const Eigen::Vector2d t = Mtt_inv * (g.head<2>() - Mtr * r);
+  *T = SE2(t, std::atan2(r.y(), r.x()));
+  return T->translation().allFinite();
+}
+
+namespace {
+
+// The reference scan's valid points, bucketed on a grid for nearest-neighbour queries.
+class ReferenceIndex {
+ public:
+  ReferenceIndex(const LaserScan& ref, double cell) : cell_(cell) {
+    point_.resize(ref.size());
+    valid_.resize(ref.size());
+    for (size_t i = 0; i < ref.size(); ++i) {
+      valid_[i] = ref.valid[i] && std::isfinite(ref.range[i]);
+      if (!valid_[i]) continue;
+      point_[i] = ref.point_B(i);
+      grid_[key(cellOf(point_[i]))].push_back(static_cast<int>(i));
+    }
+  }
+
+  bool valid(int i) const { return i >= 0 && i < static_cast<int>(valid_.size()) && valid_[i]; }
+  const Eigen::Vector2d& point(int i) const { return point_[i]; }
+  int size() const { return static_cast<int>(valid_.size()); }
+
+  // The nearest valid point within max_dist, or -1.
+  int nearest(const Eigen::Vector2d& p, double max_dist) const {
+    const Eigen::Vector2i c = cellOf(p);
+    const int rings = static_cast<int>(std::ceil(max_dist / cell_));
+    int best = -1;
+    double best_d2 = max_dist * max_dist;
+    for (int ring = 0; ring <= rings; ++ring) {
+      // Cells of this ring are at least (ring - 1) cells away.
+      const double ring_min = (ring - 1) * cell_;
+      if (ring > 1 && ring_min * ring_min > best_d2) break;
+      for (int dy = -ring; dy <= ring; ++dy)
+        for (int dx = -ring; dx <= ring; ++dx) {
+          if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
+          const auto it = grid_.find(key({c.x() + dx, c.y() + dy}));
+          if (it == grid_.end()) continue;
+          for (int i : it->second) {
+            const double d2 = (point_[i] - p).squaredNorm();
+            if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
+              best_d2 = d2;
+              best = i;
+            }
+          }
+        }
+    }
+    return best;
+  }
+
+ private:
+  Eigen::Vector2i cellOf(const Eigen::Vector2d& p) const {
+    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_))};
+  }
+  static int64_t key(const Eigen::Vector2i& c) {
+    return (static_cast<int64_t>(c.x()) << 32) ^ static_cast<uint32_t>(c.y());
+  }
+
+  double cell_;
+  std::vector<Eigen::Vector2d> point_;
+  std::vector<uint8_t> valid_;
+  std::unordered_map<int64_t, std::vector<int>> grid_;
+};
+
+double pointToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
+
+struct Iteration {
+  std::vector<ScanCorrespondence> corr;
+  double error = 0.0;
+};
+
+// Correspondences of the sensor points moved by T, after outlier rejection.
+Iteration correspond(const ReferenceIndex& ref, const std::vector<int>& sens_ids,
+                     const std::vector<Eigen::Vector2d>& sens_pts, const SE2& T,
+                     const ScanMatcherParams& prm) {
+  Iteration it;
+  std::vector<ScanCorrespondence> cand;
+  cand.reserve(sens_pts.size());
+  for (size_t k = 0; k < sens_pts.size(); ++k) {
+    const Eigen::Vector2d p = T * sens_pts[k];
+    const int j1 = ref.nearest(p, prm.max_correspondence_dist);
+    if (j1 < 0) continue;
+    // The second point: the nearer of j1's valid neighbours in ray order.
+    int j2 = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int j : {j1 - 1, j1 + 1}) {
+      if (!ref.valid(j)) continue;
+      const double d = (ref.point(j) - p).squaredNorm();
+      if (d < best) {
+        best = d;
+        j2 = j;
+      }
+    }
+    if (j2 < 0) continue;
+    ScanCorrespondence c;
+    c.sens = sens_ids[k];
+    c.ref1 = j1;
+    c.ref2 = j2;
+    c.distance = pointToSegment(p, ref.point(j1), ref.point(j2));
+    cand.push_back(c);
+  }
+  if (cand.empty()) return it;
+  // Trim: a fixed share of the worst, and those beyond a multiple of a quantile.
+  std::vector<double> d;
+  d.reserve(cand.size());
+  for (const auto& c : cand) d.push_back(c.distance);
+  std::sort(d.begin(), d.end());
+  const auto quantile = [&](double q) {
+    const size_t i = std::min(d.size() - 1, static_cast<size_t>(std::floor(q * (d.size() - 1))));
+    return d[i];
+  };
+  const double limit = std::min(quantile(prm.outliers_maxPerc),
+                                prm.outliers_adaptive_mult * quantile(prm.outliers_adaptive_order));
+  std::vector<ScanCorrespondence> kept;
+  for (const auto& c : cand)
+    if (c.distance <= limit) kept.push_back(c);
+  if (prm.outliers_remove_doubles) {
+    // Of sensor points sharing a reference point j1, keep the nearest.
+    std::unordered_map<int, size_t> best_for_ref;
+    std::vector<uint8_t> keep(kept.size(), 1);
+    for (size_t i = 0; i < kept.size(); ++i) {
+      const auto [pos, inserted] = best_for_ref.emplace(kept[i].ref1, i);
+      if (inserted) continue;
+      const size_t other = pos->second;
+      if (kept[i].distance < kept[other].distance) {
+        keep[other] = 0;
+        pos->second = i;
+      } else {
+        keep[i] = 0;
+      }
+    }
+    std::vector<ScanCorrespondence> unique;
+    for (size_t i = 0; i < kept.size(); ++i)
+      if (keep[i]) unique.push_back(kept[i]);
+    kept.swap(unique);
+  }
+  it.corr = std::move(kept);
+  for (const auto& c : it.corr) it.error += c.distance * c.distance;
+  return it;
+}
+
+struct Run {
+  bool ok = false;
+  SE2 T;
+  int iterations = 0;
+  Iteration last;
+};
+
+Run icp(const ReferenceIndex& ref, const std::vector<int>& sens_ids,
+        const std::vector<Eigen::Vector2d>& sens_pts, const SE2& start, const ScanMatcherParams& prm) {
+  Run run;
+  SE2 T = start;
+  std::vector<Eigen::Vector2d> p, q, n;
+  for (int iter = 0; iter < prm.max_iterations; ++iter) {
+    run.iterations = iter + 1;
+    Iteration cur = correspond(ref, sens_ids, sens_pts, T, prm);
+    if (static_cast<int>(cur.corr.size()) < prm.min_correspondences) {
+      run.last = std::move(cur);
+      return run;
+    }
+    p.clear();
+    q.clear();
+    n.clear();
+    // sens_ids are in increasing order, so the k-th sensor point is found by search.
+    for (const auto& c : cur.corr) {
+      const auto k = std::lower_bound(sens_ids.begin(), sens_ids.end(), c.sens) - sens_ids.begin();
+      const Eigen::Vector2d a = ref.point(c.ref1), b = ref.point(c.ref2);
+      const Eigen::Vector2d dir = (b - a).normalized();
+      p.push_back(sens_pts[k]);
+      q.push_back(a);
+      n.emplace_back(-dir.y(), dir.x());
+    }
+    SE2 next;
+    if (!solvePointToLine(p, q, n, &next)) {
+      run.last = std::move(cur);
+      return run;
+    }
+    const SE2 delta = T.inverse() * next;
+    T = next;
+    run.last = std::move(cur);
+    if (delta.translation().norm() < prm.epsilon_xy && std::abs(delta.theta()) < prm.epsilon_theta) {
+      run.ok = true;
+      break;
+    }
+  }
+  run.T = T;
+  // The correspondences and error at the solution.
+  run.last = correspond(ref, sens_ids, sens_pts, T, prm);
+  run.ok = run.ok && static_cast<int>(run.last.corr.size()) >= prm.min_correspondences;
+  return run;
+}
+
+}  // namespace
+
+ScanMatchResult ScanMatcher::match(const LaserScan& ref_scan, const LaserScan& sens,
+                                   const SE2& guess) const {
+  const ScanMatcherParams& prm = params_;
+  ScanMatchResult result;
+  result.T_ref_sens = guess;
+  const ReferenceIndex ref(ref_scan, 0.25);
+  std::vector<int> sens_ids;
+  std::vector<Eigen::Vector2d> sens_pts;
+  for (size_t i = 0; i < sens.size(); ++i) {
+    if (!sens.valid[i] || !std::isfinite(sens.range[i])) continue;
+    sens_ids.push_back(static_cast<int>(i));
+    sens_pts.push_back(sens.point_B(i));
+  }
+  if (static_cast<int>(sens_ids.size()) < prm.min_correspondences) return result;
+
+  Run best = icp(ref, sens_ids, sens_pts, guess, prm);
+  int iterations = best.iterations;
+  const auto mean = [](const Run& r) {
+    return r.last.corr.empty() ? std::numeric_limits<double>::infinity()
+                               : r.last.error / r.last.corr.size();
+  };
+  if (prm.restart && best.ok && mean(best) > prm.restart_threshold_mean_error) {
+    const SE2 base = best.T;
+    for (const Eigen::Vector3d& d :
+         {Eigen::Vector3d(prm.restart_dt, 0, 0), Eigen::Vector3d(-prm.restart_dt, 0, 0),
+          Eigen::Vector3d(0, prm.restart_dt, 0), Eigen::Vector3d(0, -prm.restart_dt, 0),
+          Eigen::Vector3d(0, 0, prm.restart_dtheta), Eigen::Vector3d(0, 0, -prm.restart_dtheta)}) {
+      const Run r = icp(ref, sens_ids, sens_pts, base * SE2(d.x(), d.y(), d.z()), prm);
+      iterations += r.iterations;
+      if (r.ok && mean(r) < mean(best)) best = r;
+    }
+  }
+  result.iterations = iterations;
+  if (!best.ok) return result;
+  const SE2 correction = guess.inverse() * best.T;
+  if (std::abs(correction.theta()) > prm.max_angular_correction_deg * M_PI / 180.0 ||
+      correction.translation().norm() > prm.max_linear_correction)
+    return result;
+  result.valid = true;
+  result.T_ref_sens = best.T;
+  result.nvalid = static_cast<int>(best.last.corr.size());
+  result.error = best.last.error;
+  result.correspondences = std::move(best.last.corr);
+  return result;
+}
+
+}  // namespace vilivo
