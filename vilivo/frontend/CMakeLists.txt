@@ -3,6 +3,7 @@
 add_library(vilivo_frontend
   free_space_segmenter.cc
   ground_features.cc
+  inspection.cc
   laser_scan.cc
   noisy_segmenter.cc
   surround_view.cc
