@@ -2,6 +2,7 @@ add_executable(vilivo_cli
   main.cc
   calib_command.cc
   eval_command.cc
+  run_command.cc
 )
 set_target_properties(vilivo_cli PROPERTIES OUTPUT_NAME vilivo RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_link_libraries(vilivo_cli PRIVATE vilivo_core vilivo_eval CLI11::CLI11)
+target_link_libraries(vilivo_cli PRIVATE vilivo_core vilivo_eval vilivo CLI11::CLI11)

@@ -11,6 +11,7 @@ namespace vilivo::cli {
 using Action = std::function<int()>;
 
 void addCalibCommands(CLI::App& app, Action* action);
+void addRunCommands(CLI::App& app, Action* action);
 void addEvalCommands(CLI::App& app, Action* action);
 
 }  // namespace vilivo::cli

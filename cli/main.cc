@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "vilivo 0.1.0");
   vilivo::cli::Action action;
   vilivo::cli::addCalibCommands(app, &action);
+  vilivo::cli::addRunCommands(app, &action);
   vilivo::cli::addEvalCommands(app, &action);
   try {
     app.parse(argc, argv);

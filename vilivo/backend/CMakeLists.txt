@@ -3,9 +3,11 @@
 find_package(Ceres REQUIRED)
 
 add_library(vilivo_backend
+  direct_matcher.cc
   local_bundle_adjustment.cc
   motion_prediction.cc
   pose_solver.cc
+  pose_tracker.cc
   ransac.cc
   scan_matcher.cc
 )

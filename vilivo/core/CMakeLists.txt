@@ -5,6 +5,7 @@ add_library(vilivo_core
   file_io.cc
   kannala_brandt.cc
   pinhole.cc
+  progress.cc
   radial_poly.cc
   rig.cc
   rig_check.cc

@@ -1,0 +1,107 @@
+// vilivo run | scan-match: the odometry on a dataset, and the scan matcher on two CSM scans.
+#include <cstdio>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "vilivo/backend/scan_matcher.h"
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/core/progress.h"
+#include "vilivo/frontend/laser_scan.h"
+#include "vilivo/pipeline/odometry_pipeline.h"
+
+namespace vilivo::cli {
+
+namespace {
+
+// "A:B" (either side may be empty) into [first, end).
+void parseFrames(const std::string& s, size_t* first, size_t* end) {
+  const auto colon = s.find(':');
+  if (colon == std::string::npos)
+    throw InputError("", "--frames", "A:B (first frame, end frame exclusive; either may be empty)", s);
+  try {
+    const std::string a = s.substr(0, colon), b = s.substr(colon + 1);
+    if (!a.empty()) *first = std::stoul(a);
+    if (!b.empty()) *end = std::stoul(b);
+  } catch (const std::exception&) {
+    throw InputError("", "--frames", "A:B with non-negative integers", s);
+  }
+  if (*end <= *first) throw InputError("", "--frames", "A < B", s);
+}
+
+}  // namespace
+
+void addRunCommands(CLI::App& app, Action* action) {
+  struct RunArgs {
+    std::string dataset, output, mode = "fused", segmenter = "noisy", frames;
+    bool no_ransac = false, no_ba = false, no_odometry_check = false;
+    uint64_t seed = 0;
+  };
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand(
+      "run", "Run ViLiVO on a dataset: trajectory.tum, keyframes.tum, diagnostics.csv");
+  run->add_option("DATASET", a->dataset, "Dataset folder (docs/dataset-format.md)")->required();
+  run->add_option("--mode", a->mode, "scan, feature or fused")->check(CLI::IsMember({"scan", "feature", "fused"}));
+  run->add_option("--segmenter", a->segmenter, "ground-truth or noisy")
+      ->check(CLI::IsMember({"ground-truth", "noisy"}));
+  run->add_option("--seed", a->seed, "Seed of the noisy segmenter");
+  run->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
+  run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
+  run->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
+  run->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
+  run->add_option("-o,--output", a->output, "Output folder")->required();
+  run->callback([=] {
+    *action = [=] {
+      OdometryOptions o;
+      o.tracker.mode = trackerModeFromName(a->mode);
+      o.tracker.use_ransac = !a->no_ransac;
+      o.tracker.use_local_ba = !a->no_ba;
+      o.tracker.use_odometry_check = !a->no_odometry_check;
+      o.segmenter = a->segmenter;
+      o.noise.seed = a->seed;
+      if (!a->frames.empty()) parseFrames(a->frames, &o.first_frame, &o.end_frame);
+      const DatasetReader dataset(a->dataset);
+      const size_t total = std::min(o.end_frame, dataset.frameCount()) - std::min(o.first_frame, dataset.frameCount());
+      ProgressBar bar("frames", total);
+      const OdometryRun r = runOdometry(dataset, o, [&](size_t done, size_t) { bar.update(done); });
+      bar.finish();
+      writeOdometryRun(a->output, r);
+      size_t fallbacks = 0;
+      for (const auto& f : r.frames) fallbacks += f.tracker.fallback != Fallback::kNone;
+      std::printf("%s: %zu frames, %zu keyframes, %zu odometry fallbacks (mode %s, segmenter %s)\n",
+                  a->output.c_str(), r.frames.size(), r.keyframes.size(), fallbacks,
+                  a->mode.c_str(), a->segmenter.c_str());
+      return 0;
+    };
+  });
+
+  struct MatchArgs {
+    std::string ref, sens;
+    std::vector<double> guess{0, 0, 0};
+    bool no_restart = false;
+  };
+  auto m = std::make_shared<MatchArgs>();
+  CLI::App* sm = app.add_subcommand(
+      "scan-match", "PL-ICP on two scans in CSM's JSON format; prints one JSON line like CSM's sm1");
+  sm->add_option("REF", m->ref, "Reference scan (CSM laser_data JSON)")->required();
+  sm->add_option("SENS", m->sens, "Sensor scan (CSM laser_data JSON)")->required();
+  sm->add_option("--guess", m->guess, "First guess x y theta of SENS in REF")->expected(3);
+  sm->add_flag("--no-restart", m->no_restart, "Turn off CSM's restart rule");
+  sm->callback([=] {
+    *action = [=] {
+      const LaserScan ref = fromCsmJson(readFile(m->ref), m->ref);
+      const LaserScan sens = fromCsmJson(readFile(m->sens), m->sens);
+      ScanMatcherParams p;
+      p.restart = !m->no_restart;
+      const ScanMatchResult r =
+          ScanMatcher(p).match(ref, sens, SE2(m->guess[0], m->guess[1], m->guess[2]));
+      std::printf("{\"x\": [%.9g, %.9g, %.9g], \"valid\": %d, \"iterations\": %d, \"nvalid\": %d, "
+                  "\"error\": %.9g}\n",
+                  r.T_ref_sens.x(), r.T_ref_sens.y(), r.T_ref_sens.theta(), r.valid ? 1 : 0,
+                  r.iterations, r.nvalid, r.error);
+      return r.valid ? 0 : 1;
+    };
+  });
+}
+
+}  // namespace vilivo::cli

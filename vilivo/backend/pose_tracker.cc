@@ -1,0 +1,228 @@
+#include "vilivo/backend/pose_tracker.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "vilivo/backend/local_bundle_adjustment.h"
+#include "vilivo/core/error.h"
+
+namespace vilivo {
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+TrackerMode trackerModeFromName(const std::string& name) {
+  if (name == "scan") return TrackerMode::kScan;
+  if (name == "feature") return TrackerMode::kFeature;
+  if (name == "fused") return TrackerMode::kFused;
+  throw InputError("", "--mode", "scan, feature or fused", "'" + name + "'");
+}
+
+const char* trackerModeName(TrackerMode mode) {
+  switch (mode) {
+    case TrackerMode::kScan:
+      return "scan";
+    case TrackerMode::kFeature:
+      return "feature";
+    case TrackerMode::kFused:
+    default:
+      return "fused";
+  }
+}
+
+const char* fallbackName(Fallback f) {
+  switch (f) {
+    case Fallback::kTooFewMeasurements:
+      return "too_few_measurements";
+    case Fallback::kOdometryCheck:
+      return "odometry_check";
+    case Fallback::kSolveFailed:
+      return "solve_failed";
+    case Fallback::kNone:
+    default:
+      return "none";
+  }
+}
+
+PoseTracker::PoseTracker(const MotionPrediction& odometry, const TrackerParams& params,
+                         const SE2& T_W_B0)
+    : odometry_(odometry),
+      params_(params),
+      direct_(params.direct),
+      scan_matcher_(params.scan),
+      selector_(params.keyframes),
+      T_W_kf_(T_W_B0) {}
+
+SE2 PoseTracker::process(const FrameMeasurement& m, FrameDiagnostics* diag) {
+  FrameDiagnostics local;
+  FrameDiagnostics& d = diag ? *diag : local;
+  d = FrameDiagnostics{};
+  d.frame = poses_.size();
+  d.timestamp = m.timestamp;
+  d.features = m.has_features ? static_cast<int>(m.features.features.size()) : 0;
+  d.scan_points = m.has_scan ? static_cast<int>(m.scan.validCount()) : 0;
+  if (!started_) {
+    started_ = true;
+    t_kf_ = t_prev_ = m.timestamp;
+    kf_ = m;
+    T_kf_prev_ = SE2();
+    poses_.push_back({m.timestamp, T_W_kf_});
+    keyframes_.push_back({m.timestamp, T_W_kf_});
+    d.keyframe = true;
+    return T_W_kf_;
+  }
+  const TrackerParams& P = params_;
+  const SE2 predicted = T_kf_prev_ * odometry_.relative(t_prev_, m.timestamp);
+  const SE2 odometry_kf = odometry_.relative(t_kf_, m.timestamp);
+
+  // Features: direct matching around the prediction, then RANSAC.
+  std::vector<FeatureMatch> features;
+  std::vector<BaObservation> observations;
+  const bool try_features = P.mode != TrackerMode::kScan && m.has_features && kf_.has_features;
+  if (try_features) {
+    auto t0 = std::chrono::steady_clock::now();
+    const std::vector<FeatureCorrespondence> matches =
+        direct_.match(kf_.features, m.features, predicted);
+    d.t_match_ms = msSince(t0);
+    d.feature_matches = static_cast<int>(matches.size());
+    std::vector<Eigen::Vector2d> a, b;
+    for (const auto& c : matches) {
+      a.push_back(kf_.features.features[c.kf].p_B);
+      b.push_back(m.features.features[c.cur].p_B);
+    }
+    std::vector<int> inliers;
+    t0 = std::chrono::steady_clock::now();
+    if (P.use_ransac) {
+      inliers = ransacRigid2d(a, b, P.feature_ransac, d.frame).inliers;
+    } else {
+      for (size_t i = 0; i < a.size(); ++i) inliers.push_back(static_cast<int>(i));
+    }
+    d.t_ransac_ms += msSince(t0);
+    for (int i : inliers) {
+      features.push_back({a[i], b[i]});
+      observations.push_back({matches[i].kf, b[i]});
+    }
+    d.feature_inliers = static_cast<int>(inliers.size());
+  }
+  const bool features_ok = d.feature_inliers >= P.min_feature_inliers;
+
+  // Scan: PL-ICP from the prediction, then RANSAC on the point pairs it found.
+  std::vector<ScanLineMatch> scan;
+  SE2 scan_estimate = predicted;
+  const bool try_scan = P.mode != TrackerMode::kFeature && m.has_scan && kf_.has_scan;
+  if (try_scan) {
+    auto t0 = std::chrono::steady_clock::now();
+    const ScanMatchResult sm = scan_matcher_.match(kf_.scan, m.scan, predicted);
+    d.t_scan_ms = msSince(t0);
+    if (sm.valid) {
+      scan_estimate = sm.T_ref_sens;
+      d.scan_correspondences = static_cast<int>(sm.correspondences.size());
+      std::vector<ScanLineMatch> lines;
+      std::vector<Eigen::Vector2d> a, b;
+      for (const ScanCorrespondence& c : sm.correspondences) {
+        const Eigen::Vector2d q1 = kf_.scan.point_B(c.ref1), q2 = kf_.scan.point_B(c.ref2);
+        const Eigen::Vector2d dir = (q2 - q1).normalized();
+        const Eigen::Vector2d n(-dir.y(), dir.x());
+        const Eigen::Vector2d p = m.scan.point_B(c.sens);
+        lines.push_back({p, q1, n});
+        // The pair for RANSAC: the point and its foot on the reference line.
+        const Eigen::Vector2d pk = sm.T_ref_sens * p;
+        a.push_back(pk - n.dot(pk - q1) * n);
+        b.push_back(p);
+      }
+      std::vector<int> inliers;
+      t0 = std::chrono::steady_clock::now();
+      if (P.use_ransac) {
+        inliers = ransacRigid2d(a, b, P.scan_ransac, d.frame).inliers;
+      } else {
+        for (size_t i = 0; i < a.size(); ++i) inliers.push_back(static_cast<int>(i));
+      }
+      d.t_ransac_ms += msSince(t0);
+      for (int i : inliers) scan.push_back(lines[i]);
+      d.scan_inliers = static_cast<int>(inliers.size());
+    }
+  }
+  const bool scan_ok = d.scan_inliers >= P.min_scan_inliers;
+
+  // The relative pose, equation (1), over what is good enough in this mode.
+  const bool use_f = features_ok && P.mode != TrackerMode::kScan;
+  const bool use_s = scan_ok && P.mode != TrackerMode::kFeature;
+  const bool measurements_ok = use_f || use_s;
+  SE2 T = predicted;
+  if (!measurements_ok) {
+    d.fallback = Fallback::kTooFewMeasurements;
+  } else {
+    SE2 x = use_s ? scan_estimate : predicted;
+    const auto t0 = std::chrono::steady_clock::now();
+    PoseSolverParams sp = P.solver;
+    if (!solveRelativePose(use_f ? features : std::vector<FeatureMatch>{},
+                           use_s ? scan : std::vector<ScanLineMatch>{}, sp, &x)) {
+      d.fallback = Fallback::kSolveFailed;
+    } else {
+      T = x;
+    }
+    d.t_solve_ms = msSince(t0);
+  }
+  // The odometry check: a visual estimate far from the odometry is not trusted.
+  if (P.use_odometry_check && d.fallback == Fallback::kNone) {
+    const SE2 diff = odometry_kf.inverse() * T;
+    if (diff.translation().norm() > P.odometry_check_translation ||
+        std::abs(diff.theta()) > P.odometry_check_rotation) {
+      T = predicted;
+      d.fallback = Fallback::kOdometryCheck;
+    }
+  }
+
+  WindowFrame w;
+  w.index = poses_.size();
+  w.T_kf_frame = T;
+  if (d.fallback == Fallback::kNone) {
+    if (use_f) w.features = std::move(observations);
+    if (use_s) w.scan = std::move(scan);
+  }
+  window_.push_back(std::move(w));
+  poses_.push_back({m.timestamp, T_W_kf_ * T});
+
+  if (selector_.needNewKeyframe(T, odometry_kf, m.timestamp - t_kf_, measurements_ok)) {
+    closeKeyframe(poses_.size() - 1, m, &d);
+  } else {
+    T_kf_prev_ = T;
+    t_prev_ = m.timestamp;
+  }
+  return poses_.back().second;
+}
+
+void PoseTracker::closeKeyframe(size_t frame, const FrameMeasurement& m, FrameDiagnostics* d) {
+  if (params_.use_local_ba && !window_.empty()) {
+    LocalBaProblem problem;
+    if (kf_.has_features)
+      for (const GroundFeature& f : kf_.features.features) problem.points.push_back(f.p_B);
+    for (const WindowFrame& w : window_) problem.frames.push_back({w.T_kf_frame, w.features, w.scan});
+    const auto t0 = std::chrono::steady_clock::now();
+    const LocalBaSummary s = solveLocalBundleAdjustment(&problem, params_.solver);
+    d->t_ba_ms = msSince(t0);
+    if (s.usable && s.residuals > 0) {
+      d->local_ba = true;
+      for (size_t k = 0; k < window_.size(); ++k) {
+        window_[k].T_kf_frame = problem.frames[k].T_kf_frame;
+        poses_[window_[k].index].second = T_W_kf_ * window_[k].T_kf_frame;
+      }
+    }
+  }
+  T_W_kf_ = poses_[frame].second;
+  t_kf_ = t_prev_ = m.timestamp;
+  kf_ = m;
+  T_kf_prev_ = SE2();
+  window_.clear();
+  keyframes_.push_back({m.timestamp, T_W_kf_});
+  d->keyframe = true;
+}
+
+std::vector<std::pair<double, SE2>> PoseTracker::trajectory() const { return poses_; }
+
+}  // namespace vilivo

@@ -1,0 +1,56 @@
+// ViLiVO end to end on a dataset: per frame the surround view of the four cameras, the free-space
+// segmentation, the virtual LiDAR scan and the ground features (the front end), then the pose
+// tracker (the back end). This is what `vilivo run` does; it reads datasets through
+// DatasetReader and knows nothing of the simulator.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vilivo/backend/pose_tracker.h"
+#include "vilivo/core/tum.h"
+#include "vilivo/dataset/dataset_reader.h"
+#include "vilivo/frontend/ground_features.h"
+#include "vilivo/frontend/noisy_segmenter.h"
+#include "vilivo/frontend/virtual_lidar.h"
+
+namespace vilivo {
+
+struct OdometryOptions {
+  TrackerParams tracker;
+  // "ground-truth" (the dataset's label images carried into the bird's-eye view) or "noisy"
+  // (the same with the CNN-like error model of `noise`).
+  std::string segmenter = "noisy";
+  SegmentationNoiseParams noise;
+  VirtualLidarParams lidar;
+  GroundFeatureParams features;
+  size_t first_frame = 0;
+  size_t end_frame = static_cast<size_t>(-1);  // exclusive; clamped to the dataset
+};
+
+// The front end's timings and findings of one frame, beside the tracker's diagnostics.
+struct PipelineFrame {
+  FrameDiagnostics tracker;
+  int missing_images = 0;        // camera images missing or unreadable (treated as black)
+  double segmentation_iou = -1;  // against the exact free space, where the dataset has it
+  double t_surround_ms = 0.0, t_segment_ms = 0.0, t_lidar_ms = 0.0, t_features_ms = 0.0;
+  double t_total_ms = 0.0;
+};
+
+struct OdometryRun {
+  Trajectory trajectory;  // T_W_B at every processed frame
+  Trajectory keyframes;
+  std::vector<PipelineFrame> frames;
+};
+
+// Runs the odometry. The first pose is the dataset's ground truth at the first frame where it has
+// one, the identity otherwise. progress(frames_done, frames_total) is called after each frame.
+OdometryRun runOdometry(const DatasetReader& dataset, const OdometryOptions& options,
+                        const std::function<void(size_t, size_t)>& progress = {});
+
+// trajectory.tum, keyframes.tum and diagnostics.csv (one line per frame, a header naming the
+// columns) in `dir`, atomically.
+void writeOdometryRun(const std::string& dir, const OdometryRun& run);
+
+}  // namespace vilivo
