@@ -3,6 +3,7 @@
 add_library(vilivo_frontend
   free_space_segmenter.cc
   ground_features.cc
+  ground_homography.cc
   inspection.cc
   laser_scan.cc
   noisy_segmenter.cc
@@ -12,12 +13,12 @@ add_library(vilivo_frontend
 target_include_directories(vilivo_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_frontend
   PUBLIC vilivo_core Eigen3::Eigen opencv_core
-  PRIVATE opencv_imgproc opencv_features2d nlohmann_json::nlohmann_json)
+  PRIVATE opencv_imgproc opencv_features2d nlohmann_json::nlohmann_json yaml-cpp)
 
 vilivo_add_test(vilivo_frontend_test
-  SOURCES ground_features_test.cc laser_scan_test.cc noisy_segmenter_test.cc surround_view_test.cc
+  SOURCES ground_features_test.cc ground_homography_test.cc laser_scan_test.cc noisy_segmenter_test.cc surround_view_test.cc
           virtual_lidar_test.cc
-  LIBS vilivo_frontend opencv_imgproc nlohmann_json::nlohmann_json)
+  LIBS vilivo_frontend opencv_imgproc opencv_calib3d nlohmann_json::nlohmann_json)
 
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_frontend_bench surround_view_bench.cc)

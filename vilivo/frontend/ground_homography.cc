@@ -1,0 +1,271 @@
+#include "vilivo/frontend/ground_homography.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "vilivo/core/camera_factory.h"
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/frontend/surround_view.h"
+
+namespace vilivo {
+
+namespace {
+
+std::string fieldOf(const std::string& camera) {
+  return "cameras[" + camera + "].H_ground_from_undistorted";
+}
+
+std::string str(const Eigen::MatrixXd& m) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "[";
+  for (int r = 0; r < m.rows(); ++r) {
+    os << (r ? "; " : "");
+    for (int c = 0; c < m.cols(); ++c) os << (c ? " " : "") << m(r, c);
+  }
+  os << "]";
+  return os.str();
+}
+
+}  // namespace
+
+Eigen::Matrix3d groundHomography(const Eigen::Matrix3d& K_u, const Eigen::Isometry3d& T_B_C) {
+  const Eigen::Isometry3d T_C_B = T_B_C.inverse();
+  Eigen::Matrix3d A;
+  A.col(0) = T_C_B.linear().col(0);
+  A.col(1) = T_C_B.linear().col(1);
+  A.col(2) = T_C_B.translation();
+  Eigen::Matrix3d H = (K_u * A).inverse();
+  if (std::abs(H(2, 2)) > 1e-12) H /= H(2, 2);
+  return H;
+}
+
+Eigen::Isometry3d extrinsicsFromGroundHomography(const Eigen::Matrix3d& K_u,
+                                                 const Eigen::Matrix3d& H,
+                                                 const std::string& where,
+                                                 const std::string& camera) {
+  const std::string field = fieldOf(camera);
+  if (!H.allFinite() || !K_u.allFinite())
+    throw InputError(where, field, "finite numbers", str(H));
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd_h(H);
+  const Eigen::Vector3d sv = svd_h.singularValues();
+  if (!(sv(2) > 1e-12 * sv(0)))
+    throw InputError(where, field, "an invertible homography", "singular values " + str(sv.transpose()));
+  const Eigen::Matrix3d M = K_u.inverse() * H.inverse();
+  const Eigen::Vector3d m1 = M.col(0), m2 = M.col(1), m3 = M.col(2);
+  const double n1 = m1.norm(), n2 = m2.norm();
+  const double ratio = n1 / n2, cosang = m1.dot(m2) / (n1 * n2);
+  if (std::abs(ratio - 1.0) > 0.01 || std::abs(cosang) > 0.01) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "columns of K_u^-1 H^-1 with norm ratio %.4f and cosine %.4f", ratio, cosang);
+    throw InputError(where, field,
+                     "a homography from the undistorted image to the ground plane of B (the "
+                     "first two columns of K_u^-1 H^-1 orthogonal and of equal norm)",
+                     buf);
+  }
+  const double lambda = 0.5 * (n1 + n2);
+  Eigen::Matrix3d R_C_B;
+  for (const double s : {1.0, -1.0}) {
+    const Eigen::Vector3d r1 = s * m1 / lambda, r2 = s * m2 / lambda;
+    R_C_B.col(0) = r1;
+    R_C_B.col(1) = r2;
+    R_C_B.col(2) = r1.cross(r2);
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R_C_B, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
+    if (R.determinant() < 0) {
+      Eigen::Matrix3d U = svd.matrixU();
+      U.col(2) *= -1.0;
+      R = U * svd.matrixV().transpose();
+    }
+    const Eigen::Vector3d t_C_B = s * m3 / lambda;
+    Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+    T_B_C.linear() = R.transpose();
+    T_B_C.translation() = -R.transpose() * t_C_B;
+    const double height = T_B_C.translation().z();
+    if (height > 0.0) {
+      if (height > 10.0) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "a camera %.3f m above the ground", height);
+        throw InputError(where, field, "a camera mounted on a car (at most 10 m above the ground)",
+                         buf);
+      }
+      return T_B_C;
+    }
+  }
+  throw InputError(where, field, "a camera above the ground plane", "a camera on the ground");
+}
+
+Rig rigFromGroundHomographies(const GroundHomographyCalibration& calib, const std::string& where) {
+  Rig rig;
+  rig.name = calib.name;
+  rig.vehicle = calib.vehicle;
+  for (const GroundHomographyCamera& c : calib.cameras) {
+    RigCamera rc;
+    rc.name = c.name;
+    rc.model = c.model;
+    rc.T_B_C = extrinsicsFromGroundHomography(c.K_u, c.H_ground_from_undistorted, where, c.name);
+    rig.cameras.push_back(rc);
+  }
+  requireSurroundCameras(rig, where);
+  return rig;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The file format.
+
+namespace {
+
+std::string at(const std::string& where, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  return m.line >= 0 ? where + ":" + std::to_string(m.line + 1) : where;
+}
+
+void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
+               const std::set<std::string>& required, const std::string& where,
+               const std::string& prefix) {
+  if (!map.IsMap()) throw InputError(at(where, map), prefix, "a map");
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    if (!allowed.count(k))
+      throw InputError(at(where, kv.first), prefix + k, "a known key", "unknown key '" + k + "'");
+  }
+  for (const std::string& k : required)
+    if (!map[k]) throw InputError(at(where, map), prefix + k, "a value", "nothing");
+}
+
+double number(const YAML::Node& n, const std::string& where, const std::string& field) {
+  double v = 0.0;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw InputError(at(where, n), field, "a number", n.IsScalar() ? n.Scalar() : "not a scalar");
+  }
+  if (!std::isfinite(v)) throw InputError(at(where, n), field, "a finite number", n.Scalar());
+  return v;
+}
+
+}  // namespace
+
+GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& text,
+                                                             const std::string& where) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
+  }
+  checkKeys(root, {"name", "vehicle", "cameras"}, {"vehicle", "cameras"}, where, "");
+  GroundHomographyCalibration calib;
+  calib.name = root["name"] ? root["name"].as<std::string>() : "ground-homography";
+  const YAML::Node v = root["vehicle"];
+  const std::set<std::string> vkeys{"wheelbase", "track", "length", "width", "rear_overhang",
+                                    "max_steering_angle_deg"};
+  checkKeys(v, vkeys, vkeys, where, "vehicle.");
+  VehicleParams& vp = calib.vehicle;
+  vp.wheelbase = number(v["wheelbase"], where, "vehicle.wheelbase");
+  vp.track = number(v["track"], where, "vehicle.track");
+  vp.length = number(v["length"], where, "vehicle.length");
+  vp.width = number(v["width"], where, "vehicle.width");
+  vp.rear_overhang = number(v["rear_overhang"], where, "vehicle.rear_overhang");
+  vp.max_steering_angle_deg =
+      number(v["max_steering_angle_deg"], where, "vehicle.max_steering_angle_deg");
+  if (!(vp.length > 0 && vp.width > 0 && vp.wheelbase > 0 && vp.rear_overhang >= 0 &&
+        vp.rear_overhang < vp.length))
+    throw InputError(at(where, v), "vehicle", "positive dimensions, 0 <= rear_overhang < length");
+
+  const YAML::Node cams = root["cameras"];
+  if (!cams.IsSequence()) throw InputError(at(where, cams), "cameras", "a list of cameras");
+  std::set<std::string> names;
+  for (const YAML::Node& c : cams) {
+    const std::set<std::string> ckeys{"name", "model", "resolution", "fov_deg", "intrinsics",
+                                      "undistorted", "H_ground_from_undistorted"};
+    GroundHomographyCamera gc;
+    gc.name = c.IsMap() && c["name"] && c["name"].IsScalar() ? c["name"].as<std::string>() : "";
+    const std::string p = "cameras[" + gc.name + "].";
+    checkKeys(c, ckeys, ckeys, where, p);
+    if (!names.insert(gc.name).second)
+      throw InputError(at(where, c), p + "name", "a unique camera name", "a second '" + gc.name + "'");
+    const YAML::Node res = c["resolution"];
+    if (!res.IsSequence() || res.size() != 2)
+      throw InputError(at(where, res), p + "resolution", "[width, height]");
+    const double w = number(res[0], where, p + "resolution"), h = number(res[1], where, p + "resolution");
+    if (w < 2 || h < 2 || w != std::floor(w) || h != std::floor(h))
+      throw InputError(at(where, res), p + "resolution", "two integers >= 2");
+    std::map<std::string, double> intr;
+    if (!c["intrinsics"].IsMap()) throw InputError(at(where, c["intrinsics"]), p + "intrinsics", "a map");
+    for (const auto& kv : c["intrinsics"])
+      intr[kv.first.as<std::string>()] =
+          number(kv.second, where, p + "intrinsics." + kv.first.as<std::string>());
+    gc.model = makeCameraModel(c["model"].as<std::string>(), static_cast<int>(w), static_cast<int>(h),
+                               number(c["fov_deg"], where, p + "fov_deg"), intr, at(where, c),
+                               p + "intrinsics.");
+    const YAML::Node u = c["undistorted"];
+    const std::set<std::string> ukeys{"fx", "fy", "cx", "cy"};
+    checkKeys(u, ukeys, ukeys, where, p + "undistorted.");
+    gc.K_u << number(u["fx"], where, p + "undistorted.fx"), 0, number(u["cx"], where, p + "undistorted.cx"),
+        0, number(u["fy"], where, p + "undistorted.fy"), number(u["cy"], where, p + "undistorted.cy"), 0, 0, 1;
+    if (!(gc.K_u(0, 0) > 0 && gc.K_u(1, 1) > 0))
+      throw InputError(at(where, u), p + "undistorted", "fx > 0 and fy > 0");
+    const YAML::Node H = c["H_ground_from_undistorted"];
+    const std::string hf = p + "H_ground_from_undistorted";
+    if (!H.IsSequence() || H.size() != 3)
+      throw InputError(at(where, H), hf, "3 rows of 3 numbers");
+    for (int r = 0; r < 3; ++r) {
+      if (!H[r].IsSequence() || H[r].size() != 3)
+        throw InputError(at(where, H[r]), hf, "3 rows of 3 numbers");
+      for (int k = 0; k < 3; ++k) gc.H_ground_from_undistorted(r, k) = number(H[r][k], where, hf);
+    }
+    calib.cameras.push_back(gc);
+  }
+  return calib;
+}
+
+std::string formatGroundHomographyCalibration(const GroundHomographyCalibration& calib) {
+  std::ostringstream os;
+  os.precision(17);
+  const VehicleParams& v = calib.vehicle;
+  os << "# Ground-homography calibration (docs/frontend.md).\n";
+  os << "name: " << calib.name << "\n";
+  os << "vehicle:\n  wheelbase: " << v.wheelbase << "\n  track: " << v.track
+     << "\n  length: " << v.length << "\n  width: " << v.width
+     << "\n  rear_overhang: " << v.rear_overhang
+     << "\n  max_steering_angle_deg: " << v.max_steering_angle_deg << "\ncameras:\n";
+  for (const GroundHomographyCamera& c : calib.cameras) {
+    os << "  - name: " << c.name << "\n    model: " << c.model->modelName()
+       << "\n    resolution: [" << c.model->width() << ", " << c.model->height()
+       << "]\n    fov_deg: " << c.model->fovDeg() << "\n    intrinsics: {";
+    bool first = true;
+    for (const auto& [k, val] : c.model->params()) {
+      os << (first ? "" : ", ") << k << ": " << val;
+      first = false;
+    }
+    os << "}\n    undistorted: {fx: " << c.K_u(0, 0) << ", fy: " << c.K_u(1, 1)
+       << ", cx: " << c.K_u(0, 2) << ", cy: " << c.K_u(1, 2) << "}\n";
+    os << "    H_ground_from_undistorted:\n";
+    for (int r = 0; r < 3; ++r)
+      os << "      - [" << c.H_ground_from_undistorted(r, 0) << ", "
+         << c.H_ground_from_undistorted(r, 1) << ", " << c.H_ground_from_undistorted(r, 2) << "]\n";
+  }
+  return os.str();
+}
+
+Rig loadSurroundCalibration(const std::string& path) {
+  const std::string text = readFile(path);
+  Rig rig;
+  if (text.find("H_ground_from_undistorted") != std::string::npos)
+    rig = rigFromGroundHomographies(parseGroundHomographyCalibration(text, path), path);
+  else
+    rig = parseRig(text, path);
+  requireSurroundCameras(rig, path);
+  return rig;
+}
+
+}  // namespace vilivo
