@@ -19,3 +19,8 @@ target_link_libraries(vilivo_backend
 vilivo_add_test(vilivo_backend_test
   SOURCES backend_solvers_test.cc motion_prediction_test.cc ransac_test.cc scan_matcher_test.cc
   LIBS vilivo_backend)
+
+if(VILIVO_BUILD_BENCHMARKS)
+  add_executable(vilivo_backend_bench scan_matcher_bench.cc)
+  target_link_libraries(vilivo_backend_bench PRIVATE vilivo_backend benchmark::benchmark)
+endif()

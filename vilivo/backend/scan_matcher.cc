@@ -65,40 +65,60 @@ bool solvePointToLine(const std::vector<Eigen::Vector2d>& p, const std::vector<E
 
 namespace {
 
-// The reference scan's valid points, bucketed on a grid for nearest-neighbour queries.
+// The reference scan's valid points, bucketed on a flat grid (cells in CSR order) for
+// nearest-neighbour queries.
 class ReferenceIndex {
  public:
   ReferenceIndex(const LaserScan& ref, double cell) : cell_(cell) {
     point_.resize(ref.size());
     valid_.resize(ref.size());
+    lo_ = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo_;
     for (size_t i = 0; i < ref.size(); ++i) {
       valid_[i] = ref.valid[i] && std::isfinite(ref.range[i]);
       if (!valid_[i]) continue;
       point_[i] = ref.point_B(i);
-      grid_[key(cellOf(point_[i]))].push_back(static_cast<int>(i));
+      lo_ = lo_.cwiseMin(point_[i]);
+      hi = hi.cwiseMax(point_[i]);
     }
+    if (!(lo_.x() <= hi.x())) return;  // no valid point
+    nx_ = static_cast<int>((hi.x() - lo_.x()) / cell_) + 1;
+    ny_ = static_cast<int>((hi.y() - lo_.y()) / cell_) + 1;
+    start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
+    for (size_t i = 0; i < point_.size(); ++i)
+      if (valid_[i]) ++start_[cellIndex(point_[i]) + 1];
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    ids_.resize(start_.back());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t i = 0; i < point_.size(); ++i)
+      if (valid_[i]) ids_[fill[cellIndex(point_[i])]++] = static_cast<int>(i);
   }
 
   bool valid(int i) const { return i >= 0 && i < static_cast<int>(valid_.size()) && valid_[i]; }
   const Eigen::Vector2d& point(int i) const { return point_[i]; }
   int size() const { return static_cast<int>(valid_.size()); }
 
-  // The nearest valid point within max_dist, or -1.
+  // The nearest valid point within max_dist (the lowest index among equals), or -1.
   int nearest(const Eigen::Vector2d& p, double max_dist) const {
-    const Eigen::Vector2i c = cellOf(p);
-    const int rings = static_cast<int>(std::ceil(max_dist / cell_));
+    if (nx_ == 0) return -1;
+    const int cx = static_cast<int>(std::floor((p.x() - lo_.x()) / cell_));
+    const int cy = static_cast<int>(std::floor((p.y() - lo_.y()) / cell_));
+    const int rings = static_cast<int>(std::ceil(max_dist / cell_)) + 1;
     int best = -1;
     double best_d2 = max_dist * max_dist;
     for (int ring = 0; ring <= rings; ++ring) {
-      // Cells of this ring are at least (ring - 1) cells away.
+      // Every cell of this ring is at least (ring - 1) cells from p.
       const double ring_min = (ring - 1) * cell_;
       if (ring > 1 && ring_min * ring_min > best_d2) break;
-      for (int dy = -ring; dy <= ring; ++dy)
-        for (int dx = -ring; dx <= ring; ++dx) {
-          if (std::max(std::abs(dx), std::abs(dy)) != ring) continue;
-          const auto it = grid_.find(key({c.x() + dx, c.y() + dy}));
-          if (it == grid_.end()) continue;
-          for (int i : it->second) {
+      const int y0 = std::max(cy - ring, 0), y1 = std::min(cy + ring, ny_ - 1);
+      for (int y = y0; y <= y1; ++y) {
+        const bool edge_row = y == cy - ring || y == cy + ring;
+        const int step = edge_row ? 1 : 2 * ring;
+        for (int x = cx - ring; x <= cx + ring; x += std::max(step, 1)) {
+          if (x < 0 || x >= nx_) continue;
+          const size_t c = static_cast<size_t>(y) * nx_ + x;
+          for (int k = start_[c]; k < start_[c + 1]; ++k) {
+            const int i = ids_[k];
             const double d2 = (point_[i] - p).squaredNorm();
             if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
               best_d2 = d2;
@@ -106,22 +126,24 @@ class ReferenceIndex {
             }
           }
         }
+      }
     }
     return best;
   }
 
  private:
-  Eigen::Vector2i cellOf(const Eigen::Vector2d& p) const {
-    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_))};
-  }
-  static int64_t key(const Eigen::Vector2i& c) {
-    return (static_cast<int64_t>(c.x()) << 32) ^ static_cast<uint32_t>(c.y());
+  size_t cellIndex(const Eigen::Vector2d& q) const {
+    const int x = std::min(nx_ - 1, static_cast<int>((q.x() - lo_.x()) / cell_));
+    const int y = std::min(ny_ - 1, static_cast<int>((q.y() - lo_.y()) / cell_));
+    return static_cast<size_t>(y) * nx_ + x;
   }
 
   double cell_;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();
+  int nx_ = 0, ny_ = 0;
   std::vector<Eigen::Vector2d> point_;
   std::vector<uint8_t> valid_;
-  std::unordered_map<int64_t, std::vector<int>> grid_;
+  std::vector<int> start_, ids_;
 };
 
 double pointToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -133,6 +155,7 @@ double pointToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const 
 
 struct Iteration {
   std::vector<ScanCorrespondence> corr;
+  std::vector<int> k;  // the sensor point's position in the valid-point list, per correspondence
   double error = 0.0;
 };
 
@@ -142,7 +165,9 @@ Iteration correspond(const ReferenceIndex& ref, const std::vector<int>& sens_ids
                      const ScanMatcherParams& prm) {
   Iteration it;
   std::vector<ScanCorrespondence> cand;
+  std::vector<int> cand_k;
   cand.reserve(sens_pts.size());
+  cand_k.reserve(sens_pts.size());
   for (size_t k = 0; k < sens_pts.size(); ++k) {
     const Eigen::Vector2d p = T * sens_pts[k];
     const int j1 = ref.nearest(p, prm.max_correspondence_dist);
@@ -165,44 +190,37 @@ Iteration correspond(const ReferenceIndex& ref, const std::vector<int>& sens_ids
     c.ref2 = j2;
     c.distance = pointToSegment(p, ref.point(j1), ref.point(j2));
     cand.push_back(c);
+    cand_k.push_back(static_cast<int>(k));
   }
   if (cand.empty()) return it;
   // Trim: a fixed share of the worst, and those beyond a multiple of a quantile.
   std::vector<double> d;
   d.reserve(cand.size());
   for (const auto& c : cand) d.push_back(c.distance);
-  std::sort(d.begin(), d.end());
   const auto quantile = [&](double q) {
     const size_t i = std::min(d.size() - 1, static_cast<size_t>(std::floor(q * (d.size() - 1))));
+    std::nth_element(d.begin(), d.begin() + static_cast<long>(i), d.end());
     return d[i];
   };
   const double limit = std::min(quantile(prm.outliers_maxPerc),
                                 prm.outliers_adaptive_mult * quantile(prm.outliers_adaptive_order));
-  std::vector<ScanCorrespondence> kept;
-  for (const auto& c : cand)
-    if (c.distance <= limit) kept.push_back(c);
+  // Of sensor points sharing a reference point j1, keep the nearest (the first among equals).
+  std::vector<int> owner;
   if (prm.outliers_remove_doubles) {
-    // Of sensor points sharing a reference point j1, keep the nearest.
-    std::unordered_map<int, size_t> best_for_ref;
-    std::vector<uint8_t> keep(kept.size(), 1);
-    for (size_t i = 0; i < kept.size(); ++i) {
-      const auto [pos, inserted] = best_for_ref.emplace(kept[i].ref1, i);
-      if (inserted) continue;
-      const size_t other = pos->second;
-      if (kept[i].distance < kept[other].distance) {
-        keep[other] = 0;
-        pos->second = i;
-      } else {
-        keep[i] = 0;
-      }
+    owner.assign(static_cast<size_t>(ref.size()), -1);
+    for (size_t i = 0; i < cand.size(); ++i) {
+      if (cand[i].distance > limit) continue;
+      int& o = owner[cand[i].ref1];
+      if (o < 0 || cand[i].distance < cand[o].distance) o = static_cast<int>(i);
     }
-    std::vector<ScanCorrespondence> unique;
-    for (size_t i = 0; i < kept.size(); ++i)
-      if (keep[i]) unique.push_back(kept[i]);
-    kept.swap(unique);
   }
-  it.corr = std::move(kept);
-  for (const auto& c : it.corr) it.error += c.distance * c.distance;
+  for (size_t i = 0; i < cand.size(); ++i) {
+    if (cand[i].distance > limit) continue;
+    if (prm.outliers_remove_doubles && owner[cand[i].ref1] != static_cast<int>(i)) continue;
+    it.corr.push_back(cand[i]);
+    it.k.push_back(cand_k[i]);
+    it.error += cand[i].distance * cand[i].distance;
+  }
   return it;
 }
 
@@ -228,9 +246,9 @@ Run icp(const ReferenceIndex& ref, const std::vector<int>& sens_ids,
     p.clear();
     q.clear();
     n.clear();
-    // sens_ids are in increasing order, so the k-th sensor point is found by search.
-    for (const auto& c : cur.corr) {
-      const auto k = std::lower_bound(sens_ids.begin(), sens_ids.end(), c.sens) - sens_ids.begin();
+    for (size_t i = 0; i < cur.corr.size(); ++i) {
+      const ScanCorrespondence& c = cur.corr[i];
+      const int k = cur.k[i];
       const Eigen::Vector2d a = ref.point(c.ref1), b = ref.point(c.ref2);
       const Eigen::Vector2d dir = (b - a).normalized();
       p.push_back(sens_pts[k]);
