@@ -17,7 +17,8 @@ target_link_libraries(vilivo_backend
   PRIVATE Ceres::ceres)
 
 vilivo_add_test(vilivo_backend_test
-  SOURCES backend_solvers_test.cc motion_prediction_test.cc ransac_test.cc scan_matcher_test.cc
+  SOURCES backend_solvers_test.cc motion_prediction_test.cc pose_tracker_test.cc ransac_test.cc
+          scan_matcher_test.cc
   LIBS vilivo_backend)
 
 if(VILIVO_BUILD_BENCHMARKS)

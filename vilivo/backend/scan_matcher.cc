@@ -1,5 +1,7 @@
 #include "vilivo/backend/scan_matcher.h"
 
+#include "vilivo/core/counter_rng.h"
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
@@ -236,6 +238,9 @@ Run icp(const ReferenceIndex& ref, const std::vector<int>& sens_ids,
   Run run;
   SE2 T = start;
   std::vector<Eigen::Vector2d> p, q, n;
+  // As CSM does: a set of correspondences seen before means the iteration cycles (noise makes
+  // points hop between neighbouring segments); the solution of that set is as good as any.
+  std::vector<uint64_t> seen;
   for (int iter = 0; iter < prm.max_iterations; ++iter) {
     run.iterations = iter + 1;
     Iteration cur = correspond(ref, sens_ids, sens_pts, T, prm);
@@ -243,6 +248,12 @@ Run icp(const ReferenceIndex& ref, const std::vector<int>& sens_ids,
       run.last = std::move(cur);
       return run;
     }
+    uint64_t h = 0x9e3779b97f4a7c15ULL;
+    for (const auto& c : cur.corr)
+      h = splitmix64(h ^ ((static_cast<uint64_t>(c.sens) << 40) ^ (static_cast<uint64_t>(c.ref1) << 20) ^
+                          static_cast<uint64_t>(c.ref2)));
+    const bool cycled = std::find(seen.begin(), seen.end(), h) != seen.end();
+    seen.push_back(h);
     p.clear();
     q.clear();
     n.clear();
@@ -263,7 +274,8 @@ Run icp(const ReferenceIndex& ref, const std::vector<int>& sens_ids,
     const SE2 delta = T.inverse() * next;
     T = next;
     run.last = std::move(cur);
-    if (delta.translation().norm() < prm.epsilon_xy && std::abs(delta.theta()) < prm.epsilon_theta) {
+    if (cycled ||
+        (delta.translation().norm() < prm.epsilon_xy && std::abs(delta.theta()) < prm.epsilon_theta)) {
       run.ok = true;
       break;
     }

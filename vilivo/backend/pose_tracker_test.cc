@@ -1,0 +1,178 @@
+#include "vilivo/backend/pose_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vilivo/backend/synthetic_scan.h"
+#include "vilivo/core/counter_rng.h"
+#include "vilivo/core/error.h"
+
+namespace vilivo {
+namespace {
+
+// A drive through the synthetic room of synthetic_scan.h: an arc at 1 m/s for 6 s, frames at
+// 25 Hz, CAN at 30 Hz with a 3 % wheel-speed scale error and a steering bias, so that the odometry
+// alone drifts; ground features are fixed random points with random ORB-like descriptors.
+struct Drive {
+  std::vector<double> t;
+  std::vector<SE2> T_W_B;
+  std::vector<CanSample> can;
+  std::vector<Eigen::Vector2d> landmarks;
+  cv::Mat descriptors;  // one row per landmark
+};
+
+constexpr double kWheelbase = 2.85;
+
+SE2 truePose(double t) {
+  const double v = 1.0, steer = 0.06;
+  return SE2(-2.0, 1.0, 0.0) * SE2::exp({v * t, 0.0, std::tan(steer) / kWheelbase * v * t});
+}
+
+Drive makeDrive(double seconds = 6.0) {
+  Drive d;
+  for (int i = 0; i <= static_cast<int>(seconds * 25); ++i) {
+    d.t.push_back(i / 25.0);
+    d.T_W_B.push_back(truePose(i / 25.0));
+  }
+  for (int i = 0; i <= static_cast<int>(seconds * 30) + 1; ++i) {
+    const double t = i / 30.0;
+    d.can.push_back({t, 1.0 * 1.03, 0.06 + 0.004, 0.0});
+  }
+  d.descriptors = cv::Mat(400, 32, CV_8U);
+  for (int i = 0; i < 400; ++i) {
+    CounterRng r(5, RandomStream::kSceneGeneration, 0, 0, i);
+    d.landmarks.emplace_back(-5.5 + 13.0 * r.uniform(), -3.5 + 9.0 * r.uniform());
+    for (int b = 0; b < 32; ++b) d.descriptors.at<uint8_t>(i, b) = static_cast<uint8_t>(r.next());
+  }
+  return d;
+}
+
+FrameMeasurement measure(const Drive& d, size_t k, bool features, bool scan) {
+  FrameMeasurement m;
+  m.timestamp = d.t[k];
+  const SE2 T_B_W = d.T_W_B[k].inverse();
+  if (scan) {
+    m.scan = testing::roomScan(d.T_W_B[k], 0.01, k);
+    m.has_scan = true;
+  }
+  if (features) {
+    std::vector<int> rows;
+    for (size_t i = 0; i < d.landmarks.size(); ++i) {
+      const Eigen::Vector2d p = T_B_W * d.landmarks[i];
+      if (p.norm() > 7.0) continue;
+      CounterRng r(9, RandomStream::kSegmentationNoise, k, 0, i);
+      GroundFeature f;
+      f.p_B = p + Eigen::Vector2d(0.01 * r.normal(), 0.01 * r.normal());  // a quarter pixel
+      m.features.features.push_back(f);
+      rows.push_back(static_cast<int>(i));
+    }
+    m.features.descriptors = cv::Mat(static_cast<int>(rows.size()), 32, CV_8U);
+    for (size_t j = 0; j < rows.size(); ++j) d.descriptors.row(rows[j]).copyTo(m.features.descriptors.row(static_cast<int>(j)));
+    m.has_features = !rows.empty();
+  }
+  return m;
+}
+
+struct Outcome {
+  double final_error = 0.0;
+  double odometry_error = 0.0;
+  int fallbacks = 0;
+  int keyframes = 0;
+  std::string fallback_log;  // "frame:kind " per fallback, for failure messages
+};
+
+Outcome track(TrackerMode mode, bool features = true, bool scan = true) {
+  const Drive d = makeDrive();
+  const MotionPrediction odom(d.can, kWheelbase);
+  TrackerParams p;
+  p.mode = mode;
+  PoseTracker tracker(odom, p, d.T_W_B[0]);
+  Outcome o;
+  for (size_t k = 0; k < d.t.size(); ++k) {
+    FrameDiagnostics diag;
+    tracker.process(measure(d, k, features, scan), &diag);
+    if (diag.fallback != Fallback::kNone) {
+      ++o.fallbacks;
+      o.fallback_log += std::to_string(k) + ":" + fallbackName(diag.fallback) + "(" +
+                        std::to_string(diag.scan_inliers) + "/" + std::to_string(diag.scan_correspondences) + "/" + std::to_string(diag.scan_points) + ") ";
+    }
+  }
+  const auto traj = tracker.trajectory();
+  o.final_error = (traj.back().second.translation() - d.T_W_B.back().translation()).norm();
+  const SE2 odom_end = d.T_W_B[0] * odom.relative(d.t.front(), d.t.back());
+  o.odometry_error = (odom_end.translation() - d.T_W_B.back().translation()).norm();
+  o.keyframes = static_cast<int>(tracker.keyframes().size());
+  return o;
+}
+
+// Each mode beats the drifting odometry on a 6 m drive. Measured when this test was written:
+// final position error fused 0.0004 m, feature 0.0016 m, scan 0.0015 m, odometry 0.183 m; the
+// bound 0.02 m leaves a wide margin and still fails a tracker that only follows the odometry.
+TEST(PoseTrackerTest, EveryModeBeatsTheOdometry) {
+  for (TrackerMode mode : {TrackerMode::kFused, TrackerMode::kFeature, TrackerMode::kScan}) {
+    const Outcome o = track(mode);
+    EXPECT_GT(o.odometry_error, 0.15) << trackerModeName(mode);
+    EXPECT_LT(o.final_error, 0.02) << trackerModeName(mode);
+    EXPECT_EQ(o.fallbacks, 0) << trackerModeName(mode) << ": " << o.fallback_log;
+    // A keyframe every 1.5 m: about four on 6 m.
+    EXPECT_GE(o.keyframes, 4) << trackerModeName(mode);
+    EXPECT_LE(o.keyframes, 6) << trackerModeName(mode);
+  }
+}
+
+TEST(PoseTrackerTest, WithoutMeasurementsItFallsBackToTheOdometry) {
+  const Outcome o = track(TrackerMode::kFused, false, false);
+  EXPECT_EQ(o.fallbacks, static_cast<int>(makeDrive().t.size()) - 1);
+  EXPECT_NEAR(o.final_error, o.odometry_error, 1e-6);
+}
+
+TEST(PoseTrackerTest, FusedModeGoesOnWithOneMeasurementLeft) {
+  EXPECT_LT(track(TrackerMode::kFused, true, false).final_error, 0.05);  // no scan
+  EXPECT_LT(track(TrackerMode::kFused, false, true).final_error, 0.05);  // no features
+}
+
+// The direct matcher only looks 0.1 m around the prediction, but PL-ICP can converge anywhere:
+// a scan that is wrong as a whole (here: rendered 0.5 m off) gives a confident, wrong motion,
+// which the odometry check replaces.
+TEST(PoseTrackerTest, TheOdometryCheckReplacesAWildEstimate) {
+  const Drive d = makeDrive(2.0);
+  const MotionPrediction odom(d.can, kWheelbase);
+  TrackerParams p;
+  p.mode = TrackerMode::kScan;
+  PoseTracker tracker(odom, p, d.T_W_B[0]);
+  int checked = 0;
+  for (size_t k = 0; k < d.t.size(); ++k) {
+    FrameMeasurement m = measure(d, k, false, true);
+    if (k == 20) m.scan = testing::roomScan(d.T_W_B[k] * SE2(0.5, 0.0, 0.0), 0.01, k);
+    FrameDiagnostics diag;
+    tracker.process(m, &diag);
+    if (k == 20) {
+      EXPECT_EQ(diag.fallback, Fallback::kOdometryCheck);
+      ++checked;
+    } else if (k > 0) {
+      EXPECT_EQ(diag.fallback, Fallback::kNone) << k;
+    }
+  }
+  EXPECT_EQ(checked, 1);
+  // Without the check the wrong motion goes through.
+  p.use_odometry_check = false;
+  PoseTracker unchecked(odom, p, d.T_W_B[0]);
+  for (size_t k = 0; k <= 20; ++k) {
+    FrameMeasurement m = measure(d, k, false, true);
+    if (k == 20) m.scan = testing::roomScan(d.T_W_B[k] * SE2(0.5, 0.0, 0.0), 0.01, k);
+    const SE2 T = unchecked.process(m);
+    if (k == 20) {
+      EXPECT_GT((T.translation() - d.T_W_B[k].translation()).norm(), 0.3);
+    }
+  }
+}
+
+TEST(PoseTrackerTest, ModeNames) {
+  EXPECT_EQ(trackerModeFromName("scan"), TrackerMode::kScan);
+  EXPECT_STREQ(trackerModeName(TrackerMode::kFused), "fused");
+  EXPECT_THROW(trackerModeFromName("lidar"), InputError);
+}
+
+}  // namespace
+}  // namespace vilivo
