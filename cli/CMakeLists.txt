@@ -3,6 +3,9 @@ add_executable(vilivo_cli
   calib_command.cc
   eval_command.cc
   run_command.cc
+  sim_command.cc
 )
 set_target_properties(vilivo_cli PROPERTIES OUTPUT_NAME vilivo RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(vilivo_cli PRIVATE vilivo_core vilivo_eval vilivo CLI11::CLI11)
+# vilivo scene / scenario / sim / export: the simulator and the dataset writer.
+target_link_libraries(vilivo_cli PRIVATE vilivo_sim vilivo_dataset)

@@ -7,6 +7,7 @@ add_library(vilivo_sim
   ackermann_path.cc
   can_model.cc
   collision.cc
+  dataset_writer.cc
   embree_scene.cc
   fisheye_rays.cc
   gltf_loader.cc
@@ -14,6 +15,7 @@ add_library(vilivo_sim
   scenario.cc
   scene.cc
   scene_builder.cc
+  scene_generator.cc
   semantic_class.cc
   sensor_model.cc
   test_scenes.cc

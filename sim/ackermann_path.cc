@@ -50,6 +50,7 @@ AckermannTrajectory::AckermannTrajectory(const SE2& start, const std::vector<Man
   dwells_.emplace_back();
   dwells_.back().steering_from = dwells_.back().steering_to = steering;
   Run run;
+  int prev_index = -1;
   auto close_run = [&] {
     if (run.pieces.empty()) return;
     runs_.push_back(run);
@@ -88,21 +89,44 @@ AckermannTrajectory::AckermannTrajectory(const SE2& start, const std::vector<Man
       if (d.manoeuvre < 0) d.manoeuvre = static_cast<int>(i);
       add_piece(m.length, m.steering);
     } else if (std::abs(m.steering - steering) > 1e-12) {
-      const double delta = m.steering - steering;
-      const double transition = std::abs(delta) * V / limits.max_steering_rate;
-      if (transition > m.length + 1e-9)
+      // A transition centred on the junction: curvature linear in distance (a staircase of short
+      // arcs), half taken from the end of the previous manoeuvre and half from this one, so the
+      // heading change of both is kept. Its length bounds the steering rate at max speed:
+      // d delta / dt = wheelbase / (1 + (wheelbase kappa)^2) * d kappa / ds * v <= wheelbase |dk| / l * V.
+      const double ka = std::tan(steering) / vehicle.wheelbase, kb = std::tan(m.steering) / vehicle.wheelbase;
+      const double transition = vehicle.wheelbase * std::abs(kb - ka) * V / limits.max_steering_rate;
+      Piece& last = run.pieces.back();
+      const Manoeuvre& prev = manoeuvres_[last.manoeuvre];
+      if (last.length < 0.5 * transition - 1e-9 || last.steering != steering)
+        throw InputError(prev.where, prev.field + ".length",
+                         "at least " + fmt(0.5 * transition) + " m of constant steering at its end to turn the wheels from " +
+                             fmt(steering * 180 / M_PI, 1) + " to " + fmt(m.steering * 180 / M_PI, 1) +
+                             " deg at the steering-rate limit (or a stop after it)",
+                         fmt(prev.length));
+      if (m.length < 0.5 * transition - 1e-9)
         throw InputError(m.where, m.field + ".length",
-                         "at least " + fmt(transition) + " m to turn the wheels from " +
-                             fmt(steering * 180 / M_PI, 1) + " to " +
-                             fmt(m.steering * 180 / M_PI, 1) + " deg at the steering-rate limit (or a stop before it)",
+                         "at least " + fmt(0.5 * transition) + " m to turn the wheels from " +
+                             fmt(steering * 180 / M_PI, 1) + " to " + fmt(m.steering * 180 / M_PI, 1) +
+                             " deg at the steering-rate limit (or a stop before it)",
                          fmt(m.length));
-      const int n = std::max(1, static_cast<int>(std::ceil(transition / kStairStep - 1e-9)));
-      for (int k = 0; k < n; ++k) add_piece(transition / n, steering + delta * (k + 0.5) / n);
-      if (m.length - transition > 1e-12) add_piece(m.length - transition, m.steering);
+      last.length -= 0.5 * transition;
+      run.length -= 0.5 * transition;
+      if (last.length < 1e-12) {
+        run.length -= last.length;
+        run.pieces.pop_back();
+      }
+      const int n = std::max(2, 2 * static_cast<int>(std::ceil(0.5 * transition / kStairStep - 1e-9)));
+      for (int k = 0; k < n; ++k) {
+        const double kappa = ka + (kb - ka) * (k + 0.5) / n;
+        add_piece(transition / n, std::atan(vehicle.wheelbase * kappa));
+        if (k < n / 2) run.pieces.back().manoeuvre = prev_index;
+      }
+      if (m.length - 0.5 * transition > 1e-12) add_piece(m.length - 0.5 * transition, m.steering);
     } else {
       add_piece(m.length, m.steering);
     }
     steering = m.steering;
+    prev_index = static_cast<int>(i);
   }
   close_run();
   // The last close_run left an empty dwell after the last run; trailing stops extended it.

@@ -3,12 +3,12 @@
 // Geometry. Each drive manoeuvre holds the steering angle delta constant over its length, so the
 // rear axle centre drives an exact arc of curvature kappa = tan(delta) / wheelbase and the pose
 // after a distance u is  T * SE2::exp({d u, 0, d u kappa})  (d = +1 forward, -1 reverse): closed
-// form, no numerical integration. Where the steering changes between two manoeuvres driven without
-// stopping, the wheels turn at the steering-rate limit: the first metres of the second manoeuvre
-// become a transition of length |delta_b - delta_a| * max_speed / max_steering_rate, driven as a
-// staircase of 1 cm arcs whose steering steps linearly from delta_a to delta_b (at any speed up to
-// max_speed the steering rate stays within the limit). The total length is the sum of the
-// manoeuvres' lengths. Where the direction changes, or at a stop, the wheels turn at standstill.
+// form, no numerical integration. Where the steering changes between two manoeuvres driven
+// without stopping, the wheels turn within the steering-rate limit: a transition centred on the
+// junction, of length wheelbase * |kappa_b - kappa_a| * max_speed / max_steering_rate, half taken
+// from each manoeuvre, along which the curvature grows linearly with distance (a clothoid, driven
+// as a staircase of ~1 cm exact arcs). It keeps the total heading change and the total length
+// (the sum of the manoeuvres' lengths). Where the direction changes, or at a stop, the wheels turn at standstill.
 //
 // Speed. The manoeuvres between stops (and direction changes) form runs, each starting and ending
 // at rest. On a 1 cm grid of each run the speed limit is the least of the target maximum speed, a

@@ -117,6 +117,19 @@ TEST(AckermannTrajectory, SteeringRateStaysWithinTheLimit) {
   EXPECT_NEAR(s.length(), 5.5, 1e-12);
 }
 
+TEST(AckermannTrajectory, TransitionsKeepTheHeadingChangeAndLength) {
+  MotionLimits lim;
+  lim.lateral_accel = 0.5;
+  const double delta = 0.4, R = car().wheelbase / std::tan(delta);
+  const AckermannTrajectory t(SE2(), {drive(6.0), drive(R * M_PI / 2, delta), drive(6.0)}, car(), lim, {1.0, 0.0}, "test");
+  const SE2 end = t.state(t.duration()).pose;
+  EXPECT_NEAR(t.length(), 12.0 + R * M_PI / 2, 1e-9);
+  EXPECT_NEAR(end.theta(), M_PI / 2, 1e-9);
+  // The clothoids move the corner inwards by only millimetres.
+  EXPECT_NEAR(end.x(), 6.0 + R, 0.02);
+  EXPECT_NEAR(end.y(), R + 6.0, 0.02);
+}
+
 TEST(AckermannTrajectory, MeanSpeedFromAutoStopsOrLateralAcceleration) {
   MotionLimits lim;
   lim.lateral_accel = 1.0;

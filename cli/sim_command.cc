@@ -1,0 +1,155 @@
+// vilivo scene generate | scenario show | sim | export euroc: scenes, scenarios and datasets.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cli/commands.h"
+#include "sim/collision.h"
+#include "sim/dataset_writer.h"
+#include "sim/gltf_loader.h"
+#include "sim/scenario.h"
+#include "sim/scene_generator.h"
+#include "vilivo/core/error.h"
+#include "vilivo/dataset/euroc_export.h"
+
+namespace vilivo::cli {
+
+namespace {
+
+// "A:B" (B exclusive; either may be empty) into [first, end).
+void parseFrames(const std::string& s, size_t* first, size_t* end) {
+  const auto colon = s.find(':');
+  auto num = [&](const std::string& t, size_t dflt) -> size_t {
+    if (t.empty()) return dflt;
+    char* e = nullptr;
+    const long long v = std::strtoll(t.c_str(), &e, 10);
+    if (*e != '\0' || v < 0) throw InputError("", "--frames", "A:B with frame numbers >= 0 (B exclusive)", "'" + s + "'");
+    return static_cast<size_t>(v);
+  };
+  if (colon == std::string::npos) throw InputError("", "--frames", "A:B (B exclusive)", "'" + s + "'");
+  *first = num(s.substr(0, colon), 0);
+  *end = num(s.substr(colon + 1), static_cast<size_t>(-1));
+  if (*end <= *first) throw InputError("", "--frames", "A < B", "'" + s + "'");
+}
+
+void parseResolution(const std::string& s, int* w, int* h) {
+  if (s.empty()) return;
+  if (std::sscanf(s.c_str(), "%dx%d", w, h) != 2 || *w <= 0 || *h <= 0)
+    throw InputError("", "--resolution", "WxH, e.g. 640x400", "'" + s + "'");
+}
+
+}  // namespace
+
+void addSimCommands(CLI::App& app, Action* action) {
+  // vilivo scene generate
+  CLI::App* scene = app.add_subcommand("scene", "Procedural scenes (glTF)");
+  scene->require_subcommand(1);
+  struct GenArgs {
+    std::string kind = "outdoor";
+    uint64_t seed = 1;
+    std::string output;
+    int texture_size = 512;
+  };
+  auto gen = std::make_shared<GenArgs>();
+  CLI::App* generate = scene->add_subcommand("generate", "Generate a parking lot, a garage or a Fig. 8 hard case");
+  generate->add_option("--kind", gen->kind, "outdoor, indoor, scan_poor or feature_poor")->required();
+  generate->add_option("--seed", gen->seed, "Seed of every random choice (textures, cars, trees)");
+  generate->add_option("-o,--output", gen->output, "Scene file to write (.glb or .gltf)")->required();
+  generate->add_option("--texture-size", gen->texture_size, "Ground texture size in pixels (64-1024)")
+      ->check(CLI::Range(64, 1024));
+  generate->callback([=] {
+    *action = [=] {
+      const auto kind = sim::generatedSceneKindFromName(gen->kind, "--kind");
+      sim::GeneratorOptions o;
+      o.texture_size = gen->texture_size;
+      const sim::SceneBuilder b = sim::generateScene(kind, gen->seed, o);
+      b.write(gen->output);
+      std::printf("%s: %s scene, seed %llu, %zu meshes, %zu triangles\n", gen->output.c_str(),
+                  sim::generatedSceneKindName(kind), static_cast<unsigned long long>(gen->seed), b.meshCount(),
+                  b.triangleCount());
+      return 0;
+    };
+  });
+
+  // vilivo scenario show
+  CLI::App* scenario = app.add_subcommand("scenario", "Scenario files (docs/scenario-format.md)");
+  scenario->require_subcommand(1);
+  auto scenario_path = std::make_shared<std::string>();
+  CLI::App* show = scenario->add_subcommand(
+      "show", "Check a scenario (parse, speed profile, collisions) and print its length, duration and speeds");
+  show->add_option("SCENARIO", *scenario_path, "Scenario YAML")->required();
+  show->callback([=] {
+    *action = [=] {
+      const sim::Scenario s = sim::loadScenario(*scenario_path);
+      const sim::AckermannTrajectory t = sim::buildTrajectory(s);
+      const sim::ObstacleMap obstacles(sim::loadGltfScene(s.scene_path));
+      if (s.check_collisions) sim::checkTrajectoryCollisions(t, obstacles, s.rig.vehicle, s.file);
+      double min_clear = 1e9;
+      for (const auto& st : t.samplesAlongPath(0.1))
+        min_clear = std::min(min_clear, obstacles.clearance(st.pose, s.rig.vehicle));
+      std::printf("%s: %zu manoeuvres, length %.3f m, duration %.2f s, mean speed %.4f m/s, max speed %.4f m/s, "
+                  "lateral accel limit %.3f m/s^2, %zu camera frames at %.0f Hz, least clearance %.2f m\n",
+                  s.name.c_str(), s.manoeuvres.size(), t.length(), t.duration(), t.meanSpeed(), t.maxSpeed(),
+                  t.lateralAccel(), sim::cameraTimes(s, t).size(), s.camera_hz, min_clear);
+      return 0;
+    };
+  });
+
+  // vilivo sim
+  struct SimArgs {
+    std::string scenario, output, frames, resolution;
+    int threads = 0;
+  };
+  auto sa = std::make_shared<SimArgs>();
+  CLI::App* simc = app.add_subcommand(
+      "sim", "Render a scenario into a dataset (docs/dataset-format.md); resumes an interrupted render");
+  simc->add_option("SCENARIO", sa->scenario, "Scenario YAML")->required();
+  simc->add_option("-o,--output", sa->output, "Dataset folder")->required();
+  simc->add_option("--frames", sa->frames, "Render only frames A:B (B exclusive), to split a render");
+  simc->add_option("--threads", sa->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  simc->add_option("--resolution", sa->resolution, "Image size WxH (the rig scaled, same aspect)");
+  simc->callback([=] {
+    *action = [=] {
+      sim::WriterOptions o;
+      if (!sa->frames.empty()) parseFrames(sa->frames, &o.first_frame, &o.end_frame);
+      parseResolution(sa->resolution, &o.width, &o.height);
+      o.threads = sa->threads;
+      o.progress = ::isatty(2) != 0;
+      const sim::Scenario s = sim::loadScenario(sa->scenario);
+      const sim::WriterResult r = sim::writeDataset(s, sa->output, o);
+      std::printf("%s: %zu frames in the scenario, %zu rendered (%.1f frames/s), %zu already there; %s\n",
+                  sa->output.c_str(), r.frames, r.rendered, r.seconds > 0 ? r.rendered / r.seconds : 0.0, r.skipped,
+                  r.complete ? "complete (manifest.json written)" : "incomplete (no manifest yet)");
+      return 0;
+    };
+  });
+
+  // vilivo export euroc
+  CLI::App* exp = app.add_subcommand("export", "Export a dataset for other estimators");
+  exp->require_subcommand(1);
+  struct ExportArgs {
+    std::string dataset, camera, output;
+  };
+  auto ea = std::make_shared<ExportArgs>();
+  CLI::App* euroc = exp->add_subcommand("euroc", "One camera in the EuRoC layout with a Kalibr camchain");
+  euroc->add_option("DATASET", ea->dataset, "Dataset folder")->required();
+  euroc->add_option("--camera", ea->camera, "Camera name (front, rear, left, right)")->required();
+  euroc->add_option("-o,--output", ea->output, "Output folder")->required();
+  euroc->callback([=] {
+    *action = [=] {
+      const DatasetReader d(ea->dataset);
+      const EurocExportReport r = exportEuroc(d, ea->camera, ea->output);
+      std::printf("%s: %zu frames of camera %s as %s", ea->output.c_str(), r.frames, ea->camera.c_str(),
+                  r.camera_model.c_str());
+      if (r.fitted)
+        std::printf(" (Kannala-Brandt fitted to the radial_poly lens: rms %.3f px, max %.3f px over the field of view)",
+                    r.fit_rms_px, r.fit_max_px);
+      std::printf("\n");
+      return 0;
+    };
+  });
+}
+
+}  // namespace vilivo::cli

@@ -1,0 +1,268 @@
+#include "sim/dataset_writer.h"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "sim/collision.h"
+#include "sim/gltf_loader.h"
+#include "sim/renderer.h"
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/core/tum.h"
+#include "vilivo/dataset/dataset_files.h"
+
+namespace vilivo::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct FrameFile {
+  std::string rel;  // path relative to the dataset folder
+  const cv::Mat* image;
+  bool lossy;
+};
+
+std::vector<std::string> frameFiles(const Rig& rig, const Scenario& s, size_t frame) {
+  std::vector<std::string> out;
+  const std::string stem = frameStem(frame);
+  for (const RigCamera& c : rig.cameras) {
+    out.push_back("cameras/" + c.name + "/rgb/" + stem + "." + s.output.rgb_format);
+    out.push_back("cameras/" + c.name + "/label/" + stem + ".png");
+    if (s.output.depth) out.push_back("cameras/" + c.name + "/range/" + stem + ".png");
+  }
+  out.push_back("free_space/" + stem + ".png");
+  return out;
+}
+
+bool frameComplete(const std::string& dir, const std::vector<std::string>& files) {
+  for (const auto& f : files)
+    if (!fs::exists(fs::path(dir) / f)) return false;
+  return true;
+}
+
+std::string formatDuration(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const long t = std::lround(s);
+  char buf[32];
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+void printProgress(size_t done, size_t total, double elapsed, bool final) {
+  const int width = 30;
+  const double f = total ? static_cast<double>(done) / total : 1.0;
+  const int filled = static_cast<int>(f * width);
+  const double rate = elapsed > 0 ? done / elapsed : 0.0;
+  const double eta = rate > 0 ? (total - done) / rate : NAN;
+  std::string bar(filled, '#');
+  bar += std::string(width - filled, '.');
+  std::fprintf(stderr, "\r[%s] %zu/%zu frames  %.1f frames/s  ETA %s%s", bar.c_str(), done, total, rate,
+               formatDuration(eta).c_str(), final ? "\n" : "");
+  std::fflush(stderr);
+}
+
+// Leftovers of a killed run: temporaries of writeFileAtomic.
+void removeTemporaries(const std::string& dir) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->is_regular_file() && it->path().filename().string().find(".tmp.") != std::string::npos)
+      stale.push_back(it->path());
+  for (const auto& p : stale) fs::remove(p, ec);
+}
+
+}  // namespace
+
+Rig rigAtResolution(const Rig& rig, int width, int height, const std::string& where) {
+  if (width <= 0 && height <= 0) return rig;
+  const int w0 = rig.cameras.front().model->width(), h0 = rig.cameras.front().model->height();
+  for (const RigCamera& c : rig.cameras)
+    if (c.model->width() != w0 || c.model->height() != h0)
+      throw InputError(where, "--resolution", "a rig whose cameras share one resolution");
+  const double s = static_cast<double>(width) / w0;
+  if (std::abs(h0 * s - height) > 0.5 + 1e-9)
+    throw InputError(where, "--resolution",
+                     "the rig's aspect ratio (" + std::to_string(w0) + "x" + std::to_string(h0) + " scaled)",
+                     std::to_string(width) + "x" + std::to_string(height));
+  return rig.scaled(s);
+}
+
+WriterResult writeDataset(const Scenario& scenario, const std::string& dir, const WriterOptions& options) {
+  const auto t_start = Clock::now();
+  std::unique_ptr<tbb::global_control> threads;
+  if (options.threads > 0)
+    threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
+
+  const AckermannTrajectory trajectory = buildTrajectory(scenario);
+  const Scene scene = loadGltfScene(scenario.scene_path);
+  if (scenario.check_collisions)
+    checkTrajectoryCollisions(trajectory, ObstacleMap(scene), scenario.rig.vehicle, scenario.file);
+  const Rig rig = rigAtResolution(scenario.rig, options.width, options.height, scenario.file);
+  const std::vector<double> times = cameraTimes(scenario, trajectory);
+  const size_t n = times.size();
+
+  // The fixed files.
+  Trajectory gt;
+  for (double t : times) gt.push_back({t, trajectory.state(t).pose.toIsometry()});
+  const std::vector<CanSample> can = simulateCan(trajectory, scenario.noise, scenario.can_hz, scenario.seed);
+  const std::vector<std::pair<std::string, std::string>> fixed = {
+      {"scenario.yaml", scenario.text},
+      {"calibration/rig.yaml", formatRig(rig)},
+      {"frames.csv", formatFramesCsv(times)},
+      {"groundtruth.tum", formatTum(gt)},
+      {"odometry.csv", formatOdometryCsv(can)},
+  };
+  const std::string scenario_sha = sha256Hex(scenario.text);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw InputError(dir, "-o", "a folder that can be created", ec.message());
+  for (const auto& [rel, content] : fixed) {
+    const std::string path = (fs::path(dir) / rel).string();
+    if (fs::exists(path)) {
+      if (readFile(path) != content)
+        throw InputError(path, "", "the file of the same scenario and options (to resume a render)",
+                         "a different file: this folder holds another dataset; choose another -o");
+    } else {
+      writeFileAtomic(path, content);
+    }
+  }
+  WriterResult result;
+  result.frames = n;
+  const std::string manifest_path = (fs::path(dir) / "manifest.json").string();
+  if (fs::exists(manifest_path)) {
+    result.complete = true;
+    result.skipped = n;
+    return result;
+  }
+  removeTemporaries(dir);
+
+  // Frames still to render.
+  const size_t a = std::min(options.first_frame, n), b = std::min(options.end_frame, n);
+  std::vector<size_t> todo;
+  for (size_t f = a; f < b; ++f)
+    if (!frameComplete(dir, frameFiles(rig, scenario, f))) todo.push_back(f);
+  result.skipped = (b - a) - todo.size();
+
+  if (!todo.empty()) {
+    RenderOptions ro;
+    ro.sensor = scenario.camera;
+    ro.seed = scenario.seed;
+    ro.depth = scenario.output.depth;
+    ro.free_space = true;
+    const Renderer renderer(scene, rig, ro);
+    const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, scenario.output.png_compression};
+    const std::vector<int> jpg = {cv::IMWRITE_JPEG_QUALITY, scenario.output.jpeg_quality};
+    size_t next = 0, done = 0;
+    double render_seconds = 0.0;
+    const auto t0 = Clock::now();
+    const bool progress = options.progress;
+    if (progress) printProgress(0, todo.size(), 0.0, false);
+    struct Item {
+      size_t frame;
+      RenderedFrame images;
+    };
+    const size_t tokens = static_cast<size_t>(std::max(2, tbb::this_task_arena::max_concurrency() + 1));
+    tbb::parallel_pipeline(
+        tokens,
+        tbb::make_filter<void, std::shared_ptr<Item>>(
+            tbb::filter_mode::serial_in_order,
+            [&](tbb::flow_control& fc) -> std::shared_ptr<Item> {
+              if (next >= todo.size()) {
+                fc.stop();
+                return nullptr;
+              }
+              auto item = std::make_shared<Item>();
+              item->frame = todo[next++];
+              const auto r0 = Clock::now();
+              item->images = renderer.render(gt[item->frame].T_W_B, item->frame);
+              render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
+              return item;
+            }) &
+            tbb::make_filter<std::shared_ptr<Item>, size_t>(
+                tbb::filter_mode::parallel,
+                [&](std::shared_ptr<Item> item) -> size_t {
+                  const std::vector<std::string> rels = frameFiles(rig, scenario, item->frame);
+                  std::vector<const cv::Mat*> mats;
+                  std::vector<bool> lossy;
+                  for (const CameraImages& c : item->images.cameras) {
+                    mats.push_back(&c.rgb);
+                    lossy.push_back(scenario.output.rgb_format == "jpg");
+                    mats.push_back(&c.label);
+                    lossy.push_back(false);
+                    if (scenario.output.depth) {
+                      mats.push_back(&c.range_mm);
+                      lossy.push_back(false);
+                    }
+                  }
+                  mats.push_back(&item->images.free_space);
+                  lossy.push_back(false);
+                  VILIVO_CHECK(mats.size() == rels.size());
+                  tbb::parallel_for(size_t(0), mats.size(), [&](size_t i) {
+                    std::vector<uchar> buf;
+                    cv::imencode(lossy[i] ? ".jpg" : ".png", *mats[i], buf, lossy[i] ? jpg : png);
+                    writeFileAtomic((fs::path(dir) / rels[i]).string(),
+                                    std::string(reinterpret_cast<const char*>(buf.data()), buf.size()));
+                  });
+                  return item->frame;
+                }) &
+            tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t) {
+              ++done;
+              if (progress) printProgress(done, todo.size(), std::chrono::duration<double>(Clock::now() - t0).count(), false);
+            }));
+    if (progress) printProgress(done, todo.size(), std::chrono::duration<double>(Clock::now() - t0).count(), true);
+    result.rendered = done;
+    result.render_seconds = render_seconds;
+  }
+
+  // The manifest, once every frame of the scenario is there.
+  bool all = true;
+  for (size_t f = 0; f < n && all; ++f) all = frameComplete(dir, frameFiles(rig, scenario, f));
+  if (all) {
+    std::vector<std::string> rels;
+    for (const auto& [rel, content] : fixed) rels.push_back(rel);
+    for (size_t f = 0; f < n; ++f)
+      for (auto& r : frameFiles(rig, scenario, f)) rels.push_back(r);
+    std::vector<std::string> sums(rels.size());
+    tbb::parallel_for(size_t(0), rels.size(), [&](size_t i) { sums[i] = sha256File((fs::path(dir) / rels[i]).string()); });
+    nlohmann::json m;
+    m["format"] = kDatasetFormat;
+    m["version"] = kDatasetVersion;
+    m["scenario"] = scenario.name;
+    m["scenario_sha256"] = scenario_sha;
+    m["frames"] = n;
+    std::vector<std::string> cams;
+    for (const RigCamera& c : rig.cameras) cams.push_back(c.name);
+    m["cameras"] = cams;
+    m["resolution"] = {rig.cameras.front().model->width(), rig.cameras.front().model->height()};
+    m["rgb_format"] = scenario.output.rgb_format;
+    m["depth"] = scenario.output.depth;
+    nlohmann::json files = nlohmann::json::object();
+    for (size_t i = 0; i < rels.size(); ++i) files[rels[i]] = sums[i];
+    m["files"] = files;
+    writeFileAtomic(manifest_path, m.dump(2) + "\n");
+    result.complete = true;
+  }
+  result.seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return result;
+}
+
+}  // namespace vilivo::sim

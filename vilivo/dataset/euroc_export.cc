@@ -1,0 +1,178 @@
+#include "vilivo/dataset/euroc_export.h"
+
+#include <Eigen/Dense>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/core/rig_import.h"
+#include "vilivo/dataset/dataset_files.h"
+
+namespace vilivo {
+
+namespace fs = std::filesystem;
+
+KannalaBrandtFit fitKannalaBrandt(const RadialPoly& lens) {
+  const double tmax = lens.maxTheta();
+  const int n = 400;
+  Eigen::MatrixXd A(n, 5);
+  Eigen::VectorXd b(n);
+  for (int i = 0; i < n; ++i) {
+    const double t = tmax * (i + 0.5) / n;
+    double p = t;
+    for (int k = 0; k < 5; ++k) {
+      A(i, k) = p;
+      p *= t * t;
+    }
+    b(i) = lens.g(t);
+  }
+  const Eigen::VectorXd a = A.colPivHouseholderQr().solve(b);
+  KannalaBrandt::Intrinsics k{};
+  k.fx = a(0);
+  k.fy = a(0) * lens.intrinsics().aspect_ratio;
+  k.cx = lens.cx();
+  k.cy = lens.cy();
+  k.k1 = a(1) / a(0);
+  k.k2 = a(2) / a(0);
+  k.k3 = a(3) / a(0);
+  k.k4 = a(4) / a(0);
+  KannalaBrandtFit fit;
+  fit.model = std::make_unique<KannalaBrandt>(lens.width(), lens.height(), lens.fovDeg(), k);
+  double sum = 0.0;
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = tmax * i / 1000.0;
+    const double e = std::abs(k.fx * fit.model->g(t) - lens.g(t));
+    sum += e * e;
+    fit.max_px = std::max(fit.max_px, e);
+  }
+  fit.rms_px = std::sqrt(sum / 1001.0);
+  return fit;
+}
+
+namespace {
+
+std::string ns(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(std::llround(t * 1e9)));
+  return buf;
+}
+
+}  // namespace
+
+EurocExportReport exportEuroc(const DatasetReader& dataset, const std::string& camera, const std::string& out_dir) {
+  const RigCamera* cam = dataset.rig().find(camera);
+  if (!cam) {
+    std::string names;
+    for (const auto& c : dataset.rig().cameras) names += (names.empty() ? "" : ", ") + c.name;
+    throw InputError(dataset.dir(), "--camera", "a camera of the rig (" + names + ")", "'" + camera + "'");
+  }
+  EurocExportReport report;
+  RigCamera exported = *cam;
+  if (const auto* rp = dynamic_cast<const RadialPoly*>(cam->model.get())) {
+    KannalaBrandtFit fit = fitKannalaBrandt(*rp);
+    report.fitted = true;
+    report.fit_rms_px = fit.rms_px;
+    report.fit_max_px = fit.max_px;
+    exported.model = std::move(fit.model);
+  }
+  report.camera_model = exported.model->modelName();
+  Rig one;
+  one.name = dataset.rig().name + "-" + camera;
+  one.vehicle = dataset.rig().vehicle;
+  one.cameras = {exported};
+  const fs::path root = fs::path(out_dir);
+  const fs::path cam0 = root / "mav0" / "cam0";
+  fs::create_directories(cam0 / "data");
+
+  std::string csv = "#timestamp [ns],filename\n";
+  for (size_t f = 0; f < dataset.frameCount(); ++f) {
+    const std::string name = ns(dataset.timestamp(f)) + ".png";
+    const std::string src = dataset.rgbPath(camera, f);
+    const std::string dst = (cam0 / "data" / name).string();
+    if (fs::path(src).extension() == ".png") {
+      writeFileAtomic(dst, readFile(src));
+    } else {
+      std::vector<uchar> buf;
+      cv::imencode(".png", dataset.rgb(camera, f), buf);
+      writeFileAtomic(dst, std::string(buf.begin(), buf.end()));
+    }
+    csv += ns(dataset.timestamp(f)) + "," + name + "\n";
+  }
+  writeFileAtomic((cam0 / "data.csv").string(), csv);
+  report.frames = dataset.frameCount();
+
+  // sensor.yaml in EuRoC's format (T_BS: the camera in the body frame B).
+  const CameraParams p = exported.model->params();
+  std::map<std::string, double> k(p.begin(), p.end());
+  const Eigen::Matrix4d T = exported.T_B_C.matrix();
+  std::string y = "# General sensor definitions.\nsensor_type: camera\ncomment: vilivo camera " + camera;
+  y += report.fitted ? " (WoodScape radial_poly lens exported as a fitted Kannala-Brandt model)\n" : "\n";
+  y += "\n# Sensor extrinsics wrt. the body-frame (the vehicle base B).\nT_BS:\n  cols: 4\n  rows: 4\n  data: [";
+  char buf[256];
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      std::snprintf(buf, sizeof buf, "%.12g%s", T(r, c), r == 3 && c == 3 ? "" : ", ");
+      y += buf;
+    }
+  y += "]\n\n# Camera specific definitions.\n";
+  const double rate = dataset.frameCount() > 1
+                          ? (dataset.frameCount() - 1) / (dataset.timestamp(dataset.frameCount() - 1) - dataset.timestamp(0))
+                          : 0.0;
+  std::snprintf(buf, sizeof buf, "rate_hz: %.6g\n", rate);
+  y += buf;
+  y += "resolution: [" + std::to_string(exported.model->width()) + ", " + std::to_string(exported.model->height()) + "]\n";
+  const std::string m = exported.model->modelName();
+  if (m == "double_sphere") {
+    std::snprintf(buf, sizeof buf, "camera_model: ds\nintrinsics: [%.12g, %.12g, ", k["xi"], k["alpha"]);
+    y += buf;
+    std::snprintf(buf, sizeof buf, "%.12g, %.12g, %.12g, %.12g]\n", k["fx"], k["fy"], k["cx"], k["cy"]);
+    y += buf;
+    y += "distortion_model: none\ndistortion_coefficients: []\n";
+  } else {
+    std::snprintf(buf, sizeof buf, "camera_model: pinhole\nintrinsics: [%.12g, %.12g, ", k["fx"], k["fy"]);
+    y += buf;
+    std::snprintf(buf, sizeof buf, "%.12g, %.12g]\n", k["cx"], k["cy"]);
+    y += buf;
+    if (m == "kannala_brandt") {
+      y += "distortion_model: equidistant\ndistortion_coefficients: [";
+      std::snprintf(buf, sizeof buf, "%.12g, %.12g, %.12g, %.12g]\n", k["k1"], k["k2"], k["k3"], k["k4"]);
+      y += buf;
+    } else {
+      y += "distortion_model: radial-tangential\ndistortion_coefficients: [0, 0, 0, 0]\n";
+    }
+  }
+  writeFileAtomic((cam0 / "sensor.yaml").string(), y);
+  writeFileAtomic((root / "camchain.yaml").string(), formatKalibrCamchain(one, Eigen::Isometry3d::Identity()));
+
+  const Trajectory& gt = dataset.groundTruth();
+  if (!gt.empty()) {
+    std::string g =
+        "#timestamp, p_RS_R_x [m], p_RS_R_y [m], p_RS_R_z [m], q_RS_w [], q_RS_x [], q_RS_y [], q_RS_z [], "
+        "v_RS_R_x [m s^-1], v_RS_R_y [m s^-1], v_RS_R_z [m s^-1], b_w_RS_S_x [rad s^-1], b_w_RS_S_y [rad s^-1], "
+        "b_w_RS_S_z [rad s^-1], b_a_RS_S_x [m s^-2], b_a_RS_S_y [m s^-2], b_a_RS_S_z [m s^-2]\n";
+    for (size_t i = 0; i < gt.size(); ++i) {
+      const size_t i0 = i == 0 ? 0 : i - 1, i1 = i + 1 < gt.size() ? i + 1 : i;
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      if (i1 > i0)
+        v = (gt[i1].T_W_B.translation() - gt[i0].T_W_B.translation()) / (gt[i1].timestamp - gt[i0].timestamp);
+      const Eigen::Vector3d t = gt[i].T_W_B.translation();
+      const Eigen::Quaterniond q(gt[i].T_W_B.linear());
+      char line[512];
+      std::snprintf(line, sizeof line, "%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,0,0,0,0,0,0\n",
+                    ns(gt[i].timestamp).c_str(), t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(), v.x(), v.y(), v.z());
+      g += line;
+    }
+    writeFileAtomic((root / "mav0" / "state_groundtruth_estimate0" / "data.csv").string(), g);
+    writeTum((root / "groundtruth.tum").string(), gt);
+  }
+  if (!dataset.odometry().empty())
+    writeFileAtomic((root / "mav0" / "odometry0" / "data.csv").string(), formatOdometryCsv(dataset.odometry()));
+  return report;
+}
+
+}  // namespace vilivo
