@@ -2,6 +2,7 @@ add_executable(vilivo_cli
   main.cc
   calib_command.cc
   eval_command.cc
+  frontend_command.cc
   run_command.cc
   sim_command.cc
 )
@@ -9,3 +10,5 @@ set_target_properties(vilivo_cli PROPERTIES OUTPUT_NAME vilivo RUNTIME_OUTPUT_DI
 target_link_libraries(vilivo_cli PRIVATE vilivo_core vilivo_eval vilivo CLI11::CLI11)
 # vilivo scene / scenario / sim / export: the simulator and the dataset writer.
 target_link_libraries(vilivo_cli PRIVATE vilivo_sim vilivo_dataset)
+# vilivo frontend: writes PNGs and JSON.
+target_link_libraries(vilivo_cli PRIVATE vilivo_frontend vilivo_dataset opencv_imgcodecs nlohmann_json::nlohmann_json)

@@ -13,6 +13,7 @@ using Action = std::function<int()>;
 void addCalibCommands(CLI::App& app, Action* action);
 void addRunCommands(CLI::App& app, Action* action);
 void addEvalCommands(CLI::App& app, Action* action);
+void addFrontendCommands(CLI::App& app, Action* action);
 void addSimCommands(CLI::App& app, Action* action);
 
 }  // namespace vilivo::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   vilivo::cli::addCalibCommands(app, &action);
   vilivo::cli::addRunCommands(app, &action);
   vilivo::cli::addEvalCommands(app, &action);
+  vilivo::cli::addFrontendCommands(app, &action);
   vilivo::cli::addSimCommands(app, &action);
   try {
     app.parse(argc, argv);

@@ -6,3 +6,9 @@ if(TARGET vilivo_cli_test)
 endif()
 # The front end on rendered frames (issue 5).
 vilivo_add_test(vilivo_frontend_sim_test SOURCES frontend_test.cc LIBS vilivo_frontend vilivo_sim opencv_imgcodecs)
+vilivo_add_test(vilivo_frontend_cli_test SOURCES frontend_cli_test.cc
+  LIBS vilivo_frontend vilivo_sim opencv_imgcodecs nlohmann_json::nlohmann_json)
+if(TARGET vilivo_frontend_cli_test)
+  target_compile_definitions(vilivo_frontend_cli_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
+  add_dependencies(vilivo_frontend_cli_test vilivo_cli)
+endif()

@@ -1,0 +1,165 @@
+// vilivo frontend DATASET --frame N -o DIR: the front end's stages on one frame, as pictures
+// (surround view, mask overlay, scan points, features) and numbers, for docs and the dashboard.
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "cli/commands.h"
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/core/se3.h"
+#include "vilivo/dataset/dataset_reader.h"
+#include "vilivo/frontend/free_space_segmenter.h"
+#include "vilivo/frontend/ground_features.h"
+#include "vilivo/frontend/ground_homography.h"
+#include "vilivo/frontend/inspection.h"
+#include "vilivo/frontend/noisy_segmenter.h"
+#include "vilivo/frontend/surround_view.h"
+#include "vilivo/frontend/virtual_lidar.h"
+
+namespace vilivo::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void writePng(const std::string& path, const cv::Mat& img) {
+  std::vector<uint8_t> buf;
+  if (!cv::imencode(".png", img, buf)) throw InputError(path, "", "a PNG that can be encoded");
+  writeFileAtomic(path, std::string(buf.begin(), buf.end()));
+}
+
+struct FrontendArgs {
+  std::string dataset, output, calibration, segmenter = "ground-truth";
+  size_t frame = 0;
+  uint64_t seed = 0;
+};
+
+int runFrontend(const FrontendArgs& a) {
+  // An inspection tool: a dataset still being written (no manifest yet) is fine.
+  const DatasetReader dataset(a.dataset, /*allow_incomplete=*/true);
+  const std::string rig_path =
+      a.calibration.empty() ? (fs::path(a.dataset) / "calibration" / "rig.yaml").string()
+                            : a.calibration;
+  const Rig rig = a.calibration.empty() ? dataset.rig() : loadSurroundCalibration(a.calibration);
+  requireSurroundCameras(rig, rig_path);
+  if (a.frame >= dataset.frameCount())
+    throw InputError(a.dataset, "--frame",
+                     "a frame below " + std::to_string(dataset.frameCount()), std::to_string(a.frame));
+
+  std::vector<cv::Mat> rgb, labels;
+  bool have_labels = true;
+  for (const RigCamera& c : rig.cameras) {
+    const cv::Mat img = dataset.rgb(c.name, a.frame);  // names the file when missing or corrupt
+    if (img.cols != c.model->width() || img.rows != c.model->height())
+      throw InputError(dataset.rgbPath(c.name, a.frame), "camera " + c.name,
+                       std::to_string(c.model->width()) + "x" + std::to_string(c.model->height()) +
+                           " pixels (the calibration's resolution)",
+                       std::to_string(img.cols) + "x" + std::to_string(img.rows));
+    rgb.push_back(img);
+    const cv::Mat l = have_labels ? dataset.label(c.name, a.frame) : cv::Mat();
+    if (l.empty()) {
+      have_labels = false;
+      continue;
+    }
+    if (l.size() != img.size())
+      throw InputError(a.dataset, "camera " + c.name, "label images of the camera's size");
+    labels.push_back(l);
+  }
+  if (!have_labels)
+    throw InputError(a.dataset, "--segmenter",
+                     "label images (cameras/<name>/label/) for the " + a.segmenter +
+                         " segmenter; this dataset has none",
+                     "");
+
+  const SurroundView view(rig);
+  const GroundTruthSegmenter truth(view);
+  SegmentationNoiseParams noise;
+  noise.seed = a.seed;
+  const NoisySegmenter noisy(truth, noise);
+  const FreeSpaceSegmenter& segmenter =
+      a.segmenter == "noisy" ? static_cast<const FreeSpaceSegmenter&>(noisy) : truth;
+
+  SegmentationInput in;
+  in.frame = a.frame;
+  in.surround_view = view.render(rgb);
+  in.labels = labels;
+  const cv::Mat mask = segmenter.segment(in);
+  const cv::Mat exact = dataset.freeSpace(a.frame);
+
+  const VirtualLidar lidar(view.grid());
+  const VirtualLidar::Result vl = lidar.process(mask, dataset.timestamp(a.frame));
+  LaserScan scan = vl.scan;
+  const GroundFeatures features = GroundFeatureExtractor(view.grid()).extract(in.surround_view, mask);
+
+  nlohmann::json report;
+  report["dataset"] = a.dataset;
+  report["frame"] = a.frame;
+  report["timestamp"] = dataset.timestamp(a.frame);
+  report["segmenter"] = segmenter.name();
+  report["scan_valid_rays"] = scan.validCount();
+  report["contour_points"] = vl.contour_px.size();
+  report["features"] = features.features.size();
+  LaserScan exact_scan;
+  if (!exact.empty()) {
+    exact_scan = lidar.scan(exact, scan.timestamp);
+    const ScanComparison c = compareScans(scan, exact_scan);
+    report["iou"] = freeSpaceIoU(mask, exact);
+    report["exact_scan_valid_rays"] = exact_scan.validCount();
+    report["range_error"] = {{"both_valid", c.both_valid},
+                             {"only_scan", c.only_scan},
+                             {"only_exact", c.only_reference},
+                             {"median_m", c.median_abs_error},
+                             {"mean_m", c.mean_abs_error},
+                             {"p90_m", c.p90_abs_error}};
+  }
+  const Trajectory& gt = dataset.groundTruth();
+  if (a.frame < gt.size()) {
+    const Eigen::Isometry3d& T = gt[a.frame].T_W_B;
+    scan.true_pose = Eigen::Vector3d(T.translation().x(), T.translation().y(), yawOf(T.linear()));
+  }
+
+  const fs::path out(a.output);
+  writePng((out / "surround_view.png").string(), in.surround_view);
+  writePng((out / "mask.png").string(), mask);
+  writePng((out / "mask_overlay.png").string(), drawMaskOverlay(in.surround_view, mask, exact));
+  writePng((out / "scan.png").string(),
+           drawScan(view.grid(), mask, scan, exact.empty() ? nullptr : &exact_scan));
+  writePng((out / "features.png").string(), drawFeatures(in.surround_view, features));
+  writeFileAtomic((out / "scan.json").string(), toCsmJson(scan) + "\n");
+  writeFileAtomic((out / "frontend.json").string(), report.dump(2) + "\n");
+
+  std::printf("%s frame %zu (%s segmenter): %zu scan rays, %zu features", a.dataset.c_str(),
+              a.frame, segmenter.name().c_str(), scan.validCount(), features.features.size());
+  if (!exact.empty())
+    std::printf(", IoU %.3f, range error median %.3f m (p90 %.3f m) vs the exact scan",
+                report["iou"].get<double>(), report["range_error"]["median_m"].get<double>(),
+                report["range_error"]["p90_m"].get<double>());
+  std::printf("\nwrote %s/{surround_view,mask,mask_overlay,scan,features}.png, scan.json, "
+              "frontend.json\n", a.output.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void addFrontendCommands(CLI::App& app, Action* action) {
+  auto a = std::make_shared<FrontendArgs>();
+  CLI::App* fe = app.add_subcommand(
+      "frontend", "The front end on one frame of a dataset: surround view, free-space mask, "
+                  "virtual LiDAR scan and ORB features as PNGs, the scan as CSM JSON");
+  fe->add_option("DATASET", a->dataset, "Dataset folder (docs/dataset-format.md)")->required();
+  fe->add_option("--frame", a->frame, "Frame index")->required();
+  fe->add_option("-o,--output", a->output, "Output folder")->required();
+  fe->add_option("--segmenter", a->segmenter, "ground-truth (default) or noisy")
+      ->check(CLI::IsMember({"ground-truth", "noisy"}));
+  fe->add_option("--seed", a->seed, "Seed of the noisy segmenter");
+  fe->add_option("--calibration", a->calibration,
+                 "A rig file or a ground-homography calibration (docs/frontend.md) instead of "
+                 "the dataset's calibration/rig.yaml");
+  fe->callback([=] { *action = [=] { return runFrontend(*a); }; });
+}
+
+}  // namespace vilivo::cli
