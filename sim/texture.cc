@@ -57,6 +57,13 @@ MipTexture::MipTexture(const TextureImage& image) {
 
 namespace {
 
+// floor() without a library call (x86-64 without SSE4.1 has no rounding instruction); exact for
+// |x| < 2^31.
+inline float fastFloor(float x) {
+  const float t = static_cast<float>(static_cast<int>(x));
+  return t > x ? t - 1.0f : t;
+}
+
 // The texel that index i stands for under the wrap mode, for any i.
 inline int wrapIndex(int i, int n, WrapMode mode) {
   if (static_cast<unsigned>(i) < static_cast<unsigned>(n)) return i;
@@ -86,7 +93,7 @@ inline float reduceCoordinate(float u, WrapMode mode) {
       return u - 2.0f * std::floor(0.5f * u);
     case WrapMode::kRepeat:
     default:
-      return u - std::floor(u);
+      return u - std::floor(u);  // any magnitude: once per sample
   }
 }
 
@@ -104,7 +111,7 @@ Eigen::Vector3f MipTexture::bilinearReduced(int level, float u, float v, WrapMod
   const Level& L = levels_[level];
   // Texel centres sit at half-integer coordinates.
   const float x = u * L.width - 0.5f, y = v * L.height - 0.5f;
-  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const float fx0 = fastFloor(x), fy0 = fastFloor(y);
   const float ax = x - fx0, ay = y - fy0;
   const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
   const int xa = wrapIndex(x0, L.width, wrap_s), xb = wrapIndex(x0 + 1, L.width, wrap_s);
