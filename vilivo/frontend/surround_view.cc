@@ -33,10 +33,11 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
       vehicle_(rig.vehicle) {
   for (const char* name : kSurroundCameras)
     VILIVO_CHECK_MSG(rig.find(name), "the surround view needs a camera named " << name);
-  VILIVO_CHECK(rig.cameras.size() < 255);
+  VILIVO_CHECK(rig.cameras.size() <= (1u << kCameraBits));
   for (const RigCamera& c : rig.cameras) {
     cameras_.push_back({c.name, c.model->width(), c.model->height()});
-    VILIVO_CHECK(static_cast<uint64_t>(c.model->width()) * c.model->height() * 3 < (1ULL << 32));
+    VILIVO_CHECK(static_cast<uint64_t>(c.model->width()) * c.model->height() * 3 <
+                 (1ULL << kOffsetBits));
   }
 
   const int N = grid_.size();
@@ -129,8 +130,8 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         wd.push_back(bw * fx * (1 - fy));
         wd.push_back(bw * (1 - fx) * fy);
         wd.push_back(bw * fx * fy);
-        pt[k].offset = static_cast<uint32_t>((static_cast<size_t>(y0) * cam.width + x0) * 3);
-        pt[k].camera = static_cast<uint8_t>(c.camera);
+        pt[k].code = static_cast<uint32_t>((static_cast<size_t>(y0) * cam.width + x0) * 3) |
+                     (static_cast<uint32_t>(c.camera) << kOffsetBits);
 
         LabelTap lt;
         const int xn = std::clamp(static_cast<int>(std::lround(c.px.x())), 0, cam.width - 1);
@@ -174,8 +175,8 @@ std::vector<SurroundView::Tap> SurroundView::taps(int u, int v) const {
 void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) const {
   VILIVO_CHECK(images.size() == cameras_.size());
   std::vector<cv::Mat> continuous;  // only for images that are not continuous
-  const uint8_t* base[256];
-  size_t stride[256];
+  const uint8_t* base[1 << kCameraBits];
+  size_t stride[1 << kCameraBits];
   for (size_t i = 0; i < images.size(); ++i) {
     const cv::Mat& im = images[i];
     VILIVO_CHECK_MSG(im.type() == CV_8UC3 && im.cols == cameras_[i].width &&
@@ -210,8 +211,9 @@ void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) cons
     }
     uint32_t a0 = kHalf, a1 = kHalf, a2 = kHalf;
     for (uint8_t k = 0; k < n; ++k, ++t) {
-      const uint8_t* s = base[t->camera] + t->offset;
-      const uint8_t* s2 = s + stride[t->camera];
+      const uint32_t cam = t->code >> kOffsetBits;
+      const uint8_t* s = base[cam] + (t->code & ((1u << kOffsetBits) - 1));
+      const uint8_t* s2 = s + stride[cam];
       const uint32_t w0 = t->w[0], w1 = t->w[1], w2 = t->w[2], w3 = t->w[3];
       a0 += s[0] * w0 + s[3] * w1 + s2[0] * w2 + s2[3] * w3;
       a1 += s[1] * w0 + s[4] * w1 + s2[1] * w2 + s2[4] * w3;

@@ -98,10 +98,13 @@ class SurroundView final {
   };
   // Fixed-point bilinear tap: the top-left source pixel and four weights (Q14, the blend folded
   // in; the four weights of all taps of a pixel sum to exactly 1 << 14).
+  // 12 bytes: the camera in the top kCameraBits bits of `code`, the byte offset of the top-left
+  // pixel in a continuous CV_8UC3 image in the others.
+  static constexpr int kCameraBits = 4;
+  static constexpr int kOffsetBits = 32 - kCameraBits;
   struct PackedTap {
-    uint32_t offset;    // byte offset of the top-left pixel in a continuous CV_8UC3 image
+    uint32_t code;
     uint16_t w[4];      // top-left, top-right, bottom-left, bottom-right
-    uint8_t camera;
   };
   struct LabelTap {
     uint32_t offset;    // pixel offset of the nearest fisheye pixel in a continuous CV_8UC1 image
