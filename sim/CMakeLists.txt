@@ -52,5 +52,14 @@ vilivo_add_test(vilivo_sim_render_test
   LIBS vilivo_sim TBB::tbb)
 
 vilivo_add_test(vilivo_sim_scenario_test
-  SOURCES ackermann_path_test.cc
+  SOURCES ackermann_path_test.cc can_model_test.cc scenario_test.cc
   LIBS vilivo_sim)
+vilivo_add_test(vilivo_sim_dataset_test
+  SOURCES dataset_writer_test.cc
+  LIBS vilivo_sim vilivo_dataset nlohmann_json::nlohmann_json opencv_imgcodecs)
+# Kills a real `vilivo sim` run and resumes it (the CLI target is defined in cli/).
+vilivo_add_test(vilivo_sim_resume_test SOURCES dataset_resume_test.cc LIBS vilivo_core)
+if(TARGET vilivo_sim_resume_test)
+  target_compile_definitions(vilivo_sim_resume_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
+  add_dependencies(vilivo_sim_resume_test vilivo_cli)
+endif()

@@ -3,11 +3,14 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -50,10 +53,44 @@ std::vector<std::string> frameFiles(const Rig& rig, const Scenario& s, size_t fr
   return out;
 }
 
+// A frame is complete when all of its files exist and none is empty (an empty file is what a
+// power cut can leave behind a rename whose data never reached the disk).
 bool frameComplete(const std::string& dir, const std::vector<std::string>& files) {
-  for (const auto& f : files)
-    if (!fs::exists(fs::path(dir) / f)) return false;
+  std::error_code ec;
+  for (const auto& f : files) {
+    const auto size = fs::file_size(fs::path(dir) / f, ec);
+    if (ec || size == 0) return false;
+  }
   return true;
+}
+
+// Atomic against a killed process: a temporary beside the target, renamed over it. Without the
+// fsync of writeFileAtomic (9 fsyncs a frame cost more than the encoding); the folder is synced
+// once before the manifest is written.
+void writeFrameFile(const std::string& path, const std::vector<uchar>& bytes) {
+  static std::atomic<unsigned> counter{0};
+  std::error_code ec;
+  fs::create_directories(fs::path(path).parent_path(), ec);
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw InputError(path, "", "a writable location", std::strerror(errno));
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw InputError(path, "", "a complete write", why);
+    }
+    done += static_cast<size_t>(w);
+  }
+  if (::close(fd) != 0 || ::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmp.c_str());
+    throw InputError(path, "", "a complete write", why);
+  }
 }
 
 std::string formatDuration(double s) {
@@ -219,8 +256,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
                   tbb::parallel_for(size_t(0), mats.size(), [&](size_t i) {
                     std::vector<uchar> buf;
                     cv::imencode(lossy[i] ? ".jpg" : ".png", *mats[i], buf, lossy[i] ? jpg : png);
-                    writeFileAtomic((fs::path(dir) / rels[i]).string(),
-                                    std::string(reinterpret_cast<const char*>(buf.data()), buf.size()));
+                    writeFrameFile((fs::path(dir) / rels[i]).string(), buf);
                   });
                   return item->frame;
                 }) &
@@ -237,6 +273,11 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
   bool all = true;
   for (size_t f = 0; f < n && all; ++f) all = frameComplete(dir, frameFiles(rig, scenario, f));
   if (all) {
+    const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (dfd >= 0) {
+      ::syncfs(dfd);
+      ::close(dfd);
+    }
     std::vector<std::string> rels;
     for (const auto& [rel, content] : fixed) rels.push_back(rel);
     for (size_t f = 0; f < n; ++f)

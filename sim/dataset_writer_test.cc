@@ -1,0 +1,126 @@
+// Tests of the dataset writer and DatasetReader on a tiny render (160 x 100, 10 Hz): the reader
+// gives back what was written, the manifest's checksums hold, split renders (--frames) give the
+// same bytes as one run, and a folder holding another dataset is refused.
+#include "sim/dataset_writer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/dataset/dataset_files.h"
+#include "vilivo/dataset/dataset_reader.h"
+
+namespace vilivo::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string tinyScenario(double length) {
+  const std::string root = fs::current_path().string();
+  return "scene: " + root + "/scenes/outdoor-lot.glb\nrig: " + root +
+         "/scenes/rigs/default-640x400.yaml\nseed: 5\nrates: {camera_hz: 10, can_hz: 30}\n"
+         "limits: {accel: 0.8, decel: 0.8, lateral_accel: 1}\nspeed: {max: 0.8}\n"
+         "start: {x: -20, y: 0, yaw_deg: 0}\npath:\n  - straight: " +
+         std::to_string(length) + "\n";
+}
+
+std::map<std::string, std::string> readTree(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = readFile(e.path().string());
+  return out;
+}
+
+class DatasetWriterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("dataset_writer_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(DatasetWriterTest, WritesWhatTheReaderReadsBack) {
+  const Scenario s = parseScenario(tinyScenario(2.0), "tiny.yaml", "");
+  WriterOptions o;
+  o.width = 160;
+  o.height = 100;
+  o.threads = 2;
+  const WriterResult r = writeDataset(s, (dir_ / "a").string(), o);
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(r.rendered, r.frames);
+  const DatasetReader d((dir_ / "a").string());
+  ASSERT_EQ(d.frameCount(), r.frames);
+  EXPECT_EQ(d.groundTruth().size(), d.frameCount());
+  EXPECT_NEAR(d.timestamp(1) - d.timestamp(0), 0.1, 1e-9);
+  EXPECT_NEAR(d.odometry()[1].timestamp - d.odometry()[0].timestamp, 1.0 / 30, 1e-9);
+  EXPECT_EQ(d.rig().cameras.size(), 4u);
+  const cv::Mat rgb = d.rgb("front", d.frameCount() / 2);
+  EXPECT_EQ(rgb.cols, 160);
+  EXPECT_EQ(rgb.rows, 100);
+  EXPECT_EQ(d.label("left", 0).type(), CV_8UC1);
+  EXPECT_EQ(d.freeSpace(0).cols, 384);
+  EXPECT_GT(cv::countNonZero(d.freeSpace(0) == 255), 1000);
+  // Ground truth ends 2 m ahead.
+  EXPECT_NEAR(d.groundTruth().back().T_W_B.translation().x(), -18.0, 0.01);
+  // The manifest's checksums hold for every file.
+  const auto m = nlohmann::json::parse(readFile((dir_ / "a" / "manifest.json").string()));
+  EXPECT_EQ(m["frames"].get<size_t>(), d.frameCount());
+  EXPECT_EQ(m["files"].size(), 5 + d.frameCount() * 9);
+  for (const auto& [rel, sum] : m["files"].items()) EXPECT_EQ(sha256File((dir_ / "a" / rel).string()), sum.get<std::string>()) << rel;
+  // A missing image is an error naming it.
+  fs::remove(dir_ / "a" / "cameras" / "rear" / "rgb" / "000001.png");
+  try {
+    d.rgb("rear", 1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(e.file().find("rear/rgb/000001.png"), std::string::npos);
+  }
+}
+
+TEST_F(DatasetWriterTest, SplitRendersAreByteIdenticalAndAnotherDatasetIsRefused) {
+  const Scenario s = parseScenario(tinyScenario(1.0), "tiny.yaml", "");
+  WriterOptions o;
+  o.width = 160;
+  o.height = 100;
+  writeDataset(s, (dir_ / "whole").string(), o);
+  o.end_frame = 7;
+  WriterResult r = writeDataset(s, (dir_ / "split").string(), o);
+  EXPECT_FALSE(r.complete);
+  EXPECT_THROW(DatasetReader((dir_ / "split").string()), InputError);
+  EXPECT_NO_THROW(DatasetReader((dir_ / "split").string(), true));
+  o.first_frame = 7;
+  o.end_frame = static_cast<size_t>(-1);
+  o.threads = 1;
+  r = writeDataset(s, (dir_ / "split").string(), o);
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.skipped, 0u);
+  EXPECT_TRUE(readTree(dir_ / "whole") == readTree(dir_ / "split"));
+  // Another scenario into the same folder: refused, naming the differing file.
+  const Scenario other = parseScenario(tinyScenario(1.5), "tiny.yaml", "");
+  try {
+    writeDataset(other, (dir_ / "split").string(), o);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(e.file().find("scenario.yaml"), std::string::npos) << e.what();
+  }
+}
+
+TEST(DatasetFiles, CsvRoundTripsAndSha256) {
+  const std::vector<CanSample> can = {{0.0, 0.5, 0.01, -0.002}, {1.0 / 30, 0.51, 0.011, -0.001}};
+  const auto back = parseOdometryCsv(formatOdometryCsv(can), "o.csv");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_NEAR(back[1].wheel_speed, 0.51, 1e-9);
+  EXPECT_THROW(parseOdometryCsv("timestamp,wheel_speed,steering_angle,yaw_rate\n0,1,2\n", "o.csv"), InputError);
+  EXPECT_THROW(parseFramesCsv("frame,timestamp\n0,0.0\n2,0.1\n", "f.csv"), InputError);
+  EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+}  // namespace
+}  // namespace vilivo::sim
