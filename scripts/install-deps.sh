@@ -16,6 +16,7 @@ PACKAGES=(
   libyaml-cpp-dev          # rig and scenario files
   libcli11-dev             # the vilivo command line
   libtbb-dev               # parallel loops in the renderer
+  libssl-dev               # SHA-256 of dataset files (OpenSSL EVP)
   clang-14 libclang-rt-14-dev   # libFuzzer for the scene loader fuzz target
   python3 python3-matplotlib python3-numpy   # eval plots
   # --- added for issue 7 (eval dashboard) ---

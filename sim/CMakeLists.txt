@@ -33,6 +33,8 @@ target_link_libraries(render_preview PRIVATE vilivo_sim opencv_imgcodecs)
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_sim_bench renderer_bench.cc)
   target_link_libraries(vilivo_sim_bench PRIVATE vilivo_sim embree benchmark::benchmark)
+  add_executable(vilivo_writer_bench dataset_writer_bench.cc)
+  target_link_libraries(vilivo_writer_bench PRIVATE vilivo_sim TBB::tbb opencv_imgcodecs benchmark::benchmark)
 endif()
 
 # glTF scenes: the loader decodes textures with stb_image (libstb, which tinygltf uses too).

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -46,7 +47,7 @@ bool has(const std::string& s, const std::string& part) { return s.find(part) !=
 class FrontendCliTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / "vilivo_frontend_cli_test");
+    dir_ = new fs::path(fs::temp_directory_path() / ("vilivo_frontend_cli_test_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     const Rig rig = loadRig("scenes/rigs/default-640x400.yaml");
     fs::create_directories(*dir_ / "calibration");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -61,7 +62,8 @@ TEST(LaserScanTest, CsmJsonRoundTrip) {
 
 TEST(LaserScanTest, CsmLogRoundTrip) {
   const std::string path =
-      (std::filesystem::temp_directory_path() / "vilivo_laser_scan_test.log").string();
+      (std::filesystem::temp_directory_path() /
+       ("vilivo_laser_scan_test_" + std::to_string(::getpid()) + ".log")).string();
   std::vector<LaserScan> scans{sampleScan(), sampleScan()};
   scans[1].timestamp = 13.0;
   writeCsmLog(path, scans);
