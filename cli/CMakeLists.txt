@@ -1,7 +1,9 @@
 add_executable(vilivo_cli
   main.cc
+  arguments.cc
   calib_command.cc
   eval_command.cc
+  experiment_command.cc
   frontend_command.cc
   run_command.cc
   sim_command.cc
@@ -12,3 +14,6 @@ target_link_libraries(vilivo_cli PRIVATE vilivo_core vilivo_eval vilivo CLI11::C
 target_link_libraries(vilivo_cli PRIVATE vilivo_sim vilivo_dataset)
 # vilivo frontend: writes PNGs and JSON.
 target_link_libraries(vilivo_cli PRIVATE vilivo_frontend vilivo_dataset opencv_imgcodecs nlohmann_json::nlohmann_json)
+# vilivo experiment: odometry modes over a rendered scenario or a dataset, evaluated.
+find_package(TBB REQUIRED)
+target_link_libraries(vilivo_cli PRIVATE vilivo_experiment TBB::tbb)

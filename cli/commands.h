@@ -15,5 +15,6 @@ void addRunCommands(CLI::App& app, Action* action);
 void addEvalCommands(CLI::App& app, Action* action);
 void addFrontendCommands(CLI::App& app, Action* action);
 void addSimCommands(CLI::App& app, Action* action);
+void addExperimentCommands(CLI::App& app, Action* action);
 
 }  // namespace vilivo::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   vilivo::cli::addEvalCommands(app, &action);
   vilivo::cli::addFrontendCommands(app, &action);
   vilivo::cli::addSimCommands(app, &action);
+  vilivo::cli::addExperimentCommands(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,34 +2,18 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli/arguments.h"
 #include "cli/commands.h"
 #include "vilivo/backend/scan_matcher.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/core/progress.h"
+#include "vilivo/dataset/dataset_reader.h"
 #include "vilivo/frontend/laser_scan.h"
 #include "vilivo/pipeline/odometry_pipeline.h"
 
 namespace vilivo::cli {
 
-namespace {
-
-// "A:B" (either side may be empty) into [first, end).
-void parseFrames(const std::string& s, size_t* first, size_t* end) {
-  const auto colon = s.find(':');
-  if (colon == std::string::npos)
-    throw InputError("", "--frames", "A:B (first frame, end frame exclusive; either may be empty)", s);
-  try {
-    const std::string a = s.substr(0, colon), b = s.substr(colon + 1);
-    if (!a.empty()) *first = std::stoul(a);
-    if (!b.empty()) *end = std::stoul(b);
-  } catch (const std::exception&) {
-    throw InputError("", "--frames", "A:B with non-negative integers", s);
-  }
-  if (*end <= *first) throw InputError("", "--frames", "A < B", s);
-}
-
-}  // namespace
 
 void addRunCommands(CLI::App& app, Action* action) {
   struct RunArgs {
@@ -41,7 +25,8 @@ void addRunCommands(CLI::App& app, Action* action) {
   CLI::App* run = app.add_subcommand(
       "run", "Run ViLiVO on a dataset: trajectory.tum, keyframes.tum, diagnostics.csv");
   run->add_option("DATASET", a->dataset, "Dataset folder (docs/dataset-format.md)")->required();
-  run->add_option("--mode", a->mode, "scan, feature or fused")->check(CLI::IsMember({"scan", "feature", "fused"}));
+  run->add_option("--mode", a->mode, "scan, feature, fused, or odometry (CAN dead reckoning alone)")
+      ->check(CLI::IsMember(odometryModeNames()));
   run->add_option("--segmenter", a->segmenter, "ground-truth or noisy")
       ->check(CLI::IsMember({"ground-truth", "noisy"}));
   run->add_option("--seed", a->seed, "Seed of the noisy segmenter");
@@ -53,7 +38,6 @@ void addRunCommands(CLI::App& app, Action* action) {
   run->callback([=] {
     *action = [=] {
       OdometryOptions o;
-      o.tracker.mode = trackerModeFromName(a->mode);
       o.tracker.use_ransac = !a->no_ransac;
       o.tracker.use_local_ba = !a->no_ba;
       o.tracker.use_odometry_check = !a->no_odometry_check;
@@ -63,13 +47,14 @@ void addRunCommands(CLI::App& app, Action* action) {
       const DatasetReader dataset(a->dataset);
       const size_t total = std::min(o.end_frame, dataset.frameCount()) - std::min(o.first_frame, dataset.frameCount());
       ProgressBar bar("frames", total);
-      const OdometryRun r = runOdometry(dataset, o, [&](size_t done, size_t) { bar.update(done); });
+      const OdometryRun r =
+          std::move(runOdometryModes(dataset, o, {a->mode}, [&](size_t done, size_t) { bar.update(done); }).front());
       bar.finish();
       writeOdometryRun(a->output, r);
       size_t fallbacks = 0;
       for (const auto& f : r.frames) fallbacks += f.tracker.fallback != Fallback::kNone;
-      std::printf("%s: %zu frames, %zu keyframes, %zu odometry fallbacks (mode %s, segmenter %s)\n",
-                  a->output.c_str(), r.frames.size(), r.keyframes.size(), fallbacks,
+      std::printf("%s: %zu poses, %zu keyframes, %zu odometry fallbacks (mode %s, segmenter %s)\n",
+                  a->output.c_str(), r.trajectory.size(), r.keyframes.size(), fallbacks,
                   a->mode.c_str(), a->segmenter.c_str());
       return 0;
     };

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "cli/arguments.h"
 #include "cli/commands.h"
 #include "sim/collision.h"
 #include "sim/dataset_writer.h"
@@ -16,31 +17,6 @@
 
 namespace vilivo::cli {
 
-namespace {
-
-// "A:B" (B exclusive; either may be empty) into [first, end).
-void parseFrames(const std::string& s, size_t* first, size_t* end) {
-  const auto colon = s.find(':');
-  auto num = [&](const std::string& t, size_t dflt) -> size_t {
-    if (t.empty()) return dflt;
-    char* e = nullptr;
-    const long long v = std::strtoll(t.c_str(), &e, 10);
-    if (*e != '\0' || v < 0) throw InputError("", "--frames", "A:B with frame numbers >= 0 (B exclusive)", "'" + s + "'");
-    return static_cast<size_t>(v);
-  };
-  if (colon == std::string::npos) throw InputError("", "--frames", "A:B (B exclusive)", "'" + s + "'");
-  *first = num(s.substr(0, colon), 0);
-  *end = num(s.substr(colon + 1), static_cast<size_t>(-1));
-  if (*end <= *first) throw InputError("", "--frames", "A < B", "'" + s + "'");
-}
-
-void parseResolution(const std::string& s, int* w, int* h) {
-  if (s.empty()) return;
-  if (std::sscanf(s.c_str(), "%dx%d", w, h) != 2 || *w <= 0 || *h <= 0)
-    throw InputError("", "--resolution", "WxH, e.g. 640x400", "'" + s + "'");
-}
-
-}  // namespace
 
 void addSimCommands(CLI::App& app, Action* action) {
   // vilivo scene generate

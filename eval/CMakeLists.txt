@@ -39,3 +39,9 @@ if(TARGET vilivo_eval_cli_test)
     VILIVO_EVAL_TEST_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(vilivo_eval_cli_test vilivo_cli)
 endif()
+
+# Experiments: the odometry in several modes over one sequence, evaluated into a results tree.
+# A target of its own so that vilivo_eval stays free of the odometry.
+add_library(vilivo_experiment experiment.cc)
+target_include_directories(vilivo_experiment PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vilivo_experiment PUBLIC vilivo_eval vilivo PRIVATE nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@ add_library(vilivo_sim
   embree_scene.cc
   fisheye_rays.cc
   gltf_loader.cc
+  rendered_sequence.cc
   renderer.cc
   scenario.cc
   scene.cc

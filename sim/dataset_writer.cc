@@ -1,4 +1,5 @@
 #include "sim/dataset_writer.h"
+#include "sim/rendered_sequence.h"
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -24,6 +25,7 @@
 #include "sim/renderer.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/progress.h"
 #include "vilivo/core/tum.h"
 #include "vilivo/dataset/dataset_files.h"
 
@@ -93,30 +95,6 @@ void writeFrameFile(const std::string& path, const std::vector<uchar>& bytes) {
   }
 }
 
-std::string formatDuration(double s) {
-  if (!std::isfinite(s) || s < 0) return "--:--";
-  const long t = std::lround(s);
-  char buf[32];
-  if (t >= 3600)
-    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
-  return buf;
-}
-
-void printProgress(size_t done, size_t total, double elapsed, bool final) {
-  const int width = 30;
-  const double f = total ? static_cast<double>(done) / total : 1.0;
-  const int filled = static_cast<int>(f * width);
-  const double rate = elapsed > 0 ? done / elapsed : 0.0;
-  const double eta = rate > 0 ? (total - done) / rate : NAN;
-  std::string bar(filled, '#');
-  bar += std::string(width - filled, '.');
-  std::fprintf(stderr, "\r[%s] %zu/%zu frames  %.1f frames/s  ETA %s%s", bar.c_str(), done, total, rate,
-               formatDuration(eta).c_str(), final ? "\n" : "");
-  std::fflush(stderr);
-}
-
 // Leftovers of a killed run: temporaries of writeFileAtomic.
 void removeTemporaries(const std::string& dir) {
   std::error_code ec;
@@ -149,18 +127,15 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
   if (options.threads > 0)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
 
-  const AckermannTrajectory trajectory = buildTrajectory(scenario);
   const Scene scene = loadGltfScene(scenario.scene_path);
-  if (scenario.check_collisions)
-    checkTrajectoryCollisions(trajectory, ObstacleMap(scene), scenario.rig.vehicle, scenario.file);
-  const Rig rig = rigAtResolution(scenario.rig, options.width, options.height, scenario.file);
-  const std::vector<double> times = cameraTimes(scenario, trajectory);
+  const ScenarioSequence sequence = buildSequence(scenario, scene, options.width, options.height);
+  const Rig& rig = sequence.rig;
+  const std::vector<double>& times = sequence.times;
   const size_t n = times.size();
+  const Trajectory& gt = sequence.ground_truth;
+  const std::vector<CanSample>& can = sequence.can;
 
   // The fixed files.
-  Trajectory gt;
-  for (double t : times) gt.push_back({t, trajectory.state(t).pose.toIsometry()});
-  const std::vector<CanSample> can = simulateCan(trajectory, scenario.noise, scenario.can_hz, scenario.seed);
   const std::vector<std::pair<std::string, std::string>> fixed = {
       {"scenario.yaml", scenario.text},
       {"calibration/rig.yaml", formatRig(rig)},
@@ -200,19 +175,12 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
   result.skipped = (b - a) - todo.size();
 
   if (!todo.empty()) {
-    RenderOptions ro;
-    ro.sensor = scenario.camera;
-    ro.seed = scenario.seed;
-    ro.depth = scenario.output.depth;
-    ro.free_space = true;
-    const Renderer renderer(scene, rig, ro);
+    const Renderer renderer(scene, rig, renderOptions(scenario));
     const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, scenario.output.png_compression};
     const std::vector<int> jpg = {cv::IMWRITE_JPEG_QUALITY, scenario.output.jpeg_quality};
     size_t next = 0, done = 0;
     double render_seconds = 0.0;
-    const auto t0 = Clock::now();
-    const bool progress = options.progress;
-    if (progress) printProgress(0, todo.size(), 0.0, false);
+    ProgressBar bar("frames", todo.size(), options.progress);
     struct Item {
       size_t frame;
       RenderedFrame images;
@@ -261,10 +229,9 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
                   return item->frame;
                 }) &
             tbb::make_filter<size_t, void>(tbb::filter_mode::serial_in_order, [&](size_t) {
-              ++done;
-              if (progress) printProgress(done, todo.size(), std::chrono::duration<double>(Clock::now() - t0).count(), false);
+              bar.update(++done);
             }));
-    if (progress) printProgress(done, todo.size(), std::chrono::duration<double>(Clock::now() - t0).count(), true);
+    bar.finish();
     result.rendered = done;
     result.render_seconds = render_seconds;
   }

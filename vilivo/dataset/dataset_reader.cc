@@ -97,6 +97,21 @@ cv::Mat DatasetReader::label(const std::string& camera, size_t frame) const {
                    c->model->width(), c->model->height());
 }
 
+SequenceFrame DatasetReader::frame(size_t frame) const {
+  if (frame >= frameCount()) throw InputError(dir_, "frame", "a frame below " + std::to_string(frameCount()), std::to_string(frame));
+  SequenceFrame f;
+  for (const RigCamera& c : rig_.cameras) {
+    try {
+      f.rgb.push_back(rgb(c.name, frame));
+    } catch (const InputError&) {
+      f.rgb.emplace_back();
+    }
+    f.label.push_back(label(c.name, frame));
+  }
+  f.free_space = freeSpace(frame);
+  return f;
+}
+
 cv::Mat DatasetReader::freeSpace(size_t frame) const {
   const fs::path d = fs::path(dir_) / "free_space";
   if (!fs::is_directory(d)) return {};

@@ -1,9 +1,6 @@
 // Reads a dataset in the layout of docs/dataset-format.md: what the odometry needs (images,
 // calibration, CAN odometry) and, where present, the simulator's ground truth. It knows nothing
 // of sim/, so real recordings in the same layout read the same way.
-//
-// (Interface fixed here so that the front end, the back end and the dataset writer agree;
-// implemented with the dataset writer, issue 4.)
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -15,22 +12,27 @@
 #include "vilivo/core/can_sample.h"
 #include "vilivo/core/rig.h"
 #include "vilivo/core/tum.h"
+#include "vilivo/dataset/frame_source.h"
 
 namespace vilivo {
 
-class DatasetReader final {
+class DatasetReader final : public FrameSource {
  public:
   // Throws InputError naming the file and field for a missing or malformed part. An incomplete
   // dataset (no manifest.json) is an error unless allow_incomplete.
   explicit DatasetReader(const std::string& dir, bool allow_incomplete = false);
 
   const std::string& dir() const { return dir_; }
-  const Rig& rig() const { return rig_; }
-  size_t frameCount() const { return timestamps_.size(); }
-  double timestamp(size_t frame) const { return timestamps_.at(frame); }
-  const std::vector<CanSample>& odometry() const { return odometry_; }
+  const std::string& where() const override { return dir_; }
+  const Rig& rig() const override { return rig_; }
+  size_t frameCount() const override { return timestamps_.size(); }
+  double timestamp(size_t frame) const override { return timestamps_.at(frame); }
+  const std::vector<CanSample>& odometry() const override { return odometry_; }
   // Empty for a recording without ground truth.
-  const Trajectory& groundTruth() const { return ground_truth_; }
+  const Trajectory& groundTruth() const override { return ground_truth_; }
+  // All images of a frame; an RGB image that is missing or unreadable is left empty (the
+  // odometry goes on with the other cameras), a corrupt label or free-space image throws.
+  SequenceFrame frame(size_t frame) const override;
 
   // The images of a frame. Throw InputError naming the file for a missing or corrupt image or
   // one of the wrong size; label/freeSpace return an empty Mat when the dataset has none.

@@ -1,5 +1,6 @@
 #include "vilivo/pipeline/odometry_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -23,12 +24,52 @@ Eigen::Isometry3d toIsometry(const SE2& T) { return T.toIsometry(); }
 
 }  // namespace
 
-OdometryRun runOdometry(const DatasetReader& dataset, const OdometryOptions& options,
-                        const std::function<void(size_t, size_t)>& progress) {
-  const Rig& rig = dataset.rig();
-  requireSurroundCameras(rig, dataset.dir() + "/calibration/rig.yaml");
+const std::vector<std::string>& odometryModeNames() {
+  static const std::vector<std::string> names = {"scan", "feature", "fused", "odometry"};
+  return names;
+}
+
+std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const OdometryOptions& options,
+                                          const std::vector<std::string>& modes,
+                                          const std::function<void(size_t, size_t)>& progress) {
+  const Rig& rig = source.rig();
+  requireSurroundCameras(rig, source.where() + "/calibration/rig.yaml");
   if (options.segmenter != "ground-truth" && options.segmenter != "noisy")
     throw InputError("", "--segmenter", "ground-truth or noisy", "'" + options.segmenter + "'");
+  if (modes.empty()) throw InputError("", "--modes", "at least one mode");
+  for (const std::string& m : modes)
+    if (std::find(odometryModeNames().begin(), odometryModeNames().end(), m) == odometryModeNames().end())
+      throw InputError("", "--mode", "scan, feature, fused or odometry", "'" + m + "'");
+  if (source.odometry().empty())
+    throw InputError(source.where() + "/odometry.csv", "", "CAN samples", "none");
+  const MotionPrediction odometry(source.odometry(), rig.vehicle.wheelbase);
+
+  const size_t first = std::min(options.first_frame, source.frameCount());
+  const size_t end = std::min(options.end_frame, source.frameCount());
+  if (first >= end) throw InputError(source.where(), "frames", "at least one frame in the range");
+  SE2 T_W_B0;
+  const Trajectory& gt = source.groundTruth();
+  const double t_first = source.timestamp(first);
+  if (!gt.empty()) {
+    // The ground-truth pose closest in time to the first frame.
+    const StampedPose* best = &gt.front();
+    for (const StampedPose& p : gt)
+      if (std::abs(p.timestamp - t_first) < std::abs(best->timestamp - t_first)) best = &p;
+    T_W_B0 = SE2::fromIsometry(best->T_W_B);
+  }
+
+  // One tracker per VO mode; the odometry mode needs no front end.
+  std::vector<OdometryRun> runs(modes.size());
+  std::vector<std::unique_ptr<PoseTracker>> trackers(modes.size());
+  bool any_tracker = false;
+  for (size_t i = 0; i < modes.size(); ++i) {
+    if (modes[i] == "odometry") continue;
+    TrackerParams p = options.tracker;
+    p.mode = trackerModeFromName(modes[i]);
+    trackers[i] = std::make_unique<PoseTracker>(odometry, p, T_W_B0);
+    any_tracker = true;
+  }
+
   const SurroundView view(rig);
   const GroundTruthSegmenter truth(view);
   const NoisySegmenter noisy(truth, options.noise);
@@ -36,60 +77,48 @@ OdometryRun runOdometry(const DatasetReader& dataset, const OdometryOptions& opt
       options.segmenter == "noisy" ? static_cast<const FreeSpaceSegmenter&>(noisy) : truth;
   const VirtualLidar lidar(view.grid(), options.lidar);
   const GroundFeatureExtractor extractor(view.grid(), options.features);
-  if (dataset.odometry().empty())
-    throw InputError(dataset.dir() + "/odometry.csv", "", "CAN samples", "none");
-  const MotionPrediction odometry(dataset.odometry(), rig.vehicle.wheelbase);
 
-  const size_t first = std::min(options.first_frame, dataset.frameCount());
-  const size_t end = std::min(options.end_frame, dataset.frameCount());
-  if (first >= end) throw InputError(dataset.dir(), "frames", "at least one frame in the range");
-  SE2 T_W_B0;
-  const Trajectory& gt = dataset.groundTruth();
-  if (!gt.empty()) {
-    // The ground-truth pose closest in time to the first frame.
-    const double t0 = dataset.timestamp(first);
-    const StampedPose* best = &gt.front();
-    for (const StampedPose& p : gt)
-      if (std::abs(p.timestamp - t0) < std::abs(best->timestamp - t0)) best = &p;
-    T_W_B0 = SE2::fromIsometry(best->T_W_B);
-  }
-  PoseTracker tracker(odometry, options.tracker, T_W_B0);
-
-  OdometryRun run;
-  std::vector<cv::Mat> images(rig.cameras.size()), labels(rig.cameras.size());
+  std::vector<cv::Mat> images(rig.cameras.size());
   cv::Mat bev;
   for (size_t f = first; f < end; ++f) {
+    const double t = source.timestamp(f);
+    for (size_t i = 0; i < modes.size(); ++i)
+      if (!trackers[i]) runs[i].trajectory.push_back({t, toIsometry(T_W_B0 * odometry.relative(t_first, t))});
+    if (!any_tracker) {
+      if (progress) progress(f - first + 1, end - first);
+      continue;
+    }
     const auto t_frame = std::chrono::steady_clock::now();
     PipelineFrame pf;
     auto t0 = std::chrono::steady_clock::now();
+    const SequenceFrame frame = source.frame(f);
+    VILIVO_CHECK(frame.rgb.size() == rig.cameras.size() && frame.label.size() == rig.cameras.size());
     bool labels_ok = true;
     for (size_t c = 0; c < rig.cameras.size(); ++c) {
       const RigCamera& cam = rig.cameras[c];
-      try {
-        images[c] = dataset.rgb(cam.name, f);
-      } catch (const InputError&) {
+      if (frame.rgb[c].empty()) {
         // A camera that fails is black for this frame; the tracker goes on with the others.
         images[c] = cv::Mat(cam.model->height(), cam.model->width(), CV_8UC3, cv::Scalar(0, 0, 0));
         ++pf.missing_images;
+      } else {
+        images[c] = frame.rgb[c];
       }
-      labels[c] = dataset.label(cam.name, f);
-      labels_ok = labels_ok && !labels[c].empty();
+      labels_ok = labels_ok && !frame.label[c].empty();
     }
     view.render(images, &bev);
     pf.t_surround_ms = msSince(t0);
 
     FrameMeasurement m;
-    m.timestamp = dataset.timestamp(f);
+    m.timestamp = t;
     if (labels_ok) {
       t0 = std::chrono::steady_clock::now();
       SegmentationInput in;
       in.frame = f;
       in.surround_view = bev;
-      in.labels = labels;
+      in.labels = frame.label;
       const cv::Mat mask = segmenter.segment(in);
       pf.t_segment_ms = msSince(t0);
-      const cv::Mat exact = dataset.freeSpace(f);
-      if (!exact.empty()) pf.segmentation_iou = freeSpaceIoU(mask, exact);
+      if (!frame.free_space.empty()) pf.segmentation_iou = freeSpaceIoU(mask, frame.free_space);
       t0 = std::chrono::steady_clock::now();
       m.scan = lidar.scan(mask, m.timestamp);
       m.has_scan = m.scan.validCount() > 0;
@@ -99,15 +128,28 @@ OdometryRun runOdometry(const DatasetReader& dataset, const OdometryOptions& opt
       m.has_features = !m.features.features.empty();
       pf.t_features_ms = msSince(t0);
     }
-    const SE2 T = tracker.process(m, &pf.tracker);
-    (void)T;
-    pf.t_total_ms = msSince(t_frame);
-    run.frames.push_back(pf);
+    const double t_front_ms = msSince(t_frame);
+    for (size_t i = 0; i < modes.size(); ++i) {
+      if (!trackers[i]) continue;
+      const auto t_track = std::chrono::steady_clock::now();
+      PipelineFrame p = pf;
+      trackers[i]->process(m, &p.tracker);
+      p.t_total_ms = t_front_ms + msSince(t_track);
+      runs[i].frames.push_back(p);
+    }
     if (progress) progress(f - first + 1, end - first);
   }
-  for (const auto& [t, T] : tracker.trajectory()) run.trajectory.push_back({t, toIsometry(T)});
-  for (const auto& [t, T] : tracker.keyframes()) run.keyframes.push_back({t, toIsometry(T)});
-  return run;
+  for (size_t i = 0; i < modes.size(); ++i) {
+    if (!trackers[i]) continue;
+    for (const auto& [t, T] : trackers[i]->trajectory()) runs[i].trajectory.push_back({t, toIsometry(T)});
+    for (const auto& [t, T] : trackers[i]->keyframes()) runs[i].keyframes.push_back({t, toIsometry(T)});
+  }
+  return runs;
+}
+
+OdometryRun runOdometry(const FrameSource& source, const OdometryOptions& options,
+                        const std::function<void(size_t, size_t)>& progress) {
+  return std::move(runOdometryModes(source, options, {trackerModeName(options.tracker.mode)}, progress).front());
 }
 
 void writeOdometryRun(const std::string& dir, const OdometryRun& run) {

@@ -1,7 +1,7 @@
 // ViLiVO end to end on a dataset: per frame the surround view of the four cameras, the free-space
 // segmentation, the virtual LiDAR scan and the ground features (the front end), then the pose
-// tracker (the back end). This is what `vilivo run` does; it reads datasets through
-// DatasetReader and knows nothing of the simulator.
+// tracker (the back end). This is what `vilivo run` does; it reads sequences through FrameSource
+// (a dataset folder, or frames rendered in the same process) and knows nothing of the simulator.
 #pragma once
 
 #include <functional>
@@ -10,7 +10,7 @@
 
 #include "vilivo/backend/pose_tracker.h"
 #include "vilivo/core/tum.h"
-#include "vilivo/dataset/dataset_reader.h"
+#include "vilivo/dataset/frame_source.h"
 #include "vilivo/frontend/ground_features.h"
 #include "vilivo/frontend/noisy_segmenter.h"
 #include "vilivo/frontend/virtual_lidar.h"
@@ -44,10 +44,24 @@ struct OdometryRun {
   std::vector<PipelineFrame> frames;
 };
 
-// Runs the odometry. The first pose is the dataset's ground truth at the first frame where it has
-// one, the identity otherwise. progress(frames_done, frames_total) is called after each frame.
-OdometryRun runOdometry(const DatasetReader& dataset, const OdometryOptions& options,
+// Runs the odometry in options.tracker.mode. The first pose is the sequence's ground truth at the
+// first frame where it has one, the identity otherwise. progress(frames_done, frames_total) is
+// called after each frame.
+OdometryRun runOdometry(const FrameSource& source, const OdometryOptions& options,
                         const std::function<void(size_t, size_t)>& progress = {});
+
+// The mode names: the tracker's "scan", "feature" and "fused", and "odometry", the vehicle's CAN
+// dead reckoning alone (the motion prediction integrated from the first pose), the baseline that
+// every mode must beat.
+const std::vector<std::string>& odometryModeNames();
+
+// Several modes over one pass of the sequence: each frame is read (or rendered) once and its front
+// end computed once, then handed to one tracker per mode, so the modes see identical
+// measurements. The result is in the order of `modes`; options.tracker.mode is ignored. Throws
+// InputError for an unknown mode name.
+std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const OdometryOptions& options,
+                                          const std::vector<std::string>& modes,
+                                          const std::function<void(size_t, size_t)>& progress = {});
 
 // trajectory.tum, keyframes.tum and diagnostics.csv (one line per frame, a header naming the
 // columns) in `dir`, atomically.

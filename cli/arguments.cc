@@ -1,0 +1,32 @@
+#include "cli/arguments.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "vilivo/core/error.h"
+
+namespace vilivo::cli {
+
+void parseFrames(const std::string& s, size_t* first, size_t* end) {
+  const auto colon = s.find(':');
+  auto num = [&](const std::string& t, size_t dflt) -> size_t {
+    if (t.empty()) return dflt;
+    char* e = nullptr;
+    const long long v = std::strtoll(t.c_str(), &e, 10);
+    if (*e != '\0' || v < 0) throw InputError("", "--frames", "A:B with frame numbers >= 0 (B exclusive)", "'" + s + "'");
+    return static_cast<size_t>(v);
+  };
+  if (colon == std::string::npos) throw InputError("", "--frames", "A:B (B exclusive)", "'" + s + "'");
+  *first = num(s.substr(0, colon), 0);
+  *end = num(s.substr(colon + 1), *end);
+  if (*end <= *first) throw InputError("", "--frames", "A < B", "'" + s + "'");
+}
+
+void parseResolution(const std::string& s, int* width, int* height) {
+  if (s.empty()) return;
+  char tail = 0;
+  if (std::sscanf(s.c_str(), "%dx%d%c", width, height, &tail) != 2 || *width <= 0 || *height <= 0)
+    throw InputError("", "--resolution", "WxH, e.g. 640x400", "'" + s + "'");
+}
+
+}  // namespace vilivo::cli

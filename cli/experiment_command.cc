@@ -1,0 +1,109 @@
+// vilivo experiment: the odometry in several modes over a scenario (rendered on the fly, nothing
+// stored but the results) or a dataset folder, evaluated into a results tree for the dashboard.
+#include <tbb/global_control.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include "cli/arguments.h"
+#include "cli/commands.h"
+#include "eval/experiment.h"
+#include "sim/rendered_sequence.h"
+#include "sim/scenario.h"
+#include "vilivo/core/error.h"
+#include "vilivo/core/progress.h"
+#include "vilivo/dataset/dataset_reader.h"
+
+namespace vilivo::cli {
+
+void addExperimentCommands(CLI::App& app, Action* action) {
+  struct Args {
+    std::string input, output, name, run, commit, segmenter = "noisy", frames, resolution;
+    std::vector<std::string> modes = {"scan", "feature", "fused", "odometry"};
+    uint64_t seed = 0;
+    int threads = 0;
+    bool no_ransac = false, no_ba = false, no_odometry_check = false;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* c = app.add_subcommand(
+      "experiment",
+      "Run the odometry modes over a scenario (rendered on the fly) or a dataset, evaluate each against the ground "
+      "truth and write a results tree for `vilivo dashboard`");
+  c->add_option("INPUT", a->input, "Scenario YAML (rendered frame by frame, no images stored) or dataset folder")
+      ->required();
+  c->add_option("-o,--output", a->output, "Results tree (RESULTS/<scenario>/<mode>/<run>/)")->required();
+  c->add_option("--modes", a->modes, "Modes to run: scan, feature, fused, odometry (default all four)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(odometryModeNames()));
+  c->add_option("--name", a->name, "Scenario folder name (default: the scenario's name)");
+  c->add_option("--run", a->run, "Run folder name (default: <UTC time>-<commit>)");
+  c->add_option("--commit", a->commit, "Commit recorded in run.json (default: $VILIVO_COMMIT, else 'unknown')");
+  c->add_option("--segmenter", a->segmenter, "ground-truth or noisy")->check(CLI::IsMember({"ground-truth", "noisy"}));
+  c->add_option("--seed", a->seed, "Seed of the noisy segmenter");
+  c->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
+  c->add_option("--resolution", a->resolution, "Image size WxH for a scenario (the rig scaled, same aspect)");
+  c->add_option("--threads", a->threads, "Worker threads of the renderer (default: all cores)")->check(CLI::Range(1, 1024));
+  c->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
+  c->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
+  c->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
+  c->callback([=] {
+    *action = [=] {
+      std::unique_ptr<tbb::global_control> threads;
+      if (a->threads > 0)
+        threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, a->threads);
+      eval::ExperimentOptions o;
+      o.results_dir = a->output;
+      o.modes = a->modes;
+      o.source = a->input;
+      o.odometry.segmenter = a->segmenter;
+      o.odometry.noise.seed = a->seed;
+      o.odometry.tracker.use_ransac = !a->no_ransac;
+      o.odometry.tracker.use_local_ba = !a->no_ba;
+      o.odometry.tracker.use_odometry_check = !a->no_odometry_check;
+      if (!a->frames.empty()) parseFrames(a->frames, &o.odometry.first_frame, &o.odometry.end_frame);
+      o.commit = a->commit;
+      if (o.commit.empty()) {
+        const char* env = std::getenv("VILIVO_COMMIT");
+        o.commit = env && *env ? env : "unknown";
+      }
+
+      std::unique_ptr<FrameSource> source;
+      std::string name;
+      if (std::filesystem::is_directory(a->input)) {
+        if (!a->resolution.empty())
+          throw InputError(a->input, "--resolution", "a scenario file (a dataset's images have their size)");
+        source = std::make_unique<DatasetReader>(a->input);
+        name = std::filesystem::path(a->input).lexically_normal().filename().string();
+        if (name.empty()) name = std::filesystem::path(a->input).lexically_normal().parent_path().filename().string();
+      } else {
+        int w = 0, h = 0;
+        parseResolution(a->resolution, &w, &h);
+        const sim::Scenario s = sim::loadScenario(a->input);
+        name = s.name;
+        source = std::make_unique<sim::RenderedSequence>(s, w, h);
+      }
+      o.scenario_name = a->name.empty() ? name : a->name;
+      o.run_name = a->run;
+      if (o.run_name.empty()) {
+        std::string t = eval::utcTimeNow();
+        t.erase(std::remove_if(t.begin(), t.end(), [](char ch) { return ch == '-' || ch == ':'; }), t.end());
+        o.run_name = t + "-" + o.commit.substr(0, 8);
+      }
+      const size_t total = std::min(o.odometry.end_frame, source->frameCount()) -
+                           std::min(o.odometry.first_frame, source->frameCount());
+      ProgressBar bar("frames", total);
+      o.progress = [&](size_t done, size_t) { bar.update(done); };
+      const std::vector<eval::ModeResult> results = eval::runExperiment(*source, o);
+      bar.finish();
+      std::printf("%s/%s, run %s, %zu frames:\n%s", o.results_dir.c_str(), o.scenario_name.c_str(),
+                  o.run_name.c_str(), total, eval::formatExperimentTable(results).c_str());
+      return 0;
+    };
+  });
+}
+
+}  // namespace vilivo::cli
