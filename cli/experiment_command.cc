@@ -11,6 +11,7 @@
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
+#include "eval/scenario_noise.h"
 #include "eval/experiment.h"
 #include "sim/rendered_sequence.h"
 #include "sim/scenario.h"
@@ -43,7 +44,8 @@ void addExperimentCommands(CLI::App& app, Action* action) {
   c->add_option("--run", a->run, "Run folder name (default: <UTC time>-<commit>)");
   c->add_option("--commit", a->commit, "Commit recorded in run.json (default: $VILIVO_COMMIT, else 'unknown')");
   c->add_option("--segmenter", a->segmenter, "ground-truth or noisy")->check(CLI::IsMember({"ground-truth", "noisy"}));
-  c->add_option("--seed", a->seed, "Seed of the noisy segmenter");
+  CLI::Option* seed = c->add_option(
+      "--seed", a->seed, "Seed of the noisy segmenter (default: the scenario's seed)");
   c->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
   c->add_option("--resolution", a->resolution, "Image size WxH for a scenario (the rig scaled, same aspect)");
   c->add_option("--threads", a->threads, "Worker threads of the renderer (default: all cores)")->check(CLI::Range(1, 1024));
@@ -60,7 +62,6 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       o.modes = a->modes;
       o.source = a->input;
       o.odometry.segmenter = a->segmenter;
-      o.odometry.noise.seed = a->seed;
       o.odometry.tracker.use_ransac = !a->no_ransac;
       o.odometry.tracker.use_local_ba = !a->no_ba;
       o.odometry.tracker.use_odometry_check = !a->no_odometry_check;
@@ -77,6 +78,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         if (!a->resolution.empty())
           throw InputError(a->input, "--resolution", "a scenario file (a dataset's images have their size)");
         source = std::make_unique<DatasetReader>(a->input);
+        o.odometry.noise = eval::datasetNoise(a->input, o.odometry.noise);
         name = std::filesystem::path(a->input).lexically_normal().filename().string();
         if (name.empty()) name = std::filesystem::path(a->input).lexically_normal().parent_path().filename().string();
       } else {
@@ -84,8 +86,10 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         parseResolution(a->resolution, &w, &h);
         const sim::Scenario s = sim::loadScenario(a->input);
         name = s.name;
+        if (s.segmentation_noise.given) o.odometry.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);
         source = std::make_unique<sim::RenderedSequence>(s, w, h);
       }
+      if (seed->count() > 0) o.odometry.noise.seed = a->seed;
       o.scenario_name = a->name.empty() ? name : a->name;
       o.run_name = a->run;
       if (o.run_name.empty()) {

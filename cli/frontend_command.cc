@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "eval/scenario_noise.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/core/se3.h"
@@ -36,6 +37,7 @@ struct FrontendArgs {
   std::string dataset, output, calibration, segmenter = "ground-truth";
   size_t frame = 0;
   uint64_t seed = 0;
+  bool seed_given = false;
 };
 
 int runFrontend(const FrontendArgs& a) {
@@ -77,8 +79,8 @@ int runFrontend(const FrontendArgs& a) {
 
   const SurroundView view(rig);
   const GroundTruthSegmenter truth(view);
-  SegmentationNoiseParams noise;
-  noise.seed = a.seed;
+  SegmentationNoiseParams noise = eval::datasetNoise(a.dataset, SegmentationNoiseParams{});
+  if (a.seed_given) noise.seed = a.seed;
   const NoisySegmenter noisy(truth, noise);
   const FreeSpaceSegmenter& segmenter =
       a.segmenter == "noisy" ? static_cast<const FreeSpaceSegmenter&>(noisy) : truth;
@@ -155,11 +157,14 @@ void addFrontendCommands(CLI::App& app, Action* action) {
   fe->add_option("-o,--output", a->output, "Output folder")->required();
   fe->add_option("--segmenter", a->segmenter, "ground-truth (default) or noisy")
       ->check(CLI::IsMember({"ground-truth", "noisy"}));
-  fe->add_option("--seed", a->seed, "Seed of the noisy segmenter");
+  CLI::Option* seed = fe->add_option("--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   fe->add_option("--calibration", a->calibration,
                  "A rig file or a ground-homography calibration (docs/frontend.md) instead of "
                  "the dataset's calibration/rig.yaml");
-  fe->callback([=] { *action = [=] { return runFrontend(*a); }; });
+  fe->callback([=] {
+    a->seed_given = seed->count() > 0;
+    *action = [=] { return runFrontend(*a); };
+  });
 }
 
 }  // namespace vilivo::cli

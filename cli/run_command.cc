@@ -4,6 +4,7 @@
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
+#include "eval/scenario_noise.h"
 #include "vilivo/backend/scan_matcher.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
@@ -29,7 +30,8 @@ void addRunCommands(CLI::App& app, Action* action) {
       ->check(CLI::IsMember(odometryModeNames()));
   run->add_option("--segmenter", a->segmenter, "ground-truth or noisy")
       ->check(CLI::IsMember({"ground-truth", "noisy"}));
-  run->add_option("--seed", a->seed, "Seed of the noisy segmenter");
+  CLI::Option* seed = run->add_option(
+      "--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   run->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
   run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   run->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
@@ -42,7 +44,8 @@ void addRunCommands(CLI::App& app, Action* action) {
       o.tracker.use_local_ba = !a->no_ba;
       o.tracker.use_odometry_check = !a->no_odometry_check;
       o.segmenter = a->segmenter;
-      o.noise.seed = a->seed;
+      o.noise = eval::datasetNoise(a->dataset, o.noise);
+      if (seed->count() > 0) o.noise.seed = a->seed;
       if (!a->frames.empty()) parseFrames(a->frames, &o.first_frame, &o.end_frame);
       const DatasetReader dataset(a->dataset);
       const size_t total = std::min(o.end_frame, dataset.frameCount()) - std::min(o.first_frame, dataset.frameCount());

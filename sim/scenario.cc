@@ -270,6 +270,31 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
   return (fs::path(base_dir) / p).lexically_normal().string();
 }
 
+uint64_t parseSeed(const Parser& p, const YAML::Node& n) {
+  const double seed = p.number(n, "seed");
+  if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
+    throw InputError(p.at(n), "seed", "a non-negative integer", fmt(seed));
+  return static_cast<uint64_t>(seed);
+}
+
+SegmentationNoise parseSegmentationNoiseBlock(const Parser& p, const YAML::Node& n) {
+  const std::string f = "segmentation_noise";
+  p.keys(n, {"boundary_displacement_px", "boundary_correlation_px", "false_obstacle_blobs", "blob_radius_px",
+             "missed_thin_width_px", "missed_thin_probability", "flicker"}, f);
+  SegmentationNoise g;
+  g.given = true;
+  g.boundary_displacement_px = p.nonNegative(n, "boundary_displacement_px", f, 0.0);
+  g.boundary_correlation_px = p.nonNegative(n, "boundary_correlation_px", f, 0.0);
+  g.false_obstacle_blobs = p.nonNegative(n, "false_obstacle_blobs", f, 0.0);
+  g.blob_radius_px = p.nonNegative(n, "blob_radius_px", f, 0.0);
+  g.missed_thin_width_px = p.nonNegative(n, "missed_thin_width_px", f, 0.0);
+  g.missed_thin_probability = p.nonNegative(n, "missed_thin_probability", f, 0.0);
+  g.flicker = p.nonNegative(n, "flicker", f, 0.0);
+  if (g.missed_thin_probability > 1.0) throw InputError(p.at(n["missed_thin_probability"]), f + ".missed_thin_probability", "a probability in [0, 1]", fmt(g.missed_thin_probability));
+  if (g.flicker > 1.0) throw InputError(p.at(n["flicker"]), f + ".flicker", "a value in [0, 1]", fmt(g.flicker));
+  return g;
+}
+
 }  // namespace
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& where,
@@ -300,12 +325,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
     throw InputError(p.at(rig), "rig", "an existing rig file", "'" + s.rig_path + "' (missing)");
   s.rig = loadRig(s.rig_path);
 
-  if (root["seed"]) {
-    const double seed = p.number(root["seed"], "seed");
-    if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
-      throw InputError(p.at(root["seed"]), "seed", "a non-negative integer", fmt(seed));
-    s.seed = static_cast<uint64_t>(seed);
-  }
+  if (root["seed"]) s.seed = parseSeed(p, root["seed"]);
   if (const YAML::Node r = root["rates"]) {
     p.keys(r, {"camera_hz", "can_hz"}, "rates");
     s.camera_hz = p.positive(r, "camera_hz", "rates", 25.0);
@@ -379,21 +399,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
     s.camera.read_noise = static_cast<float>(p.nonNegative(n, "read_noise", "camera", s.camera.read_noise));
     s.camera.noise = p.boolean(n, "noise", "camera", true);
   }
-  if (const YAML::Node n = root["segmentation_noise"]) {
-    const std::string f = "segmentation_noise";
-    p.keys(n, {"boundary_displacement_px", "boundary_correlation_px", "false_obstacle_blobs", "blob_radius_px",
-               "missed_thin_width_px", "missed_thin_probability", "flicker"}, f);
-    SegmentationNoise& g = s.segmentation_noise;
-    g.boundary_displacement_px = p.nonNegative(n, "boundary_displacement_px", f, 0.0);
-    g.boundary_correlation_px = p.nonNegative(n, "boundary_correlation_px", f, 0.0);
-    g.false_obstacle_blobs = p.nonNegative(n, "false_obstacle_blobs", f, 0.0);
-    g.blob_radius_px = p.nonNegative(n, "blob_radius_px", f, 0.0);
-    g.missed_thin_width_px = p.nonNegative(n, "missed_thin_width_px", f, 0.0);
-    g.missed_thin_probability = p.nonNegative(n, "missed_thin_probability", f, 0.0);
-    g.flicker = p.nonNegative(n, "flicker", f, 0.0);
-    if (g.missed_thin_probability > 1.0) throw InputError(p.at(n["missed_thin_probability"]), f + ".missed_thin_probability", "a probability in [0, 1]", fmt(g.missed_thin_probability));
-    if (g.flicker > 1.0) throw InputError(p.at(n["flicker"]), f + ".flicker", "a value in [0, 1]", fmt(g.flicker));
-  }
+  if (const YAML::Node n = root["segmentation_noise"]) s.segmentation_noise = parseSegmentationNoiseBlock(p, n);
   if (const YAML::Node n = root["output"]) {
     p.keys(n, {"rgb_format", "jpeg_quality", "png_compression", "depth"}, "output");
     if (n["rgb_format"]) {
@@ -411,6 +417,19 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
   }
   s.check_collisions = p.boolean(root, "check_collisions", "", true);
   return s;
+}
+
+SegmentationNoise parseSegmentationNoise(const std::string& yaml_text, const std::string& where, uint64_t* seed) {
+  const Parser p(where);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
+  }
+  if (!root.IsMap()) throw InputError(where, "", "a YAML map (docs/scenario-format.md)");
+  if (seed) *seed = root["seed"] ? parseSeed(p, root["seed"]) : 0;
+  return root["segmentation_noise"] ? parseSegmentationNoiseBlock(p, root["segmentation_noise"]) : SegmentationNoise{};
 }
 
 Scenario loadScenario(const std::string& path) {

@@ -26,6 +26,7 @@ struct SegmentationNoise {
   double missed_thin_width_px = 0.0;      // obstacles thinner than this may be missed
   double missed_thin_probability = 0.0;   // probability that such an obstacle is missed
   double flicker = 0.0;                   // 0: noise frozen over time, 1: new every frame
+  bool given = false;                     // the scenario has a segmentation_noise block
 };
 
 struct OutputSettings {
@@ -62,6 +63,11 @@ struct Scenario {
 Scenario parseScenario(const std::string& yaml_text, const std::string& where,
                        const std::string& base_dir);
 Scenario loadScenario(const std::string& path);
+
+// Only the seed and the segmentation_noise block of a scenario's text (as a dataset's
+// scenario.yaml holds it, whose scene and rig paths no longer resolve). Same checks and errors as
+// parseScenario for those keys.
+SegmentationNoise parseSegmentationNoise(const std::string& yaml_text, const std::string& where, uint64_t* seed);
 
 // The trajectory of the scenario (throws InputError for an infeasible speed profile).
 AckermannTrajectory buildTrajectory(const Scenario& scenario);

@@ -12,3 +12,6 @@ if(TARGET vilivo_frontend_cli_test)
   target_compile_definitions(vilivo_frontend_cli_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
   add_dependencies(vilivo_frontend_cli_test vilivo_cli)
 endif()
+# End to end (issue 8): rendered sequences through the odometry, every mode, and determinism.
+find_package(TBB REQUIRED)
+vilivo_add_test(vilivo_e2e_test SOURCES e2e_test.cc LIBS vilivo_experiment vilivo_sim TBB::tbb LABEL e2e)

@@ -1,0 +1,26 @@
+# The README's demo: 25.6 s (640 frames) in the garage at 640x400, a straight run into a left turn, at the
+# speeds of the paper's Indoor-park sequence.
+name: demo-garage
+scene: ../indoor-garage.glb
+seed: 7
+rig: ../rigs/default-640x400.yaml
+rates: {camera_hz: 25, can_hz: 30}
+noise:
+  wheel_speed: {scale_error: 0.015, stddev: 0.01, resolution: 0.003}
+  steering: {bias_deg: 0.3, stddev_deg: 0.1}
+  gyro: {bias_deg_s: 0.15, stddev_deg_s: 0.05}
+camera: {exposure: 2.5, vignetting: 0.35, full_well: 6000, read_noise: 0.004, noise: true}
+segmentation_noise:
+  boundary_displacement_px: 3.0
+  boundary_correlation_px: 40.0
+  false_obstacle_blobs: 1.5
+  blob_radius_px: 6.0
+  missed_thin_width_px: 4.0
+  missed_thin_probability: 0.3
+  flicker: 0.5
+output: {rgb_format: png, png_compression: 1, depth: false}
+limits: {max_steering_rate_deg_s: 30, accel: 0.3, decel: 0.4}
+speed: {max: 0.9, mean: 0.6}
+waypoints:
+  turn_radius: 5.0
+  points: [[13, 0], [24.5, 0], [24.5, 6]]
