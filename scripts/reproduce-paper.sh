@@ -18,13 +18,15 @@ bash scripts/install-deps.sh
 bash scripts/build.sh build
 out="${VILIVO_PAPER_OUT:-out/paper}"
 docs="${VILIVO_PAPER_DOCS:-docs}"
-scenarios="${VILIVO_PAPER_SCENARIOS:-outdoor-park outdoor-navi indoor-park indoor-navi fig8-scan-poor fig8-feature-poor}"
+scenarios="${VILIVO_PAPER_SCENARIOS:-fig8-scan-poor fig8-feature-poor outdoor-park indoor-park indoor-navi outdoor-navi}"
 frames="${VILIVO_PAPER_FRAMES:-}"
 commit=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
 if [ -n "$(git status --porcelain --untracked-files=no 2>/dev/null)" ]; then commit="$commit-dirty"; fi
 run="paper-$commit${frames:+-frames${frames/:/-}}"
-vilivo=./build/bin/vilivo
 mkdir -p "$out"
+# This commit's program, so that a rebuild during the long run cannot mix commits.
+vilivo="$out/vilivo-$commit"
+cp build/bin/vilivo "$vilivo"
 
 for s in $scenarios; do
   done_modes=0
