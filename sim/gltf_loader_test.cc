@@ -291,7 +291,9 @@ TEST_F(GltfLoaderTest, MalformedJson) {
 }
 
 TEST_F(GltfLoaderTest, MalformedGlb) {
-  std::string glb("glTF\x02\0\0\0\xff\xff\0\0\x10\0\0\0JSON{}}}", 28);
+  // A 12-byte header claiming 65535 bytes, then a JSON chunk claiming 16 bytes of which 4 follow.
+  static const char kBytes[] = "glTF\x02\0\0\0\xff\xff\0\0\x10\0\0\0JSON{}}}";
+  std::string glb(kBytes, sizeof kBytes - 1);
   writeBytes(path("bad.glb"), glb);
   expectError(path("bad.glb"), {"glb", "tinygltf"});
 }

@@ -10,7 +10,9 @@ namespace vilivo {
 
 namespace {
 
-int64_t cellKey(int x, int y) { return (static_cast<int64_t>(x) << 32) ^ static_cast<uint32_t>(y); }
+int64_t cellKey(int x, int y) {
+  return static_cast<int64_t>((static_cast<uint64_t>(static_cast<uint32_t>(x)) << 32) | static_cast<uint32_t>(y));
+}
 
 }  // namespace
 
