@@ -15,6 +15,9 @@
 #include "eval/experiment.h"
 #include "sim/rendered_sequence.h"
 #include "sim/scenario.h"
+#include "sim/scene_preview.h"
+#include "vilivo/core/file_io.h"
+#include <opencv2/imgcodecs.hpp>
 #include "vilivo/core/error.h"
 #include "vilivo/core/progress.h"
 #include "vilivo/dataset/dataset_reader.h"
@@ -73,6 +76,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       }
 
       std::unique_ptr<FrameSource> source;
+      std::unique_ptr<sim::Scenario> scenario;
       std::string name;
       if (std::filesystem::is_directory(a->input)) {
         if (!a->resolution.empty())
@@ -84,7 +88,8 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       } else {
         int w = 0, h = 0;
         parseResolution(a->resolution, &w, &h);
-        const sim::Scenario s = sim::loadScenario(a->input);
+        scenario = std::make_unique<sim::Scenario>(sim::loadScenario(a->input));
+        const sim::Scenario& s = *scenario;
         name = s.name;
         if (s.segmentation_noise.given) o.odometry.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);
         source = std::make_unique<sim::RenderedSequence>(s, w, h);
@@ -103,6 +108,18 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       o.progress = [&](size_t done, size_t) { bar.update(done); };
       const std::vector<eval::ModeResult> results = eval::runExperiment(*source, o);
       bar.finish();
+      if (scenario) {
+        // The scenario from above, for the dashboard's inspection images of the fusion's run.
+        const auto& seq = static_cast<const sim::RenderedSequence&>(*source);
+        const cv::Mat preview = sim::renderScenePreview(seq.scene(), *scenario, seq.trajectory());
+        std::vector<uchar> png;
+        cv::imencode(".png", preview, png);
+        for (const eval::ModeResult& r : results)
+          if (r.mode == "fused") {
+            std::filesystem::create_directories(r.dir + "/inspect");
+            writeFileAtomic(r.dir + "/inspect/scenario-preview.png", std::string(png.begin(), png.end()));
+          }
+      }
       std::printf("%s/%s, run %s, %zu frames:\n%s", o.results_dir.c_str(), o.scenario_name.c_str(),
                   o.run_name.c_str(), total, eval::formatExperimentTable(results).c_str());
       return 0;

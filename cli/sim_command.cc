@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
@@ -12,7 +13,9 @@
 #include "sim/gltf_loader.h"
 #include "sim/scenario.h"
 #include "sim/scene_generator.h"
+#include "sim/scene_preview.h"
 #include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
 #include "vilivo/dataset/euroc_export.h"
 
 namespace vilivo::cli {
@@ -45,6 +48,35 @@ void addSimCommands(CLI::App& app, Action* action) {
       std::printf("%s: %s scene, seed %llu, %zu meshes, %zu triangles\n", gen->output.c_str(),
                   sim::generatedSceneKindName(kind), static_cast<unsigned long long>(gen->seed), b.meshCount(),
                   b.triangleCount());
+      return 0;
+    };
+  });
+
+  // vilivo scene preview
+  struct PreviewArgs {
+    std::string scenario, output;
+    double metres_per_pixel = 0.05, footprint_every_m = 4.0;
+  };
+  auto pv = std::make_shared<PreviewArgs>();
+  CLI::App* preview = scene->add_subcommand(
+      "preview", "Top-down picture of a scenario: the scene from above, the path, footprints at intervals, the start");
+  preview->add_option("SCENARIO", pv->scenario, "Scenario YAML")->required();
+  preview->add_option("-o,--output", pv->output, "PNG to write")->required();
+  preview->add_option("--scale", pv->metres_per_pixel, "Metres per pixel (default 0.05)")->check(CLI::PositiveNumber);
+  preview->add_option("--footprint-every", pv->footprint_every_m, "Metres of path between footprints (default 4)")
+      ->check(CLI::PositiveNumber);
+  preview->callback([=] {
+    *action = [=] {
+      const sim::Scenario s = sim::loadScenario(pv->scenario);
+      const sim::Scene scene = sim::loadGltfScene(s.scene_path);
+      sim::PreviewOptions o;
+      o.metres_per_pixel = pv->metres_per_pixel;
+      o.footprint_every_m = pv->footprint_every_m;
+      const cv::Mat img = sim::renderScenePreview(scene, s, sim::buildTrajectory(s), o);
+      std::vector<uchar> png;
+      cv::imencode(".png", img, png);
+      writeFileAtomic(pv->output, std::string(png.begin(), png.end()));
+      std::printf("%s: %dx%d, %.3f m/px\n", pv->output.c_str(), img.cols, img.rows, o.metres_per_pixel);
       return 0;
     };
   });

@@ -17,6 +17,7 @@ add_library(vilivo_sim
   scene.cc
   scene_builder.cc
   scene_generator.cc
+  scene_preview.cc
   semantic_class.cc
   sensor_model.cc
   test_scenes.cc
@@ -55,7 +56,7 @@ vilivo_add_test(vilivo_sim_render_test
   LIBS vilivo_sim TBB::tbb)
 
 vilivo_add_test(vilivo_sim_scenario_test
-  SOURCES ackermann_path_test.cc can_model_test.cc scenario_test.cc
+  SOURCES ackermann_path_test.cc can_model_test.cc scenario_test.cc scene_preview_test.cc
   LIBS vilivo_sim)
 vilivo_add_test(vilivo_sim_dataset_test
   SOURCES dataset_writer_test.cc

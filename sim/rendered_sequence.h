@@ -50,6 +50,8 @@ class RenderedSequence final : public FrameSource {
   SequenceFrame frame(size_t frame) const override;
 
   const Scenario& scenario() const { return scenario_; }
+  const Scene& scene() const { return scene_; }
+  const AckermannTrajectory& trajectory() const { return sequence_.trajectory; }
 
  private:
   Scenario scenario_;
