@@ -270,6 +270,18 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
   return (fs::path(base_dir) / p).lexically_normal().string();
 }
 
+// The document's root map; errors name the file and line.
+YAML::Node loadRoot(const std::string& yaml_text, const std::string& where) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
+  }
+  if (!root.IsMap()) throw InputError(where, "", "a YAML map (docs/scenario-format.md)");
+  return root;
+}
+
 uint64_t parseSeed(const Parser& p, const YAML::Node& n) {
   const double seed = p.number(n, "seed");
   if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
@@ -300,13 +312,7 @@ SegmentationNoise parseSegmentationNoiseBlock(const Parser& p, const YAML::Node&
 Scenario parseScenario(const std::string& yaml_text, const std::string& where,
                        const std::string& base_dir) {
   const Parser p(where);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
-  }
-  if (!root.IsMap()) throw InputError(where, "", "a YAML map (docs/scenario-format.md)");
+  const YAML::Node root = loadRoot(yaml_text, where);
   p.keys(root, {"name", "scene", "rig", "seed", "rates", "start", "limits", "speed", "path", "waypoints",
                 "noise", "camera", "segmentation_noise", "output", "check_collisions"},
          "");
@@ -421,13 +427,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
 
 SegmentationNoise parseSegmentationNoise(const std::string& yaml_text, const std::string& where, uint64_t* seed) {
   const Parser p(where);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
-  }
-  if (!root.IsMap()) throw InputError(where, "", "a YAML map (docs/scenario-format.md)");
+  const YAML::Node root = loadRoot(yaml_text, where);
   if (seed) *seed = root["seed"] ? parseSeed(p, root["seed"]) : 0;
   return root["segmentation_noise"] ? parseSegmentationNoiseBlock(p, root["segmentation_noise"]) : SegmentationNoise{};
 }
