@@ -1,9 +1,13 @@
 // The `vilivo` program as a user runs it: exit codes and the messages on bad input.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -87,3 +91,80 @@ TEST(CliTest, CalibImportWoodScape) {
 }
 
 }  // namespace
+
+namespace experiment {
+
+std::string tempDir(const std::string& name) {
+  return ::testing::TempDir() + "/vilivo_cli_" + name + "_" + std::to_string(::getpid());
+}
+
+bool exists(const std::string& path) { return std::ifstream(path).good(); }
+
+TEST(CliTest, ExperimentWritesTheResultsTreeForEveryMode) {
+  const std::string out = tempDir("experiment");
+  const CliRun r = vilivo("experiment tests/data/e2e/garage-10s.yaml --resolution 320x200 --frames 0:30 -o " + out +
+                          " --run r1 --commit abc123");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* mode : {"scan-only", "feature-only", "scan+feature", "odometry"}) {
+    const std::string dir = out + "/e2e-garage/" + mode + "/r1/";
+    for (const char* f : {"run.json", "metrics.json", "trajectory.tum", "groundtruth.tum", "diagnostics.csv"})
+      EXPECT_TRUE(exists(dir + f)) << dir << f;
+    EXPECT_NE(r.output.find(mode), std::string::npos) << r.output;
+  }
+  EXPECT_TRUE(exists(out + "/e2e-garage/scan+feature/r1/inspect/scenario-preview.png"));
+  std::ifstream run_json(out + "/e2e-garage/scan+feature/r1/run.json");
+  const std::string text((std::istreambuf_iterator<char>(run_json)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"commit\": \"abc123\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"frames\": 30"), std::string::npos) << text;
+  // The dashboard reads the tree as it is.
+  const CliRun d = vilivo("dashboard " + out + " --no-plots -o " + out + "/dashboard.html");
+  EXPECT_EQ(d.exit_code, 0) << d.output;
+  EXPECT_NE(d.output.find("4 rows"), std::string::npos) << d.output;
+  std::filesystem::remove_all(out);
+}
+
+TEST(CliTest, ExperimentRejectsBadInputWithTheFieldNamed) {
+  const std::string out = tempDir("experiment_bad");
+  CliRun r = vilivo("experiment tests/data/e2e/garage-10s.yaml --modes scan,teleport -o " + out);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("teleport"), std::string::npos) << r.output;
+  r = vilivo("experiment tests/data/e2e/garage-10s.yaml --resolution 300x300 -o " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--resolution"), std::string::npos) << r.output;
+  r = vilivo("experiment tests/data/e2e/no-such.yaml -o " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no-such.yaml"), std::string::npos) << r.output;
+  r = vilivo("experiment tests/data/e2e/garage-10s.yaml --run a/b -o " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--run"), std::string::npos) << r.output;
+  std::filesystem::remove_all(out);
+}
+
+TEST(CliTest, ScenePreviewWritesAPictureAndRejectsAPathOffTheScene) {
+  const std::string out = tempDir("preview");
+  std::filesystem::create_directories(out);
+  CliRun r = vilivo("scene preview scenes/scenarios/demo-garage.yaml -o " + out + "/p.png");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(exists(out + "/p.png"));
+  // The demo's scenario with a waypoint 120 m north, outside the garage.
+  std::ifstream in("scenes/scenarios/demo-garage.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("  points:");
+  ASSERT_NE(at, std::string::npos);
+  text = text.substr(0, at) + "  points: [[13, 0], [24.5, 0], [24.5, 120]]\n";
+  const std::string cwd = std::filesystem::current_path().string();
+  for (const char* key : {"scene: ../", "rig: ../"}) {
+    const size_t k = text.find(key);
+    ASSERT_NE(k, std::string::npos);
+    text.replace(k + std::string(key).size() - 3, 3, cwd + "/scenes/");
+  }
+  std::ofstream(out + "/far.yaml") << text;
+  r = vilivo("scene preview " + out + "/far.yaml -o " + out + "/far.png");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("far.yaml"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("leaves"), std::string::npos) << r.output;
+  EXPECT_FALSE(exists(out + "/far.png"));
+  std::filesystem::remove_all(out);
+}
+
+}  // namespace experiment
