@@ -4,7 +4,7 @@
 # runs scan-only, feature-only, scan+feature and the odometry alone on each, evaluates them and
 # writes docs/results.md with its figures, and the dashboard.
 #
-#   bash scripts/reproduce-paper.sh               # everything (about an hour on 2 cores)
+#   bash scripts/reproduce-paper.sh               # everything (about 2 h on 2 cores at 640x400)
 #   VILIVO_PAPER_SCENARIOS="fig8-scan-poor fig8-feature-poor" bash scripts/reproduce-paper.sh
 #   VILIVO_PAPER_FRAMES=0:500 bash scripts/reproduce-paper.sh   # a quick look (first 500 frames)
 #   VILIVO_PAPER_RESOLUTION=320x200 bash scripts/reproduce-paper.sh  # cameras at a quarter of the pixels
