@@ -61,7 +61,11 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     if (value->empty() || value->find('/') != std::string::npos)
       throw InputError("", field, "a non-empty name without '/'", "'" + *value + "'");
   std::vector<std::string> folders;
-  for (const std::string& m : options.modes) folders.push_back(modeFolderName(m));
+  for (const std::string& m : options.modes) {
+    folders.push_back(modeFolderName(m));
+    if (std::count(options.modes.begin(), options.modes.end(), m) > 1)
+      throw InputError("", "--modes", "each mode once", "'" + m + "' twice");
+  }
 
   const std::vector<OdometryRun> runs = runOdometryModes(source, options.odometry, options.modes, options.progress);
   const std::string time = utcTimeNow();

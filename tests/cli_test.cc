@@ -128,6 +128,9 @@ TEST(CliTest, ExperimentRejectsBadInputWithTheFieldNamed) {
   CliRun r = vilivo("experiment tests/data/e2e/garage-10s.yaml --modes scan,teleport -o " + out);
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("teleport"), std::string::npos) << r.output;
+  r = vilivo("experiment tests/data/e2e/garage-10s.yaml --modes scan,scan -o " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("each mode once"), std::string::npos) << r.output;
   r = vilivo("experiment tests/data/e2e/garage-10s.yaml --resolution 300x300 -o " + out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--resolution"), std::string::npos) << r.output;
