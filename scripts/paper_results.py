@@ -431,7 +431,8 @@ def findings(runs):
             if v is None:
                 cells.append("—")
                 continue
-            cells.append("%s %s" % (fmt(v, 3), "beats" if v < ov else "**worse**"))
+            word = "beats" if v < ov else ("equal (all odometry)" if abs(v - ov) <= 1e-9 * max(1.0, ov) else "**worse**")
+            cells.append("%s %s" % (fmt(v, 3), word))
             if s in TABLE1:
                 checked += 1
                 if v >= ov:
