@@ -104,22 +104,24 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       }
       const size_t total = std::min(o.odometry.end_frame, source->frameCount()) -
                            std::min(o.odometry.first_frame, source->frameCount());
+      // The scenario from above, for the dashboard's inspection images of the fusion's run; drawn
+      // first, so that a path off the scene fails before the long run, not after it.
+      std::string preview_png;
+      if (scenario) {
+        const auto& seq = static_cast<const sim::RenderedSequence&>(*source);
+        std::vector<uchar> png;
+        cv::imencode(".png", sim::renderScenePreview(seq.scene(), *scenario, seq.trajectory()), png);
+        preview_png.assign(png.begin(), png.end());
+      }
       ProgressBar bar("frames", total);
       o.progress = [&](size_t done, size_t) { bar.update(done); };
       const std::vector<eval::ModeResult> results = eval::runExperiment(*source, o);
       bar.finish();
-      if (scenario) {
-        // The scenario from above, for the dashboard's inspection images of the fusion's run.
-        const auto& seq = static_cast<const sim::RenderedSequence&>(*source);
-        const cv::Mat preview = sim::renderScenePreview(seq.scene(), *scenario, seq.trajectory());
-        std::vector<uchar> png;
-        cv::imencode(".png", preview, png);
-        for (const eval::ModeResult& r : results)
-          if (r.mode == "fused") {
-            std::filesystem::create_directories(r.dir + "/inspect");
-            writeFileAtomic(r.dir + "/inspect/scenario-preview.png", std::string(png.begin(), png.end()));
-          }
-      }
+      for (const eval::ModeResult& r : results)
+        if (r.mode == "fused" && !preview_png.empty()) {
+          std::filesystem::create_directories(r.dir + "/inspect");
+          writeFileAtomic(r.dir + "/inspect/scenario-preview.png", preview_png);
+        }
       std::printf("%s/%s, run %s, %zu frames:\n%s", o.results_dir.c_str(), o.scenario_name.c_str(),
                   o.run_name.c_str(), total, eval::formatExperimentTable(results).c_str());
       return 0;
