@@ -4,7 +4,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 # -O1 -g1 (line tables only): ASan's recommended level, and half the compile time of -O2 -g
-# (9.8 min against about 16 for the 134 targets on 2 cores); reports keep file:line.
+# (with the unity build, 7.5 min for the 134 targets on 2 cores, against about 16 at -O2 -g
+# without it); reports keep file:line.
 bash scripts/build.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DVILIVO_SANITIZE=ON -DVILIVO_BUILD_BENCHMARKS=OFF
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

@@ -24,6 +24,9 @@ add_library(vilivo_sim
   texture.cc
 )
 target_include_directories(vilivo_sim PUBLIC ${PROJECT_SOURCE_DIR})
+# Renderer::Impl holds types of the file's anonymous namespace: compiled on its own, not in a
+# unity file (where GCC would warn -Wsubobject-linkage).
+set_source_files_properties(renderer.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(vilivo_sim
   PUBLIC vilivo_core vilivo_dataset Eigen3::Eigen opencv_core
   PRIVATE yaml-cpp embree TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)

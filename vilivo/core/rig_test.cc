@@ -20,7 +20,7 @@ namespace {
 const std::string kRig = "scenes/rigs/default.yaml";
 const std::string kRigSmall = "scenes/rigs/default-640x400.yaml";
 const std::string kData = "tests/data/calib/";
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kRadPerDeg = M_PI / 180.0;
 
 std::string tempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() /
@@ -53,14 +53,14 @@ TEST(RigTest, DefaultRigIsAProductionSurroundViewLayout) {
     EXPECT_EQ(c->model->width(), 1280);
     EXPECT_EQ(c->model->height(), 800);
     EXPECT_DOUBLE_EQ(c->model->fovDeg(), 190.0);
-    const Eigen::Matrix3d expected = lookDirection(e.yaw_deg * kDeg, e.pitch_down_deg * kDeg);
+    const Eigen::Matrix3d expected = lookDirection(e.yaw_deg * kRadPerDeg, e.pitch_down_deg * kRadPerDeg);
     EXPECT_LT((c->T_B_C.linear() - expected).norm(), 1e-9) << e.name;
   }
   // The front camera at the grille, as on WoodScape's car.
   EXPECT_NEAR(rig.find("front")->T_B_C.translation().x(), 3.75, 1e-9);
   EXPECT_NEAR(rig.find("front")->T_B_C.translation().z(), 0.66, 1e-9);
   EXPECT_NEAR(rig.vehicle.length - rig.vehicle.rear_overhang, 3.75, 1e-9);  // the bumper
-  EXPECT_NEAR(rig.vehicle.maxSteeringAngle(), 35.0 * kDeg, 1e-12);
+  EXPECT_NEAR(rig.vehicle.maxSteeringAngle(), 35.0 * kRadPerDeg, 1e-12);
 }
 
 TEST(RigTest, SmallRigIsTheDefaultScaledByHalf) {
@@ -167,8 +167,8 @@ TEST(RigImportTest, WoodScapeFrontCamera) {
   EXPECT_LT((c.T_B_C.translation() - Eigen::Vector3d(3.7484, 0.0, 0.6578)).norm(), 1e-12);
   // Its optical axis looks ahead and 22.9 degrees down.
   const Eigen::Vector3d z = c.T_B_C.linear().col(2);
-  EXPECT_NEAR(std::asin(-z.z()) / kDeg, 22.89, 0.01);
-  EXPECT_NEAR(std::atan2(z.y(), z.x()) / kDeg, 0.56, 0.01);
+  EXPECT_NEAR(std::asin(-z.z()) / kRadPerDeg, 22.89, 0.01);
+  EXPECT_NEAR(std::atan2(z.y(), z.x()) / kRadPerDeg, 0.56, 0.01);
   Eigen::Vector2d px;
   ASSERT_TRUE(c.model->project({1, 0, 1}, &px));
   EXPECT_NEAR(px.x(), 911.196360433, 1e-6);
