@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/metrics_json.h"
+#include "eval/statistics.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 
@@ -32,13 +33,6 @@ std::string utcTimeNow() {
 }
 
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const size_t m = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + m, v.end());
-  return v[m];
-}
 
 // The ground truth at the processed frames (the estimate's stamps), for the dashboard's plots.
 Trajectory groundTruthAt(const Trajectory& gt, const Trajectory& est) {
@@ -95,7 +89,7 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
       ms.push_back(f.t_total_ms);
       r.fallbacks += f.tracker.fallback != Fallback::kNone;
     }
-    r.frame_ms_median = median(ms);
+    r.frame_ms_median = computeStatistics(std::move(ms)).median;
     r.keyframes = run.keyframes.size();
 
     nlohmann::json j;
