@@ -26,7 +26,7 @@ namespace vilivo::cli {
 
 void addExperimentCommands(CLI::App& app, Action* action) {
   struct Args {
-    std::string input, output, name, run, commit, segmenter = "noisy", frames, resolution;
+    std::string input, output, name, run, commit, segmenter = "noisy", frames, resolution, renderer;
     std::vector<std::string> modes = {"scan", "feature", "fused", "odometry"};
     uint64_t seed = 0;
     int threads = 0;
@@ -51,6 +51,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       "--seed", a->seed, "Seed of the noisy segmenter (default: the scenario's seed)");
   c->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
   c->add_option("--resolution", a->resolution, "Image size WxH for a scenario (the rig scaled, same aspect)");
+  c->add_option("--renderer", a->renderer, "Renderer backend for a scenario: embree (default) or osmesa");
   c->add_option("--threads", a->threads, "Worker threads of the renderer (default: all cores)")->check(CLI::Range(1, 1024));
   c->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   c->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
@@ -81,6 +82,8 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       if (std::filesystem::is_directory(a->input)) {
         if (!a->resolution.empty())
           throw InputError(a->input, "--resolution", "a scenario file (a dataset's images have their size)");
+        if (!a->renderer.empty())
+          throw InputError(a->input, "--renderer", "a scenario file (a dataset is rendered already)");
         source = std::make_unique<DatasetReader>(a->input);
         o.odometry.noise = eval::datasetNoise(a->input, o.odometry.noise);
         name = std::filesystem::path(a->input).lexically_normal().filename().string();
@@ -92,7 +95,10 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         const sim::Scenario& s = *scenario;
         name = s.name;
         if (s.segmentation_noise.given) o.odometry.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);
-        source = std::make_unique<sim::RenderedSequence>(s, w, h);
+        const sim::RendererBackend backend =
+            sim::parseRendererBackend(a->renderer.empty() ? "embree" : a->renderer);
+        o.renderer = sim::rendererBackendName(backend);
+        source = std::make_unique<sim::RenderedSequence>(s, w, h, backend);
       }
       if (seed->count() > 0) o.odometry.noise.seed = a->seed;
       o.scenario_name = a->name.empty() ? name : a->name;

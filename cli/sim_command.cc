@@ -1,6 +1,7 @@
 // vilivo scene generate | scenario show | sim | export euroc: scenes, scenarios and datasets.
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include "sim/collision.h"
 #include "sim/dataset_writer.h"
 #include "sim/gltf_loader.h"
+#include "sim/render_comparison.h"
 #include "sim/scenario.h"
 #include "sim/scene_generator.h"
 #include "sim/scene_preview.h"
@@ -105,9 +107,62 @@ void addSimCommands(CLI::App& app, Action* action) {
     };
   });
 
+  // vilivo scene crosscheck
+  struct CrossArgs {
+    std::string scenario, frames, resolution, images;
+    size_t every = 25;
+    bool lighting = false;
+    double min_labels = 0.99, min_psnr = 30.0;
+  };
+  auto ca = std::make_shared<CrossArgs>();
+  CLI::App* cross = scene->add_subcommand(
+      "crosscheck",
+      "Render frames of a scenario with both backends (embree, osmesa) and compare labels, RGB (PSNR) and free "
+      "space; exit 1 when they disagree beyond the bounds");
+  cross->add_option("SCENARIO", ca->scenario, "Scenario YAML")->required();
+  cross->add_option("--frames", ca->frames, "A:B, the frames to compare (end exclusive; default all)");
+  cross->add_option("--every", ca->every, "Compare every Nth frame (default 25)")->check(CLI::PositiveNumber);
+  cross->add_option("--resolution", ca->resolution, "Image size WxH (the rig scaled, same aspect)");
+  cross->add_flag("--lighting", ca->lighting, "Compare lit images (osmesa has no shadows; default: lighting off)");
+  cross->add_option("--images", ca->images, "Folder for side-by-side images and differences");
+  cross->add_option("--min-label-agreement", ca->min_labels, "Bound on label agreement away from edges (0.99)");
+  cross->add_option("--min-psnr", ca->min_psnr, "Bound on RGB PSNR in dB (30)");
+  cross->callback([=] {
+    *action = [=] {
+      sim::CrossCheckOptions o;
+      if (!ca->frames.empty()) parseFrames(ca->frames, &o.first_frame, &o.end_frame);
+      parseResolution(ca->resolution, &o.width, &o.height);
+      o.every = ca->every;
+      o.lighting = ca->lighting;
+      o.images_dir = ca->images;
+      const sim::Scenario s = sim::loadScenario(ca->scenario);
+      const std::vector<sim::CrossCheckFrame> frames = sim::crossCheck(s, o);
+      std::printf("%8s %10s %10s %10s %10s %10s\n", "frame", "labels", "PSNR dB", "free", "embree ms", "osmesa ms");
+      bool ok = !frames.empty();
+      std::vector<double> te, to;
+      for (const sim::CrossCheckFrame& f : frames) {
+        const sim::RenderAgreement& a = f.agreement;
+        std::printf("%8zu %9.3f%% %10.2f %9.3f%% %10.1f %10.1f\n", f.frame, 100.0 * a.label_agreement,
+                    a.rgb_psnr_db, 100.0 * a.free_space_agreement, f.embree_ms, f.osmesa_ms);
+        ok = ok && a.label_agreement >= ca->min_labels && a.rgb_psnr_db >= ca->min_psnr &&
+             a.free_space_agreement >= ca->min_labels;
+        te.push_back(f.embree_ms);
+        to.push_back(f.osmesa_ms);
+      }
+      if (!frames.empty()) {
+        std::sort(te.begin(), te.end());
+        std::sort(to.begin(), to.end());
+        std::printf("median frame: embree %.1f ms (%.2f frames/s), osmesa %.1f ms (%.2f frames/s)\n",
+                    te[te.size() / 2], 1000.0 / te[te.size() / 2], to[to.size() / 2], 1000.0 / to[to.size() / 2]);
+      }
+      std::printf("%s\n", ok ? "agree" : "DISAGREE");
+      return ok ? 0 : 1;
+    };
+  });
+
   // vilivo sim
   struct SimArgs {
-    std::string scenario, output, frames, resolution;
+    std::string scenario, output, frames, resolution, renderer = "embree";
     int threads = 0;
   };
   auto sa = std::make_shared<SimArgs>();
@@ -118,12 +173,15 @@ void addSimCommands(CLI::App& app, Action* action) {
   simc->add_option("--frames", sa->frames, "Render only frames A:B (B exclusive), to split a render");
   simc->add_option("--threads", sa->threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
   simc->add_option("--resolution", sa->resolution, "Image size WxH (the rig scaled, same aspect)");
+  simc->add_option("--renderer", sa->renderer,
+                   "embree (the reference, with shadows) or osmesa (OpenGL cube faces, no shadows)");
   simc->callback([=] {
     *action = [=] {
       sim::WriterOptions o;
       if (!sa->frames.empty()) parseFrames(sa->frames, &o.first_frame, &o.end_frame);
       parseResolution(sa->resolution, &o.width, &o.height);
       o.threads = sa->threads;
+      o.renderer = sim::parseRendererBackend(sa->renderer);
       o.progress = ::isatty(2) != 0;
       const sim::Scenario s = sim::loadScenario(sa->scenario);
       const sim::WriterResult r = sim::writeDataset(s, sa->output, o);

@@ -98,6 +98,7 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     j["scenario"] = options.scenario_name;
     j["mode"] = r.folder;
     j["source"] = options.source.empty() ? source.where() : options.source;
+    if (!options.renderer.empty()) j["renderer"] = options.renderer;
     j["segmenter"] = r.mode == "odometry" ? "none" : options.odometry.segmenter;
     j["frames"] = run.trajectory.size();
     j["keyframes"] = r.keyframes;

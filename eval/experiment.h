@@ -29,6 +29,7 @@ struct ExperimentOptions {
   std::string run_name;       // the run folder
   std::string commit = "unknown";
   std::string source;         // recorded in run.json (the dataset folder or scenario file)
+  std::string renderer;       // recorded in run.json when a scenario is rendered on the fly
   OdometryOptions odometry;
   std::vector<std::string> modes = {"scan", "feature", "fused", "odometry"};
   // ATE after a position-and-yaw alignment: the odometry is planar, and a straight run leaves an

@@ -1,5 +1,8 @@
-# vilivo_sim: glTF scenes, the Embree fisheye renderer, trajectories and sensors.
+# vilivo_sim: glTF scenes, the Embree fisheye renderer (and its OSMesa cross-check), trajectories
+# and sensors.
 find_package(embree 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(TinyGLTF REQUIRED)
 find_package(TBB REQUIRED)
 
@@ -10,7 +13,10 @@ add_library(vilivo_sim
   dataset_writer.cc
   embree_scene.cc
   fisheye_rays.cc
+  frame_renderer.cc
   gltf_loader.cc
+  osmesa_renderer.cc
+  render_comparison.cc
   rendered_sequence.cc
   renderer.cc
   scenario.cc
@@ -24,12 +30,12 @@ add_library(vilivo_sim
   texture.cc
 )
 target_include_directories(vilivo_sim PUBLIC ${PROJECT_SOURCE_DIR})
-# Renderer::Impl holds types of the file's anonymous namespace: compiled on its own, not in a
+# Renderer::Impl and OsMesaRenderer::Impl hold types of the file's anonymous namespace: compiled on its own, not in a
 # unity file (where GCC would warn -Wsubobject-linkage).
-set_source_files_properties(renderer.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+set_source_files_properties(renderer.cc osmesa_renderer.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(vilivo_sim
   PUBLIC vilivo_core vilivo_dataset Eigen3::Eigen opencv_core
-  PRIVATE yaml-cpp embree TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+  PRIVATE yaml-cpp embree PkgConfig::OSMESA TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 target_include_directories(vilivo_sim PRIVATE /usr/include/stb)
 
 add_executable(render_preview tools/render_preview.cc)
@@ -57,6 +63,11 @@ endif()
 vilivo_add_test(vilivo_sim_render_test
   SOURCES renderer_test.cc sensor_model_test.cc texture_test.cc
   LIBS vilivo_sim TBB::tbb)
+
+# The two backends against each other on the committed scenes.
+vilivo_add_test(vilivo_sim_crosscheck_test
+  SOURCES render_comparison_test.cc
+  LIBS vilivo_sim)
 
 vilivo_add_test(vilivo_sim_scenario_test
   SOURCES ackermann_path_test.cc can_model_test.cc scenario_test.cc scene_preview_test.cc

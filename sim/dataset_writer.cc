@@ -142,6 +142,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
       {"frames.csv", formatFramesCsv(times)},
       {"groundtruth.tum", formatTum(gt)},
       {"odometry.csv", formatOdometryCsv(can)},
+      {"renderer.txt", rendererBackendName(options.renderer) + "\n"},
   };
   const std::string scenario_sha = sha256Hex(scenario.text);
   std::error_code ec;
@@ -175,7 +176,9 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
   result.skipped = (b - a) - todo.size();
 
   if (!todo.empty()) {
-    const Renderer renderer(scene, rig, renderOptions(scenario));
+    RenderOptions render_options = renderOptions(scenario);
+    render_options.backend = options.renderer;
+    const std::unique_ptr<FrameRenderer> renderer = makeRenderer(scene, rig, render_options);
     const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, scenario.output.png_compression};
     const std::vector<int> jpg = {cv::IMWRITE_JPEG_QUALITY, scenario.output.jpeg_quality};
     size_t next = 0, done = 0;
@@ -198,7 +201,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
               auto item = std::make_shared<Item>();
               item->frame = todo[next++];
               const auto r0 = Clock::now();
-              item->images = renderer.render(gt[item->frame].T_W_B, item->frame);
+              item->images = renderer->render(gt[item->frame].T_W_B, item->frame);
               render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
               return item;
             }) &
@@ -263,6 +266,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     m["resolution"] = {rig.cameras.front().model->width(), rig.cameras.front().model->height()};
     m["rgb_format"] = scenario.output.rgb_format;
     m["depth"] = scenario.output.depth;
+    m["renderer"] = rendererBackendName(options.renderer);
     nlohmann::json files = nlohmann::json::object();
     for (size_t i = 0; i < rels.size(); ++i) files[rels[i]] = sums[i];
     m["files"] = files;

@@ -1,7 +1,7 @@
 // Renders a scenario into a dataset folder (docs/dataset-format.md), resumably.
 //
 // The fixed files (scenario.yaml, calibration/rig.yaml, frames.csv, groundtruth.tum,
-// odometry.csv) are written first; a folder that already holds different ones is refused. Then
+// odometry.csv, renderer.txt) are written first; a folder that already holds different ones is refused. Then
 // every frame of the requested range whose files are not all present is rendered and written:
 // each file atomically (a temporary beside it, renamed), so a frame is complete exactly when all
 // of its files exist, and a run killed at any point resumes with the missing frames. Rendering is
@@ -17,6 +17,7 @@
 #include <limits>
 #include <string>
 
+#include "sim/frame_renderer.h"
 #include "sim/scenario.h"
 
 namespace vilivo::sim {
@@ -27,6 +28,7 @@ struct WriterOptions {
   int threads = 0;                                           // 0: all cores
   int width = 0, height = 0;                                 // 0: the rig's resolution
   bool progress = false;                                     // a progress bar on stderr
+  RendererBackend renderer = RendererBackend::kEmbree;       // --renderer
 };
 
 struct WriterResult {

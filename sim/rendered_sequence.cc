@@ -31,7 +31,8 @@ RenderOptions renderOptions(const Scenario& scenario) {
   return ro;
 }
 
-RenderedSequence::RenderedSequence(const Scenario& scenario, int width, int height)
+RenderedSequence::RenderedSequence(const Scenario& scenario, int width, int height,
+                                   RendererBackend renderer)
     : scenario_(scenario),
       scene_(loadGltfScene(scenario.scene_path)),
       sequence_(buildSequence(scenario_, scene_, width, height)) {
@@ -44,7 +45,8 @@ RenderedSequence::RenderedSequence(const Scenario& scenario, int width, int heig
   sequence_.ground_truth = parseTum(tum, scenario_.file);
   RenderOptions ro = renderOptions(scenario_);
   ro.depth = false;
-  renderer_ = std::make_unique<Renderer>(scene_, sequence_.rig, ro);
+  ro.backend = renderer;
+  renderer_ = makeRenderer(scene_, sequence_.rig, ro);
 }
 
 RenderedSequence::~RenderedSequence() = default;

@@ -36,7 +36,8 @@ RenderOptions renderOptions(const Scenario& scenario);
 class RenderedSequence final : public FrameSource {
  public:
   // width x height: 0 x 0 for the rig's resolution.
-  explicit RenderedSequence(const Scenario& scenario, int width = 0, int height = 0);
+  explicit RenderedSequence(const Scenario& scenario, int width = 0, int height = 0,
+                            RendererBackend renderer = RendererBackend::kEmbree);
   ~RenderedSequence() override;
   RenderedSequence(const RenderedSequence&) = delete;
   RenderedSequence& operator=(const RenderedSequence&) = delete;
@@ -58,7 +59,7 @@ class RenderedSequence final : public FrameSource {
   Scene scene_;
   ScenarioSequence sequence_;  // times, CAN and ground truth as the dataset's files round them
   std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> render_poses_;  // exact
-  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<FrameRenderer> renderer_;
 };
 
 }  // namespace vilivo::sim

@@ -16,7 +16,6 @@
 #include "sim/fisheye_rays.h"
 #include "sim/texture.h"
 #include "vilivo/core/bev_grid.h"
-#include "vilivo/core/counter_rng.h"
 #include "vilivo/core/error.h"
 
 namespace vilivo::sim {
@@ -130,7 +129,7 @@ struct Renderer::Impl {
 
   void shadeHit(const RTCRayHit16& rh, int lane, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
                 const Eigen::Vector3f& ddx, const Eigen::Vector3f& ddy, int shadowed_lamps,
-                Shading* s) const {
+                bool lighting, Shading* s) const {
     const unsigned geom = rh.hit.geomID[lane];
     if (geom == RTC_INVALID_GEOMETRY_ID) {
       s->radiance = skyRadiance(d);
@@ -185,9 +184,10 @@ struct Renderer::Impl {
     }
     s->albedo = albedo;
     if (mat) s->radiance = mat->emissive;
+    s->lights = 0;
+    if (!lighting) return;
 
     // The lights, each to be confirmed by a shadow ray.
-    s->lights = 0;
     for (const DirectionalLight& sun : scene.suns) {
       if (s->lights >= 1) break;  // one sun
       const float c = n.dot(sun.direction_to_light);
@@ -262,8 +262,7 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
   std::atomic<uint64_t> primary{0}, shadow{0};
   const Impl& impl = *impl_;
   const RenderOptions& opt = options_;
-  const uint64_t noise_prefix =
-      CounterRng::prefix(opt.seed, RandomStream::kSensorNoise, frame_index, camera);
+  const uint64_t noise_prefix = SensorModel::noisePrefix(opt.seed, frame_index, camera);
 
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
     FlushDenormals ftz;
@@ -313,7 +312,7 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
         for (int i = 0; i < kPacket; ++i) {
           if (!valid[i]) continue;
           impl.shadeHit(rh, i, o, dir[i], R * rays.dBearingDx(px[i], py[i]),
-                        R * rays.dBearingDy(px[i], py[i]), opt.shadowed_lamps, &sh[i]);
+                        R * rays.dBearingDy(px[i], py[i]), opt.shadowed_lamps, opt.lighting, &sh[i]);
           max_lights = std::max(max_lights, sh[i].hit ? sh[i].lights : 0);
         }
         // One packet of shadow rays per light slot.
@@ -356,21 +355,16 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
           const int x = px[i], y = py[i];
           const Shading& s = sh[i];
           Eigen::Vector3f L = s.radiance;
-          if (s.hit) {
+          if (s.hit && !opt.lighting) {
+            L += s.albedo;
+          } else if (s.hit) {
             Eigen::Vector3f E = impl.ambientIrradiance(s.n) + s.unshadowed;
             for (int k = 0; k < s.lights; ++k)
               if (visible[i][k]) E += s.light_irradiance[k];
             L += kInvPi * s.albedo.cwiseProduct(E);
           }
-          const uint64_t pixel = static_cast<uint64_t>(y) * W + x;
-          const CounterRng rng = CounterRng::fromPrefix(noise_prefix, pixel);
-          const uint64_t draws[3] = {rng.at(0), rng.at(1), rng.at(2)};
-          uint8_t rgb[3];
-          opt.sensor.expose(L, rays.theta(x, y), theta_max, draws, rgb);
-          uint8_t* dst = out.rgb.ptr<uint8_t>(y) + 3 * x;
-          dst[0] = rgb[2];
-          dst[1] = rgb[1];
-          dst[2] = rgb[0];
+          opt.sensor.exposePixel(L, rays.theta(x, y), theta_max, noise_prefix,
+                                 static_cast<uint64_t>(y) * W + x, out.rgb.ptr<uint8_t>(y) + 3 * x);
           out.label.at<uint8_t>(y, x) = static_cast<uint8_t>(s.label);
           if (opt.depth && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID)
             out.range_mm.at<uint16_t>(y, x) = static_cast<uint16_t>(

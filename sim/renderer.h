@@ -1,5 +1,5 @@
-// The fisheye renderer: four camera images, their labels and the exact bird's-eye free space of
-// one instant, from a scene, a rig and the vehicle pose.
+// The Embree fisheye renderer, the harness's reference backend (frame_renderer.h): four camera
+// images, their labels and the exact bird's-eye free space of one instant.
 //
 // Per pixel one primary ray along the lens's unprojection, from the camera pose T_W_B * T_B_C,
 // traced by Embree in packets of 16 neighbouring pixels. At the hit, the surface's base colour
@@ -20,53 +20,22 @@
 #include <string>
 #include <vector>
 
-#include "sim/scene.h"
-#include "sim/sensor_model.h"
-#include "vilivo/core/rig.h"
+#include "sim/frame_renderer.h"
 
 namespace vilivo::sim {
-
-struct RenderOptions {
-  SensorModel sensor;
-  uint64_t seed = 0;          // keys the sensor noise (with the frame, camera and pixel)
-  bool depth = false;         // also render range images
-  bool free_space = true;     // also compute the bird's-eye free-space image
-  int shadowed_lamps = 2;     // lamps per pixel that cast shadows (the strongest)
-  float lamp_radius = 15.0f;  // lamps without a range light surfaces within this distance
-  // A bird's-eye cell is free when its ground is drivable and nothing stands on it below this
-  // height (metres above the ground).
-  float free_space_clearance = 2.0f;
-};
-
-struct CameraImages {
-  std::string camera;
-  cv::Mat rgb;       // CV_8UC3, in OpenCV's BGR order (cv::imwrite writes it as RGB)
-  cv::Mat label;     // CV_8UC1, SemanticClass ids
-  cv::Mat range_mm;  // CV_16UC1, distance along the ray in millimetres, 0 without a hit; empty
-                     // unless RenderOptions::depth
-};
-
-// The bird's-eye free-space image's values.
-inline constexpr uint8_t kBevOccupied = 0;
-inline constexpr uint8_t kBevEgo = 128;  // the vehicle's own footprint
-inline constexpr uint8_t kBevFree = 255;
-
-struct RenderedFrame {
-  std::vector<CameraImages> cameras;  // in rig order
-  cv::Mat free_space;                 // CV_8UC1, 384 x 384 (BevGrid); empty unless free_space
-};
 
 struct RenderStats {
   uint64_t primary_rays = 0;
   uint64_t shadow_rays = 0;
 };
 
-class Renderer final {
+class Renderer final : public FrameRenderer {
  public:
   Renderer(const Scene& scene, const Rig& rig, const RenderOptions& options = {});
   ~Renderer();
 
-  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const;
+  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const override;
+  RendererBackend backend() const override { return RendererBackend::kEmbree; }
   CameraImages renderCamera(size_t camera, const Eigen::Isometry3d& T_W_B,
                             uint64_t frame_index, RenderStats* stats = nullptr) const;
   // The exact free space around the vehicle, from the scene geometry (not from the cameras).

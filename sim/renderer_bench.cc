@@ -1,8 +1,10 @@
 // Renderer speed: frames/s for four cameras with labels (and the bird's-eye free space), Mrays/s,
-// and the BVH build time of 100k triangles. Run: build/sim/vilivo_sim_bench
+// the OSMesa cross-check backend on the same scene and poses, and the BVH build time of 100k
+// triangles. Run: build/sim/vilivo_sim_bench
 #include <benchmark/benchmark.h>
 
 #include "sim/embree_scene.h"
+#include "sim/osmesa_renderer.h"
 #include "sim/renderer.h"
 #include "sim/test_scenes.h"
 #include "vilivo/core/rig.h"
@@ -44,6 +46,30 @@ void BM_Render640x400(benchmark::State& state) { renderFrames(state, "scenes/rig
 void BM_Render1280x800(benchmark::State& state) { renderFrames(state, "scenes/rigs/default.yaml"); }
 BENCHMARK(BM_Render640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_Render1280x800)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+// The OSMesa backend (frame_renderer.h) on the same scene and path: frames/s of render().
+void renderOsMesaFrames(benchmark::State& state, const char* rig_path) {
+  const Rig rig = loadRig(rig_path);
+  const sim::Scene scene = sim::test_scenes::parkingLot();
+  sim::RenderOptions opt;
+  opt.sensor.exposure = 1.6f;
+  const sim::OsMesaRenderer renderer(scene, rig, opt);
+  uint64_t frame = 0;
+  for (auto _ : state) {
+    const Eigen::Isometry3d T_W_B = makeIsometry(
+        Eigen::Quaterniond(Eigen::AngleAxisd(0.002 * frame, Eigen::Vector3d::UnitZ())),
+        {-10.0 + 0.04 * frame, 0.0, 0.0});
+    sim::RenderedFrame f = renderer.render(T_W_B, frame);
+    benchmark::DoNotOptimize(f.cameras[0].rgb.data);
+    ++frame;
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frame), benchmark::Counter::kIsRate);
+  state.counters["face_px"] = renderer.faceSize(0);
+}
+void BM_OsMesa640x400(benchmark::State& state) { renderOsMesaFrames(state, "scenes/rigs/default-640x400.yaml"); }
+void BM_OsMesa1280x800(benchmark::State& state) { renderOsMesaFrames(state, "scenes/rigs/default.yaml"); }
+BENCHMARK(BM_OsMesa640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_OsMesa1280x800)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 void BM_BvhBuild100k(benchmark::State& state) {
   const sim::Scene scene = sim::test_scenes::parkingLot(224);  // 224^2 * 2 = 100k ground triangles

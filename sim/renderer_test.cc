@@ -1,5 +1,7 @@
 #include "sim/renderer.h"
 
+#include "sim/osmesa_renderer.h"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -33,10 +35,23 @@ Eigen::Isometry3d pose(double x, double y, double yaw) {
   return makeIsometry(Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())), {x, y, 0.0});
 }
 
+// The tests that both backends must pass (frame_renderer.h).
+class BackendTest : public ::testing::TestWithParam<RendererBackend> {
+ protected:
+  std::unique_ptr<FrameRenderer> make(const Scene& scene, const Rig& rig, RenderOptions o) const {
+    o.backend = GetParam();
+    return makeRenderer(scene, rig, o);
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Backends, BackendTest,
+                         ::testing::Values(RendererBackend::kEmbree, RendererBackend::kOsMesa),
+                         [](const auto& info) { return rendererBackendName(info.param); });
+
 // A small cube at a known point lands where the camera model projects that point: the centroid of
 // its label pixels is within 0.5 px of camera.project(), in front of each camera and 92 degrees to
 // its side.
-TEST(RendererTest, MarkerLandsWhereTheCameraModelProjects) {
+TEST_P(BackendTest, MarkerLandsWhereTheCameraModelProjects) {
   const Rig& rig = smallRig();
   const Eigen::Isometry3d T_W_B = pose(1.0, 2.0, 0.3);
   Material glow;
@@ -67,8 +82,9 @@ TEST(RendererTest, MarkerLandsWhereTheCameraModelProjects) {
       }
     }
     ASSERT_GE(expected.size(), 8u) << cam.name;
-    const Renderer renderer(scene, rig, noiseless());
-    const CameraImages img = renderer.renderCamera(ci, T_W_B, 0);
+    RenderOptions o = noiseless();
+    o.free_space = false;
+    const CameraImages img = make(scene, rig, o)->render(T_W_B, 0).cameras[ci];
     for (const Eigen::Vector2d& e : expected) {
       double su = 0, sv = 0;
       int n = 0;
@@ -111,18 +127,18 @@ SemanticClass analyticLabel(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
   return t_box < t_ground ? SemanticClass::kVehicle : SemanticClass::kDrivableGround;
 }
 
-TEST(RendererTest, LabelsOfABoxSceneMatchTheAnalyticAnswer) {
+TEST_P(BackendTest, LabelsOfABoxSceneMatchTheAnalyticAnswer) {
   const Rig& rig = smallRig();
   const Eigen::Vector3d lo(7.0, -1.0, 0.0), hi(9.0, 1.5, 1.4);  // ahead of the front camera
   Scene scene;
   scene.materials.push_back(Material{});
   addGround(&scene, -30, -30, 30, 30, 0.0f, 4, 1.0f, SemanticClass::kDrivableGround, 0, "ground");
   addBox(&scene, lo.cast<float>(), hi.cast<float>(), SemanticClass::kVehicle, 0, "box");
-  const Renderer renderer(scene, rig, noiseless());
   const Eigen::Isometry3d T_W_B = pose(0.5, 0.2, 0.1);
+  const RenderedFrame frame = make(scene, rig, noiseless())->render(T_W_B, 0);
   for (size_t ci = 0; ci < rig.cameras.size(); ++ci) {
     const RigCamera& cam = rig.cameras[ci];
-    const CameraImages img = renderer.renderCamera(ci, T_W_B, 0);
+    const CameraImages& img = frame.cameras[ci];
     const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C;
     const int W = img.label.cols, H = img.label.rows;
     cv::Mat expected(H, W, CV_8UC1, cv::Scalar(0));
@@ -149,7 +165,7 @@ TEST(RendererTest, LabelsOfABoxSceneMatchTheAnalyticAnswer) {
   }
 }
 
-TEST(RendererTest, FreeSpaceMatchesTheAnalyticFootprintWithinOneCell) {
+TEST_P(BackendTest, FreeSpaceMatchesTheAnalyticFootprintWithinOneCell) {
   const Rig& rig = smallRig();
   Scene scene;
   scene.materials.push_back(Material{});
@@ -159,9 +175,8 @@ TEST(RendererTest, FreeSpaceMatchesTheAnalyticFootprintWithinOneCell) {
   // A curb is an obstacle too, however low; a lane marking is free.
   addBox(&scene, {-2.0f, 3.0f, 0.0f}, {2.0f, 3.3f, 0.15f}, SemanticClass::kCurb, 0, "curb");
   addBox(&scene, {-2.0f, -2.0f, 0.0f}, {-1.8f, 2.0f, 0.003f}, SemanticClass::kLaneMarking, 0, "line");
-  const Renderer renderer(scene, rig, noiseless());
   const Eigen::Isometry3d T_W_B = pose(0.3, -0.2, 0.35);
-  const cv::Mat fs = renderer.freeSpace(T_W_B);
+  const cv::Mat fs = make(scene, rig, noiseless())->render(T_W_B, 0).free_space;
   const BevGrid grid(rig.vehicle.footprintCentre());
   ASSERT_EQ(fs.rows, grid.size());
   const auto occupied = [&](const Eigen::Vector2d& p_W) {
@@ -195,7 +210,7 @@ TEST(RendererTest, FreeSpaceMatchesTheAnalyticFootprintWithinOneCell) {
 }
 
 // A fine checkerboard far away renders to its mean grey, not to moire.
-TEST(RendererTest, DistantCheckerboardRendersToItsMeanGrey) {
+TEST_P(BackendTest, DistantCheckerboardRendersToItsMeanGrey) {
   const Rig& rig = smallRig();
   Scene scene;
   scene.textures.push_back(test_scenes::checkerTexture(256, 32));  // 32 x 32 squares per period
@@ -207,9 +222,9 @@ TEST(RendererTest, DistantCheckerboardRendersToItsMeanGrey) {
   scene.ambient = Eigen::Vector3f::Constant(static_cast<float>(M_PI));  // irradiance pi: radiance = albedo
   RenderOptions o = noiseless();
   o.sensor.exposure = 1.0f;
-  const Renderer renderer(scene, rig, o);
+  o.free_space = false;
   const size_t front = 0;
-  const CameraImages img = renderer.renderCamera(front, pose(0, 0, 0.2), 0);
+  const CameraImages img = make(scene, rig, o)->render(pose(0, 0, 0.2), 0).cameras[front];
   const RigCamera& cam = rig.cameras[front];
   const Eigen::Isometry3d T_W_C = cam.T_B_C;
   // Pixels that see the ground between 10 and 40 m away.
@@ -334,13 +349,14 @@ TEST(RendererTest, LampLightFallsOffWithTheSquaredDistance) {
   EXPECT_GT(checked, 50);
 }
 
-TEST(RendererTest, BitwiseIdenticalWhateverTheThreadCount) {
+TEST_P(BackendTest, BitwiseIdenticalWhateverTheThreadCount) {
   const Rig& rig = smallRig();
   const Scene scene = test_scenes::parkingLot(30);
   RenderOptions o;
   o.seed = 99;
   o.depth = true;
-  const Renderer renderer(scene, rig, o);
+  const std::unique_ptr<FrameRenderer> made = make(scene, rig, o);
+  const FrameRenderer& renderer = *made;
   const Eigen::Isometry3d T_W_B = pose(-2.0, 0.5, 0.2);
   RenderedFrame one, two;
   {
@@ -368,11 +384,10 @@ TEST(RendererTest, BitwiseIdenticalWhateverTheThreadCount) {
   EXPECT_TRUE(same(one.cameras[0].label, other.cameras[0].label));
 }
 
-TEST(RendererTest, PixelsOutsideTheLensAreBlackAndInvalid) {
+TEST_P(BackendTest, PixelsOutsideTheLensAreBlackAndInvalid) {
   const Rig& rig = smallRig();
   const Scene scene = test_scenes::parkingLot(10);
-  const Renderer renderer(scene, rig, RenderOptions{});
-  const CameraImages img = renderer.renderCamera(0, Eigen::Isometry3d::Identity(), 0);
+  const CameraImages img = make(scene, rig, RenderOptions{})->render(Eigen::Isometry3d::Identity(), 0).cameras[0];
   const RigCamera& cam = rig.cameras[0];
   int outside = 0;
   for (int v = 0; v < img.rgb.rows; ++v)

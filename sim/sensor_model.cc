@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sim/texture.h"
+#include "vilivo/core/counter_rng.h"
 
 namespace vilivo::sim {
 
@@ -50,6 +51,21 @@ void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float the
     }
     rgb[c] = kSrgb(s);
   }
+}
+
+uint64_t SensorModel::noisePrefix(uint64_t seed, uint64_t frame_index, uint64_t camera) {
+  return CounterRng::prefix(seed, RandomStream::kSensorNoise, frame_index, camera);
+}
+
+void SensorModel::exposePixel(const Eigen::Vector3f& radiance, float theta, float theta_max,
+                              uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const {
+  const CounterRng rng = CounterRng::fromPrefix(noise_prefix, pixel);
+  const uint64_t draws[3] = {rng.at(0), rng.at(1), rng.at(2)};
+  uint8_t rgb[3];
+  expose(radiance, theta, theta_max, draws, rgb);
+  bgr[0] = rgb[2];
+  bgr[1] = rgb[1];
+  bgr[2] = rgb[0];
 }
 
 }  // namespace vilivo::sim

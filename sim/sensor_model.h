@@ -25,6 +25,14 @@ struct SensorModel {
   // three 64-bit random draws for the three channels.
   void expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
               const uint64_t noise_draws[3], uint8_t rgb[3]) const;
+
+  // The noise key of one camera image: every renderer draws a pixel's noise from
+  // (noisePrefix(seed, frame, camera), pixel index), so that two backends seeing the same
+  // radiance give the same bytes.
+  static uint64_t noisePrefix(uint64_t seed, uint64_t frame_index, uint64_t camera);
+  // expose() with the pixel's three draws, written as OpenCV's B, G, R.
+  void exposePixel(const Eigen::Vector3f& radiance, float theta, float theta_max,
+                   uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const;
 };
 
 }  // namespace vilivo::sim
