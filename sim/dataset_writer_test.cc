@@ -72,7 +72,9 @@ TEST_F(DatasetWriterTest, WritesWhatTheReaderReadsBack) {
   // The manifest's checksums hold for every file.
   const auto m = nlohmann::json::parse(readFile((dir_ / "a" / "manifest.json").string()));
   EXPECT_EQ(m["frames"].get<size_t>(), d.frameCount());
-  EXPECT_EQ(m["files"].size(), 5 + d.frameCount() * 9);
+  // Six fixed files (scenario, rig, frames, ground truth, odometry, renderer), nine per frame.
+  EXPECT_EQ(m["files"].size(), 6 + d.frameCount() * 9);
+  EXPECT_EQ(m["renderer"].get<std::string>(), "embree");
   for (const auto& [rel, sum] : m["files"].items()) EXPECT_EQ(sha256File((dir_ / "a" / rel).string()), sum.get<std::string>()) << rel;
   // A missing image is an error naming it.
   fs::remove(dir_ / "a" / "cameras" / "rear" / "rgb" / "000001.png");

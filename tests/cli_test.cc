@@ -170,4 +170,36 @@ TEST(CliTest, ScenePreviewWritesAPictureAndRejectsAPathOffTheScene) {
   std::filesystem::remove_all(out);
 }
 
+// The two backends from the command line: the cross-check's table and exit code, a dataset
+// rendered with osmesa (its renderer recorded, and refused when resumed with the other backend),
+// and an unknown backend named in the error.
+TEST(CliTest, RendererBackendsFromTheCommandLine) {
+  const std::string out = tempDir("renderers");
+  CliRun r = vilivo("scene crosscheck tests/data/e2e/garage-10s.yaml --frames 0:1 --resolution 320x200");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("osmesa ms"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("agree"), std::string::npos) << r.output;
+  // An impossible bound fails the check.
+  r = vilivo("scene crosscheck tests/data/e2e/garage-10s.yaml --frames 0:1 --resolution 320x200 --min-psnr 99");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("DISAGREE"), std::string::npos) << r.output;
+
+  r = vilivo("sim tests/data/e2e/garage-10s.yaml --renderer osmesa --frames 0:2 --resolution 320x200 -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream txt(out + "/renderer.txt");
+  std::string backend;
+  txt >> backend;
+  EXPECT_EQ(backend, "osmesa");
+  EXPECT_TRUE(exists(out + "/cameras/front/rgb/000001.png"));
+  r = vilivo("sim tests/data/e2e/garage-10s.yaml --renderer embree --frames 0:3 --resolution 320x200 -o " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("renderer.txt"), std::string::npos) << r.output;
+
+  r = vilivo("sim tests/data/e2e/garage-10s.yaml --renderer vulkan -o " + out + "/x");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("embree or osmesa"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("vulkan"), std::string::npos) << r.output;
+  std::filesystem::remove_all(out);
+}
+
 }  // namespace experiment
