@@ -6,6 +6,7 @@ add_executable(vilivo_cli
   experiment_command.cc
   frontend_command.cc
   run_command.cc
+  segmenter_command.cc
   sim_command.cc
 )
 set_target_properties(vilivo_cli PROPERTIES OUTPUT_NAME vilivo RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -16,5 +16,6 @@ void addEvalCommands(CLI::App& app, Action* action);
 void addFrontendCommands(CLI::App& app, Action* action);
 void addSimCommands(CLI::App& app, Action* action);
 void addExperimentCommands(CLI::App& app, Action* action);
+void addSegmenterCommands(CLI::App& app, Action* action);
 
 }  // namespace vilivo::cli

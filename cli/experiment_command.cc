@@ -11,6 +11,7 @@
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
+#include "vilivo/frontend/segmenters.h"
 #include "eval/scenario_noise.h"
 #include "eval/experiment.h"
 #include "sim/rendered_sequence.h"
@@ -26,7 +27,7 @@ namespace vilivo::cli {
 
 void addExperimentCommands(CLI::App& app, Action* action) {
   struct Args {
-    std::string input, output, name, run, commit, segmenter = "noisy", frames, resolution, renderer;
+    std::string input, output, name, run, commit, segmenter = "noisy", frames, resolution, renderer, model;
     std::vector<std::string> modes = {"scan", "feature", "fused", "odometry"};
     uint64_t seed = 0;
     int threads = 0;
@@ -46,7 +47,9 @@ void addExperimentCommands(CLI::App& app, Action* action) {
   c->add_option("--name", a->name, "Scenario folder name (default: the scenario's name)");
   c->add_option("--run", a->run, "Run folder name (default: <UTC time>-<commit>)");
   c->add_option("--commit", a->commit, "Commit recorded in run.json (default: $VILIVO_COMMIT, else 'unknown')");
-  c->add_option("--segmenter", a->segmenter, "ground-truth or noisy")->check(CLI::IsMember({"ground-truth", "noisy"}));
+  c->add_option("--segmenter", a->segmenter, "ground-truth, noisy (default) or onnx")
+      ->check(CLI::IsMember(segmenterNames()));
+  c->add_option("--model", a->model, "ONNX model for --segmenter onnx (default: the shipped one)");
   CLI::Option* seed = c->add_option(
       "--seed", a->seed, "Seed of the noisy segmenter (default: the scenario's seed)");
   c->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
@@ -66,6 +69,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       o.modes = a->modes;
       o.source = a->input;
       o.odometry.segmenter = a->segmenter;
+      o.odometry.onnx_model = a->model;
       o.odometry.tracker.use_ransac = !a->no_ransac;
       o.odometry.tracker.use_local_ba = !a->no_ba;
       o.odometry.tracker.use_odometry_check = !a->no_odometry_check;

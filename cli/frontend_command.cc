@@ -18,6 +18,7 @@
 #include "vilivo/frontend/ground_homography.h"
 #include "vilivo/frontend/inspection.h"
 #include "vilivo/frontend/noisy_segmenter.h"
+#include "vilivo/frontend/segmenters.h"
 #include "vilivo/frontend/surround_view.h"
 #include "vilivo/frontend/virtual_lidar.h"
 
@@ -34,7 +35,7 @@ void writePng(const std::string& path, const cv::Mat& img) {
 }
 
 struct FrontendArgs {
-  std::string dataset, output, calibration, segmenter = "ground-truth";
+  std::string dataset, output, calibration, segmenter = "ground-truth", model;
   size_t frame = 0;
   uint64_t seed = 0;
   bool seed_given = false;
@@ -71,19 +72,20 @@ int runFrontend(const FrontendArgs& a) {
       throw InputError(a.dataset, "camera " + c.name, "label images of the camera's size");
     labels.push_back(l);
   }
-  if (!have_labels)
+  if (!have_labels && a.segmenter != "onnx")
     throw InputError(a.dataset, "--segmenter",
                      "label images (cameras/<name>/label/) for the " + a.segmenter +
                          " segmenter; this dataset has none",
                      "");
 
   const SurroundView view(rig);
-  const GroundTruthSegmenter truth(view);
-  SegmentationNoiseParams noise = eval::datasetNoise(a.dataset, SegmentationNoiseParams{});
-  if (a.seed_given) noise.seed = a.seed;
-  const NoisySegmenter noisy(truth, noise);
-  const FreeSpaceSegmenter& segmenter =
-      a.segmenter == "noisy" ? static_cast<const FreeSpaceSegmenter&>(noisy) : truth;
+  SegmenterOptions so;
+  so.name = a.segmenter;
+  so.noise = eval::datasetNoise(a.dataset, SegmentationNoiseParams{});
+  if (a.seed_given) so.noise.seed = a.seed;
+  so.onnx_model = a.model;
+  const std::unique_ptr<FreeSpaceSegmenter> made = makeSegmenter(so, view);
+  const FreeSpaceSegmenter& segmenter = *made;
 
   SegmentationInput in;
   in.frame = a.frame;
@@ -155,8 +157,9 @@ void addFrontendCommands(CLI::App& app, Action* action) {
   fe->add_option("DATASET", a->dataset, "Dataset folder (docs/dataset-format.md)")->required();
   fe->add_option("--frame", a->frame, "Frame index")->required();
   fe->add_option("-o,--output", a->output, "Output folder")->required();
-  fe->add_option("--segmenter", a->segmenter, "ground-truth (default) or noisy")
-      ->check(CLI::IsMember({"ground-truth", "noisy"}));
+  fe->add_option("--segmenter", a->segmenter, "ground-truth (default), noisy or onnx")
+      ->check(CLI::IsMember(segmenterNames()));
+  fe->add_option("--model", a->model, "ONNX model for --segmenter onnx (default: the shipped one)");
   CLI::Option* seed = fe->add_option("--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   fe->add_option("--calibration", a->calibration,
                  "A rig file or a ground-homography calibration (docs/frontend.md) instead of "

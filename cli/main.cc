@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   vilivo::cli::addFrontendCommands(app, &action);
   vilivo::cli::addSimCommands(app, &action);
   vilivo::cli::addExperimentCommands(app, &action);
+  vilivo::cli::addSegmenterCommands(app, &action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -4,6 +4,7 @@
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
+#include "vilivo/frontend/segmenters.h"
 #include "eval/scenario_noise.h"
 #include "vilivo/backend/scan_matcher.h"
 #include "vilivo/core/error.h"
@@ -18,7 +19,7 @@ namespace vilivo::cli {
 
 void addRunCommands(CLI::App& app, Action* action) {
   struct RunArgs {
-    std::string dataset, output, mode = "fused", segmenter = "noisy", frames;
+    std::string dataset, output, mode = "fused", segmenter = "noisy", frames, model;
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
     uint64_t seed = 0;
   };
@@ -28,8 +29,9 @@ void addRunCommands(CLI::App& app, Action* action) {
   run->add_option("DATASET", a->dataset, "Dataset folder (docs/dataset-format.md)")->required();
   run->add_option("--mode", a->mode, "scan, feature, fused, or odometry (CAN dead reckoning alone)")
       ->check(CLI::IsMember(odometryModeNames()));
-  run->add_option("--segmenter", a->segmenter, "ground-truth or noisy")
-      ->check(CLI::IsMember({"ground-truth", "noisy"}));
+  run->add_option("--segmenter", a->segmenter, "ground-truth, noisy (default) or onnx")
+      ->check(CLI::IsMember(segmenterNames()));
+  run->add_option("--model", a->model, "ONNX model for --segmenter onnx (default: the shipped one)");
   CLI::Option* seed = run->add_option(
       "--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   run->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
@@ -44,6 +46,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       o.tracker.use_local_ba = !a->no_ba;
       o.tracker.use_odometry_check = !a->no_odometry_check;
       o.segmenter = a->segmenter;
+      o.onnx_model = a->model;
       o.noise = eval::datasetNoise(a->dataset, o.noise);
       if (seed->count() > 0) o.noise.seed = a->seed;
       if (!a->frames.empty()) parseFrames(a->frames, &o.first_frame, &o.end_frame);

@@ -42,6 +42,6 @@ endif()
 
 # Experiments: the odometry in several modes over one sequence, evaluated into a results tree.
 # A target of its own so that vilivo_eval stays free of the odometry.
-add_library(vilivo_experiment experiment.cc scenario_noise.cc)
+add_library(vilivo_experiment experiment.cc scenario_noise.cc segmentation_data.cc)
 target_include_directories(vilivo_experiment PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(vilivo_experiment PUBLIC vilivo_eval vilivo vilivo_sim PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(vilivo_experiment PUBLIC vilivo_eval vilivo vilivo_sim PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs)

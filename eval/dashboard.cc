@@ -151,6 +151,15 @@ ResultsTree scanResults(const std::string& root) {
           }
           r.commit = j["commit"].get<std::string>();
           r.time = j["time"].get<std::string>();
+          if (j.contains("segmenter")) {
+            if (!j["segmenter"].is_string()) throw InputError(run_json.string(), "segmenter", "a string");
+            r.segmenter = j["segmenter"].get<std::string>();
+          }
+          if (j.contains("segmentation_iou_mean")) {
+            if (!j["segmentation_iou_mean"].is_number())
+              throw InputError(run_json.string(), "segmentation_iou_mean", "a number");
+            r.segmentation_iou = j["segmentation_iou_mean"].get<double>();
+          }
         } else {
           tree.warnings.push_back(run.string() + ": no run.json (commit and time unknown)");
         }
@@ -348,7 +357,7 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
 
   // The table: the latest run of each scenario/mode.
   h << "<table id=\"results\">\n<thead><tr><th>scenario</th><th>mode</th><th>run</th><th>commit</th>"
-       "<th>time</th>";
+       "<th>time</th><th>segmenter</th><th>seg. IoU</th>";
   for (const auto& [k, head] : tableColumns()) h << "<th>" << htmlEscape(head) << "</th>";
   h << "<th>status</th></tr></thead>\n<tbody>\n";
   for (const RunRecord* r : tree.latest()) {
@@ -366,7 +375,9 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
       << "<td class=\"name\">" << htmlEscape(r->scenario) << "</td><td class=\"name\">"
       << htmlEscape(r->mode) << "</td><td class=\"name\">" << htmlEscape(r->run_id)
       << (r->metrics_computed ? " <small>(evaluated here)</small>" : "") << "</td><td class=\"name\">"
-      << htmlEscape(r->commit.substr(0, 12)) << "</td><td class=\"name\">" << htmlEscape(r->time) << "</td>";
+      << htmlEscape(r->commit.substr(0, 12)) << "</td><td class=\"name\">" << htmlEscape(r->time) << "</td>"
+      << "<td class=\"name\">" << (r->segmenter.empty() ? std::string("&ndash;") : htmlEscape(r->segmenter))
+      << "</td><td>" << (r->segmentation_iou < 0.0 ? std::string("&ndash;") : fmt(r->segmentation_iou)) << "</td>";
     for (const auto& [k, head] : tableColumns()) {
       const auto v = r->values.find(k);
       const MetricCheck* c = nullptr;

@@ -19,6 +19,8 @@ namespace vilivo::eval {
 struct RunRecord {
   std::string scenario, mode, run_id;  // the three directory names
   std::string commit = "unknown", time;  // from run.json
+  std::string segmenter;                  // from run.json, when it says
+  double segmentation_iou = -1.0;         // run.json's segmentation_iou_mean; -1: not given
   std::filesystem::path dir;
   bool has_metrics = false;
   bool metrics_computed = false;  // evaluated here from the TUM files (no metrics.json)

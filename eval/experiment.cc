@@ -85,10 +85,17 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     if (auto it = flat.find("summary.re_trans_perc_mean"); it != flat.end()) r.re_trans_perc_mean = it->second;
     if (auto it = flat.find("summary.re_rot_deg_per_m_mean"); it != flat.end()) r.re_rot_deg_per_m_mean = it->second;
     std::vector<double> ms;
+    double iou_sum = 0.0;
+    size_t iou_frames = 0;
     for (const PipelineFrame& f : run.frames) {
       ms.push_back(f.t_total_ms);
       r.fallbacks += f.tracker.fallback != Fallback::kNone;
+      if (f.segmentation_iou >= 0.0) {
+        iou_sum += f.segmentation_iou;
+        ++iou_frames;
+      }
     }
+    if (iou_frames > 0) r.segmentation_iou_mean = iou_sum / iou_frames;
     r.frame_ms_median = computeStatistics(std::move(ms)).median;
     r.keyframes = run.keyframes.size();
 
@@ -104,6 +111,7 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     j["keyframes"] = r.keyframes;
     j["odometry_fallbacks"] = r.fallbacks;
     j["frame_ms_median"] = r.frame_ms_median;
+    if (r.segmentation_iou_mean >= 0.0) j["segmentation_iou_mean"] = r.segmentation_iou_mean;
     writeFileAtomic(r.dir + "/run.json", j.dump(2) + "\n");
     results.push_back(std::move(r));
   }

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages ViLiVO needs. Non-interactive and idempotent:
 # a package already installed is not touched, and nothing runs when all are present.
+#   bash scripts/install-deps.sh             # building, testing, the main job
+#   bash scripts/install-deps.sh --training  # also PyTorch, for scripts/train-segmenter.sh
 set -euo pipefail
 
 PACKAGES=(
@@ -21,7 +23,11 @@ PACKAGES=(
   python3 python3-matplotlib python3-numpy   # eval plots
   # --- added for issue 7 (eval dashboard) ---
   chromium                 # headless browser test of the dashboard page (skips when absent)
+  python3-pil              # reading images in the training and results scripts
 )
+if [ "${1:-}" = "--training" ]; then
+  PACKAGES+=(python3-torch)  # trains the ONNX free-space segmenter (not needed to run it)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -15,3 +15,5 @@ endif()
 # End to end (issue 8): rendered sequences through the odometry, every mode, and determinism.
 find_package(TBB REQUIRED)
 vilivo_add_test(vilivo_e2e_test SOURCES e2e_test.cc LIBS vilivo_experiment vilivo_sim TBB::tbb LABEL e2e)
+# The shipped ONNX free-space model on the committed scenes (issue 10).
+vilivo_add_test(vilivo_segmenter_test SOURCES segmenter_test.cc LIBS vilivo_experiment vilivo_sim)

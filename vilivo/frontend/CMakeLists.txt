@@ -7,18 +7,27 @@ add_library(vilivo_frontend
   inspection.cc
   laser_scan.cc
   noisy_segmenter.cc
+  onnx_segmenter.cc
+  segmenters.cc
   surround_view.cc
   virtual_lidar.cc
 )
 target_include_directories(vilivo_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_frontend
   PUBLIC vilivo_core Eigen3::Eigen opencv_core
-  PRIVATE opencv_imgproc opencv_features2d nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE opencv_imgproc opencv_features2d opencv_dnn nlohmann_json::nlohmann_json yaml-cpp)
+# The shipped model's location (defaultOnnxModel()).
+set_source_files_properties(onnx_segmenter.cc PROPERTIES COMPILE_DEFINITIONS VILIVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 vilivo_add_test(vilivo_frontend_test
   SOURCES ground_features_test.cc ground_homography_test.cc laser_scan_test.cc noisy_segmenter_test.cc surround_view_test.cc
           virtual_lidar_test.cc
   LIBS vilivo_frontend opencv_imgproc opencv_calib3d nlohmann_json::nlohmann_json)
+
+# The ONNX segmenter: bad models, the shipped model's conventions (IoU on rendered frames: tests/).
+vilivo_add_test(vilivo_frontend_onnx_test
+  SOURCES onnx_segmenter_test.cc
+  LIBS vilivo_frontend opencv_core)
 
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_frontend_bench surround_view_bench.cc)

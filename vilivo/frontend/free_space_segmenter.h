@@ -4,7 +4,8 @@
 //    the surround view's own table: what a perfect network on the surround view would see,
 //    obstacles smeared outward by the inverse perspective mapping, occluded ground included;
 //  - NoisySegmenter (noisy_segmenter.h): that, plus a seeded model of a CNN's errors.
-// A real network plugs in by implementing FreeSpaceSegmenter.
+// A real network plugs in by implementing FreeSpaceSegmenter, as OnnxSegmenter (onnx_segmenter.h)
+// does for any ONNX model.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -31,6 +32,8 @@ class FreeSpaceSegmenter {
   // CV_8UC1 of the bird's-eye size: kMaskFree, kMaskObstacle, kMaskUnobserved (footprint and
   // unseen ground).
   virtual cv::Mat segment(const SegmentationInput& input) const = 0;
+  // Whether segment() needs input.labels (the simulator's stand-ins do; a network does not).
+  virtual bool needsLabels() const { return true; }
 };
 
 // The label ids that are free space: the simulator's drivable_ground (1) and lane_marking (2)

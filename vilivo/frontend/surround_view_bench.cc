@@ -7,6 +7,7 @@
 #include "vilivo/frontend/free_space_segmenter.h"
 #include "vilivo/frontend/ground_features.h"
 #include "vilivo/frontend/noisy_segmenter.h"
+#include "vilivo/frontend/onnx_segmenter.h"
 #include "vilivo/frontend/surround_view.h"
 #include "vilivo/frontend/virtual_lidar.h"
 
@@ -93,6 +94,17 @@ void BM_GroundFeatures(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fx.extract(bev, m).features.data());
 }
 BENCHMARK(BM_GroundFeatures)->Unit(benchmark::kMillisecond);
+
+// The shipped ONNX model on one core (the paper: ICNet at 7 frames/s on a Drive PX2), 384 x 384.
+void BM_OnnxSegmenter384(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const SurroundView view(smallRig());
+  const OnnxSegmenter s(defaultOnnxModel(), view, 1);
+  SegmentationInput in;
+  in.surround_view = view.render(noiseImages(smallRig()));
+  for (auto _ : state) benchmark::DoNotOptimize(s.segment(in).data);
+}
+BENCHMARK(BM_OnnxSegmenter384)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
 }  // namespace vilivo

@@ -10,6 +10,7 @@
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/frontend/free_space_segmenter.h"
+#include "vilivo/frontend/segmenters.h"
 #include "vilivo/frontend/surround_view.h"
 
 namespace vilivo {
@@ -34,8 +35,8 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
                                           const std::function<void(size_t, size_t)>& progress) {
   const Rig& rig = source.rig();
   requireSurroundCameras(rig, source.where() + "/calibration/rig.yaml");
-  if (options.segmenter != "ground-truth" && options.segmenter != "noisy")
-    throw InputError("", "--segmenter", "ground-truth or noisy", "'" + options.segmenter + "'");
+  if (std::find(segmenterNames().begin(), segmenterNames().end(), options.segmenter) == segmenterNames().end())
+    throw InputError("", "--segmenter", "ground-truth, noisy or onnx", "'" + options.segmenter + "'");
   if (modes.empty()) throw InputError("", "--modes", "at least one mode");
   for (const std::string& m : modes)
     if (std::find(odometryModeNames().begin(), odometryModeNames().end(), m) == odometryModeNames().end())
@@ -71,10 +72,12 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
   }
 
   const SurroundView view(rig);
-  const GroundTruthSegmenter truth(view);
-  const NoisySegmenter noisy(truth, options.noise);
-  const FreeSpaceSegmenter& segmenter =
-      options.segmenter == "noisy" ? static_cast<const FreeSpaceSegmenter&>(noisy) : truth;
+  SegmenterOptions so;
+  so.name = options.segmenter;
+  so.noise = options.noise;
+  so.onnx_model = options.onnx_model;
+  const std::unique_ptr<FreeSpaceSegmenter> made = makeSegmenter(so, view);
+  const FreeSpaceSegmenter& segmenter = *made;
   const VirtualLidar lidar(view.grid(), options.lidar);
   const GroundFeatureExtractor extractor(view.grid(), options.features);
 
@@ -110,7 +113,7 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
 
     FrameMeasurement m;
     m.timestamp = t;
-    if (labels_ok) {
+    if (labels_ok || !segmenter.needsLabels()) {
       t0 = std::chrono::steady_clock::now();
       SegmentationInput in;
       in.frame = f;

@@ -19,10 +19,12 @@ namespace vilivo {
 
 struct OdometryOptions {
   TrackerParams tracker;
-  // "ground-truth" (the dataset's label images carried into the bird's-eye view) or "noisy"
-  // (the same with the CNN-like error model of `noise`).
+  // "ground-truth" (the dataset's label images carried into the bird's-eye view), "noisy"
+  // (the same with the CNN-like error model of `noise`) or "onnx" (a learned model, `onnx_model`,
+  // empty for the shipped one; vilivo/frontend/onnx_segmenter.h).
   std::string segmenter = "noisy";
   SegmentationNoiseParams noise;
+  std::string onnx_model;
   VirtualLidarParams lidar;
   GroundFeatureParams features;
   size_t first_frame = 0;
