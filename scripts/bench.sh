@@ -17,7 +17,7 @@ mkdir -p "$out"
 
 echo "== machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(date -u +%Y-%m-%d)"
 echo "== renderer (four cameras, labels, free space; 2 threads = all cores here)"
-./build/sim/vilivo_sim_bench --benchmark_filter='BM_Render|BM_Bvh' "${gb[@]}"
+./build/sim/vilivo_sim_bench --benchmark_filter='BM_Render|BM_Bvh|BM_OsMesa640x400' "${gb[@]}"
 echo "== dataset writer (render + encode + write, outdoor-park)"
 ./build/sim/vilivo_writer_bench "${gb[@]}"
 echo "== scan matcher (PL-ICP, 360-ray scans)"

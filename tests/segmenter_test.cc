@@ -4,6 +4,9 @@
 // measurement; and the odometry runs with it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include "eval/segmentation_data.h"
 #include "vilivo/frontend/segmenters.h"
 #include "vilivo/pipeline/odometry_pipeline.h"
@@ -36,13 +39,17 @@ TEST_P(ShippedModelTest, IoUOnScenesItWasNotTrainedOn) {
     return makeSegmenter(so, view);
   });
   ASSERT_EQ(r.frames, 5u);
+  std::printf("%s: IoU mask %.4f (min %.4f), exact %.4f, %.1f ms/frame\n", c.scenario, r.iou_mask_mean,
+              r.iou_mask_min, r.iou_exact_mean, r.ms_median);
   EXPECT_GE(r.iou_mask_mean, c.min_iou_mask) << c.scenario;
   EXPECT_GE(r.iou_exact_mean, c.min_iou_exact) << c.scenario;
 }
 
 INSTANTIATE_TEST_SUITE_P(CommittedScenes, ShippedModelTest,
-                         ::testing::Values(Case{"outdoor-park", 0.0, 0.0}, Case{"demo-garage", 0.0, 0.0},
-                                           Case{"fig8-scan-poor", 0.0, 0.0}, Case{"fig8-feature-poor", 0.0, 0.0}),
+                         // Measured when the model was committed (mask, exact): outdoor-park 0.9059, 0.7673; indoor-park
+                         // 0.8511, 0.7414; fig8-scan-poor 0.9970, 0.9970; fig8-feature-poor 0.8224, 0.5413.
+                         ::testing::Values(Case{"outdoor-park", 0.876, 0.717}, Case{"indoor-park", 0.821, 0.691},
+                                           Case{"fig8-scan-poor", 0.967, 0.947}, Case{"fig8-feature-poor", 0.792, 0.491}),
                          [](const auto& info) {
                            std::string n = info.param.scenario;
                            for (char& ch : n)
@@ -60,10 +67,13 @@ TEST(ShippedModelTest, OdometryRunsWithTheOnnxSegmenter) {
   o.tracker.mode = trackerModeFromName("fused");
   const OdometryRun run = runOdometry(seq, o);
   ASSERT_EQ(run.trajectory.size(), 12u);
+  double iou_min = 1.0;
   for (const PipelineFrame& f : run.frames) {
-    EXPECT_GT(f.segmentation_iou, 0.3);
     EXPECT_GT(f.t_segment_ms, 0.0);
+    iou_min = std::min(iou_min, f.segmentation_iou);
   }
+  std::printf("garage-10s at 320x200, frames 0-11: least IoU %.4f\n", iou_min);
+  EXPECT_GE(iou_min, 0.79);  // measured 0.8421
 }
 
 }  // namespace

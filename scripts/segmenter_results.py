@@ -1,0 +1,131 @@
+#!/usr/bin/python3
+"""Writes docs/segmenters.md: the odometry with the ground-truth, noisy and onnx segmenters side by
+side, and the odometry error as a function of the segmentation IoU.
+
+Reads the results tree of scripts/segmenter-study.sh: RESULTS/<scenario>.<segmenter>/<mode>/<run>/
+with run.json (segmenter, segmentation_iou_mean) and metrics.json (summary.re_trans_perc_mean).
+
+  /usr/bin/python3 scripts/segmenter_results.py RESULTS --run RUN -o docs/segmenters.md \
+      --figures docs/segmenters
+"""
+
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+SEGMENTERS = ["ground-truth", "noisy", "onnx"]
+MODES = ["scan-only", "feature-only", "scan+feature"]
+MARKERS = {"ground-truth": "o", "noisy": "s", "onnx": "^"}
+COLOURS = {"scan-only": "#d62728", "feature-only": "#1f77b4", "scan+feature": "#2ca02c", "odometry": "#7f7f7f"}
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            d = json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit("%s: malformed JSON: %s" % (path, e))
+    if not isinstance(d, dict):
+        sys.exit("%s: expected a JSON object" % path)
+    return d
+
+
+def load(root, run):
+    """{(scenario, segmenter, mode): {"iou": float or None, "re": float or None, "frames": int}}"""
+    rows = {}
+    if not os.path.isdir(root):
+        sys.exit("%s: expected a results folder" % root)
+    for entry in sorted(os.listdir(root)):
+        if "." not in entry:
+            continue
+        scenario, segmenter = entry.rsplit(".", 1)
+        for mode in os.listdir(os.path.join(root, entry)):
+            d = os.path.join(root, entry, mode, run)
+            if not os.path.isfile(os.path.join(d, "metrics.json")):
+                continue
+            info = read_json(os.path.join(d, "run.json"))
+            metrics = read_json(os.path.join(d, "metrics.json"))
+            rows[(scenario, segmenter, mode)] = {
+                "iou": info.get("segmentation_iou_mean"),
+                "re": metrics.get("summary", {}).get("re_trans_perc_mean"),
+                "frames": info.get("frames"),
+            }
+    if not rows:
+        sys.exit("%s: no runs named %s" % (root, run))
+    return rows
+
+
+def fmt(v, digits=2):
+    return "—" if v is None else ("%.*f" % (digits, v))
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("results")
+    ap.add_argument("--run", required=True)
+    ap.add_argument("-o", "--output", required=True)
+    ap.add_argument("--figures", required=True)
+    ap.add_argument("--title", default="ViLiVO with a learned segmenter")
+    ap.add_argument("--notes", default="", help="a markdown paragraph on how the study was run")
+    a = ap.parse_args()
+    rows = load(a.results, a.run)
+    scenarios = sorted({k[0] for k in rows})
+
+    os.makedirs(a.figures, exist_ok=True)
+    fig, axes = plt.subplots(1, len(MODES), figsize=(4.2 * len(MODES), 3.6), sharey=False)
+    for ax, mode in zip(axes, MODES):
+        for (scenario, segmenter, m), r in rows.items():
+            if m != mode or r["iou"] is None or r["re"] is None:
+                continue
+            ax.scatter(r["iou"], r["re"], marker=MARKERS.get(segmenter, "x"), color=COLOURS[mode], s=36)
+            ax.annotate(scenario, (r["iou"], r["re"]), fontsize=6, xytext=(3, 2), textcoords="offset points")
+        for scenario in scenarios:
+            pts = sorted((rows[(scenario, s, mode)]["iou"], rows[(scenario, s, mode)]["re"]) for s in SEGMENTERS
+                         if (scenario, s, mode) in rows and rows[(scenario, s, mode)]["iou"] is not None
+                         and rows[(scenario, s, mode)]["re"] is not None)
+            if len(pts) > 1:
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], color=COLOURS[mode], alpha=0.35, lw=1)
+        ax.set_title(mode)
+        ax.set_xlabel("segmentation IoU (mean, vs exact free space)")
+        ax.set_ylabel("RE translation (%)")
+        ax.grid(alpha=0.3)
+    handles = [plt.Line2D([], [], marker=MARKERS[s], ls="", color="k", label=s) for s in SEGMENTERS]
+    axes[-1].legend(handles=handles, fontsize=7, loc="upper right")
+    fig.tight_layout()
+    fig_path = os.path.join(a.figures, "re-vs-iou.png")
+    fig.savefig(fig_path, dpi=110)
+    plt.close(fig)
+
+    out = ["# " + a.title, ""]
+    if a.notes:
+        out += [a.notes, ""]
+    out += ["The same frames of each scenario with three free-space segmenters: `ground-truth` (the rendered "
+            "labels carried into the surround view), `noisy` (that plus the scenario's modelled CNN errors) and "
+            "`onnx` (the shipped network, vilivo/frontend/models/free-space-small.onnx, trained on other scenes). "
+            "IoU is the pipeline's, against the renderer's exact free space; RE the mean over the lengths of the "
+            "translation Relative Error. The odometry (CAN dead reckoning) needs no segmenter.", ""]
+    out += ["| scenario | segmenter | IoU | " + " | ".join("RE %s (%%)" % m for m in MODES) + " | RE odometry (%) |",
+            "|---|---|---|" + "---|" * len(MODES) + "---|"]
+    for scenario in scenarios:
+        for s in SEGMENTERS:
+            if not any((scenario, s, m) in rows for m in MODES):
+                continue
+            iou = next((rows[(scenario, s, m)]["iou"] for m in MODES if (scenario, s, m) in rows), None)
+            res = [fmt(rows.get((scenario, s, m), {}).get("re")) for m in MODES]
+            odo = fmt(rows.get((scenario, s, "odometry"), {}).get("re"))
+            out.append("| %s | `%s` | %s | %s | %s |" % (scenario, s, fmt(iou, 3), " | ".join(res), odo))
+    out += ["", "![RE against segmentation IoU](%s)" % os.path.relpath(fig_path, os.path.dirname(a.output) or "."), ""]
+    with open(a.output + ".tmp", "w") as f:
+        f.write("\n".join(out) + "\n")
+    os.replace(a.output + ".tmp", a.output)
+    print(a.output)
+
+
+if __name__ == "__main__":
+    main()
