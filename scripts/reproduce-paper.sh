@@ -9,6 +9,9 @@
 #   VILIVO_PAPER_FRAMES=0:500 bash scripts/reproduce-paper.sh   # a quick look (first 500 frames)
 #   VILIVO_PAPER_RESOLUTION=320x200 bash scripts/reproduce-paper.sh  # cameras at a quarter of the pixels
 #
+# Then scripts/segmenter-study.sh: the odometry with the ground-truth, noisy and onnx segmenters
+# side by side -> docs/segmenters.md (VILIVO_PAPER_SEGMENTERS=0 skips it).
+#
 # Resumable: the run is named after the commit (VILIVO_PAPER_RUN names it otherwise, to resume
 # across commits), and a scenario whose four modes already have their metrics in this run is not
 # run again. Outputs: out/paper/ (results tree, dashboard, log) and
@@ -54,3 +57,6 @@ $vilivo dashboard "$out/results" -o "$out/dashboard.html" --title "ViLiVO: the p
   --title "ViLiVO: the paper's experiments reproduced${resolution:+ (cameras at $resolution)}" \
   --machine "$(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
 echo "paper reproduction done in $wall s: $docs/results.md, $out/dashboard.html"
+if [ "${VILIVO_PAPER_SEGMENTERS:-1}" != 0 ]; then
+  VILIVO_STUDY_DOCS="$docs" VILIVO_STUDY_RESOLUTION="$resolution" bash scripts/segmenter-study.sh
+fi

@@ -3,8 +3,8 @@
 # (`--segmenter onnx`), from the simulator's own labels, on this machine's CPU. A documented step,
 # not part of CI (docs/frontend.md has the figures of the committed model):
 #
-#   bash scripts/train-segmenter.sh                       # about 35 min on 2 cores
-#   VILIVO_TRAIN_EPOCHS=4 bash scripts/train-segmenter.sh # a quicker, weaker model
+#   bash scripts/train-segmenter.sh                        # about 40 min on 2 cores
+#   VILIVO_TRAIN_EPOCHS=12 bash scripts/train-segmenter.sh # 11 min of training, a weaker model
 #
 # 1. Scenes the committed ones are not: the generator's four kinds at seeds 21-24.
 # 2. Paths on them: the committed navi, park and Fig. 8 scenarios with the scene swapped and
@@ -21,7 +21,7 @@ bash scripts/install-deps.sh --training
 bash scripts/build.sh build >/dev/null
 out="${VILIVO_TRAIN_OUT:-out/segmenter}"
 seed="${VILIVO_TRAIN_SEED:-7}"
-epochs="${VILIVO_TRAIN_EPOCHS:-12}"
+epochs="${VILIVO_TRAIN_EPOCHS:-24}"
 model="${VILIVO_TRAIN_MODEL:-vilivo/frontend/models/free-space-small.onnx}"
 vilivo=build/bin/vilivo
 root="$PWD"

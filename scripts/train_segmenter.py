@@ -8,8 +8,8 @@ a 1 x 1 x 384 x 384 free-space logit out.
 
 The network, "FreeSpaceNet": an ICNet-sized idea on a CPU budget. An encoder of three stride-2
 stages (16, 32, 48 channels) with a dilated context block at 1/8 resolution, a decoder of two
-transposed convolutions with skip connections, and a 1x1 head upsampled to full size: about 110k
-parameters, 0.4 GMAC a frame.
+transposed convolutions with skip connections, and a 1x1 head upsampled to full size: about 92k
+parameters.
 
 Augmentations as the paper's: random scale 0.5-2 (then a random 256 x 256 crop of the scaled
 image, padded with "unobserved" where it runs out), horizontal flips, and colour-channel noise (a
@@ -168,7 +168,7 @@ def main():
     ap.add_argument("data", nargs="*", help="folders of <frame>_view.png / _mask.png")
     ap.add_argument("-o", "--output", help="ONNX model to write")
     ap.add_argument("--validation", nargs="*", default=[], help="folders to report IoU on after each epoch")
-    ap.add_argument("--epochs", type=int, default=12)
+    ap.add_argument("--epochs", type=int, default=24)
     ap.add_argument("--batch", type=int, default=8)
     ap.add_argument("--lr", type=float, default=3e-3)
     ap.add_argument("--seed", type=int, default=7)

@@ -46,10 +46,10 @@ TEST_P(ShippedModelTest, IoUOnScenesItWasNotTrainedOn) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CommittedScenes, ShippedModelTest,
-                         // Measured when the model was committed (mask, exact): outdoor-park 0.9059, 0.7673; indoor-park
-                         // 0.8511, 0.7414; fig8-scan-poor 0.9970, 0.9970; fig8-feature-poor 0.8224, 0.5413.
-                         ::testing::Values(Case{"outdoor-park", 0.876, 0.717}, Case{"indoor-park", 0.821, 0.691},
-                                           Case{"fig8-scan-poor", 0.967, 0.947}, Case{"fig8-feature-poor", 0.792, 0.491}),
+                         // Measured when the model was committed (mask, exact): outdoor-park 0.9370, 0.7823; indoor-park
+                         // 0.9053, 0.7480; fig8-scan-poor 0.9999, 0.9999; fig8-feature-poor 0.9217, 0.5475.
+                         ::testing::Values(Case{"outdoor-park", 0.907, 0.732}, Case{"indoor-park", 0.875, 0.698},
+                                           Case{"fig8-scan-poor", 0.969, 0.949}, Case{"fig8-feature-poor", 0.891, 0.497}),
                          [](const auto& info) {
                            std::string n = info.param.scenario;
                            for (char& ch : n)
@@ -73,7 +73,7 @@ TEST(ShippedModelTest, OdometryRunsWithTheOnnxSegmenter) {
     iou_min = std::min(iou_min, f.segmentation_iou);
   }
   std::printf("garage-10s at 320x200, frames 0-11: least IoU %.4f\n", iou_min);
-  EXPECT_GE(iou_min, 0.79);  // measured 0.8421
+  EXPECT_GE(iou_min, 0.76);  // measured 0.8134
 }
 
 }  // namespace
