@@ -85,8 +85,8 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     if (auto it = flat.find("summary.re_trans_perc_mean"); it != flat.end()) r.re_trans_perc_mean = it->second;
     if (auto it = flat.find("summary.re_rot_deg_per_m_mean"); it != flat.end()) r.re_rot_deg_per_m_mean = it->second;
     std::vector<double> ms;
-    double iou_sum = 0.0;
-    size_t iou_frames = 0;
+    double iou_sum = 0.0, iou_labels_sum = 0.0;
+    size_t iou_frames = 0, iou_labels_frames = 0;
     for (const PipelineFrame& f : run.frames) {
       ms.push_back(f.t_total_ms);
       r.fallbacks += f.tracker.fallback != Fallback::kNone;
@@ -94,8 +94,13 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
         iou_sum += f.segmentation_iou;
         ++iou_frames;
       }
+      if (f.segmentation_iou_labels >= 0.0) {
+        iou_labels_sum += f.segmentation_iou_labels;
+        ++iou_labels_frames;
+      }
     }
     if (iou_frames > 0) r.segmentation_iou_mean = iou_sum / iou_frames;
+    if (iou_labels_frames > 0) r.segmentation_iou_labels_mean = iou_labels_sum / iou_labels_frames;
     r.frame_ms_median = computeStatistics(std::move(ms)).median;
     r.keyframes = run.keyframes.size();
 
@@ -112,6 +117,7 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     j["odometry_fallbacks"] = r.fallbacks;
     j["frame_ms_median"] = r.frame_ms_median;
     if (r.segmentation_iou_mean >= 0.0) j["segmentation_iou_mean"] = r.segmentation_iou_mean;
+    if (r.segmentation_iou_labels_mean >= 0.0) j["segmentation_iou_labels_mean"] = r.segmentation_iou_labels_mean;
     writeFileAtomic(r.dir + "/run.json", j.dump(2) + "\n");
     results.push_back(std::move(r));
   }

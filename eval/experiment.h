@@ -51,6 +51,7 @@ struct ModeResult {
   double re_rot_deg_per_m_mean = 0.0;  // likewise, rotation (deg/m)
   double frame_ms_median = 0.0;        // the pipeline's time per frame (0 for odometry)
   double segmentation_iou_mean = -1.0; // over the frames with a free-space reference; -1: none
+  double segmentation_iou_labels_mean = -1.0;  // against the carried labels; -1: none
   size_t fallbacks = 0;                // frames that fell back to the odometry
   size_t keyframes = 0;
 };

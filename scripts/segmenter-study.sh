@@ -41,6 +41,6 @@ done
 wall=$(( $(date +%s) - start ))
 $vilivo dashboard "$out/results" -o "$out/dashboard.html" --title "ViLiVO: segmenters side by side"
 /usr/bin/python3 scripts/segmenter_results.py "$out/results" --run "$run" -o "$docs/segmenters.md" \
-  --figures "$docs/segmenters" \
+  --figures "$docs/segmenters" --findings docs/segmenters-findings.md \
   --notes "Run by \`scripts/segmenter-study.sh\` at commit \`$commit\`: frames ${frames:-all}${resolution:+, cameras at $resolution}, $wall s on $(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'))."
 echo "segmenter study done in $wall s: $docs/segmenters.md, $out/dashboard.html"

@@ -52,7 +52,8 @@ def load(root, run):
             info = read_json(os.path.join(d, "run.json"))
             metrics = read_json(os.path.join(d, "metrics.json"))
             rows[(scenario, segmenter, mode)] = {
-                "iou": info.get("segmentation_iou_mean"),
+                "iou": info.get("segmentation_iou_labels_mean"),
+                "iou_exact": info.get("segmentation_iou_mean"),
                 "re": metrics.get("summary", {}).get("re_trans_perc_mean"),
                 "frames": info.get("frames"),
             }
@@ -73,6 +74,7 @@ def main():
     ap.add_argument("--figures", required=True)
     ap.add_argument("--title", default="ViLiVO with a learned segmenter")
     ap.add_argument("--notes", default="", help="a markdown paragraph on how the study was run")
+    ap.add_argument("--findings", default="", help="a markdown file appended after the figure")
     a = ap.parse_args()
     rows = load(a.results, a.run)
     scenarios = sorted({k[0] for k in rows})
@@ -92,7 +94,7 @@ def main():
             if len(pts) > 1:
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], color=COLOURS[mode], alpha=0.35, lw=1)
         ax.set_title(mode)
-        ax.set_xlabel("segmentation IoU (mean, vs exact free space)")
+        ax.set_xlabel("segmentation IoU (mean, vs the carried labels)")
         ax.set_ylabel("RE translation (%)")
         ax.grid(alpha=0.3)
     handles = [plt.Line2D([], [], marker=MARKERS[s], ls="", color="k", label=s) for s in SEGMENTERS]
@@ -108,19 +110,27 @@ def main():
     out += ["The same frames of each scenario with three free-space segmenters: `ground-truth` (the rendered "
             "labels carried into the surround view), `noisy` (that plus the scenario's modelled CNN errors) and "
             "`onnx` (the shipped network, vilivo/frontend/models/free-space-small.onnx, trained on other scenes). "
-            "IoU is the pipeline's, against the renderer's exact free space; RE the mean over the lengths of the "
-            "translation Relative Error. The odometry (CAN dead reckoning) needs no segmenter.", ""]
-    out += ["| scenario | segmenter | IoU | " + " | ".join("RE %s (%%)" % m for m in MODES) + " | RE odometry (%) |",
-            "|---|---|---|" + "---|" * len(MODES) + "---|"]
+            "IoU is the pipeline's per-frame IoU of free space, averaged over the frames: against the labels carried "
+            "into the surround view (what a perfect segmenter outputs: the segmenter's own error; the figure's axis) "
+            "and against the renderer's exact free space (which also counts the smear of everything standing on the "
+            "ground, the same for every segmenter). RE is the mean over the lengths of the translation Relative "
+            "Error. The odometry (CAN dead reckoning) needs no segmenter.", ""]
+    out += ["| scenario | segmenter | IoU labels | IoU exact | " + " | ".join("RE %s (%%)" % m for m in MODES)
+            + " | RE odometry (%) |",
+            "|---|---|---|---|" + "---|" * len(MODES) + "---|"]
     for scenario in scenarios:
         for s in SEGMENTERS:
             if not any((scenario, s, m) in rows for m in MODES):
                 continue
             iou = next((rows[(scenario, s, m)]["iou"] for m in MODES if (scenario, s, m) in rows), None)
+            iou_x = next((rows[(scenario, s, m)]["iou_exact"] for m in MODES if (scenario, s, m) in rows), None)
             res = [fmt(rows.get((scenario, s, m), {}).get("re")) for m in MODES]
             odo = fmt(rows.get((scenario, s, "odometry"), {}).get("re"))
-            out.append("| %s | `%s` | %s | %s | %s |" % (scenario, s, fmt(iou, 3), " | ".join(res), odo))
+            out.append("| %s | `%s` | %s | %s | %s | %s |" % (scenario, s, fmt(iou, 3), fmt(iou_x, 3), " | ".join(res), odo))
     out += ["", "![RE against segmentation IoU](%s)" % os.path.relpath(fig_path, os.path.dirname(a.output) or "."), ""]
+    if a.findings:
+        with open(a.findings) as f:
+            out += [f.read().rstrip(), ""]
     with open(a.output + ".tmp", "w") as f:
         f.write("\n".join(out) + "\n")
     os.replace(a.output + ".tmp", a.output)

@@ -113,13 +113,14 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
 
     FrameMeasurement m;
     m.timestamp = t;
+    cv::Mat mask;
     if (labels_ok || !segmenter.needsLabels()) {
       t0 = std::chrono::steady_clock::now();
       SegmentationInput in;
       in.frame = f;
       in.surround_view = bev;
       in.labels = frame.label;
-      const cv::Mat mask = segmenter.segment(in);
+      mask = segmenter.segment(in);
       pf.t_segment_ms = msSince(t0);
       if (!frame.free_space.empty()) pf.segmentation_iou = freeSpaceIoU(mask, frame.free_space);
       t0 = std::chrono::steady_clock::now();
@@ -132,6 +133,10 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
       pf.t_features_ms = msSince(t0);
     }
     const double t_front_ms = msSince(t_frame);
+    // Scoring, outside the timings: the mask against the labels carried into the view (what a
+    // perfect segmenter would output), where the dataset has labels.
+    if (!mask.empty() && labels_ok)
+      pf.segmentation_iou_labels = freeSpaceIoU(mask, view.labelsToMask(frame.label, defaultFreeClasses()));
     for (size_t i = 0; i < modes.size(); ++i) {
       if (!trackers[i]) continue;
       const auto t_track = std::chrono::steady_clock::now();

@@ -36,6 +36,8 @@ struct PipelineFrame {
   FrameDiagnostics tracker;
   int missing_images = 0;        // camera images missing or unreadable (treated as black)
   double segmentation_iou = -1;  // against the exact free space, where the dataset has it
+  double segmentation_iou_labels = -1;  // against the labels carried into the view (the
+                                        // segmenter's own error), where the dataset has labels
   double t_surround_ms = 0.0, t_segment_ms = 0.0, t_lidar_ms = 0.0, t_features_ms = 0.0;
   double t_total_ms = 0.0;
 };
