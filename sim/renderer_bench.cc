@@ -14,6 +14,12 @@ namespace {
 
 using namespace vilivo;
 
+// Driving slowly along the test lot's lane, so that every frame differs.
+Eigen::Isometry3d benchPose(uint64_t frame) {
+  return makeIsometry(Eigen::Quaterniond(Eigen::AngleAxisd(0.002 * frame, Eigen::Vector3d::UnitZ())),
+                      {-10.0 + 0.04 * frame, 0.0, 0.0});
+}
+
 void renderFrames(benchmark::State& state, const char* rig_path) {
   const Rig rig = loadRig(rig_path);
   const sim::Scene scene = sim::test_scenes::parkingLot();
@@ -23,10 +29,7 @@ void renderFrames(benchmark::State& state, const char* rig_path) {
   uint64_t frame = 0;
   sim::RenderStats stats;
   for (auto _ : state) {
-    // Drive slowly along the lane so that every frame differs.
-    const Eigen::Isometry3d T_W_B = makeIsometry(
-        Eigen::Quaterniond(Eigen::AngleAxisd(0.002 * frame, Eigen::Vector3d::UnitZ())),
-        {-10.0 + 0.04 * frame, 0.0, 0.0});
+    const Eigen::Isometry3d T_W_B = benchPose(frame);
     for (size_t c = 0; c < rig.cameras.size(); ++c) {
       sim::CameraImages img = renderer.renderCamera(c, T_W_B, frame, &stats);
       benchmark::DoNotOptimize(img.rgb.data);
@@ -56,9 +59,7 @@ void renderOsMesaFrames(benchmark::State& state, const char* rig_path) {
   const sim::OsMesaRenderer renderer(scene, rig, opt);
   uint64_t frame = 0;
   for (auto _ : state) {
-    const Eigen::Isometry3d T_W_B = makeIsometry(
-        Eigen::Quaterniond(Eigen::AngleAxisd(0.002 * frame, Eigen::Vector3d::UnitZ())),
-        {-10.0 + 0.04 * frame, 0.0, 0.0});
+    const Eigen::Isometry3d T_W_B = benchPose(frame);
     sim::RenderedFrame f = renderer.render(T_W_B, frame);
     benchmark::DoNotOptimize(f.cameras[0].rgb.data);
     ++frame;
