@@ -59,7 +59,7 @@ void addSegmenterCommands(CLI::App& app, Action* action) {
       "score", "IoU of a segmenter on scenarios' paths, against the carried labels and the geometric free space");
   score->add_option("SCENARIOS", sa->scenarios, "Scenario YAML files")->required();
   score->add_option("--segmenter", sa->segmenter, "onnx (default), noisy or ground-truth")
-      ->check(CLI::IsMember({"onnx", "noisy", "ground-truth"}));
+      ->check(CLI::IsMember(segmenterNames()));
   score->add_option("--model", sa->model, "ONNX model (default: the shipped " + defaultOnnxModel() + ")");
   score->add_option("--every", sa->every, "Every Nth camera frame (default 10)")->check(CLI::PositiveNumber);
   score->add_option("--frames", sa->frames, "A:B, the frames to score (end exclusive)");

@@ -206,6 +206,7 @@ GLint glWrap(WrapMode m) {
 // One face of the cube around a camera: its axes in the camera frame.
 struct CubeFace {
   Eigen::Vector3d right, up, forward;
+  Eigen::Matrix3f rows_f;  // right, up, forward as rows, in float for the per-pixel lookup
 };
 
 std::array<CubeFace, 6> cubeFaces() {
@@ -215,7 +216,10 @@ std::array<CubeFace, 6> cubeFaces() {
     f[k / 2] = (k % 2 == 0) ? 1.0 : -1.0;
     const Eigen::Vector3d helper = (k / 2 == 1) ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
     const Eigen::Vector3d r = helper.cross(f).normalized();
-    faces[k] = {r, f.cross(r), f};
+    const Eigen::Vector3d u = f.cross(r);
+    Eigen::Matrix3f rows;
+    rows << r.transpose().cast<float>(), u.transpose().cast<float>(), f.transpose().cast<float>();
+    faces[k] = {r, u, f, rows};
   }
   return faces;
 }
@@ -323,9 +327,9 @@ struct OsMesaRenderer::Impl {
     const float s = static_cast<float>(face_inner[c]) / M;
     *k = faceOf(b);
     const CubeFace& f = faces[*k];
-    const float Z = f.forward.cast<float>().dot(b);
-    *fx = (s * f.right.cast<float>().dot(b) / Z + 1.0f) * 0.5f * M - 0.5f;
-    *fy = (s * f.up.cast<float>().dot(b) / Z + 1.0f) * 0.5f * M - 0.5f;
+    const Eigen::Vector3f XYZ = f.rows_f * b;
+    *fx = (s * XYZ.x() / XYZ.z() + 1.0f) * 0.5f * M - 0.5f;
+    *fy = (s * XYZ.y() / XYZ.z() + 1.0f) * 0.5f * M - 0.5f;
     *x0 = std::clamp(static_cast<int>(std::floor(*fx)), 0, M - 2);
     *y0 = std::clamp(static_cast<int>(std::floor(*fy)), 0, M - 2);
   }

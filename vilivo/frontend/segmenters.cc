@@ -1,5 +1,7 @@
 #include "vilivo/frontend/segmenters.h"
 
+#include <algorithm>
+
 #include "vilivo/core/error.h"
 
 namespace vilivo {
@@ -26,13 +28,20 @@ const std::vector<std::string>& segmenterNames() {
   return names;
 }
 
+void checkSegmenterName(const std::string& name) {
+  if (std::find(segmenterNames().begin(), segmenterNames().end(), name) == segmenterNames().end())
+    throw InputError("", "--segmenter", "ground-truth, noisy or onnx", "'" + name + "'");
+}
+
 std::unique_ptr<FreeSpaceSegmenter> makeSegmenter(const SegmenterOptions& options, const SurroundView& view) {
+  checkSegmenterName(options.name);
   if (options.name == "ground-truth") return std::make_unique<GroundTruthSegmenter>(view);
   if (options.name == "noisy") return std::make_unique<OwnedNoisySegmenter>(view, options.noise);
   if (options.name == "onnx")
     return std::make_unique<OnnxSegmenter>(options.onnx_model.empty() ? defaultOnnxModel() : options.onnx_model, view,
                                            options.onnx_threads);
-  throw InputError("", "--segmenter", "ground-truth, noisy or onnx", "'" + options.name + "'");
+  VILIVO_CHECK(false);  // checkSegmenterName covers every name
+  return nullptr;
 }
 
 }  // namespace vilivo

@@ -20,6 +20,8 @@ struct SegmenterOptions {
 };
 
 const std::vector<std::string>& segmenterNames();
+// Throws InputError (field --segmenter) unless `name` is one of segmenterNames().
+void checkSegmenterName(const std::string& name);
 
 // Throws InputError for an unknown name (field --segmenter) or a bad model (onnx_segmenter.h).
 // Keeps a reference to `view`.

@@ -35,8 +35,7 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
                                           const std::function<void(size_t, size_t)>& progress) {
   const Rig& rig = source.rig();
   requireSurroundCameras(rig, source.where() + "/calibration/rig.yaml");
-  if (std::find(segmenterNames().begin(), segmenterNames().end(), options.segmenter) == segmenterNames().end())
-    throw InputError("", "--segmenter", "ground-truth, noisy or onnx", "'" + options.segmenter + "'");
+  checkSegmenterName(options.segmenter);
   if (modes.empty()) throw InputError("", "--modes", "at least one mode");
   for (const std::string& m : modes)
     if (std::find(odometryModeNames().begin(), odometryModeNames().end(), m) == odometryModeNames().end())
