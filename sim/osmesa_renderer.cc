@@ -94,20 +94,21 @@ layout(location = 0) out vec4 radiance_label;
 layout(location = 1) out float range;
 const float kPi = 3.14159265;
 
-// The reference's filter (texture.h): the level from the footprint's minor axis, up to four
-// trilinear taps along its major axis.
+// The reference's filter (texture.h): as many trilinear taps along the footprint's major axis
+// as it is times longer than the minor one, rounded, up to four; each at the level of the larger
+// of the minor axis and the major axis's share.
 vec3 filtered(vec2 uv, vec2 duv_dx, vec2 duv_dy) {
   vec2 size = vec2(textureSize(albedo_texture, 0));
-  float lx = length(duv_dx * size), ly = length(duv_dy * size);
-  bool x_major = lx >= ly;
-  float major = x_major ? lx : ly;
-  float minor = x_major ? ly : lx;
-  if (major <= 1e-12) return textureLod(albedo_texture, uv, 0.0).rgb;
-  minor = max(minor, major / 4.0);
-  int taps = clamp(int(ceil(major / minor - 1e-3)), 1, 4);
-  float lod = log2(max(minor, 1e-8));
+  vec2 ax = duv_dx * size, ay = duv_dy * size;
+  float lx2 = dot(ax, ax), ly2 = dot(ay, ay);
+  bool x_major = lx2 >= ly2;
+  float major2 = x_major ? lx2 : ly2;
+  float minor2 = x_major ? ly2 : lx2;
+  if (major2 <= 1e-24) return textureLod(albedo_texture, uv, 0.0).rgb;
+  int taps = 1 + int(major2 > 2.25 * minor2) + int(major2 > 6.25 * minor2) + int(major2 > 12.25 * minor2);
+  float lod = 0.5 * log2(max(max(minor2, major2 / float(taps * taps)), 1e-16));
   vec2 major_uv = x_major ? duv_dx : duv_dy;
-  if (length(major_uv) > 1.0) major_uv = normalize(major_uv);
+  if (dot(major_uv, major_uv) > 1.0) major_uv = normalize(major_uv);
   vec3 sum = vec3(0.0);
   for (int i = 0; i < taps; ++i) {
     float s = (float(i) + 0.5) / float(taps) - 0.5;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <emmintrin.h>
 
 #include "sim/texture.h"
 #include "vilivo/core/counter_rng.h"
@@ -57,15 +58,26 @@ uint64_t SensorModel::noisePrefix(uint64_t seed, uint64_t frame_index, uint64_t 
   return CounterRng::prefix(seed, RandomStream::kSensorNoise, frame_index, camera);
 }
 
+// expose() for one pixel, its three channels side by side in SSE registers: the same IEEE
+// operations in the same order (square roots and quotients are correctly rounded either way), so
+// the same bytes, at a third of the cost of a call per channel.
 void SensorModel::exposePixel(const Eigen::Vector3f& radiance, float theta, float theta_max,
                               uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const {
-  const CounterRng rng = CounterRng::fromPrefix(noise_prefix, pixel);
-  const uint64_t draws[3] = {rng.at(0), rng.at(1), rng.at(2)};
-  uint8_t rgb[3];
-  expose(radiance, theta, theta_max, draws, rgb);
-  bgr[0] = rgb[2];
-  bgr[1] = rgb[1];
-  bgr[2] = rgb[0];
+  const float r = theta_max > 0.0f ? theta / theta_max : 0.0f;
+  const float gain = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
+  alignas(16) float s[4] = {gain * radiance[0], gain * radiance[1], gain * radiance[2], 0.0f};
+  if (noise) {
+    const CounterRng rng = CounterRng::fromPrefix(noise_prefix, pixel);
+    alignas(16) const float n[4] = {approxNormal(rng.at(0)), approxNormal(rng.at(1)),
+                                    approxNormal(rng.at(2)), 0.0f};
+    const __m128 signal = _mm_load_ps(s);
+    const __m128 variance = _mm_add_ps(_mm_div_ps(_mm_max_ps(signal, _mm_setzero_ps()), _mm_set1_ps(full_well)),
+                                       _mm_set1_ps(read_noise * read_noise));
+    _mm_store_ps(s, _mm_add_ps(signal, _mm_mul_ps(_mm_sqrt_ps(variance), _mm_load_ps(n))));
+  }
+  bgr[0] = kSrgb(s[2]);
+  bgr[1] = kSrgb(s[1]);
+  bgr[2] = kSrgb(s[0]);
 }
 
 }  // namespace vilivo::sim

@@ -59,5 +59,30 @@ TEST(SensorModelTest, NoiseHasTheModelledSpread) {
   EXPECT_NEAR(sd, expected, 0.1 * expected);
 }
 
+// The renderers call exposePixel, which computes the three channels together; it must give the
+// bytes of expose() with the pixel's own draws, over the whole range of signals, with and
+// without noise.
+TEST(SensorModelTest, ExposePixelMatchesExposeBitForBit) {
+  for (const bool noise : {true, false}) {
+    SensorModel s;
+    s.noise = noise;
+    s.exposure = 1.3f;
+    const uint64_t prefix = SensorModel::noisePrefix(11, 7, 2);
+    CounterRng values(5, RandomStream::kSensorNoise);
+    int differing = 0;
+    for (uint64_t pixel = 0; pixel < 20000; ++pixel) {
+      const Eigen::Vector3f radiance(values.uniform() * 1.2, values.uniform() * 0.01, values.uniform());
+      const float theta = static_cast<float>(values.uniform() * 1.66);
+      const CounterRng rng = CounterRng::fromPrefix(prefix, pixel);
+      const uint64_t draws[3] = {rng.at(0), rng.at(1), rng.at(2)};
+      uint8_t rgb[3], bgr[3];
+      s.expose(radiance, theta, 1.66f, draws, rgb);
+      s.exposePixel(radiance, theta, 1.66f, prefix, pixel, bgr);
+      differing += rgb[0] != bgr[2] || rgb[1] != bgr[1] || rgb[2] != bgr[0];
+    }
+    EXPECT_EQ(differing, 0) << "noise " << noise;
+  }
+}
+
 }  // namespace
 }  // namespace vilivo::sim

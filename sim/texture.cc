@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <emmintrin.h>
 
 namespace vilivo::sim {
 
@@ -15,22 +18,31 @@ float linearToSrgb(float v) {
 }
 
 MipTexture::MipTexture(const TextureImage& image) {
-  for (int i = 0; i < 256; ++i) to_linear_[i] = srgbToLinear(i / 255.0f);
+  float to_linear[256];
+  for (int i = 0; i < 256; ++i) to_linear[i] = srgbToLinear(i / 255.0f);
   const auto encode = [](float v) {
-    return static_cast<uint8_t>(std::lround(255.0f * linearToSrgb(v)));
+    return static_cast<uint16_t>(std::lround(65535.0f * std::clamp(v, 0.0f, 1.0f)));
   };
   // Linear copy of the current level, from which the next is averaged.
   int w = image.width, h = image.height;
   std::vector<std::array<float, 3>> linear(static_cast<size_t>(w) * h);
   for (size_t i = 0; i < linear.size(); ++i)
-    for (int c = 0; c < 3; ++c) linear[i][c] = to_linear_[image.pixels[i * image.channels + c]];
+    for (int c = 0; c < 3; ++c) linear[i][c] = to_linear[image.pixels[i * image.channels + c]];
   for (;;) {
     Level level;
     level.width = w;
     level.height = h;
-    level.texels.resize(linear.size());
-    for (size_t i = 0; i < linear.size(); ++i)
-      level.texels[i] = {encode(linear[i][0]), encode(linear[i][1]), encode(linear[i][2]), 255};
+    level.width_f = static_cast<float>(w);
+    level.height_f = static_cast<float>(h);
+    level.repeat_mask_x = (w & (w - 1)) == 0 ? w - 1 : -1;
+    level.repeat_mask_y = (h & (h - 1)) == 0 ? h - 1 : -1;
+    level.tiles_x = (w + 3) / 4;
+    level.texels.assign(static_cast<size_t>(level.tiles_x) * ((h + 3) / 4) * 16, {0, 0, 0, 0});
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const auto& t = linear[static_cast<size_t>(y) * w + x];
+        level.texels[level.index(x, y)] = {encode(t[0]), encode(t[1]), encode(t[2]), 0};
+      }
     levels_.push_back(std::move(level));
     if (w == 1 && h == 1) break;
     // Each level halves the previous one (rounding down, at least 1), averaging the 2x2 (or, at
@@ -55,13 +67,17 @@ MipTexture::MipTexture(const TextureImage& image) {
   }
 }
 
+struct MipTexture::Rgba {
+  __m128 v;
+};
+
 namespace {
 
 // floor() without a library call (x86-64 without SSE4.1 has no rounding instruction); exact for
 // |x| < 2^31.
 inline float fastFloor(float x) {
   const float t = static_cast<float>(static_cast<int>(x));
-  return t > x ? t - 1.0f : t;
+  return t - static_cast<float>(t > x);
 }
 
 // The texel that index i stands for under the wrap mode, for any i.
@@ -85,90 +101,144 @@ inline int wrapIndex(int i, int n, WrapMode mode) {
 
 // The same point of the texture with a coordinate of small magnitude: repeat has period 1,
 // mirrored repeat period 2; clamping needs no more than [-1, 2].
+// Floats of 2^23 and more are whole (and even, from 2^24), so they reduce to 0; so does NaN.
 inline float reduceCoordinate(float u, WrapMode mode) {
+  constexpr float kWhole = 8388608.0f;
   switch (mode) {
     case WrapMode::kClampToEdge:
-      return std::clamp(u, -1.0f, 2.0f);
+      return u >= -1.0f ? std::min(u, 2.0f) : -1.0f;  // NaN too
     case WrapMode::kMirroredRepeat:
-      return u - 2.0f * std::floor(0.5f * u);
+      if (!(std::abs(u) < kWhole)) return 0.0f;
+      return u - 2.0f * fastFloor(0.5f * u);
     case WrapMode::kRepeat:
     default:
-      return u - std::floor(u);  // any magnitude: once per sample
+      if (!(std::abs(u) < kWhole)) return 0.0f;
+      return u - fastFloor(u);
   }
+}
+
+}  // namespace
+
+namespace {
+
+inline Eigen::Vector3f toVector(__m128 v) {
+  alignas(16) float f[4];
+  _mm_store_ps(f, _mm_mul_ps(v, _mm_set1_ps(1.0f / 65535.0f)));
+  return {f[0], f[1], f[2]};
+}
+
+inline __m128 loadTexel(const std::array<uint16_t, 4>& t) {
+  const __m128i q = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t.data()));
+  return _mm_cvtepi32_ps(_mm_unpacklo_epi16(q, _mm_setzero_si128()));
+}
+
+// log2(x) for normal positive x to within 1.1e-3 (a level of detail needs no better): the exponent, and a cubic for the mantissa in
+// [1, 2). A pure function of x, as std::log2, at a fraction of its cost.
+inline float fastLog2(float x) {
+  uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  const float e = static_cast<float>(static_cast<int>(bits >> 23) - 127);
+  bits = (bits & 0x007fffffu) | 0x3f800000u;
+  float m;
+  std::memcpy(&m, &bits, sizeof m);
+  const float t = m - 1.0f;
+  // Least-squares fit of log2(1 + t) on [0, 1], exact at both ends.
+  return e + t * (1.4208645f + t * (-0.5772507f + t * 0.1563862f));
 }
 
 }  // namespace
 
 Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                                      WrapMode wrap_t) const {
-  return bilinearReduced(level, reduceCoordinate(uv.x(), wrap_s), reduceCoordinate(uv.y(), wrap_t),
-                         wrap_s, wrap_t);
+  return toVector(bilinearReduced(level, reduceCoordinate(uv.x(), wrap_s),
+                                  reduceCoordinate(uv.y(), wrap_t), wrap_s, wrap_t)
+                      .v);
 }
 
 // uv within a few periods of [0, 1): the texel indices stay far from overflow.
-Eigen::Vector3f MipTexture::bilinearReduced(int level, float u, float v, WrapMode wrap_s,
-                                            WrapMode wrap_t) const {
+MipTexture::Rgba MipTexture::bilinearReduced(int level, float u, float v, WrapMode wrap_s,
+                                             WrapMode wrap_t) const {
   const Level& L = levels_[level];
   // Texel centres sit at half-integer coordinates.
-  const float x = u * L.width - 0.5f, y = v * L.height - 0.5f;
+  const float x = u * L.width_f - 0.5f, y = v * L.height_f - 0.5f;
   const float fx0 = fastFloor(x), fy0 = fastFloor(y);
   const float ax = x - fx0, ay = y - fy0;
   const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
-  const int xa = wrapIndex(x0, L.width, wrap_s), xb = wrapIndex(x0 + 1, L.width, wrap_s);
-  const int ya = wrapIndex(y0, L.height, wrap_t), yb = wrapIndex(y0 + 1, L.height, wrap_t);
-  const auto* row_a = &L.texels[static_cast<size_t>(ya) * L.width];
-  const auto* row_b = &L.texels[static_cast<size_t>(yb) * L.width];
-  const uint8_t* t00 = row_a[xa].data();
-  const uint8_t* t10 = row_a[xb].data();
-  const uint8_t* t01 = row_b[xa].data();
-  const uint8_t* t11 = row_b[xb].data();
-  const float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay, w11 = ax * ay;
-  const float* lin = to_linear_;
-  return {w00 * lin[t00[0]] + w10 * lin[t10[0]] + w01 * lin[t01[0]] + w11 * lin[t11[0]],
-          w00 * lin[t00[1]] + w10 * lin[t10[1]] + w01 * lin[t01[1]] + w11 * lin[t11[1]],
-          w00 * lin[t00[2]] + w10 * lin[t10[2]] + w01 * lin[t01[2]] + w11 * lin[t11[2]]};
+  int xa, xb, ya, yb;
+  // Repeating a power-of-two size is a mask, also for negative indices (two's complement).
+  if (wrap_s == WrapMode::kRepeat && L.repeat_mask_x >= 0) {
+    xa = x0 & L.repeat_mask_x;
+    xb = (x0 + 1) & L.repeat_mask_x;
+  } else {
+    xa = wrapIndex(x0, L.width, wrap_s);
+    xb = wrapIndex(x0 + 1, L.width, wrap_s);
+  }
+  if (wrap_t == WrapMode::kRepeat && L.repeat_mask_y >= 0) {
+    ya = y0 & L.repeat_mask_y;
+    yb = (y0 + 1) & L.repeat_mask_y;
+  } else {
+    ya = wrapIndex(y0, L.height, wrap_t);
+    yb = wrapIndex(y0 + 1, L.height, wrap_t);
+  }
+  const auto* t = L.texels.data();
+  const __m128 top = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1.0f - ax), loadTexel(t[L.index(xa, ya)])),
+                                _mm_mul_ps(_mm_set1_ps(ax), loadTexel(t[L.index(xb, ya)])));
+  const __m128 bottom = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1.0f - ax), loadTexel(t[L.index(xa, yb)])),
+                                   _mm_mul_ps(_mm_set1_ps(ax), loadTexel(t[L.index(xb, yb)])));
+  return {_mm_add_ps(_mm_mul_ps(_mm_set1_ps(1.0f - ay), top), _mm_mul_ps(_mm_set1_ps(ay), bottom))};
 }
 
-Eigen::Vector3f MipTexture::trilinear(float lod, const Eigen::Vector2f& uv, WrapMode s,
-                                      WrapMode t) const {
+MipTexture::Rgba MipTexture::trilinear(float lod, float u, float v, WrapMode s, WrapMode t) const {
   const float max_level = static_cast<float>(levels_.size() - 1);
   lod = std::clamp(lod, 0.0f, max_level);
   const int l0 = static_cast<int>(lod);
   const float f = lod - l0;
-  const Eigen::Vector3f a = bilinearReduced(l0, uv.x(), uv.y(), s, t);
+  const Rgba a = bilinearReduced(l0, u, v, s, t);
   // Below 1/512 the second level changes no 8-bit value.
   if (f < 1.0f / 512.0f || l0 + 1 >= levels()) return a;
-  return a + f * (bilinearReduced(l0 + 1, uv.x(), uv.y(), s, t) - a);
+  const Rgba b = bilinearReduced(l0 + 1, u, v, s, t);
+  return {_mm_add_ps(a.v, _mm_mul_ps(_mm_set1_ps(f), _mm_sub_ps(b.v, a.v)))};
 }
 
 Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv_in, const Eigen::Vector2f& duv_dx,
                                    const Eigen::Vector2f& duv_dy, WrapMode wrap_s,
                                    WrapMode wrap_t) const {
-  const Eigen::Vector2f uv(reduceCoordinate(uv_in.x(), wrap_s), reduceCoordinate(uv_in.y(), wrap_t));
-  const Eigen::Vector2f size(static_cast<float>(width()), static_cast<float>(height()));
-  // The footprint's axes in texels of level 0.
-  const Eigen::Vector2f ax = duv_dx.cwiseProduct(size), ay = duv_dy.cwiseProduct(size);
-  const float lx = ax.norm(), ly = ay.norm();
-  if (!std::isfinite(lx) || !std::isfinite(ly))
-    return trilinear(static_cast<float>(levels() - 1), uv, wrap_s, wrap_t);
-  const bool x_major = lx >= ly;
-  const float major = x_major ? lx : ly;
-  float minor = x_major ? ly : lx;
-  if (major <= 1e-12f) return trilinear(0.0f, uv, wrap_s, wrap_t);
-  // Footprints longer than kMaxAnisotropy times their width are blurred across to fit.
-  minor = std::max(minor, major / kMaxAnisotropy);
-  const int taps = std::clamp(static_cast<int>(std::ceil(major / minor - 1e-3f)), 1, kMaxAnisotropy);
-  const float lod = std::log2(std::max(minor, 1e-8f));
-  if (taps == 1) return trilinear(lod, uv, wrap_s, wrap_t);
+  const float u = reduceCoordinate(uv_in.x(), wrap_s), v = reduceCoordinate(uv_in.y(), wrap_t);
+  const float W = static_cast<float>(width()), H = static_cast<float>(height());
+  // The footprint's axes in texels of level 0, by their squared lengths.
+  const float ax_u = duv_dx.x() * W, ax_v = duv_dx.y() * H;
+  const float ay_u = duv_dy.x() * W, ay_v = duv_dy.y() * H;
+  const float lx2 = ax_u * ax_u + ax_v * ax_v, ly2 = ay_u * ay_u + ay_v * ay_v;
+  if (!(lx2 <= std::numeric_limits<float>::max()) || !(ly2 <= std::numeric_limits<float>::max()))
+    return toVector(trilinear(static_cast<float>(levels() - 1), u, v, wrap_s, wrap_t).v);
+  const bool x_major = lx2 >= ly2;
+  const float major2 = x_major ? lx2 : ly2;
+  const float minor2 = x_major ? ly2 : lx2;
+  if (major2 <= 1e-24f) return toVector(trilinear(0.0f, u, v, wrap_s, wrap_t).v);
+  // As many taps along the major axis as it is times longer than the minor one, rounded, at
+  // most kMaxAnisotropy; each tap filters isotropically over the larger of the minor axis and
+  // its share of the major one, so the footprint is covered and never under-filtered.
+  static_assert(kMaxAnisotropy == 4, "the tap thresholds below are for four taps");
+  const int taps = 1 + (major2 > 2.25f * minor2) + (major2 > 6.25f * minor2) + (major2 > 12.25f * minor2);
+  constexpr float kInvTaps2[5] = {0.0f, 1.0f, 1.0f / 4, 1.0f / 9, 1.0f / 16};
+  const float lod = 0.5f * fastLog2(std::max({minor2, major2 * kInvTaps2[taps], 1e-16f}));
+  if (taps == 1) return toVector(trilinear(lod, u, v, wrap_s, wrap_t).v);
   Eigen::Vector2f major_uv = x_major ? duv_dx : duv_dy;
   // Beyond a period the taps land on the coarsest levels anyway; keep them near uv.
-  if (major_uv.norm() > 1.0f) major_uv.normalize();
-  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  if (major_uv.squaredNorm() > 1.0f) major_uv.normalize();
+  // Tap i at (i + 0.5) / taps - 0.5 of the major axis: spread evenly over its length.
+  constexpr float kOffset[5][4] = {{0, 0, 0, 0},
+                                   {0, 0, 0, 0},
+                                   {-0.25f, 0.25f, 0, 0},
+                                   {-1.0f / 3, 0.0f, 1.0f / 3, 0},
+                                   {-0.375f, -0.125f, 0.125f, 0.375f}};
+  constexpr float kInvTaps[5] = {0.0f, 1.0f, 1.0f / 2, 1.0f / 3, 1.0f / 4};
+  __m128 sum = _mm_setzero_ps();
   for (int i = 0; i < taps; ++i) {
-    const float s = (i + 0.5f) / taps - 0.5f;  // spread over the footprint's length
-    sum += trilinear(lod, uv + s * major_uv, wrap_s, wrap_t);
+    const float s = kOffset[taps][i];
+    sum = _mm_add_ps(sum, trilinear(lod, u + s * major_uv.x(), v + s * major_uv.y(), wrap_s, wrap_t).v);
   }
-  return sum / static_cast<float>(taps);
+  return toVector(_mm_mul_ps(sum, _mm_set1_ps(kInvTaps[taps])));
 }
 
 }  // namespace vilivo::sim

@@ -37,18 +37,28 @@ class MipTexture final {
   int height(int level = 0) const { return levels_[level].height; }
 
  private:
-  // Texels are stored as 8-bit sRGB, four bytes each (R, G, B, unused): a third of the memory of
-  // linear floats, which matters because lookups are bound by cache misses. They are averaged in
-  // linear light when the pyramid is built and decoded through a table at lookup.
+  // Texels are stored in linear light as 16-bit fixed point, four per texel (R, G, B, unused):
+  // half the memory of floats, which matters because lookups are bound by cache misses, and one
+  // SSE2 load and conversion per texel instead of three table lookups. The pyramid's levels are
+  // averaged in linear light. 16 bits resolve the darkest step of 8-bit sRGB 20 times over.
+  // Each level is stored in tiles of 4 x 4 texels (128 bytes, the pair of cache lines that the
+  // hardware fetches together), so that a bilinear lookup and its neighbours' mostly stay in one.
   struct Level {
     int width = 0, height = 0;
-    std::vector<std::array<uint8_t, 4>> texels;
+    float width_f = 0.0f, height_f = 0.0f;
+    int repeat_mask_x = -1, repeat_mask_y = -1;  // size - 1 where the size is a power of two
+    int tiles_x = 0;
+    std::vector<std::array<uint16_t, 4>> texels;
+    size_t index(int x, int y) const {
+      return (static_cast<size_t>(y >> 2) * tiles_x + (x >> 2)) * 16 + ((y & 3) << 2) + (x & 3);
+    }
   };
-  Eigen::Vector3f trilinear(float lod, const Eigen::Vector2f& uv, WrapMode s, WrapMode t) const;
-  Eigen::Vector3f bilinearReduced(int level, float u, float v, WrapMode s, WrapMode t) const;
+  // The filtered colour as four floats (R, G, B, unused) in units of 1/65535.
+  struct Rgba;
+  Rgba trilinear(float lod, float u, float v, WrapMode s, WrapMode t) const;
+  Rgba bilinearReduced(int level, float u, float v, WrapMode s, WrapMode t) const;
 
   std::vector<Level> levels_;
-  float to_linear_[256];
 };
 
 // sRGB transfer functions on [0, 1].
