@@ -19,6 +19,7 @@ PACKAGES=(
   libcli11-dev             # the vilivo command line
   libtbb-dev               # parallel loops in the renderer
   libssl-dev               # SHA-256 of dataset files (OpenSSL EVP)
+  libpng-dev zlib1g-dev    # the dataset writer's PNG encoder
   clang-14 libclang-rt-14-dev   # libFuzzer for the scene loader fuzz target
   python3 python3-matplotlib python3-numpy   # eval plots
   # --- added for issue 7 (eval dashboard) ---

@@ -28,6 +28,7 @@
 #include "vilivo/core/progress.h"
 #include "vilivo/core/tum.h"
 #include "vilivo/dataset/dataset_files.h"
+#include "vilivo/dataset/png_encoder.h"
 
 namespace vilivo::sim {
 
@@ -179,7 +180,6 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     RenderOptions render_options = renderOptions(scenario);
     render_options.backend = options.renderer;
     const std::unique_ptr<FrameRenderer> renderer = makeRenderer(scene, rig, render_options);
-    const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, scenario.output.png_compression};
     const std::vector<int> jpg = {cv::IMWRITE_JPEG_QUALITY, scenario.output.jpeg_quality};
     size_t next = 0, done = 0;
     double render_seconds = 0.0;
@@ -226,7 +226,10 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
                   VILIVO_CHECK(mats.size() == rels.size());
                   tbb::parallel_for(size_t(0), mats.size(), [&](size_t i) {
                     std::vector<uchar> buf;
-                    cv::imencode(lossy[i] ? ".jpg" : ".png", *mats[i], buf, lossy[i] ? jpg : png);
+                    if (lossy[i])
+                      cv::imencode(".jpg", *mats[i], buf, jpg);
+                    else
+                      buf = encodePng(*mats[i], scenario.output.png_compression);
                     writeFrameFile((fs::path(dir) / rels[i]).string(), buf);
                   });
                   return item->frame;

@@ -11,6 +11,7 @@
 #include "sim/dataset_writer.h"
 #include "sim/gltf_loader.h"
 #include "sim/renderer.h"
+#include "vilivo/dataset/png_encoder.h"
 
 namespace {
 
@@ -55,23 +56,34 @@ void BM_EncodeFrame(benchmark::State& state) {
   }
   mats.push_back(&frame.free_space);
   const bool jpg = state.range(1) != 0;
+  const bool opencv = state.range(2) != 0;  // OpenCV's PNG encoder instead of the writer's
   const std::vector<int> png = {cv::IMWRITE_PNG_COMPRESSION, static_cast<int>(state.range(0))};
   const std::vector<int> jq = {cv::IMWRITE_JPEG_QUALITY, 95};
   size_t bytes = 0;
   for (auto _ : state) {
     std::vector<size_t> sizes(mats.size());
     tbb::parallel_for(size_t(0), mats.size(), [&](size_t i) {
-      std::vector<uchar> buf;
       const bool lossy = jpg && i % 2 == 0 && i + 1 < mats.size();
-      cv::imencode(lossy ? ".jpg" : ".png", *mats[i], buf, lossy ? jq : png);
-      sizes[i] = buf.size();
+      if (lossy || opencv) {
+        std::vector<uchar> buf;
+        cv::imencode(lossy ? ".jpg" : ".png", *mats[i], buf, lossy ? jq : png);
+        sizes[i] = buf.size();
+      } else {
+        sizes[i] = vilivo::encodePng(*mats[i], static_cast<int>(state.range(0))).size();
+      }
     });
     bytes = 0;
     for (size_t s : sizes) bytes += s;
   }
   state.counters["MB/frame"] = bytes / 1e6;
 }
-BENCHMARK(BM_EncodeFrame)->Args({1, 0})->Args({3, 0})->Args({6, 0})->Args({1, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: PNG level, RGB as JPEG, OpenCV's PNG encoder.
+BENCHMARK(BM_EncodeFrame)
+    ->Args({1, 0, 0})
+    ->Args({3, 0, 0})
+    ->Args({1, 0, 1})
+    ->Args({3, 0, 1})
+    ->Args({1, 1, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_WriteDataset(benchmark::State& state) {
   Fixture& f = fixture();

@@ -1,12 +1,19 @@
 # vilivo_dataset: the dataset layout of docs/dataset-format.md, read by the odometry and written by
 # sim. It knows nothing of sim/.
 find_package(OpenSSL REQUIRED)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 add_library(vilivo_dataset
   dataset_files.cc
   dataset_reader.cc
   euroc_export.cc
+  png_encoder.cc
 )
 target_include_directories(vilivo_dataset PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_dataset
   PUBLIC vilivo_core opencv_core
-  PRIVATE yaml-cpp opencv_imgcodecs nlohmann_json::nlohmann_json OpenSSL::Crypto)
+  PRIVATE yaml-cpp opencv_imgcodecs nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ZLIB::ZLIB)
+
+vilivo_add_test(vilivo_dataset_test
+  SOURCES png_encoder_test.cc
+  LIBS vilivo_dataset opencv_core opencv_imgcodecs)
