@@ -16,36 +16,40 @@ enum Substream : uint64_t { kSlowField = 0, kFlickerField = 1, kBlobs = 2, kMiss
 
 double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
 
-// A smooth random field of unit variance at every pixel: normal values on a grid of nodes
-// `spacing` px apart, blended with smoothstep weights and renormalised by the weights' norm.
-cv::Mat smoothField(int n, double spacing, uint64_t seed, uint64_t key, uint64_t substream) {
+// Adds scale * F to `acc` (n x n, CV_32F), F a smooth random field of unit variance at every
+// pixel: normal values on a grid of nodes `spacing` px apart, blended with smoothstep weights
+// and renormalised by the weights' norm. The blend is separable: each row first blends the two
+// node rows it lies between, then each pixel the two nodes of that blend it lies between.
+void addSmoothField(cv::Mat& acc, double spacing, uint64_t seed, uint64_t key, uint64_t substream,
+                    double scale) {
+  const int n = acc.rows;
   const int g = static_cast<int>(std::floor((n - 1) / spacing)) + 2;
   std::vector<double> z(static_cast<size_t>(g) * g);
   for (size_t i = 0; i < z.size(); ++i)
     z[i] = CounterRng(seed, RandomStream::kSegmentationNoise, key, substream, i).normal();
-  cv::Mat f(n, n, CV_32F);
   std::vector<int> i0(n);
-  std::vector<double> w1(n);
+  std::vector<double> w1(n), inv_norm(n);
   for (int u = 0; u < n; ++u) {
     const double x = u / spacing;
     i0[u] = std::min(static_cast<int>(std::floor(x)), g - 2);
     w1[u] = smoothstep(x - i0[u]);
+    const double w0 = 1.0 - w1[u];
+    inv_norm[u] = 1.0 / std::sqrt(w0 * w0 + w1[u] * w1[u]);
   }
+  std::vector<double> blend(g);
   for (int v = 0; v < n; ++v) {
-    float* row = f.ptr<float>(v);
     const int j = i0[v];
-    const double b1 = w1[v], b0 = 1.0 - b1;
+    const double b1 = w1[v], b0 = 1.0 - b1, row_scale = scale * inv_norm[v];
+    const double* z0 = &z[static_cast<size_t>(j) * g];
+    const double* z1 = z0 + g;
+    for (int i = 0; i < g; ++i) blend[i] = row_scale * (b0 * z0[i] + b1 * z1[i]);
+    float* row = acc.ptr<float>(v);
     for (int u = 0; u < n; ++u) {
       const int i = i0[u];
-      const double a1 = w1[u], a0 = 1.0 - a1;
-      const double* z0 = &z[static_cast<size_t>(j) * g + i];
-      const double* z1 = z0 + g;
-      const double s = b0 * (a0 * z0[0] + a1 * z0[1]) + b1 * (a0 * z1[0] + a1 * z1[1]);
-      const double norm = std::sqrt((a0 * a0 + a1 * a1) * (b0 * b0 + b1 * b1));
-      row[u] = static_cast<float>(s / norm);
+      const double a1 = w1[u];
+      row[u] += static_cast<float>(((1.0 - a1) * blend[i] + a1 * blend[i + 1]) * inv_norm[u]);
     }
   }
-  return f;
 }
 
 int poisson(double mean, CounterRng* rng) {
@@ -78,10 +82,11 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
   const SegmentationNoiseParams& P = params_;
   const int n = mask.rows;
   cv::Mat obstacle = mask == kMaskObstacle;  // 255 where obstacle
+  cv::Mat dist_in;  // distance from an obstacle pixel to the nearest free one, once computed
+  bool dist_in_current = false;  // ... and still that of `obstacle`
 
   // 1. Missed thin obstacles.
   if (P.miss_probability > 0.0) {
-    cv::Mat dist_in;  // distance from an obstacle pixel to the nearest free one
     cv::distanceTransform(obstacle, dist_in, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     cv::Mat labels;
     const int count = cv::connectedComponents(obstacle, labels, 8, CV_32S);
@@ -105,6 +110,7 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
                      static_cast<uint64_t>(first[c]));
       if (rng.uniform() < P.miss_probability) missed[c] = any = 1;
     }
+    dist_in_current = !any;
     if (any)
       for (int v = 0; v < n; ++v) {
         const int* l = labels.ptr<int>(v);
@@ -129,15 +135,20 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
       const uint64_t epoch = frame / period;
       const double a = smoothstep(static_cast<double>(frame % period) / period);
       const double norm = std::sqrt((1 - a) * (1 - a) + a * a);
-      const cv::Mat f0 = smoothField(n, P.boundary_length_px, P.seed, epoch, kSlowField);
-      const cv::Mat f1 = smoothField(n, P.boundary_length_px, P.seed, epoch + 1, kSlowField);
-      d_field += (f0 * ((1 - a) / norm) + f1 * (a / norm)) * P.boundary_sigma_px;
+      addSmoothField(d_field, P.boundary_length_px, P.seed, epoch, kSlowField,
+                     (1 - a) / norm * P.boundary_sigma_px);
+      addSmoothField(d_field, P.boundary_length_px, P.seed, epoch + 1, kSlowField,
+                     a / norm * P.boundary_sigma_px);
     }
     if (P.flicker_sigma_px > 0.0)
-      d_field += smoothField(n, P.flicker_length_px, P.seed, frame, kFlickerField) *
-                 P.flicker_sigma_px;
+      addSmoothField(d_field, P.flicker_length_px, P.seed, frame, kFlickerField, P.flicker_sigma_px);
     const bool any_obstacle = cv::countNonZero(obstacle) > 0;
-    if (any_obstacle) cv::distanceTransform(obstacle, d_obst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    if (any_obstacle) {
+      if (dist_in_current)
+        d_obst = dist_in;
+      else
+        cv::distanceTransform(obstacle, d_obst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    }
     for (int v = 0; v < n; ++v) {
       const uint8_t* o = obstacle.ptr<uint8_t>(v);
       const float* df = d_free.ptr<float>(v);
