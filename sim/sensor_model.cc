@@ -65,16 +65,18 @@ void SensorModel::exposePixel(const Eigen::Vector3f& radiance, float theta, floa
                               uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const {
   const float r = theta_max > 0.0f ? theta / theta_max : 0.0f;
   const float gain = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
-  alignas(16) float s[4] = {gain * radiance[0], gain * radiance[1], gain * radiance[2], 0.0f};
+  // Vectors built in registers: a vector load of floats just stored one by one would stall on
+  // store forwarding.
+  __m128 signal = _mm_mul_ps(_mm_set1_ps(gain), _mm_set_ps(0.0f, radiance[2], radiance[1], radiance[0]));
   if (noise) {
     const CounterRng rng = CounterRng::fromPrefix(noise_prefix, pixel);
-    alignas(16) const float n[4] = {approxNormal(rng.at(0)), approxNormal(rng.at(1)),
-                                    approxNormal(rng.at(2)), 0.0f};
-    const __m128 signal = _mm_load_ps(s);
+    const __m128 n = _mm_set_ps(0.0f, approxNormal(rng.at(2)), approxNormal(rng.at(1)), approxNormal(rng.at(0)));
     const __m128 variance = _mm_add_ps(_mm_div_ps(_mm_max_ps(signal, _mm_setzero_ps()), _mm_set1_ps(full_well)),
                                        _mm_set1_ps(read_noise * read_noise));
-    _mm_store_ps(s, _mm_add_ps(signal, _mm_mul_ps(_mm_sqrt_ps(variance), _mm_load_ps(n))));
+    signal = _mm_add_ps(signal, _mm_mul_ps(_mm_sqrt_ps(variance), n));
   }
+  alignas(16) float s[4];
+  _mm_store_ps(s, signal);
   bgr[0] = kSrgb(s[2]);
   bgr[1] = kSrgb(s[1]);
   bgr[2] = kSrgb(s[0]);
