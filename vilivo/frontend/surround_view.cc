@@ -242,6 +242,8 @@ cv::Mat SurroundView::labelsToMask(const std::vector<cv::Mat>& labels,
                                << cameras_[i].height << " CV_8UC1 label image");
     cont[i] = labels[i].isContinuous() ? labels[i] : labels[i].clone();
   }
+  std::array<const uint8_t*, 1 << kCameraBits> base{};
+  for (size_t i = 0; i < cont.size(); ++i) base[i] = cont[i].data;
   const int N = size();
   cv::Mat out(N, N, CV_8UC1);
   uint8_t* dst = out.data;
@@ -256,7 +258,7 @@ cv::Mat SurroundView::labelsToMask(const std::vector<cv::Mat>& labels,
     uint32_t free_w = 0, all_w = 0;
     for (uint8_t k = 0; k < n; ++k, ++t) {
       all_w += t->weight;
-      if (free_class[cont[t->camera].data[t->offset]]) free_w += t->weight;
+      free_w += free_class[base[t->camera][t->offset]] ? t->weight : 0u;
     }
     dst[p] = 2 * free_w > all_w ? kMaskFree : kMaskObstacle;
   }

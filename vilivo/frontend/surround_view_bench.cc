@@ -43,6 +43,21 @@ void BM_SurroundView640x400(benchmark::State& state) {
 }
 BENCHMARK(BM_SurroundView640x400)->Unit(benchmark::kMillisecond);
 
+// The ground-truth segmenter's step: four label images into the bird's-eye free-space mask.
+void BM_LabelsToMask640x400(benchmark::State& state) {
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  std::vector<cv::Mat> labels;
+  for (const cv::Mat& img : noiseImages(rig)) {
+    cv::Mat l;
+    cv::extractChannel(img, l, 0);
+    labels.push_back(l / 26);  // classes 0..9
+  }
+  const std::array<bool, 256> free_classes = defaultFreeClasses();
+  for (auto _ : state) benchmark::DoNotOptimize(sv.labelsToMask(labels, free_classes).data);
+}
+BENCHMARK(BM_LabelsToMask640x400)->Unit(benchmark::kMillisecond);
+
 void BM_SurroundViewTableBuild(benchmark::State& state) {
   const Rig& rig = smallRig();
   for (auto _ : state) {
