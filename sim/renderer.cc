@@ -6,6 +6,8 @@
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>
 
+#include <Eigen/StdVector>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -36,48 +38,154 @@ struct FlushDenormals {
   }
 };
 
-// Lamps bucketed on a horizontal grid, so that a hit point finds the lamps near it quickly.
+// The lamps that light a point, found through a horizontal grid of cells a quarter of the
+// largest range wide: each cell lists every lamp whose range reaches into it, as columns
+// (position, squared range, intensity) padded to a multiple of four, tested four at a time in
+// SSE. A garage pixel meets about a dozen candidates and is lit by about nine.
 class LampGrid {
  public:
+  // The strongest lamps at a point, strongest first, for shadow rays.
+  struct Strongest {
+    int count = 0;
+    int lamp[8];
+    float strength[8];  // irradiance summed over R, G, B
+    Eigen::Vector3f irradiance[8], direction[8];
+    float distance[8];
+  };
+
   LampGrid(const std::vector<PointLight>& lamps, float default_radius) : lamps_(lamps) {
     if (lamps.empty()) return;
-    radius_.resize(lamps.size());
+    std::vector<float> radius(lamps.size());
     float max_r = 0.0f;
     lo_ = Eigen::Vector2f::Constant(kInf);
     Eigen::Vector2f hi = Eigen::Vector2f::Constant(-kInf);
     for (size_t i = 0; i < lamps.size(); ++i) {
-      radius_[i] = lamps[i].range > 0.0f ? lamps[i].range : default_radius;
-      max_r = std::max(max_r, radius_[i]);
-      lo_ = lo_.cwiseMin(lamps[i].position.head<2>());
-      hi = hi.cwiseMax(lamps[i].position.head<2>());
+      radius[i] = lamps[i].range > 0.0f ? lamps[i].range : default_radius;
+      max_r = std::max(max_r, radius[i]);
+      lo_ = lo_.cwiseMin(lamps[i].position.head<2>() - Eigen::Vector2f::Constant(radius[i]));
+      hi = hi.cwiseMax(lamps[i].position.head<2>() + Eigen::Vector2f::Constant(radius[i]));
     }
-    cell_ = std::max(max_r, 1.0f);
+    cell_ = std::max(0.25f * max_r, 0.5f);
     nx_ = static_cast<int>((hi.x() - lo_.x()) / cell_) + 1;
     ny_ = static_cast<int>((hi.y() - lo_.y()) / cell_) + 1;
     cells_.resize(static_cast<size_t>(nx_) * ny_);
-    for (size_t i = 0; i < lamps.size(); ++i) {
-      const int cx = static_cast<int>((lamps[i].position.x() - lo_.x()) / cell_);
-      const int cy = static_cast<int>((lamps[i].position.y() - lo_.y()) / cell_);
-      cells_[static_cast<size_t>(cy) * nx_ + cx].push_back(static_cast<int>(i));
-    }
+    for (int cy = 0; cy < ny_; ++cy)
+      for (int cx = 0; cx < nx_; ++cx) {
+        const Eigen::Vector2f c_lo = lo_ + cell_ * Eigen::Vector2f(cx, cy);
+        const Eigen::Vector2f c_hi = c_lo + Eigen::Vector2f::Constant(cell_);
+        Cell& cell = cells_[static_cast<size_t>(cy) * nx_ + cx];
+        cell.first = x_.size();
+        for (size_t i = 0; i < lamps.size(); ++i) {
+          // The lamp's range meets the cell where the cell's nearest point to it is in range.
+          const Eigen::Vector2f q = lamps[i].position.head<2>().cwiseMax(c_lo).cwiseMin(c_hi);
+          if ((q - lamps[i].position.head<2>()).norm() > radius[i] * 1.001f + 1e-3f) continue;
+          push(lamps[i], radius[i], static_cast<int>(i));
+        }
+        while ((x_.size() - cell.first) % 4) push(PointLight{}, -1.0f, -1);  // never in range
+        cell.count = x_.size() - cell.first;
+      }
   }
 
-  // Calls f(lamp index) for every lamp whose range covers p, in increasing index order per cell.
-  template <typename F>
-  void forEachNear(const Eigen::Vector3f& p, F&& f) const {
-    if (lamps_.empty()) return;
-    const int cx = static_cast<int>(std::floor((p.x() - lo_.x()) / cell_));
-    const int cy = static_cast<int>(std::floor((p.y() - lo_.y()) / cell_));
-    for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y)
-      for (int x = std::max(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1); ++x)
-        for (int i : cells_[static_cast<size_t>(y) * nx_ + x])
-          if ((lamps_[i].position - p).squaredNorm() < radius_[i] * radius_[i]) f(i);
+  // Adds to *total the irradiance of every lamp whose range covers p and whose light meets the
+  // front of both the shading normal n and the geometric normal ng, and keeps the `keep`
+  // strongest of them (at most 8) in *strongest.
+  void light(const Eigen::Vector3f& p, const Eigen::Vector3f& n, const Eigen::Vector3f& ng, int keep,
+             Eigen::Vector3f* total, Strongest* strongest) const {
+    strongest->count = 0;
+    if (cells_.empty()) return;
+    const float fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
+    if (!(fx >= 0.0f && fy >= 0.0f && fx < nx_ && fy < ny_)) return;  // beyond every range
+    const Cell& cell = cells_[static_cast<size_t>(static_cast<int>(fy)) * nx_ + static_cast<int>(fx)];
+    const __m128 px = _mm_set1_ps(p.x()), py = _mm_set1_ps(p.y()), pz = _mm_set1_ps(p.z());
+    const __m128 nx = _mm_set1_ps(n.x()), ny = _mm_set1_ps(n.y()), nz = _mm_set1_ps(n.z());
+    const __m128 gx = _mm_set1_ps(ng.x()), gy = _mm_set1_ps(ng.y()), gz = _mm_set1_ps(ng.z());
+    const __m128 zero = _mm_setzero_ps(), tiny = _mm_set1_ps(1e-8f), one = _mm_set1_ps(1.0f);
+    __m128 sum_r = zero, sum_g = zero, sum_b = zero;
+    for (size_t i = cell.first; i < cell.first + cell.count; i += 4) {
+      const __m128 dx = _mm_sub_ps(_mm_load_ps(&x_[i]), px);
+      const __m128 dy = _mm_sub_ps(_mm_load_ps(&y_[i]), py);
+      const __m128 dz = _mm_sub_ps(_mm_load_ps(&z_[i]), pz);
+      const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+      __m128 ok = _mm_and_ps(_mm_cmplt_ps(d2, _mm_load_ps(&r2_[i])), _mm_cmpge_ps(d2, tiny));
+      if (!_mm_movemask_ps(ok)) continue;
+      const __m128 dist = _mm_sqrt_ps(d2);
+      const __m128 inv = _mm_div_ps(one, dist);
+      const __m128 lx = _mm_mul_ps(dx, inv), ly = _mm_mul_ps(dy, inv), lz = _mm_mul_ps(dz, inv);
+      const __m128 c = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, lx), _mm_mul_ps(ny, ly)), _mm_mul_ps(nz, lz));
+      const __m128 cg = _mm_add_ps(_mm_add_ps(_mm_mul_ps(gx, lx), _mm_mul_ps(gy, ly)), _mm_mul_ps(gz, lz));
+      ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpgt_ps(c, zero), _mm_cmpgt_ps(cg, zero)));
+      if (!_mm_movemask_ps(ok)) continue;
+      const __m128 w = _mm_and_ps(ok, _mm_div_ps(c, d2));  // cos / d^2, 0 where unlit
+      sum_r = _mm_add_ps(sum_r, _mm_mul_ps(w, _mm_load_ps(&ir_[i])));
+      sum_g = _mm_add_ps(sum_g, _mm_mul_ps(w, _mm_load_ps(&ig_[i])));
+      sum_b = _mm_add_ps(sum_b, _mm_mul_ps(w, _mm_load_ps(&ib_[i])));
+      if (keep <= 0) continue;
+      // Lanes stronger than the weakest kept (or any, while fewer are kept).
+      const __m128 strength = _mm_mul_ps(w, _mm_load_ps(&isum_[i]));
+      const float floor_strength = strongest->count < keep ? 0.0f : strongest->strength[keep - 1];
+      const int better = _mm_movemask_ps(_mm_and_ps(ok, _mm_cmpgt_ps(strength, _mm_set1_ps(floor_strength))));
+      if (!better) continue;
+      alignas(16) float S[4], W[4], L[3][4], D[4];
+      _mm_store_ps(S, strength);
+      _mm_store_ps(W, w);
+      _mm_store_ps(L[0], lx);
+      _mm_store_ps(L[1], ly);
+      _mm_store_ps(L[2], lz);
+      _mm_store_ps(D, dist);
+      for (int k = 0; k < 4; ++k) {
+        if (!(better & (1 << k))) continue;
+        if (strongest->count == keep && !(S[k] > strongest->strength[keep - 1])) continue;
+        // Insert in strength order (ties: the earlier lamp first); the weakest drops out.
+        int at = std::min(strongest->count, keep - 1);
+        while (at > 0 && strongest->strength[at - 1] < S[k]) {
+          strongest->lamp[at] = strongest->lamp[at - 1];
+          strongest->strength[at] = strongest->strength[at - 1];
+          strongest->irradiance[at] = strongest->irradiance[at - 1];
+          strongest->direction[at] = strongest->direction[at - 1];
+          strongest->distance[at] = strongest->distance[at - 1];
+          --at;
+        }
+        const int lamp = lamp_[i + k];
+        strongest->lamp[at] = lamp;
+        strongest->strength[at] = S[k];
+        strongest->irradiance[at] = W[k] * lamps_[lamp].intensity;
+        strongest->direction[at] = Eigen::Vector3f(L[0][k], L[1][k], L[2][k]);
+        strongest->distance[at] = D[k];
+        strongest->count = std::min(strongest->count + 1, keep);
+      }
+    }
+    *total += Eigen::Vector3f(horizontalSum(sum_r), horizontalSum(sum_g), horizontalSum(sum_b));
   }
 
  private:
+  struct Cell {
+    size_t first = 0, count = 0;  // columns, a multiple of four
+  };
+  template <typename T>
+  using Aligned = std::vector<T, Eigen::aligned_allocator<T>>;
+
+  static float horizontalSum(__m128 v) {
+    alignas(16) float f[4];
+    _mm_store_ps(f, v);
+    return (f[0] + f[1]) + (f[2] + f[3]);
+  }
+
+  void push(const PointLight& L, float radius, int lamp) {
+    x_.push_back(L.position.x());
+    y_.push_back(L.position.y());
+    z_.push_back(L.position.z());
+    r2_.push_back(radius < 0.0f ? -1.0f : radius * radius);
+    ir_.push_back(L.intensity.x());
+    ig_.push_back(L.intensity.y());
+    ib_.push_back(L.intensity.z());
+    isum_.push_back(L.intensity.sum());
+    lamp_.push_back(lamp);
+  }
+
   const std::vector<PointLight>& lamps_;
-  std::vector<float> radius_;
-  std::vector<std::vector<int>> cells_;
+  std::vector<Cell> cells_;
+  Aligned<float> x_, y_, z_, r2_, ir_, ig_, ib_, isum_;
+  std::vector<int> lamp_;
   Eigen::Vector2f lo_ = Eigen::Vector2f::Zero();
   float cell_ = 1.0f;
   int nx_ = 0, ny_ = 0;
@@ -197,38 +305,18 @@ struct Renderer::Impl {
       s->light_dist[s->lights] = kInf;
       ++s->lights;
     }
-    const int first_lamp = s->lights;
-    lamps.forEachNear(s->p, [&](int i) {
-      const PointLight& L = scene.lamps[i];
-      const Eigen::Vector3f to = L.position - s->p;
-      const float d2 = to.squaredNorm();
-      if (d2 < 1e-8f) return;
-      const float dist = std::sqrt(d2);
-      const Eigen::Vector3f l = to / dist;
-      const float c = n.dot(l);
-      if (c <= 0.0f || ng.dot(l) <= 0.0f) return;
-      const Eigen::Vector3f e = (c / d2) * L.intensity;
-      // Keep the strongest `shadowed_lamps` for shadow rays; the others light unshadowed.
-      const int slots = first_lamp + shadowed_lamps;
-      if (s->lights < slots) {
-        s->light_irradiance[s->lights] = e;
-        s->light_dir[s->lights] = l;
-        s->light_dist[s->lights] = dist;
-        ++s->lights;
-        return;
-      }
-      int weakest = first_lamp;
-      for (int k = first_lamp + 1; k < s->lights; ++k)
-        if (s->light_irradiance[k].sum() < s->light_irradiance[weakest].sum()) weakest = k;
-      if (e.sum() > s->light_irradiance[weakest].sum()) {
-        s->unshadowed += s->light_irradiance[weakest];
-        s->light_irradiance[weakest] = e;
-        s->light_dir[weakest] = l;
-        s->light_dist[weakest] = dist;
-      } else {
-        s->unshadowed += e;
-      }
-    });
+    // The strongest `shadowed_lamps` lamps get shadow rays; the others light unshadowed.
+    Eigen::Vector3f lamp_total = Eigen::Vector3f::Zero();
+    LampGrid::Strongest strongest;
+    lamps.light(s->p, n, ng, shadowed_lamps, &lamp_total, &strongest);
+    for (int k = 0; k < strongest.count; ++k) {
+      s->light_irradiance[s->lights] = strongest.irradiance[k];
+      s->light_dir[s->lights] = strongest.direction[k];
+      s->light_dist[s->lights] = strongest.distance[k];
+      ++s->lights;
+      lamp_total -= strongest.irradiance[k];
+    }
+    s->unshadowed = lamp_total.cwiseMax(0.0f);  // rounding can leave -1e-9 where all are kept
   }
 };
 
@@ -345,6 +433,7 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
           if (!any) continue;
           n_shadow += any;
           rtcInitIntersectContext(&ctx);
+          ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // one light, a 4 x 4 block of points
           rtcOccluded16(svalid, impl.bvh.handle(), &ctx, &sr);
           for (int i = 0; i < kPacket; ++i)
             if (svalid[i]) visible[i][k] = sr.tfar[i] >= 0.0f;

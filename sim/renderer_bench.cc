@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "sim/embree_scene.h"
+#include "sim/gltf_loader.h"
 #include "sim/osmesa_renderer.h"
 #include "sim/renderer.h"
 #include "sim/test_scenes.h"
@@ -20,9 +21,8 @@ Eigen::Isometry3d benchPose(uint64_t frame) {
                       {-10.0 + 0.04 * frame, 0.0, 0.0});
 }
 
-void renderFrames(benchmark::State& state, const char* rig_path) {
+void renderFrames(benchmark::State& state, const char* rig_path, const sim::Scene& scene) {
   const Rig rig = loadRig(rig_path);
-  const sim::Scene scene = sim::test_scenes::parkingLot();
   sim::RenderOptions opt;
   opt.sensor.exposure = 1.6f;
   const sim::Renderer renderer(scene, rig, opt);
@@ -45,10 +45,19 @@ void renderFrames(benchmark::State& state, const char* rig_path) {
       static_cast<double>(stats.shadow_rays) / static_cast<double>(std::max<uint64_t>(stats.primary_rays, 1));
 }
 
-void BM_Render640x400(benchmark::State& state) { renderFrames(state, "scenes/rigs/default-640x400.yaml"); }
-void BM_Render1280x800(benchmark::State& state) { renderFrames(state, "scenes/rigs/default.yaml"); }
+void BM_Render640x400(benchmark::State& state) {
+  renderFrames(state, "scenes/rigs/default-640x400.yaml", sim::test_scenes::parkingLot());
+}
+void BM_Render1280x800(benchmark::State& state) {
+  renderFrames(state, "scenes/rigs/default.yaml", sim::test_scenes::parkingLot());
+}
+// The committed indoor garage (35 ceiling lamps, two shadow rays a pixel), along its middle aisle.
+void BM_RenderGarage640x400(benchmark::State& state) {
+  renderFrames(state, "scenes/rigs/default-640x400.yaml", sim::loadGltfScene("scenes/indoor-garage.glb"));
+}
 BENCHMARK(BM_Render640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_Render1280x800)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_RenderGarage640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 
 // The OSMesa backend (frame_renderer.h) on the same scene and path: frames/s of render().
 void renderOsMesaFrames(benchmark::State& state, const char* rig_path) {

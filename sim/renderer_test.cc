@@ -349,6 +349,38 @@ TEST(RendererTest, LampLightFallsOffWithTheSquaredDistance) {
   EXPECT_GT(checked, 50);
 }
 
+// With nothing to cast shadows, how many lamps get shadow rays changes nothing: the strongest
+// few (shadow rays, all visible) and the rest (unshadowed) add up to the same light. A grid of
+// lamps with overlapping ranges, so that each floor point sees several, at different heights
+// so that no two are equally strong.
+TEST(RendererTest, ShadowedLampCountDoesNotChangeAnUnoccludedScene) {
+  Rig rig = smallRig();
+  Scene scene;
+  Material grey;
+  grey.base_colour = Eigen::Vector3f::Constant(0.5f);
+  scene.materials.push_back(grey);
+  addGround(&scene, -30, -30, 30, 30, 0.0f, 2, 1.0f, SemanticClass::kDrivableGround, 0, "floor");
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) {
+      PointLight lamp;
+      lamp.position = Eigen::Vector3f(4.0f * i + 0.3f * j, 4.0f * j, 2.5f + 0.05f * (i + 3) + 0.01f * j);
+      lamp.intensity = Eigen::Vector3f(1.0f, 0.9f, 0.8f) * (0.6f + 0.02f * (i + j + 6));
+      lamp.range = 9.0f;
+      scene.lamps.push_back(lamp);
+    }
+  RenderOptions o = noiseless();
+  std::vector<cv::Mat> images;
+  for (const int shadowed : {0, 1, 2, 8}) {
+    o.shadowed_lamps = shadowed;
+    const Renderer renderer(scene, rig, o);
+    images.push_back(renderer.renderCamera(0, Eigen::Isometry3d::Identity(), 0).rgb);
+  }
+  const double lit = cv::mean(images[0])[1];
+  EXPECT_GT(lit, 20.0);  // the floor is lit, not black
+  for (size_t k = 1; k < images.size(); ++k)
+    EXPECT_LE(cv::norm(images[k], images[0], cv::NORM_INF), 1.0) << "image " << k;
+}
+
 TEST_P(BackendTest, BitwiseIdenticalWhateverTheThreadCount) {
   const Rig& rig = smallRig();
   const Scene scene = test_scenes::parkingLot(30);
