@@ -6,8 +6,6 @@
 #include <tbb/parallel_for.h>
 #include <xmmintrin.h>
 
-#include <Eigen/StdVector>
-
 #include <algorithm>
 #include <array>
 #include <atomic>
