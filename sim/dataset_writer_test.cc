@@ -84,6 +84,27 @@ TEST_F(DatasetWriterTest, WritesWhatTheReaderReadsBack) {
   } catch (const InputError& e) {
     EXPECT_NE(e.file().find("rear/rgb/000001.png"), std::string::npos);
   }
+  // frame() decodes a frame's images side by side: the same images as one by one, a missing
+  // camera image left empty (the tracker goes on), and a corrupt label image an error naming it.
+  const SequenceFrame f0 = d.frame(0);
+  ASSERT_EQ(f0.rgb.size(), 4u);
+  for (size_t c = 0; c < 4; ++c) {
+    const std::string& name = d.rig().cameras[c].name;
+    EXPECT_EQ(cv::norm(f0.rgb[c], d.rgb(name, 0), cv::NORM_INF), 0.0) << name;
+    EXPECT_EQ(cv::norm(f0.label[c], d.label(name, 0), cv::NORM_INF), 0.0) << name;
+  }
+  EXPECT_EQ(cv::norm(f0.free_space, d.freeSpace(0), cv::NORM_INF), 0.0);
+  const SequenceFrame f1 = d.frame(1);
+  size_t empty = 0;
+  for (const cv::Mat& m : f1.rgb) empty += m.empty();
+  EXPECT_EQ(empty, 1u);
+  writeFileAtomic((dir_ / "a" / "cameras" / "left" / "label" / "000001.png").string(), "not a png");
+  try {
+    d.frame(1);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(e.file().find("left/label/000001.png"), std::string::npos);
+  }
 }
 
 TEST_F(DatasetWriterTest, SplitRendersAreByteIdenticalAndAnotherDatasetIsRefused) {

@@ -1,9 +1,11 @@
 #include "vilivo/dataset/dataset_reader.h"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 
 #include "vilivo/core/error.h"
@@ -97,18 +99,43 @@ cv::Mat DatasetReader::label(const std::string& camera, size_t frame) const {
                    c->model->width(), c->model->height());
 }
 
+// The frame's images (an RGB and a label image per camera, the free space) are decoded side by
+// side: PNG decoding is most of what reading a frame costs. Each image is a pure function of its
+// file, so the frame is the same whatever the thread count; the first error, in file order, is the
+// one reported.
 SequenceFrame DatasetReader::frame(size_t frame) const {
   if (frame >= frameCount()) throw InputError(dir_, "frame", "a frame below " + std::to_string(frameCount()), std::to_string(frame));
-  SequenceFrame f;
-  for (const RigCamera& c : rig_.cameras) {
-    try {
-      f.rgb.push_back(rgb(c.name, frame));
-    } catch (const InputError&) {
-      f.rgb.emplace_back();
+  const size_t cameras = rig_.cameras.size();
+  std::vector<cv::Mat> images(2 * cameras + 1);
+  std::vector<std::exception_ptr> errors(images.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(images.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      try {
+        const size_t k = static_cast<size_t>(i);
+        if (k == 2 * cameras) {
+          images[k] = freeSpace(frame);
+        } else if (k % 2 == 0) {
+          try {
+            images[k] = rgb(rig_.cameras[k / 2].name, frame);
+          } catch (const InputError&) {
+            images[k] = cv::Mat();  // a missing or unreadable camera image: the tracker goes on
+          }
+        } else {
+          images[k] = label(rig_.cameras[k / 2].name, frame);
+        }
+      } catch (...) {
+        errors[static_cast<size_t>(i)] = std::current_exception();
+      }
     }
-    f.label.push_back(label(c.name, frame));
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  SequenceFrame f;
+  for (size_t c = 0; c < cameras; ++c) {
+    f.rgb.push_back(images[2 * c]);
+    f.label.push_back(images[2 * c + 1]);
   }
-  f.free_space = freeSpace(frame);
+  f.free_space = images[2 * cameras];
   return f;
 }
 
