@@ -40,43 +40,46 @@ const SrgbEncoder kSrgb;
 
 }  // namespace
 
-void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
-                         const uint64_t noise_draws[3], uint8_t rgb[3]) const {
+// One pixel's signal, its three channels side by side in SSE registers (the fourth lane unused),
+// built in registers: a vector load of floats just stored one by one would stall on store
+// forwarding. `noise_draws` is read only when noise is on.
+void SensorModel::signal(const Eigen::Vector3f& radiance, float theta, float theta_max,
+                         const uint64_t noise_draws[3], float out[4]) const {
   const float r = theta_max > 0.0f ? theta / theta_max : 0.0f;
   const float gain = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
-  for (int c = 0; c < 3; ++c) {
-    float s = gain * radiance[c];
-    if (noise) {
-      const float sigma = std::sqrt(std::max(s, 0.0f) / full_well + read_noise * read_noise);
-      s += sigma * approxNormal(noise_draws[c]);
-    }
-    rgb[c] = kSrgb(s);
+  __m128 s = _mm_mul_ps(_mm_set1_ps(gain), _mm_set_ps(0.0f, radiance[2], radiance[1], radiance[0]));
+  if (noise) {
+    const __m128 n = _mm_set_ps(0.0f, approxNormal(noise_draws[2]), approxNormal(noise_draws[1]),
+                                approxNormal(noise_draws[0]));
+    const __m128 variance = _mm_add_ps(_mm_div_ps(_mm_max_ps(s, _mm_setzero_ps()), _mm_set1_ps(full_well)),
+                                       _mm_set1_ps(read_noise * read_noise));
+    s = _mm_add_ps(s, _mm_mul_ps(_mm_sqrt_ps(variance), n));
   }
+  _mm_storeu_ps(out, s);
+}
+
+void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
+                         const uint64_t noise_draws[3], uint8_t rgb[3]) const {
+  float s[4];
+  signal(radiance, theta, theta_max, noise_draws, s);
+  for (int c = 0; c < 3; ++c) rgb[c] = kSrgb(s[c]);
 }
 
 uint64_t SensorModel::noisePrefix(uint64_t seed, uint64_t frame_index, uint64_t camera) {
   return CounterRng::prefix(seed, RandomStream::kSensorNoise, frame_index, camera);
 }
 
-// expose() for one pixel, its three channels side by side in SSE registers: the same IEEE
-// operations in the same order (square roots and quotients are correctly rounded either way), so
-// the same bytes, at a third of the cost of a call per channel.
 void SensorModel::exposePixel(const Eigen::Vector3f& radiance, float theta, float theta_max,
                               uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const {
-  const float r = theta_max > 0.0f ? theta / theta_max : 0.0f;
-  const float gain = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
-  // Vectors built in registers: a vector load of floats just stored one by one would stall on
-  // store forwarding.
-  __m128 signal = _mm_mul_ps(_mm_set1_ps(gain), _mm_set_ps(0.0f, radiance[2], radiance[1], radiance[0]));
+  uint64_t draws[3] = {0, 0, 0};
   if (noise) {
     const CounterRng rng = CounterRng::fromPrefix(noise_prefix, pixel);
-    const __m128 n = _mm_set_ps(0.0f, approxNormal(rng.at(2)), approxNormal(rng.at(1)), approxNormal(rng.at(0)));
-    const __m128 variance = _mm_add_ps(_mm_div_ps(_mm_max_ps(signal, _mm_setzero_ps()), _mm_set1_ps(full_well)),
-                                       _mm_set1_ps(read_noise * read_noise));
-    signal = _mm_add_ps(signal, _mm_mul_ps(_mm_sqrt_ps(variance), n));
+    draws[0] = rng.at(0);
+    draws[1] = rng.at(1);
+    draws[2] = rng.at(2);
   }
-  alignas(16) float s[4];
-  _mm_store_ps(s, signal);
+  float s[4];
+  signal(radiance, theta, theta_max, draws, s);
   bgr[0] = kSrgb(s[2]);
   bgr[1] = kSrgb(s[1]);
   bgr[2] = kSrgb(s[0]);

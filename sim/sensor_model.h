@@ -33,6 +33,11 @@ struct SensorModel {
   // expose() with the pixel's three draws, written as OpenCV's B, G, R.
   void exposePixel(const Eigen::Vector3f& radiance, float theta, float theta_max,
                    uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const;
+
+ private:
+  // The linear signal after exposure, vignetting and noise, R, G, B (out[3] unused).
+  void signal(const Eigen::Vector3f& radiance, float theta, float theta_max,
+              const uint64_t noise_draws[3], float out[4]) const;
 };
 
 }  // namespace vilivo::sim

@@ -117,10 +117,6 @@ inline float reduceCoordinate(float u, WrapMode mode) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 inline Eigen::Vector3f toVector(__m128 v) {
   alignas(16) float f[4];
   _mm_store_ps(f, _mm_mul_ps(v, _mm_set1_ps(1.0f / 65535.0f)));
@@ -132,8 +128,9 @@ inline __m128 loadTexel(const std::array<uint16_t, 4>& t) {
   return _mm_cvtepi32_ps(_mm_unpacklo_epi16(q, _mm_setzero_si128()));
 }
 
-// log2(x) for normal positive x to within 1.1e-3 (a level of detail needs no better): the exponent, and a cubic for the mantissa in
-// [1, 2). A pure function of x, as std::log2, at a fraction of its cost.
+// log2(x) for normal positive x to within 1.1e-3 (a level of detail needs no better): the
+// exponent, and a cubic for the mantissa in [1, 2). A pure function of x, as std::log2, at a
+// fraction of its cost.
 inline float fastLog2(float x) {
   uint32_t bits;
   std::memcpy(&bits, &x, sizeof bits);
