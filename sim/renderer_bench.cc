@@ -3,6 +3,8 @@
 // triangles. Run: build/sim/vilivo_sim_bench
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+
 #include "sim/embree_scene.h"
 #include "sim/gltf_loader.h"
 #include "sim/osmesa_renderer.h"
@@ -55,9 +57,12 @@ void BM_Render1280x800(benchmark::State& state) {
 void BM_RenderGarage640x400(benchmark::State& state) {
   renderFrames(state, "scenes/rigs/default-640x400.yaml", sim::loadGltfScene("scenes/indoor-garage.glb"));
 }
-BENCHMARK(BM_Render640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
-BENCHMARK(BM_Render1280x800)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
-BENCHMARK(BM_RenderGarage640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+// With repetitions, the fastest one too ("_min"): on a shared machine steal time only ever adds,
+// so the minimum moves least between runs of the same binary.
+double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+BENCHMARK(BM_Render640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+BENCHMARK(BM_Render1280x800)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+BENCHMARK(BM_RenderGarage640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 
 // The OSMesa backend (frame_renderer.h) on the same scene and path: frames/s of render().
 void renderOsMesaFrames(benchmark::State& state, const char* rig_path) {
