@@ -5,14 +5,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/dataset/dataset_files.h"
 #include "vilivo/dataset/dataset_reader.h"
+#include "vilivo/dataset/euroc_export.h"
 
 namespace vilivo::sim {
 namespace {
@@ -105,6 +109,42 @@ TEST_F(DatasetWriterTest, WritesWhatTheReaderReadsBack) {
   } catch (const InputError& e) {
     EXPECT_NE(e.file().find("left/label/000001.png"), std::string::npos);
   }
+}
+
+// The EuRoC export of a dataset whose RGB is JPEG: every frame as a PNG of the same pixels
+// (what the dataset reader decodes), its timestamp in data.csv, and the calibration files.
+TEST_F(DatasetWriterTest, EurocExportWritesEveryFrameAsPngWithItsCalibration) {
+  const Scenario s = parseScenario(tinyScenario(1.0) + "output: {rgb_format: jpg}\n", "tiny.yaml", "");
+  WriterOptions o;
+  o.width = 160;
+  o.height = 100;
+  ASSERT_TRUE(writeDataset(s, (dir_ / "jpg").string(), o).complete);
+  const DatasetReader d((dir_ / "jpg").string());
+  ASSERT_GT(d.frameCount(), 3u);
+  const EurocExportReport report = exportEuroc(d, "left", (dir_ / "euroc").string());
+  EXPECT_EQ(report.frames, d.frameCount());
+  EXPECT_TRUE(report.fitted);  // the rig's radial_poly lens, as Kannala-Brandt
+  EXPECT_LT(report.fit_rms_px, 1.0);
+  const fs::path cam0 = dir_ / "euroc" / "mav0" / "cam0";
+  const std::string csv = readFile((cam0 / "data.csv").string());
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), d.frameCount() + 1);
+  size_t pngs = 0;
+  for (const auto& e : fs::directory_iterator(cam0 / "data")) {
+    ASSERT_EQ(e.path().extension(), ".png");
+    ++pngs;
+  }
+  EXPECT_EQ(pngs, d.frameCount());
+  // Frame 2's file is named by its timestamp in nanoseconds; its pixels are the JPEG's.
+  std::istringstream lines(csv);
+  std::string line;
+  for (int i = 0; i <= 3; ++i) std::getline(lines, line);  // the header, frames 0, 1, 2
+  const std::string name = line.substr(line.find(',') + 1);
+  const cv::Mat exported = cv::imread((cam0 / "data" / name).string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(exported.empty()) << name;
+  EXPECT_EQ(cv::norm(exported, d.rgb("left", 2), cv::NORM_INF), 0.0);
+  for (const char* f : {"mav0/cam0/sensor.yaml", "camchain.yaml", "groundtruth.tum",
+                        "mav0/state_groundtruth_estimate0/data.csv"})
+    EXPECT_TRUE(fs::exists(dir_ / "euroc" / f)) << f;
 }
 
 TEST_F(DatasetWriterTest, SplitRendersAreByteIdenticalAndAnotherDatasetIsRefused) {

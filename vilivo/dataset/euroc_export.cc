@@ -12,6 +12,7 @@
 #include "vilivo/core/file_io.h"
 #include "vilivo/core/rig_import.h"
 #include "vilivo/dataset/dataset_files.h"
+#include "vilivo/dataset/png_encoder.h"
 
 namespace vilivo {
 
@@ -97,8 +98,7 @@ EurocExportReport exportEuroc(const DatasetReader& dataset, const std::string& c
     if (fs::path(src).extension() == ".png") {
       writeFileAtomic(dst, readFile(src));
     } else {
-      std::vector<uchar> buf;
-      cv::imencode(".png", dataset.rgb(camera, f), buf);
+      const std::vector<uint8_t> buf = encodePng(dataset.rgb(camera, f));
       writeFileAtomic(dst, std::string(buf.begin(), buf.end()));
     }
     csv += ns(dataset.timestamp(f)) + "," + name + "\n";
