@@ -312,14 +312,20 @@ TEST(RendererTest, SunShadowFallsWhereGeometrySays) {
   EXPECT_LT(shadow_sum / shadowed, 0.75 * lit_sum / lit);
 }
 
-// Ground lit by one lamp: irradiance h / (h^2 + rho^2)^(3/2) at rho from the lamp's foot.
-TEST(RendererTest, LampLightFallsOffWithTheSquaredDistance) {
-  Rig rig = smallRig();
+// A flat grey (albedo 0.5) drivable floor from -half to +half metres in x and y, no lights.
+Scene greyFloor(float half) {
   Scene scene;
   Material grey;
   grey.base_colour = Eigen::Vector3f::Constant(0.5f);
   scene.materials.push_back(grey);
-  addGround(&scene, -20, -20, 20, 20, 0.0f, 2, 1.0f, SemanticClass::kDrivableGround, 0, "floor");
+  addGround(&scene, -half, -half, half, half, 0.0f, 2, 1.0f, SemanticClass::kDrivableGround, 0, "floor");
+  return scene;
+}
+
+// Ground lit by one lamp: irradiance h / (h^2 + rho^2)^(3/2) at rho from the lamp's foot.
+TEST(RendererTest, LampLightFallsOffWithTheSquaredDistance) {
+  Rig rig = smallRig();
+  Scene scene = greyFloor(20.0f);
   PointLight lamp;
   lamp.position = Eigen::Vector3f(6.0f, 0.0f, 2.5f);
   lamp.intensity = Eigen::Vector3f::Constant(4.0f);
@@ -355,11 +361,7 @@ TEST(RendererTest, LampLightFallsOffWithTheSquaredDistance) {
 // so that no two are equally strong.
 TEST(RendererTest, ShadowedLampCountDoesNotChangeAnUnoccludedScene) {
   Rig rig = smallRig();
-  Scene scene;
-  Material grey;
-  grey.base_colour = Eigen::Vector3f::Constant(0.5f);
-  scene.materials.push_back(grey);
-  addGround(&scene, -30, -30, 30, 30, 0.0f, 2, 1.0f, SemanticClass::kDrivableGround, 0, "floor");
+  Scene scene = greyFloor(30.0f);
   for (int i = -3; i <= 3; ++i)
     for (int j = -3; j <= 3; ++j) {
       PointLight lamp;

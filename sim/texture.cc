@@ -99,6 +99,18 @@ inline int wrapIndex(int i, int n, WrapMode mode) {
   }
 }
 
+// The texels that indices i and i + 1 stand for; `repeat_mask` is n - 1 where n is a power of
+// two (repeating is then a mask, also for negative indices: two's complement), else -1.
+inline void wrapPair(int i, int n, int repeat_mask, WrapMode mode, int* a, int* b) {
+  if (mode == WrapMode::kRepeat && repeat_mask >= 0) {
+    *a = i & repeat_mask;
+    *b = (i + 1) & repeat_mask;
+  } else {
+    *a = wrapIndex(i, n, mode);
+    *b = wrapIndex(i + 1, n, mode);
+  }
+}
+
 // The same point of the texture with a coordinate of small magnitude: repeat has period 1,
 // mirrored repeat period 2; clamping needs no more than [-1, 2].
 // Floats of 2^23 and more are whole (and even, from 2^24), so they reduce to 0; so does NaN.
@@ -162,21 +174,8 @@ MipTexture::Rgba MipTexture::bilinearReduced(int level, float u, float v, WrapMo
   const float ax = x - fx0, ay = y - fy0;
   const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
   int xa, xb, ya, yb;
-  // Repeating a power-of-two size is a mask, also for negative indices (two's complement).
-  if (wrap_s == WrapMode::kRepeat && L.repeat_mask_x >= 0) {
-    xa = x0 & L.repeat_mask_x;
-    xb = (x0 + 1) & L.repeat_mask_x;
-  } else {
-    xa = wrapIndex(x0, L.width, wrap_s);
-    xb = wrapIndex(x0 + 1, L.width, wrap_s);
-  }
-  if (wrap_t == WrapMode::kRepeat && L.repeat_mask_y >= 0) {
-    ya = y0 & L.repeat_mask_y;
-    yb = (y0 + 1) & L.repeat_mask_y;
-  } else {
-    ya = wrapIndex(y0, L.height, wrap_t);
-    yb = wrapIndex(y0 + 1, L.height, wrap_t);
-  }
+  wrapPair(x0, L.width, L.repeat_mask_x, wrap_s, &xa, &xb);
+  wrapPair(y0, L.height, L.repeat_mask_y, wrap_t, &ya, &yb);
   const auto* t = L.texels.data();
   const __m128 top = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1.0f - ax), loadTexel(t[L.index(xa, ya)])),
                                 _mm_mul_ps(_mm_set1_ps(ax), loadTexel(t[L.index(xb, ya)])));
