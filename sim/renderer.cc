@@ -45,7 +45,6 @@ class LampGrid {
   // The strongest lamps at a point, strongest first, for shadow rays.
   struct Strongest {
     int count = 0;
-    int lamp[8];
     float strength[8];  // irradiance summed over R, G, B
     Eigen::Vector3f irradiance[8], direction[8];
     float distance[8];
@@ -136,7 +135,6 @@ class LampGrid {
         // Insert in strength order (ties: the earlier lamp first); the weakest drops out.
         int at = std::min(strongest->count, keep - 1);
         while (at > 0 && strongest->strength[at - 1] < S[k]) {
-          strongest->lamp[at] = strongest->lamp[at - 1];
           strongest->strength[at] = strongest->strength[at - 1];
           strongest->irradiance[at] = strongest->irradiance[at - 1];
           strongest->direction[at] = strongest->direction[at - 1];
@@ -144,7 +142,6 @@ class LampGrid {
           --at;
         }
         const int lamp = lamp_[i + k];
-        strongest->lamp[at] = lamp;
         strongest->strength[at] = S[k];
         strongest->irradiance[at] = W[k] * lamps_[lamp].intensity;
         strongest->direction[at] = Eigen::Vector3f(L[0][k], L[1][k], L[2][k]);

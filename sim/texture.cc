@@ -32,8 +32,6 @@ MipTexture::MipTexture(const TextureImage& image) {
     Level level;
     level.width = w;
     level.height = h;
-    level.width_f = static_cast<float>(w);
-    level.height_f = static_cast<float>(h);
     level.repeat_mask_x = (w & (w - 1)) == 0 ? w - 1 : -1;
     level.repeat_mask_y = (h & (h - 1)) == 0 ? h - 1 : -1;
     level.tiles_x = (w + 3) / 4;
@@ -169,7 +167,7 @@ MipTexture::Rgba MipTexture::bilinearReduced(int level, float u, float v, WrapMo
                                              WrapMode wrap_t) const {
   const Level& L = levels_[level];
   // Texel centres sit at half-integer coordinates.
-  const float x = u * L.width_f - 0.5f, y = v * L.height_f - 0.5f;
+  const float x = u * static_cast<float>(L.width) - 0.5f, y = v * static_cast<float>(L.height) - 0.5f;
   const float fx0 = fastFloor(x), fy0 = fastFloor(y);
   const float ax = x - fx0, ay = y - fy0;
   const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);

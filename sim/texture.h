@@ -45,7 +45,6 @@ class MipTexture final {
   // hardware fetches together), so that a bilinear lookup and its neighbours' mostly stay in one.
   struct Level {
     int width = 0, height = 0;
-    float width_f = 0.0f, height_f = 0.0f;
     int repeat_mask_x = -1, repeat_mask_y = -1;  // size - 1 where the size is a power of two
     int tiles_x = 0;
     std::vector<std::array<uint16_t, 4>> texels;
