@@ -24,6 +24,7 @@ namespace {
 
 constexpr int kPacket = 16;         // rays per Embree packet: a 4 x 4 block of pixels
 constexpr int kTile = 8;            // pixels per side of a work item: four packets
+static_assert(kPacket <= SensorModel::Pixels::kMax, "a packet is one sensor batch");
 constexpr float kInvPi = 0.318309886f;
 constexpr float kPi = 3.14159265f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -186,23 +187,35 @@ class LampGrid {
   int nx_ = 0, ny_ = 0;
 };
 
-// What a primary ray found, before the shadow rays.
-struct Shading {
-  bool hit = false;
-  SemanticClass label = SemanticClass::kSky;
-  float range = 0.0f;
-  Eigen::Vector3f p = Eigen::Vector3f::Zero();
-  Eigen::Vector3f n = Eigen::Vector3f::Zero();   // shading normal, facing the camera
-  Eigen::Vector3f ng = Eigen::Vector3f::Zero();  // geometric normal, facing the camera
-  Eigen::Vector3f albedo = Eigen::Vector3f::Zero();
-  Eigen::Vector3f radiance = Eigen::Vector3f::Zero();  // emission, and the sky for misses
-  Eigen::Vector3f unshadowed = Eigen::Vector3f::Zero();  // lamp light without shadow rays
+// One 4 x 4 block of pixels, traced and shaded together. The shading keeps Embree's layout, one
+// array of 16 lanes per quantity, so that each step is a loop over lanes that the compiler runs
+// four pixels at a time; only what a hit indexes (mesh data, texels, lamps) is gathered lane by
+// lane. Sums of three products are written as Eigen's dot() adds them, x0 + (x1 + x2).
+struct Packet {
+  static constexpr int kMaxLights = 1 + 8;  // the sun and the shadowed lamps
+  alignas(64) RTCRayHit16 rh;
+  alignas(64) int valid[kPacket];
+  int x[kPacket], y[kPacket];
+  alignas(16) float ddx[3][kPacket], ddy[3][kPacket];  // bearing change per pixel step, world
+  // What the ray found. `lit`: a surface to shade (a hit, not the sky).
+  bool lit[kPacket];
+  uint8_t label[kPacket];
+  alignas(16) float n[3][kPacket];    // shading normal, facing the camera
+  alignas(16) float ng[3][kPacket];   // geometric normal, facing the camera
+  alignas(16) float albedo[3][kPacket];
+  alignas(16) float radiance[3][kPacket];    // emission, and the sky where the ray escapes
+  alignas(16) float irradiance[3][kPacket];  // the light that needs no shadow ray
   // Light that reaches the point if the shadow ray to its source is free.
-  std::array<Eigen::Vector3f, 1 + 8> light_irradiance;
-  std::array<Eigen::Vector3f, 1 + 8> light_dir;  // unit, towards the light
-  std::array<float, 1 + 8> light_dist;
-  int lights = 0;
+  int lights[kPacket];
+  alignas(16) float light_e[kMaxLights][3][kPacket];
+  alignas(16) float light_dir[kMaxLights][3][kPacket];  // unit, towards the light
+  alignas(16) float light_dist[kMaxLights][kPacket];
+  bool visible[kMaxLights][kPacket];
 };
+
+inline float dot3(float a0, float a1, float a2, float b0, float b1, float b2) {
+  return a0 * b0 + (a1 * b1 + a2 * b2);
+}
 
 }  // namespace
 
@@ -220,98 +233,293 @@ struct Renderer::Impl {
     for (const RigCamera& c : rig.cameras) rays.emplace_back(*c.model);
   }
 
-  Eigen::Vector3f skyRadiance(const Eigen::Vector3f& d) const {
-    if (d.z() < 0.0f) return 0.6f * scene.sky_horizon;
-    return scene.sky_horizon + std::sqrt(d.z()) * (scene.sky_zenith - scene.sky_horizon);
-  }
-
-  Eigen::Vector3f ambientIrradiance(const Eigen::Vector3f& n) const {
-    const float up = 0.5f * (1.0f + n.z());
-    return scene.ambient + kPi * (up * scene.sky_zenith + (1.0f - up) * 0.5f * scene.sky_horizon);
-  }
-
-  void shadeHit(const RTCRayHit16& rh, int lane, const Eigen::Vector3f& o, const Eigen::Vector3f& d,
-                const Eigen::Vector3f& ddx, const Eigen::Vector3f& ddy, int shadowed_lamps,
-                bool lighting, Shading* s) const {
-    const unsigned geom = rh.hit.geomID[lane];
-    if (geom == RTC_INVALID_GEOMETRY_ID) {
-      s->radiance = skyRadiance(d);
-      return;
-    }
-    const unsigned prim = rh.hit.primID[lane];
-    const Mesh& mesh = scene.meshes[geom];
-    s->hit = true;
-    s->label = mesh.semantic_class;
-    const float t = rh.ray.tfar[lane];
-    s->range = t;
-    s->p = o + t * d;
-    if (mesh.semantic_class == SemanticClass::kSky) {
-      s->radiance = skyRadiance(d);
-      s->hit = false;  // no shading, no shadows
-      return;
-    }
-    const float bu = rh.hit.u[lane], bv = rh.hit.v[lane], bw = 1.0f - bu - bv;
-    const uint32_t i0 = mesh.indices[3 * prim], i1 = mesh.indices[3 * prim + 1],
-                   i2 = mesh.indices[3 * prim + 2];
-    Eigen::Vector3f ng = bvh.geometricNormal(geom, prim);
-    if (ng.dot(d) > 0.0f) ng = -ng;
-    Eigen::Vector3f n = ng;
-    if (!mesh.normals.empty()) {
-      n = (bw * mesh.normals[i0] + bu * mesh.normals[i1] + bv * mesh.normals[i2]);
-      const float len = n.norm();
-      n = len > 0.0f ? Eigen::Vector3f(n / len) : ng;
-      if (n.dot(ng) < 0.0f) n = -n;
-    }
-    s->n = n;
-    s->ng = ng;
-
-    const Material* mat = mesh.material >= 0 ? &scene.materials[mesh.material] : nullptr;
-    Eigen::Vector3f albedo = mat ? mat->base_colour : Eigen::Vector3f::Ones();
-    if (mat && mat->base_colour_texture >= 0 && !mesh.uvs.empty()) {
-      const Eigen::Vector2f uv = bw * mesh.uvs[i0] + bu * mesh.uvs[i1] + bv * mesh.uvs[i2];
-      // The neighbouring pixels' rays meet the hit's tangent plane at p + dp; their texture
-      // coordinates differ by duv_dp * dp.
-      const float dn = d.dot(ng);
-      Eigen::Vector2f duv_dx = Eigen::Vector2f::Zero(), duv_dy = Eigen::Vector2f::Zero();
-      if (std::abs(dn) > 1e-6f) {
-        const Eigen::Vector3f dpdx = t * (ddx - (ddx.dot(ng) / dn) * d);
-        const Eigen::Vector3f dpdy = t * (ddy - (ddy.dot(ng) / dn) * d);
-        const auto& M = bvh.dUvDp(geom, prim);
-        duv_dx = M * dpdx;
-        duv_dy = M * dpdy;
-      } else {
-        duv_dx = duv_dy = Eigen::Vector2f::Constant(kInf);
+  // The primary rays of the block at (bx, by), their differentials; returns how many are live.
+  static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, const Eigen::Vector3f& o,
+                      int bx, int by, Packet* P) {
+    RTCRayHit16& rh = P->rh;
+    int active = 0;
+    for (int i = 0; i < kPacket; ++i) {
+      const int x = bx + i % 4, y = by + i / 4;
+      P->x[i] = x;
+      P->y[i] = y;
+      P->valid[i] = 0;
+      rh.ray.tnear[i] = 0.0f;
+      rh.ray.tfar[i] = -kInf;  // inactive lanes
+      rh.ray.mask[i] = kMaskCamera;
+      rh.ray.flags[i] = 0;
+      rh.ray.time[i] = 0.0f;
+      rh.ray.id[i] = i;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      rh.ray.org_x[i] = o.x();
+      rh.ray.org_y[i] = o.y();
+      rh.ray.org_z[i] = o.z();
+      rh.ray.dir_x[i] = rh.ray.dir_y[i] = 0.0f;
+      rh.ray.dir_z[i] = 1.0f;
+      for (int c = 0; c < 3; ++c) P->ddx[c][i] = P->ddy[c][i] = 0.0f;
+      if (x >= rays.width() || y >= rays.height() || !rays.valid(x, y)) continue;
+      const Eigen::Vector3f d = R * rays.bearing(x, y);
+      const Eigen::Vector3f ddx = R * rays.dBearingDx(x, y), ddy = R * rays.dBearingDy(x, y);
+      rh.ray.dir_x[i] = d.x();
+      rh.ray.dir_y[i] = d.y();
+      rh.ray.dir_z[i] = d.z();
+      for (int c = 0; c < 3; ++c) {
+        P->ddx[c][i] = ddx[c];
+        P->ddy[c][i] = ddy[c];
       }
-      albedo = albedo.cwiseProduct(textures[mat->base_colour_texture].sample(
-          uv, duv_dx, duv_dy, mat->wrap_s, mat->wrap_t));
+      rh.ray.tfar[i] = kInf;
+      P->valid[i] = -1;
+      ++active;
     }
-    s->albedo = albedo;
-    if (mat) s->radiance = mat->emissive;
-    s->lights = 0;
-    if (!lighting) return;
+    return active;
+  }
 
-    // The lights, each to be confirmed by a shadow ray.
+  // The surface at each hit: label, normals facing the camera, albedo (texture filtered by the
+  // footprint: the neighbouring pixels' rays meet the hit's tangent plane at p + dp, and their
+  // texture coordinates differ by duv_dp * dp), emission; the sky where the ray escapes.
+  void surface(Packet* P) const {
+    const RTCRayHit16& rh = P->rh;
+    const float* d[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
+    bool has_normals[kPacket];
+    int texture[kPacket];
+    alignas(16) float uv[2][kPacket], duv_dp[6][kPacket];
+    // Gathered lane by lane.
+    for (int i = 0; i < kPacket; ++i) {
+      P->lit[i] = false;
+      P->label[i] = static_cast<uint8_t>(SemanticClass::kSky);
+      has_normals[i] = false;
+      texture[i] = -1;
+      for (int c = 0; c < 3; ++c) P->n[c][i] = P->ng[c][i] = P->albedo[c][i] = P->radiance[c][i] = 0.0f;
+      for (int c = 0; c < 6; ++c) duv_dp[c][i] = 0.0f;
+      uv[0][i] = uv[1][i] = 0.0f;
+      const unsigned geom = rh.hit.geomID[i];
+      if (!P->valid[i] || geom == RTC_INVALID_GEOMETRY_ID) continue;
+      const Mesh& mesh = scene.meshes[geom];
+      P->label[i] = static_cast<uint8_t>(mesh.semantic_class);
+      if (mesh.semantic_class == SemanticClass::kSky) continue;  // no shading, no shadows
+      P->lit[i] = true;
+      const unsigned prim = rh.hit.primID[i];
+      const Eigen::Vector3f& ng = bvh.geometricNormal(geom, prim);
+      const float bu = rh.hit.u[i], bv = rh.hit.v[i], bw = 1.0f - bu - bv;
+      const uint32_t i0 = mesh.indices[3 * prim], i1 = mesh.indices[3 * prim + 1],
+                     i2 = mesh.indices[3 * prim + 2];
+      if (!mesh.normals.empty()) {
+        has_normals[i] = true;
+        const Eigen::Vector3f n = bw * mesh.normals[i0] + bu * mesh.normals[i1] + bv * mesh.normals[i2];
+        for (int c = 0; c < 3; ++c) P->n[c][i] = n[c];
+      }
+      for (int c = 0; c < 3; ++c) P->ng[c][i] = ng[c];
+      const Material* mat = mesh.material >= 0 ? &scene.materials[mesh.material] : nullptr;
+      const Eigen::Vector3f albedo = mat ? mat->base_colour : Eigen::Vector3f::Ones();
+      for (int c = 0; c < 3; ++c) {
+        P->albedo[c][i] = albedo[c];
+        P->radiance[c][i] = mat ? mat->emissive[c] : 0.0f;
+      }
+      if (mat && mat->base_colour_texture >= 0 && !mesh.uvs.empty()) {
+        texture[i] = mat->base_colour_texture;
+        const Eigen::Vector2f t = bw * mesh.uvs[i0] + bu * mesh.uvs[i1] + bv * mesh.uvs[i2];
+        uv[0][i] = t.x();
+        uv[1][i] = t.y();
+        const Eigen::Matrix<float, 2, 3>& M = bvh.dUvDp(geom, prim);
+        for (int r = 0; r < 2; ++r)
+          for (int c = 0; c < 3; ++c) duv_dp[3 * r + c][i] = M(r, c);
+      }
+    }
+    // Four lanes at a time.
+    alignas(16) float duv[4][kPacket];  // du/dx, dv/dx, du/dy, dv/dy
+    for (int i = 0; i < kPacket; ++i) {
+      const float dx = d[0][i], dy = d[1][i], dz = d[2][i];
+      // The sky, for lanes that see it.
+      const float s = std::sqrt(std::max(dz, 0.0f));
+      for (int c = 0; c < 3; ++c) {
+        const float h = scene.sky_horizon[c], z = scene.sky_zenith[c];
+        const float sky = dz < 0.0f ? 0.6f * h : h + s * (z - h);
+        P->radiance[c][i] = P->lit[i] ? P->radiance[c][i] : sky;
+      }
+      float gx = P->ng[0][i], gy = P->ng[1][i], gz = P->ng[2][i];
+      if (dot3(gx, gy, gz, dx, dy, dz) > 0.0f) {
+        gx = -gx;
+        gy = -gy;
+        gz = -gz;
+      }
+      float nx = gx, ny = gy, nz = gz;
+      if (has_normals[i]) {
+        const float len = std::sqrt(dot3(P->n[0][i], P->n[1][i], P->n[2][i], P->n[0][i], P->n[1][i], P->n[2][i]));
+        if (len > 0.0f) {
+          nx = P->n[0][i] / len;
+          ny = P->n[1][i] / len;
+          nz = P->n[2][i] / len;
+        }
+        if (dot3(nx, ny, nz, gx, gy, gz) < 0.0f) {
+          nx = -nx;
+          ny = -ny;
+          nz = -nz;
+        }
+      }
+      P->n[0][i] = nx;
+      P->n[1][i] = ny;
+      P->n[2][i] = nz;
+      P->ng[0][i] = gx;
+      P->ng[1][i] = gy;
+      P->ng[2][i] = gz;
+      // The footprint's texture-space axes.
+      const float t = rh.ray.tfar[i];
+      const float dn = dot3(dx, dy, dz, gx, gy, gz);
+      const bool grazing = !(std::abs(dn) > 1e-6f);
+      const float kx = dot3(P->ddx[0][i], P->ddx[1][i], P->ddx[2][i], gx, gy, gz) / dn;
+      const float ky = dot3(P->ddy[0][i], P->ddy[1][i], P->ddy[2][i], gx, gy, gz) / dn;
+      const float px = t * (P->ddx[0][i] - kx * dx), py = t * (P->ddx[1][i] - kx * dy),
+                  pz = t * (P->ddx[2][i] - kx * dz);
+      const float qx = t * (P->ddy[0][i] - ky * dx), qy = t * (P->ddy[1][i] - ky * dy),
+                  qz = t * (P->ddy[2][i] - ky * dz);
+      duv[0][i] = grazing ? kInf : dot3(duv_dp[0][i], duv_dp[1][i], duv_dp[2][i], px, py, pz);
+      duv[1][i] = grazing ? kInf : dot3(duv_dp[3][i], duv_dp[4][i], duv_dp[5][i], px, py, pz);
+      duv[2][i] = grazing ? kInf : dot3(duv_dp[0][i], duv_dp[1][i], duv_dp[2][i], qx, qy, qz);
+      duv[3][i] = grazing ? kInf : dot3(duv_dp[3][i], duv_dp[4][i], duv_dp[5][i], qx, qy, qz);
+    }
+    // Texels, a batch of lanes per texture and wrap mode (usually one for the whole packet).
+    bool done[kPacket];
+    for (int i = 0; i < kPacket; ++i) done[i] = texture[i] < 0;
+    for (int first = 0; first < kPacket; ++first) {
+      if (done[first]) continue;
+      const Material& mat = scene.materials[scene.meshes[rh.hit.geomID[first]].material];
+      const int tex = texture[first];
+      const WrapMode wrap_s = mat.wrap_s, wrap_t = mat.wrap_t;
+      int lane[kPacket], n = 0;
+      for (int i = first; i < kPacket; ++i) {
+        if (done[i] || texture[i] != tex) continue;
+        const Material& m = scene.materials[scene.meshes[rh.hit.geomID[i]].material];
+        if (m.wrap_s != wrap_s || m.wrap_t != wrap_t) continue;
+        done[i] = true;
+        lane[n++] = i;
+      }
+      // Four lanes at a time, the last repeated to fill a four.
+      for (int k0 = 0; k0 < n; k0 += 4) {
+        alignas(16) float in[6][4], texel[3][4];
+        for (int k = 0; k < 4; ++k) {
+          const int i = lane[std::min(k0 + k, n - 1)];
+          in[0][k] = uv[0][i];
+          in[1][k] = uv[1][i];
+          for (int c = 0; c < 4; ++c) in[2 + c][k] = duv[c][i];
+        }
+        textures[tex].sample4(in[0], in[1], in[2], in[3], in[4], in[5], wrap_s, wrap_t, texel);
+        for (int k = 0; k < 4 && k0 + k < n; ++k)
+          for (int c = 0; c < 3; ++c) P->albedo[c][lane[k0 + k]] *= texel[c][k];
+      }
+    }
+  }
+
+  // The light at each lit point: ambient, sky and the unshadowed lamps summed in `irradiance`,
+  // the sun and the strongest `shadowed_lamps` lamps as lights for shadow rays.
+  void light(int shadowed_lamps, Packet* P) const {
+    for (int i = 0; i < kPacket; ++i) {
+      // The sky hemisphere, by how much the surface faces up, and the ambient term.
+      const float up = 0.5f * (1.0f + P->n[2][i]);
+      for (int c = 0; c < 3; ++c)
+        P->irradiance[c][i] = scene.ambient[c] + kPi * (up * scene.sky_zenith[c] +
+                                                          (1.0f - up) * 0.5f * scene.sky_horizon[c]);
+      P->lights[i] = 0;
+      for (int c = 0; c < 3; ++c) P->light_e[0][c][i] = P->light_dir[0][c][i] = 0.0f;
+      P->light_dist[0][i] = 0.0f;
+    }
     for (const DirectionalLight& sun : scene.suns) {
-      if (s->lights >= 1) break;  // one sun
-      const float c = n.dot(sun.direction_to_light);
-      if (c <= 0.0f || ng.dot(sun.direction_to_light) <= 0.0f) continue;
-      s->light_irradiance[s->lights] = c * sun.irradiance;
-      s->light_dir[s->lights] = sun.direction_to_light;
-      s->light_dist[s->lights] = kInf;
-      ++s->lights;
+      const Eigen::Vector3f& l = sun.direction_to_light;
+      for (int i = 0; i < kPacket; ++i) {
+        const float c = dot3(P->n[0][i], P->n[1][i], P->n[2][i], l.x(), l.y(), l.z());
+        const float cg = dot3(P->ng[0][i], P->ng[1][i], P->ng[2][i], l.x(), l.y(), l.z());
+        const bool lit = P->lit[i] && P->lights[i] == 0 && c > 0.0f && cg > 0.0f;  // one sun
+        for (int k = 0; k < 3; ++k) {
+          P->light_e[0][k][i] = lit ? c * sun.irradiance[k] : P->light_e[0][k][i];
+          P->light_dir[0][k][i] = lit ? l[k] : P->light_dir[0][k][i];
+        }
+        P->light_dist[0][i] = lit ? kInf : P->light_dist[0][i];
+        P->lights[i] = lit ? 1 : P->lights[i];
+      }
     }
-    // The strongest `shadowed_lamps` lamps get shadow rays; the others light unshadowed.
-    Eigen::Vector3f lamp_total = Eigen::Vector3f::Zero();
-    LampGrid::Strongest strongest;
-    lamps.light(s->p, n, ng, shadowed_lamps, &lamp_total, &strongest);
-    for (int k = 0; k < strongest.count; ++k) {
-      s->light_irradiance[s->lights] = strongest.irradiance[k];
-      s->light_dir[s->lights] = strongest.direction[k];
-      s->light_dist[s->lights] = strongest.distance[k];
-      ++s->lights;
-      lamp_total -= strongest.irradiance[k];
+    if (scene.lamps.empty()) return;
+    for (int i = 0; i < kPacket; ++i) {
+      if (!P->lit[i]) continue;
+      const Eigen::Vector3f n(P->n[0][i], P->n[1][i], P->n[2][i]);
+      const Eigen::Vector3f ng(P->ng[0][i], P->ng[1][i], P->ng[2][i]);
+      const float t = P->rh.ray.tfar[i];
+      const Eigen::Vector3f p(P->rh.ray.org_x[i] + t * P->rh.ray.dir_x[i],
+                              P->rh.ray.org_y[i] + t * P->rh.ray.dir_y[i],
+                              P->rh.ray.org_z[i] + t * P->rh.ray.dir_z[i]);
+      Eigen::Vector3f total = Eigen::Vector3f::Zero();
+      LampGrid::Strongest strongest;
+      lamps.light(p, n, ng, shadowed_lamps, &total, &strongest);
+      for (int k = 0; k < strongest.count; ++k) {
+        const int slot = P->lights[i]++;
+        for (int c = 0; c < 3; ++c) {
+          P->light_e[slot][c][i] = strongest.irradiance[k][c];
+          P->light_dir[slot][c][i] = strongest.direction[k][c];
+        }
+        P->light_dist[slot][i] = strongest.distance[k];
+        total -= strongest.irradiance[k];
+      }
+      // Rounding can leave -1e-9 where every lamp was kept.
+      for (int c = 0; c < 3; ++c) P->irradiance[c][i] += std::max(total[c], 0.0f);
     }
-    s->unshadowed = lamp_total.cwiseMax(0.0f);  // rounding can leave -1e-9 where all are kept
+  }
+
+  // One packet of shadow rays per light slot; returns how many rays were traced.
+  uint64_t shadows(Packet* P) const {
+    int max_lights = 0;
+    for (int i = 0; i < kPacket; ++i) max_lights = std::max(max_lights, P->lit[i] ? P->lights[i] : 0);
+    uint64_t traced = 0;
+    RTCIntersectContext ctx;
+    for (int k = 0; k < max_lights; ++k) {
+      alignas(64) RTCRay16 sr;
+      alignas(64) int svalid[kPacket];
+      int any = 0;
+      for (int i = 0; i < kPacket; ++i) {
+        svalid[i] = 0;
+        sr.tnear[i] = 0.0f;
+        sr.tfar[i] = -kInf;
+        sr.mask[i] = kMaskShadow;
+        sr.flags[i] = 0;
+        sr.time[i] = 0.0f;
+        sr.id[i] = i;
+        P->visible[k][i] = false;
+        if (!P->lit[i] || k >= P->lights[i]) continue;
+        // Off the surface by a margin that grows with the distance (float precision of the hit).
+        const float t = P->rh.ray.tfar[i];
+        const float offset = 2e-3f * std::max(1.0f, t * 1e-3f);
+        sr.org_x[i] = (P->rh.ray.org_x[i] + t * P->rh.ray.dir_x[i]) + offset * P->ng[0][i];
+        sr.org_y[i] = (P->rh.ray.org_y[i] + t * P->rh.ray.dir_y[i]) + offset * P->ng[1][i];
+        sr.org_z[i] = (P->rh.ray.org_z[i] + t * P->rh.ray.dir_z[i]) + offset * P->ng[2][i];
+        sr.dir_x[i] = P->light_dir[k][0][i];
+        sr.dir_y[i] = P->light_dir[k][1][i];
+        sr.dir_z[i] = P->light_dir[k][2][i];
+        sr.tfar[i] = std::isinf(P->light_dist[k][i]) ? kInf : P->light_dist[k][i] - 1e-3f;
+        svalid[i] = -1;
+        ++any;
+      }
+      if (!any) continue;
+      traced += any;
+      rtcInitIntersectContext(&ctx);
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // one light, a 4 x 4 block of points
+      rtcOccluded16(svalid, bvh.handle(), &ctx, &sr);
+      for (int i = 0; i < kPacket; ++i)
+        if (svalid[i]) P->visible[k][i] = sr.tfar[i] >= 0.0f;
+    }
+    return traced;
+  }
+
+  // Radiance towards the camera: emission (or the sky) plus Lambertian reflection of the light.
+  static void integrate(const Packet& P, bool lighting, float L[3][kPacket]) {
+    if (!lighting) {
+      for (int c = 0; c < 3; ++c)
+        for (int i = 0; i < kPacket; ++i) L[c][i] = P.radiance[c][i] + (P.lit[i] ? P.albedo[c][i] : 0.0f);
+      return;
+    }
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < kPacket; ++i) {
+        float E = P.irradiance[c][i];
+        for (int k = 0; k < P.lights[i]; ++k)
+          if (P.visible[k][i]) E += P.light_e[k][c][i];
+        L[c][i] = P.radiance[c][i] + (P.lit[i] ? kInvPi * (P.albedo[c][i] * E) : 0.0f);
+      }
   }
 };
 
@@ -351,109 +559,39 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
     FlushDenormals ftz;
     uint64_t n_primary = 0, n_shadow = 0;
     RTCIntersectContext ctx;
+    Packet P;
     for (int tile = r.begin(); tile != r.end(); ++tile) {
       const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
       for (int sub = 0; sub < 4; ++sub) {
-        const int bx = tx + (sub % 2) * 4, by = ty + (sub / 2) * 4;
-        alignas(64) RTCRayHit16 rh;
-        alignas(64) int valid[kPacket];
-        int px[kPacket], py[kPacket];
-        Eigen::Vector3f dir[kPacket];
-        int active = 0;
-        for (int i = 0; i < kPacket; ++i) {
-          px[i] = bx + i % 4;
-          py[i] = by + i / 4;
-          valid[i] = 0;
-          rh.ray.tnear[i] = 0.0f;
-          rh.ray.tfar[i] = -kInf;  // inactive lanes
-          rh.ray.mask[i] = kMaskCamera;
-          rh.ray.flags[i] = 0;
-          rh.ray.time[i] = 0.0f;
-          rh.ray.id[i] = i;
-          rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-          if (px[i] >= W || py[i] >= H || !rays.valid(px[i], py[i])) continue;
-          dir[i] = R * rays.bearing(px[i], py[i]);
-          rh.ray.org_x[i] = o.x();
-          rh.ray.org_y[i] = o.y();
-          rh.ray.org_z[i] = o.z();
-          rh.ray.dir_x[i] = dir[i].x();
-          rh.ray.dir_y[i] = dir[i].y();
-          rh.ray.dir_z[i] = dir[i].z();
-          rh.ray.tfar[i] = kInf;
-          valid[i] = -1;
-          ++active;
-        }
+        const int active = Impl::generate(rays, R, o, tx + (sub % 2) * 4, ty + (sub / 2) * 4, &P);
         if (active == 0) continue;
         n_primary += active;
         rtcInitIntersectContext(&ctx);
         ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        rtcIntersect16(valid, impl.bvh.handle(), &ctx, &rh);
-
-        Shading sh[kPacket];
-        int max_lights = 0;
-        for (int i = 0; i < kPacket; ++i) {
-          if (!valid[i]) continue;
-          impl.shadeHit(rh, i, o, dir[i], R * rays.dBearingDx(px[i], py[i]),
-                        R * rays.dBearingDy(px[i], py[i]), opt.shadowed_lamps, opt.lighting, &sh[i]);
-          max_lights = std::max(max_lights, sh[i].hit ? sh[i].lights : 0);
+        rtcIntersect16(P.valid, impl.bvh.handle(), &ctx, &P.rh);
+        impl.surface(&P);
+        if (opt.lighting) {
+          impl.light(opt.shadowed_lamps, &P);
+          n_shadow += impl.shadows(&P);
         }
-        // One packet of shadow rays per light slot.
-        bool visible[kPacket][1 + 8];
-        for (int k = 0; k < max_lights; ++k) {
-          alignas(64) RTCRay16 sr;
-          alignas(64) int svalid[kPacket];
-          int any = 0;
-          for (int i = 0; i < kPacket; ++i) {
-            svalid[i] = 0;
-            sr.tnear[i] = 0.0f;
-            sr.tfar[i] = -kInf;
-            sr.mask[i] = kMaskShadow;
-            sr.flags[i] = 0;
-            sr.time[i] = 0.0f;
-            sr.id[i] = i;
-            visible[i][k] = false;
-            if (!valid[i] || !sh[i].hit || k >= sh[i].lights) continue;
-            const Eigen::Vector3f org = sh[i].p + (2e-3f * std::max(1.0f, sh[i].range * 1e-3f)) * sh[i].ng;
-            sr.org_x[i] = org.x();
-            sr.org_y[i] = org.y();
-            sr.org_z[i] = org.z();
-            sr.dir_x[i] = sh[i].light_dir[k].x();
-            sr.dir_y[i] = sh[i].light_dir[k].y();
-            sr.dir_z[i] = sh[i].light_dir[k].z();
-            sr.tfar[i] = std::isinf(sh[i].light_dist[k]) ? kInf : sh[i].light_dist[k] - 1e-3f;
-            svalid[i] = -1;
-            ++any;
-          }
-          if (!any) continue;
-          n_shadow += any;
-          rtcInitIntersectContext(&ctx);
-          ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // one light, a 4 x 4 block of points
-          rtcOccluded16(svalid, impl.bvh.handle(), &ctx, &sr);
-          for (int i = 0; i < kPacket; ++i)
-            if (svalid[i]) visible[i][k] = sr.tfar[i] >= 0.0f;
-        }
+        alignas(16) float L[3][kPacket];
+        Impl::integrate(P, opt.lighting, L);
 
+        // The sensor, on the live lanes.
+        SensorModel::Pixels pixels;
         for (int i = 0; i < kPacket; ++i) {
-          if (!valid[i]) continue;
-          const int x = px[i], y = py[i];
-          const Shading& s = sh[i];
-          Eigen::Vector3f L = s.radiance;
-          if (s.hit && !opt.lighting) {
-            L += s.albedo;
-          } else if (s.hit) {
-            Eigen::Vector3f E = impl.ambientIrradiance(s.n) + s.unshadowed;
-            for (int k = 0; k < s.lights; ++k)
-              if (visible[i][k]) E += s.light_irradiance[k];
-            L += kInvPi * s.albedo.cwiseProduct(E);
-          }
-          opt.sensor.exposePixel(L, rays.theta(x, y), theta_max, noise_prefix,
-                                 static_cast<uint64_t>(y) * W + x, out.rgb.ptr<uint8_t>(y) + 3 * x);
-          out.label.at<uint8_t>(y, x) = static_cast<uint8_t>(s.label);
-          if (opt.depth && rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID)
+          if (!P.valid[i]) continue;
+          const int x = P.x[i], y = P.y[i], k = pixels.count++;
+          for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = L[c][i];
+          pixels.theta[k] = rays.theta(x, y);
+          pixels.index[k] = static_cast<uint64_t>(y) * W + x;
+          pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
+          out.label.at<uint8_t>(y, x) = P.label[i];
+          if (opt.depth && P.rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID)
             out.range_mm.at<uint16_t>(y, x) = static_cast<uint16_t>(
-                std::min(65535.0f, std::round(1000.0f * s.range)));
+                std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
         }
+        opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
       }
     }
     primary += n_primary;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <emmintrin.h>
 
 #include "sim/texture.h"
 #include "vilivo/core/counter_rng.h"
@@ -40,29 +39,29 @@ const SrgbEncoder kSrgb;
 
 }  // namespace
 
-// One pixel's signal, its three channels side by side in SSE registers (the fourth lane unused),
-// built in registers: a vector load of floats just stored one by one would stall on store
-// forwarding. `noise_draws` is read only when noise is on.
-void SensorModel::signal(const Eigen::Vector3f& radiance, float theta, float theta_max,
-                         const uint64_t noise_draws[3], float out[4]) const {
-  const float r = theta_max > 0.0f ? theta / theta_max : 0.0f;
-  const float gain = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
-  __m128 s = _mm_mul_ps(_mm_set1_ps(gain), _mm_set_ps(0.0f, radiance[2], radiance[1], radiance[0]));
-  if (noise) {
-    const __m128 n = _mm_set_ps(0.0f, approxNormal(noise_draws[2]), approxNormal(noise_draws[1]),
-                                approxNormal(noise_draws[0]));
-    const __m128 variance = _mm_add_ps(_mm_div_ps(_mm_max_ps(s, _mm_setzero_ps()), _mm_set1_ps(full_well)),
-                                       _mm_set1_ps(read_noise * read_noise));
-    s = _mm_add_ps(s, _mm_mul_ps(_mm_sqrt_ps(variance), n));
-  }
-  _mm_storeu_ps(out, s);
+void SensorModel::signals(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
+                          float theta_max, const float normal[3][Pixels::kMax],
+                          float out[3][Pixels::kMax]) const {
+  const float read_variance = read_noise * read_noise;
+  for (int c = 0; c < 3; ++c)
+    for (int k = 0; k < n; ++k) {
+      const float r = theta_max > 0.0f ? theta[k] / theta_max : 0.0f;
+      const float gain = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
+      const float s = gain * radiance[c][k];
+      const float variance = std::max(s, 0.0f) / full_well + read_variance;
+      out[c][k] = noise ? s + std::sqrt(variance) * normal[c][k] : s;
+    }
 }
 
 void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
                          const uint64_t noise_draws[3], uint8_t rgb[3]) const {
-  float s[4];
-  signal(radiance, theta, theta_max, noise_draws, s);
-  for (int c = 0; c < 3; ++c) rgb[c] = kSrgb(s[c]);
+  alignas(16) float L[3][Pixels::kMax], t[Pixels::kMax] = {theta}, z[3][Pixels::kMax], s[3][Pixels::kMax];
+  for (int c = 0; c < 3; ++c) {
+    L[c][0] = radiance[c];
+    z[c][0] = noise ? approxNormal(noise_draws[c]) : 0.0f;
+  }
+  signals(1, L, t, theta_max, z, s);
+  for (int c = 0; c < 3; ++c) rgb[c] = kSrgb(s[c][0]);
 }
 
 uint64_t SensorModel::noisePrefix(uint64_t seed, uint64_t frame_index, uint64_t camera) {
@@ -71,18 +70,29 @@ uint64_t SensorModel::noisePrefix(uint64_t seed, uint64_t frame_index, uint64_t 
 
 void SensorModel::exposePixel(const Eigen::Vector3f& radiance, float theta, float theta_max,
                               uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const {
-  uint64_t draws[3] = {0, 0, 0};
-  if (noise) {
-    const CounterRng rng = CounterRng::fromPrefix(noise_prefix, pixel);
-    draws[0] = rng.at(0);
-    draws[1] = rng.at(1);
-    draws[2] = rng.at(2);
+  Pixels p;
+  p.count = 1;
+  for (int c = 0; c < 3; ++c) p.radiance[c][0] = radiance[c];
+  p.theta[0] = theta;
+  p.index[0] = pixel;
+  p.bgr[0] = bgr;
+  exposePixels(theta_max, noise_prefix, &p);
+}
+
+void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p) const {
+  const int n = p->count;
+  alignas(16) float z[3][Pixels::kMax], s[3][Pixels::kMax];
+  for (int k = 0; k < n; ++k) {
+    if (!noise) break;
+    const CounterRng rng = CounterRng::fromPrefix(noise_prefix, p->index[k]);
+    for (int c = 0; c < 3; ++c) z[c][k] = approxNormal(rng.at(c));
   }
-  float s[4];
-  signal(radiance, theta, theta_max, draws, s);
-  bgr[0] = kSrgb(s[2]);
-  bgr[1] = kSrgb(s[1]);
-  bgr[2] = kSrgb(s[0]);
+  signals(n, p->radiance, p->theta, theta_max, z, s);
+  for (int k = 0; k < n; ++k) {
+    p->bgr[k][0] = kSrgb(s[2][k]);
+    p->bgr[k][1] = kSrgb(s[1][k]);
+    p->bgr[k][2] = kSrgb(s[0][k]);
+  }
 }
 
 }  // namespace vilivo::sim

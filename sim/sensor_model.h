@@ -34,10 +34,23 @@ struct SensorModel {
   void exposePixel(const Eigen::Vector3f& radiance, float theta, float theta_max,
                    uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const;
 
+  // Up to kMax pixels of one image, for exposePixels().
+  struct Pixels {
+    static constexpr int kMax = 16;
+    int count = 0;
+    alignas(16) float radiance[3][kMax];  // R, G, B
+    alignas(16) float theta[kMax];
+    uint64_t index[kMax];  // the pixel's index in the image, its noise key
+    uint8_t* bgr[kMax];    // where its B, G, R go
+  };
+  // exposePixel() on each of `pixels`, the same bytes, the arithmetic four pixels at a time.
+  void exposePixels(float theta_max, uint64_t noise_prefix, Pixels* pixels) const;
+
  private:
-  // The linear signal after exposure, vignetting and noise, R, G, B (out[3] unused).
-  void signal(const Eigen::Vector3f& radiance, float theta, float theta_max,
-              const uint64_t noise_draws[3], float out[4]) const;
+  // The linear signals of n pixels after exposure, vignetting and noise; `normal` are the
+  // standard normal draws of each channel, read only when noise is on.
+  void signals(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
+               float theta_max, const float normal[3][Pixels::kMax], float out[3][Pixels::kMax]) const;
 };
 
 }  // namespace vilivo::sim

@@ -6,6 +6,8 @@
 #include <limits>
 #include <emmintrin.h>
 
+#include "vilivo/core/error.h"
+
 namespace vilivo::sim {
 
 float srgbToLinear(float v) {
@@ -34,12 +36,16 @@ MipTexture::MipTexture(const TextureImage& image) {
     level.height = h;
     level.repeat_mask_x = (w & (w - 1)) == 0 ? w - 1 : -1;
     level.repeat_mask_y = (h & (h - 1)) == 0 ? h - 1 : -1;
-    level.tiles_x = (w + 3) / 4;
-    level.texels.assign(static_cast<size_t>(level.tiles_x) * ((h + 3) / 4) * 16, {0, 0, 0, 0});
+    level.row_stride = (w + 3) / 4 * 16;
+    const size_t size = static_cast<size_t>(level.row_stride) * ((h + 3) / 4);
+    VILIVO_CHECK_MSG(texels_.size() + size < (1u << 31), "texture '" << image.name << "' of "
+                     << image.width << " x " << image.height << " texels: at most 2^31 with its mip levels");
+    level.offset = static_cast<int>(texels_.size());
+    texels_.resize(texels_.size() + size, {0, 0, 0, 0});
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const auto& t = linear[static_cast<size_t>(y) * w + x];
-        level.texels[level.index(x, y)] = {encode(t[0]), encode(t[1]), encode(t[2]), 0};
+        texels_[level.index(x, y)] = {encode(t[0]), encode(t[1]), encode(t[2]), 0};
       }
     levels_.push_back(std::move(level));
     if (w == 1 && h == 1) break;
@@ -65,18 +71,7 @@ MipTexture::MipTexture(const TextureImage& image) {
   }
 }
 
-struct MipTexture::Rgba {
-  __m128 v;
-};
-
 namespace {
-
-// floor() without a library call (x86-64 without SSE4.1 has no rounding instruction); exact for
-// |x| < 2^31.
-inline float fastFloor(float x) {
-  const float t = static_cast<float>(static_cast<int>(x));
-  return t - static_cast<float>(t > x);
-}
 
 // The texel that index i stands for under the wrap mode, for any i.
 inline int wrapIndex(int i, int n, WrapMode mode) {
@@ -97,142 +92,259 @@ inline int wrapIndex(int i, int n, WrapMode mode) {
   }
 }
 
-// The texels that indices i and i + 1 stand for; `repeat_mask` is n - 1 where n is a power of
-// two (repeating is then a mask, also for negative indices: two's complement), else -1.
-inline void wrapPair(int i, int n, int repeat_mask, WrapMode mode, int* a, int* b) {
-  if (mode == WrapMode::kRepeat && repeat_mask >= 0) {
-    *a = i & repeat_mask;
-    *b = (i + 1) & repeat_mask;
-  } else {
-    *a = wrapIndex(i, n, mode);
-    *b = wrapIndex(i + 1, n, mode);
-  }
-}
-
-// The same point of the texture with a coordinate of small magnitude: repeat has period 1,
-// mirrored repeat period 2; clamping needs no more than [-1, 2].
-// Floats of 2^23 and more are whole (and even, from 2^24), so they reduce to 0; so does NaN.
-inline float reduceCoordinate(float u, WrapMode mode) {
-  constexpr float kWhole = 8388608.0f;
-  switch (mode) {
-    case WrapMode::kClampToEdge:
-      return u >= -1.0f ? std::min(u, 2.0f) : -1.0f;  // NaN too
-    case WrapMode::kMirroredRepeat:
-      if (!(std::abs(u) < kWhole)) return 0.0f;
-      return u - 2.0f * fastFloor(0.5f * u);
-    case WrapMode::kRepeat:
-    default:
-      if (!(std::abs(u) < kWhole)) return 0.0f;
-      return u - fastFloor(u);
-  }
-}
-
-inline Eigen::Vector3f toVector(__m128 v) {
-  alignas(16) float f[4];
-  _mm_store_ps(f, _mm_mul_ps(v, _mm_set1_ps(1.0f / 65535.0f)));
-  return {f[0], f[1], f[2]};
-}
-
 inline __m128 loadTexel(const std::array<uint16_t, 4>& t) {
   const __m128i q = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t.data()));
   return _mm_cvtepi32_ps(_mm_unpacklo_epi16(q, _mm_setzero_si128()));
 }
 
-// log2(x) for normal positive x to within 1.1e-3 (a level of detail needs no better): the
-// exponent, and a cubic for the mantissa in [1, 2). A pure function of x, as std::log2, at a
-// fraction of its cost.
-inline float fastLog2(float x) {
-  uint32_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  const float e = static_cast<float>(static_cast<int>(bits >> 23) - 127);
-  bits = (bits & 0x007fffffu) | 0x3f800000u;
-  float m;
-  std::memcpy(&m, &bits, sizeof m);
-  const float t = m - 1.0f;
-  // Least-squares fit of log2(1 + t) on [0, 1], exact at both ends.
-  return e + t * (1.4208645f + t * (-0.5772507f + t * 0.1563862f));
+// a * b in each 32-bit lane, for products below 2^32 (SSE2 multiplies only even lanes).
+inline __m128i mul32(__m128i a, __m128i b) {
+  const __m128i even = _mm_mul_epu32(a, b);
+  const __m128i odd = _mm_mul_epu32(_mm_srli_epi64(a, 32), _mm_srli_epi64(b, 32));
+  return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
+                            _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+}
+
+// floor(x) as float and as int, for |x| < 2^31.
+inline void floorPs(__m128 x, __m128* f, __m128i* i) {
+  const __m128i t = _mm_cvttps_epi32(x);
+  const __m128 tf = _mm_cvtepi32_ps(t);
+  const __m128 up = _mm_cmpgt_ps(tf, x);  // truncated towards zero from below
+  *i = _mm_add_epi32(t, _mm_castps_si128(up));  // -1 there
+  *f = _mm_sub_ps(tf, _mm_and_ps(up, _mm_set1_ps(1.0f)));
+}
+
+// The texels that lattice indices i and i + 1 stand for along an axis of n[k] texels, lane by
+// lane. Repeating a power-of-two size is a mask (also for negative indices: two's complement).
+inline void wrapPair(__m128i i, __m128i n, WrapMode mode, __m128i* a, __m128i* b) {
+  const __m128i one = _mm_set1_epi32(1);
+  const __m128i i1 = _mm_add_epi32(i, one);
+  const __m128i mask = _mm_sub_epi32(n, one);
+  const bool powers_of_two = _mm_movemask_epi8(_mm_cmpeq_epi32(_mm_and_si128(n, mask), _mm_setzero_si128())) == 0xffff;
+  if (mode == WrapMode::kRepeat && powers_of_two) {
+    *a = _mm_and_si128(i, mask);
+    *b = _mm_and_si128(i1, mask);
+    return;
+  }
+  alignas(16) int ia[4], ib[4], size[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(ia), i);
+  _mm_store_si128(reinterpret_cast<__m128i*>(size), n);
+  for (int k = 0; k < 4; ++k) {
+    ib[k] = wrapIndex(ia[k] + 1, size[k], mode);
+    ia[k] = wrapIndex(ia[k], size[k], mode);
+  }
+  *a = _mm_load_si128(reinterpret_cast<const __m128i*>(ia));
+  *b = _mm_load_si128(reinterpret_cast<const __m128i*>(ib));
+}
+
+inline __m128 select(__m128 mask, __m128 a, __m128 b) {
+  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+}
+inline __m128i select(__m128i mask, __m128i a, __m128i b) {
+  return _mm_or_si128(_mm_and_si128(mask, a), _mm_andnot_si128(mask, b));
+}
+
+// The same point of the texture with a coordinate of small magnitude, four lanes at a time:
+// repeat has period 1, mirrored repeat period 2; clamping needs no more than [-1, 2]. Floats of
+// 2^23 and more are whole (and even, from 2^24), so they reduce to 0; so does NaN.
+inline __m128 reduceCoordinate4(__m128 u, WrapMode mode) {
+  if (mode == WrapMode::kClampToEdge)  // max() takes its second operand for NaN: -1
+    return _mm_min_ps(_mm_max_ps(u, _mm_set1_ps(-1.0f)), _mm_set1_ps(2.0f));
+  const __m128 abs_u = _mm_andnot_ps(_mm_set1_ps(-0.0f), u);
+  const __m128 ok = _mm_cmplt_ps(abs_u, _mm_set1_ps(8388608.0f));  // false for NaN
+  __m128 f;
+  __m128i i;
+  if (mode == WrapMode::kMirroredRepeat) {
+    floorPs(_mm_mul_ps(_mm_set1_ps(0.5f), _mm_and_ps(ok, u)), &f, &i);
+    return _mm_and_ps(ok, _mm_sub_ps(u, _mm_mul_ps(_mm_set1_ps(2.0f), f)));
+  }
+  floorPs(_mm_and_ps(ok, u), &f, &i);
+  return _mm_and_ps(ok, _mm_sub_ps(u, f));
+}
+
+// log2(x) for normal positive x to within 1.1e-3 (a level of detail needs no better), four
+// lanes at a time: the exponent, and a cubic for the mantissa in [1, 2), the least-squares fit
+// of log2(1 + t) on [0, 1], exact at both ends.
+inline __m128 fastLog2(__m128 x) {
+  const __m128i bits = _mm_castps_si128(x);
+  const __m128 e = _mm_cvtepi32_ps(_mm_sub_epi32(_mm_srli_epi32(bits, 23), _mm_set1_epi32(127)));
+  const __m128 m = _mm_castsi128_ps(
+      _mm_or_si128(_mm_and_si128(bits, _mm_set1_epi32(0x007fffff)), _mm_set1_epi32(0x3f800000)));
+  const __m128 t = _mm_sub_ps(m, _mm_set1_ps(1.0f));
+  __m128 p = _mm_add_ps(_mm_set1_ps(-0.5772507f), _mm_mul_ps(t, _mm_set1_ps(0.1563862f)));
+  p = _mm_add_ps(_mm_set1_ps(1.4208645f), _mm_mul_ps(t, p));
+  return _mm_add_ps(e, _mm_mul_ps(t, p));
+}
+
+inline int horizontalMax(__m128i v) {
+  alignas(16) int a[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(a), v);
+  return std::max(std::max(a[0], a[1]), std::max(a[2], a[3]));
 }
 
 }  // namespace
 
+// Lane k's level l has max(1, floor(size / 2^l)) texels a side (Level's sizes, computed here
+// in registers), its texel indices and weights are computed four lanes at a time, and its four
+// texels are then loaded, weighted and added one lane after the other.
+void MipTexture::lookup4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s,
+                         WrapMode wrap_t, __m128 sum[4]) const {
+  const __m128 one = _mm_set1_ps(1.0f);
+  // 2^-level, exactly, from the exponent bits.
+  const __m128 scale = _mm_castsi128_ps(_mm_slli_epi32(_mm_sub_epi32(_mm_set1_epi32(127), level), 23));
+  __m128 W, H;
+  __m128i w, h;
+  floorPs(_mm_mul_ps(_mm_set1_ps(static_cast<float>(levels_[0].width)), scale), &W, &w);
+  floorPs(_mm_mul_ps(_mm_set1_ps(static_cast<float>(levels_[0].height)), scale), &H, &h);
+  W = _mm_max_ps(W, one);
+  H = _mm_max_ps(H, one);
+  w = _mm_cvttps_epi32(W);
+  h = _mm_cvttps_epi32(H);
+  // Texel centres sit at half-integer coordinates.
+  const __m128 half = _mm_set1_ps(0.5f);
+  const __m128 x = _mm_sub_ps(_mm_mul_ps(u, W), half), y = _mm_sub_ps(_mm_mul_ps(v, H), half);
+  __m128 fx, fy;
+  __m128i ix, iy;
+  floorPs(x, &fx, &ix);
+  floorPs(y, &fy, &iy);
+  const __m128 ax = _mm_sub_ps(x, fx), ay = _mm_sub_ps(y, fy);
+  __m128i xa, xb, ya, yb;
+  wrapPair(ix, w, wrap_s, &xa, &xb);
+  wrapPair(iy, h, wrap_t, &ya, &yb);
+  // Level::index(), four lanes at a time.
+  alignas(16) int lv[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(lv), level);
+  const __m128i offset = _mm_set_epi32(levels_[lv[3]].offset, levels_[lv[2]].offset,
+                                       levels_[lv[1]].offset, levels_[lv[0]].offset);
+  const __m128i three = _mm_set1_epi32(3);
+  const __m128i stride = _mm_slli_epi32(_mm_srai_epi32(_mm_add_epi32(w, three), 2), 4);
+  const auto column = [&](__m128i c) {
+    return _mm_add_epi32(_mm_slli_epi32(_mm_srai_epi32(c, 2), 4), _mm_and_si128(c, three));
+  };
+  const auto row = [&](__m128i r) {
+    return _mm_add_epi32(_mm_add_epi32(offset, mul32(_mm_srai_epi32(r, 2), stride)),
+                         _mm_slli_epi32(_mm_and_si128(r, three), 2));
+  };
+  const __m128i ca = column(xa), cb = column(xb), ra = row(ya), rb = row(yb);
+  alignas(16) int index[4][4];  // texel (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) of each lane
+  _mm_store_si128(reinterpret_cast<__m128i*>(index[0]), _mm_add_epi32(ra, ca));
+  _mm_store_si128(reinterpret_cast<__m128i*>(index[1]), _mm_add_epi32(ra, cb));
+  _mm_store_si128(reinterpret_cast<__m128i*>(index[2]), _mm_add_epi32(rb, ca));
+  _mm_store_si128(reinterpret_cast<__m128i*>(index[3]), _mm_add_epi32(rb, cb));
+  const __m128 top = _mm_mul_ps(weight, _mm_sub_ps(one, ay)), bottom = _mm_mul_ps(weight, ay);
+  alignas(16) float wt[4][4];
+  _mm_store_ps(wt[0], _mm_mul_ps(top, _mm_sub_ps(one, ax)));
+  _mm_store_ps(wt[1], _mm_mul_ps(top, ax));
+  _mm_store_ps(wt[2], _mm_mul_ps(bottom, _mm_sub_ps(one, ax)));
+  _mm_store_ps(wt[3], _mm_mul_ps(bottom, ax));
+  const auto* texels = texels_.data();
+  for (int k = 0; k < 4; ++k) {
+    __m128 acc = sum[k];
+    for (int c = 0; c < 4; ++c)
+      acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(wt[c][k]), loadTexel(texels[index[c][k]])));
+    sum[k] = acc;
+  }
+}
+
 Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                                      WrapMode wrap_t) const {
-  return toVector(bilinearReduced(level, reduceCoordinate(uv.x(), wrap_s),
-                                  reduceCoordinate(uv.y(), wrap_t), wrap_s, wrap_t)
-                      .v);
+  __m128 sum[4] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
+  lookup4(_mm_set1_epi32(level), reduceCoordinate4(_mm_set1_ps(uv.x()), wrap_s),
+          reduceCoordinate4(_mm_set1_ps(uv.y()), wrap_t), _mm_set1_ps(1.0f), wrap_s, wrap_t, sum);
+  alignas(16) float rgba[4];
+  _mm_store_ps(rgba, _mm_mul_ps(sum[0], _mm_set1_ps(1.0f / 65535.0f)));
+  return {rgba[0], rgba[1], rgba[2]};
 }
 
-// uv within a few periods of [0, 1): the texel indices stay far from overflow.
-MipTexture::Rgba MipTexture::bilinearReduced(int level, float u, float v, WrapMode wrap_s,
-                                             WrapMode wrap_t) const {
-  const Level& L = levels_[level];
-  // Texel centres sit at half-integer coordinates.
-  const float x = u * static_cast<float>(L.width) - 0.5f, y = v * static_cast<float>(L.height) - 0.5f;
-  const float fx0 = fastFloor(x), fy0 = fastFloor(y);
-  const float ax = x - fx0, ay = y - fy0;
-  const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
-  int xa, xb, ya, yb;
-  wrapPair(x0, L.width, L.repeat_mask_x, wrap_s, &xa, &xb);
-  wrapPair(y0, L.height, L.repeat_mask_y, wrap_t, &ya, &yb);
-  const auto* t = L.texels.data();
-  const __m128 top = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1.0f - ax), loadTexel(t[L.index(xa, ya)])),
-                                _mm_mul_ps(_mm_set1_ps(ax), loadTexel(t[L.index(xb, ya)])));
-  const __m128 bottom = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1.0f - ax), loadTexel(t[L.index(xa, yb)])),
-                                   _mm_mul_ps(_mm_set1_ps(ax), loadTexel(t[L.index(xb, yb)])));
-  return {_mm_add_ps(_mm_mul_ps(_mm_set1_ps(1.0f - ay), top), _mm_mul_ps(_mm_set1_ps(ay), bottom))};
-}
-
-MipTexture::Rgba MipTexture::trilinear(float lod, float u, float v, WrapMode s, WrapMode t) const {
-  const float max_level = static_cast<float>(levels_.size() - 1);
-  lod = std::clamp(lod, 0.0f, max_level);
-  const int l0 = static_cast<int>(lod);
-  const float f = lod - l0;
-  const Rgba a = bilinearReduced(l0, u, v, s, t);
-  // Below 1/512 the second level changes no 8-bit value.
-  if (f < 1.0f / 512.0f || l0 + 1 >= levels()) return a;
-  const Rgba b = bilinearReduced(l0 + 1, u, v, s, t);
-  return {_mm_add_ps(a.v, _mm_mul_ps(_mm_set1_ps(f), _mm_sub_ps(b.v, a.v)))};
-}
-
-Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv_in, const Eigen::Vector2f& duv_dx,
+Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv, const Eigen::Vector2f& duv_dx,
                                    const Eigen::Vector2f& duv_dy, WrapMode wrap_s,
                                    WrapMode wrap_t) const {
-  const float u = reduceCoordinate(uv_in.x(), wrap_s), v = reduceCoordinate(uv_in.y(), wrap_t);
-  const float W = static_cast<float>(width()), H = static_cast<float>(height());
+  const float u[4] = {uv.x(), uv.x(), uv.x(), uv.x()}, v[4] = {uv.y(), uv.y(), uv.y(), uv.y()};
+  const float a[4] = {duv_dx.x(), duv_dx.x(), duv_dx.x(), duv_dx.x()};
+  const float b[4] = {duv_dx.y(), duv_dx.y(), duv_dx.y(), duv_dx.y()};
+  const float c[4] = {duv_dy.x(), duv_dy.x(), duv_dy.x(), duv_dy.x()};
+  const float d[4] = {duv_dy.y(), duv_dy.y(), duv_dy.y(), duv_dy.y()};
+  alignas(16) float out[3][4];
+  sample4(u, v, a, b, c, d, wrap_s, wrap_t, out);
+  return {out[0][0], out[1][0], out[2][0]};
+}
+
+void MipTexture::sample4(const float u_in[4], const float v_in[4], const float du_dx[4],
+                         const float dv_dx[4], const float du_dy[4], const float dv_dy[4],
+                         WrapMode wrap_s, WrapMode wrap_t, float out[3][4]) const {
+  const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+  const __m128 u = reduceCoordinate4(_mm_loadu_ps(u_in), wrap_s);
+  const __m128 v = reduceCoordinate4(_mm_loadu_ps(v_in), wrap_t);
+  const __m128 xu = _mm_loadu_ps(du_dx), xv = _mm_loadu_ps(dv_dx);
+  const __m128 yu = _mm_loadu_ps(du_dy), yv = _mm_loadu_ps(dv_dy);
   // The footprint's axes in texels of level 0, by their squared lengths.
-  const float ax_u = duv_dx.x() * W, ax_v = duv_dx.y() * H;
-  const float ay_u = duv_dy.x() * W, ay_v = duv_dy.y() * H;
-  const float lx2 = ax_u * ax_u + ax_v * ax_v, ly2 = ay_u * ay_u + ay_v * ay_v;
-  if (!(lx2 <= std::numeric_limits<float>::max()) || !(ly2 <= std::numeric_limits<float>::max()))
-    return toVector(trilinear(static_cast<float>(levels() - 1), u, v, wrap_s, wrap_t).v);
-  const bool x_major = lx2 >= ly2;
-  const float major2 = x_major ? lx2 : ly2;
-  const float minor2 = x_major ? ly2 : lx2;
-  if (major2 <= 1e-24f) return toVector(trilinear(0.0f, u, v, wrap_s, wrap_t).v);
+  const __m128 W = _mm_set1_ps(static_cast<float>(width())), H = _mm_set1_ps(static_cast<float>(height()));
+  const __m128 ax_u = _mm_mul_ps(xu, W), ax_v = _mm_mul_ps(xv, H);
+  const __m128 ay_u = _mm_mul_ps(yu, W), ay_v = _mm_mul_ps(yv, H);
+  const __m128 lx2 = _mm_add_ps(_mm_mul_ps(ax_u, ax_u), _mm_mul_ps(ax_v, ax_v));
+  const __m128 ly2 = _mm_add_ps(_mm_mul_ps(ay_u, ay_u), _mm_mul_ps(ay_v, ay_v));
+  const __m128 max_float = _mm_set1_ps(std::numeric_limits<float>::max());
+  // An infinite or undefined footprint takes the coarsest level.
+  const __m128 unbounded = _mm_or_ps(_mm_cmpnle_ps(lx2, max_float), _mm_cmpnle_ps(ly2, max_float));
+  const __m128 x_major = _mm_cmpge_ps(lx2, ly2);
+  const __m128 major2 = select(x_major, lx2, ly2), minor2 = select(x_major, ly2, lx2);
+  // A point footprint takes level 0.
+  const __m128 point = _mm_andnot_ps(unbounded, _mm_cmple_ps(major2, _mm_set1_ps(1e-24f)));
+  const __m128 isotropic = _mm_or_ps(unbounded, point);
   // As many taps along the major axis as it is times longer than the minor one, rounded, at
   // most kMaxAnisotropy; each tap filters isotropically over the larger of the minor axis and
   // its share of the major one, so the footprint is covered and never under-filtered.
   static_assert(kMaxAnisotropy == 4, "the tap thresholds below are for four taps");
-  const int taps = 1 + (major2 > 2.25f * minor2) + (major2 > 6.25f * minor2) + (major2 > 12.25f * minor2);
-  constexpr float kInvTaps2[5] = {0.0f, 1.0f, 1.0f / 4, 1.0f / 9, 1.0f / 16};
-  const float lod = 0.5f * fastLog2(std::max({minor2, major2 * kInvTaps2[taps], 1e-16f}));
-  if (taps == 1) return toVector(trilinear(lod, u, v, wrap_s, wrap_t).v);
-  Eigen::Vector2f major_uv = x_major ? duv_dx : duv_dy;
-  // Beyond a period the taps land on the coarsest levels anyway; keep them near uv.
-  if (major_uv.squaredNorm() > 1.0f) major_uv.normalize();
-  // Tap i at (i + 0.5) / taps - 0.5 of the major axis: spread evenly over its length.
-  constexpr float kOffset[5][4] = {{0, 0, 0, 0},
-                                   {0, 0, 0, 0},
-                                   {-0.25f, 0.25f, 0, 0},
-                                   {-1.0f / 3, 0.0f, 1.0f / 3, 0},
-                                   {-0.375f, -0.125f, 0.125f, 0.375f}};
-  constexpr float kInvTaps[5] = {0.0f, 1.0f, 1.0f / 2, 1.0f / 3, 1.0f / 4};
-  __m128 sum = _mm_setzero_ps();
-  for (int i = 0; i < taps; ++i) {
-    const float s = kOffset[taps][i];
-    sum = _mm_add_ps(sum, trilinear(lod, u + s * major_uv.x(), v + s * major_uv.y(), wrap_s, wrap_t).v);
+  const __m128i more = _mm_add_epi32(
+      _mm_add_epi32(_mm_castps_si128(_mm_cmpgt_ps(major2, _mm_mul_ps(_mm_set1_ps(2.25f), minor2))),
+                    _mm_castps_si128(_mm_cmpgt_ps(major2, _mm_mul_ps(_mm_set1_ps(6.25f), minor2)))),
+      _mm_castps_si128(_mm_cmpgt_ps(major2, _mm_mul_ps(_mm_set1_ps(12.25f), minor2))));
+  const __m128i taps = select(_mm_castps_si128(isotropic), _mm_set1_epi32(1),
+                              _mm_sub_epi32(_mm_set1_epi32(1), more));  // the masks are -1
+  const __m128 taps_f = _mm_cvtepi32_ps(taps);
+  const __m128 inv_taps = _mm_div_ps(one, taps_f);
+  const float last = static_cast<float>(levels() - 1);
+  __m128 lod = _mm_mul_ps(_mm_set1_ps(0.5f),
+                          fastLog2(_mm_max_ps(_mm_max_ps(minor2, _mm_mul_ps(major2, _mm_mul_ps(inv_taps, inv_taps))),
+                                              _mm_set1_ps(1e-16f))));
+  lod = select(unbounded, _mm_set1_ps(last), select(point, zero, lod));
+  lod = _mm_min_ps(_mm_max_ps(lod, zero), _mm_set1_ps(last));
+  const __m128i l0 = _mm_cvttps_epi32(lod);
+  const __m128 f = _mm_sub_ps(lod, _mm_cvtepi32_ps(l0));
+  // Trilinear: level floor(lod) and the next, blended by lod's fraction (below 1/512 the second
+  // level changes no 8-bit value).
+  const __m128 two_levels = _mm_and_ps(_mm_cmpge_ps(f, _mm_set1_ps(1.0f / 512.0f)),
+                                       _mm_cmplt_ps(lod, _mm_set1_ps(static_cast<float>(levels() - 1))));
+  const __m128 w0 = select(two_levels, _mm_sub_ps(one, f), one), w1 = _mm_and_ps(two_levels, f);
+  const __m128i l1 = _mm_add_epi32(l0, _mm_castps_si128(_mm_and_ps(two_levels, _mm_castsi128_ps(_mm_set1_epi32(1)))));
+  // The taps along the major axis, kept within a period of uv (beyond it they land on the
+  // coarsest levels anyway); none where the footprint is isotropic.
+  __m128 mu = _mm_andnot_ps(isotropic, select(x_major, xu, yu));
+  __m128 mv = _mm_andnot_ps(isotropic, select(x_major, xv, yv));
+  const __m128 n2 = _mm_add_ps(_mm_mul_ps(mu, mu), _mm_mul_ps(mv, mv));
+  const __m128 long_axis = _mm_cmpgt_ps(n2, one);
+  const __m128 inv_n = select(long_axis, _mm_div_ps(one, _mm_sqrt_ps(n2)), one);
+  mu = _mm_mul_ps(mu, inv_n);
+  mv = _mm_mul_ps(mv, inv_n);
+  __m128 sum[4] = {zero, zero, zero, zero};
+  const int max_taps = horizontalMax(taps);
+  const bool any_second = _mm_movemask_ps(two_levels) != 0;
+  for (int j = 0; j < max_taps; ++j) {
+    // Tap j at (j + 0.5) / taps - 0.5 of the major axis: spread evenly over its length.
+    const __m128 s = _mm_sub_ps(_mm_mul_ps(_mm_set1_ps(j + 0.5f), inv_taps), _mm_set1_ps(0.5f));
+    const __m128 tu = _mm_add_ps(u, _mm_mul_ps(s, mu)), tv = _mm_add_ps(v, _mm_mul_ps(s, mv));
+    const __m128 w = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(taps, _mm_set1_epi32(j))), inv_taps);
+    lookup4(l0, tu, tv, _mm_mul_ps(w, w0), wrap_s, wrap_t, sum);
+    if (any_second) lookup4(l1, tu, tv, _mm_mul_ps(w, w1), wrap_s, wrap_t, sum);
   }
-  return toVector(_mm_mul_ps(sum, _mm_set1_ps(kInvTaps[taps])));
+  // Back to channels by lanes, in linear RGB.
+  const __m128 scale = _mm_set1_ps(1.0f / 65535.0f);
+  __m128 r = _mm_mul_ps(sum[0], scale), g = _mm_mul_ps(sum[1], scale);
+  __m128 b = _mm_mul_ps(sum[2], scale), a = _mm_mul_ps(sum[3], scale);
+  _MM_TRANSPOSE4_PS(r, g, b, a);
+  _mm_storeu_ps(out[0], r);
+  _mm_storeu_ps(out[1], g);
+  _mm_storeu_ps(out[2], b);
 }
 
 }  // namespace vilivo::sim

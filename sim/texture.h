@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <emmintrin.h>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -28,6 +29,12 @@ class MipTexture final {
   Eigen::Vector3f sample(const Eigen::Vector2f& uv, const Eigen::Vector2f& duv_dx,
                          const Eigen::Vector2f& duv_dy, WrapMode wrap_s, WrapMode wrap_t) const;
 
+  // sample() at four points at once, lane k of each array the k-th point, out[c][k] channel c of
+  // its colour: the footprint arithmetic and the texel addressing run four points at a time.
+  void sample4(const float u[4], const float v[4], const float du_dx[4], const float dv_dx[4],
+               const float du_dy[4], const float dv_dy[4], WrapMode wrap_s, WrapMode wrap_t,
+               float out[3][4]) const;
+
   // Bilinear lookup in one level, linear RGB.
   Eigen::Vector3f bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                            WrapMode wrap_t) const;
@@ -38,26 +45,27 @@ class MipTexture final {
 
  private:
   // Texels are stored in linear light as 16-bit fixed point, four per texel (R, G, B, unused):
-  // half the memory of floats, which matters because lookups are bound by cache misses, and one
-  // SSE2 load and conversion per texel instead of three table lookups. The pyramid's levels are
-  // averaged in linear light. 16 bits resolve the darkest step of 8-bit sRGB 20 times over.
-  // Each level is stored in tiles of 4 x 4 texels (128 bytes, the pair of cache lines that the
-  // hardware fetches together), so that a bilinear lookup and its neighbours' mostly stay in one.
+  // half the memory of floats, and one SSE2 load and conversion per texel instead of three table
+  // lookups. The pyramid's levels are averaged in linear light. 16 bits resolve the darkest step
+  // of 8-bit sRGB 20 times over. Each level is stored in tiles of 4 x 4 texels (128 bytes, the
+  // pair of cache lines that the hardware fetches together), so that a bilinear lookup and its
+  // neighbours' mostly stay in one; all levels lie in one array, level after level.
   struct Level {
     int width = 0, height = 0;
     int repeat_mask_x = -1, repeat_mask_y = -1;  // size - 1 where the size is a power of two
-    int tiles_x = 0;
-    std::vector<std::array<uint16_t, 4>> texels;
-    size_t index(int x, int y) const {
-      return (static_cast<size_t>(y >> 2) * tiles_x + (x >> 2)) * 16 + ((y & 3) << 2) + (x & 3);
+    int row_stride = 0;                          // texels from one row of tiles to the next
+    int offset = 0;                              // of the level's first texel in texels_
+    int index(int x, int y) const {
+      return offset + (y >> 2) * row_stride + ((x >> 2) << 4) + ((y & 3) << 2) + (x & 3);
     }
   };
-  // The filtered colour as four floats (R, G, B, unused) in units of 1/65535.
-  struct Rgba;
-  Rgba trilinear(float lod, float u, float v, WrapMode s, WrapMode t) const;
-  Rgba bilinearReduced(int level, float u, float v, WrapMode s, WrapMode t) const;
+  // Adds to sum[k] the bilinear lookup of lane k at (u, v) (within a few periods of [0, 1)) on
+  // its level, weighted by its weight; in units of 1/65535.
+  void lookup4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s, WrapMode wrap_t,
+               __m128 sum[4]) const;
 
   std::vector<Level> levels_;
+  std::vector<std::array<uint16_t, 4>> texels_;
 };
 
 // sRGB transfer functions on [0, 1].

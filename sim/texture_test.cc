@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/test_scenes.h"
+#include "vilivo/core/counter_rng.h"
 
 namespace vilivo::sim {
 namespace {
@@ -50,6 +51,44 @@ TEST(TextureTest, LargeFootprintGivesTheMean) {
   const Eigen::Vector3f d = t.sample({4.5f / 256, 4.5f / 256}, {0.1f / 256, 0}, {0, 0.1f / 256},
                                      WrapMode::kRepeat, WrapMode::kRepeat);
   EXPECT_NEAR(d.x(), 1.0f, 1e-3f);
+}
+
+// The renderer samples four footprints at a time; each lane must be what sample() gives for it
+// alone, bit for bit, whatever its neighbours are: footprints of one to four taps, on one or two
+// levels, point-like, infinite and NaN ones, in every wrap mode, on a texture whose size is not a
+// power of two (the wraps' slow path) and one whose is.
+TEST(TextureTest, Sample4IsSampleLaneByLane) {
+  CounterRng rng(3, RandomStream::kSceneGeneration);
+  const auto r = [&](double lo, double hi) { return static_cast<float>(lo + (hi - lo) * rng.uniform()); };
+  const float kInf = std::numeric_limits<float>::infinity();
+  for (const int size : {96, 128}) {
+    const MipTexture t(test_scenes::checkerTexture(size, 8));
+    for (const WrapMode mode : {WrapMode::kRepeat, WrapMode::kMirroredRepeat, WrapMode::kClampToEdge}) {
+      int differing = 0;
+      for (int round = 0; round < 500; ++round) {
+        alignas(16) float in[6][4], out[3][4];
+        for (int k = 0; k < 4; ++k) {
+          in[0][k] = r(-3, 4);
+          in[1][k] = r(-3, 4);
+          const float scale = std::pow(10.0f, r(-5, 0.5));
+          for (int c = 2; c < 6; ++c) in[c][k] = scale * r(-1, 1);
+          if (round % 7 == k) in[2][k] = kInf;                       // grazing: the coarsest level
+          if (round % 11 == k) in[2][k] = in[3][k] = in[4][k] = in[5][k] = 0;  // a point
+          if (round % 13 == k) in[1][k] = std::numeric_limits<float>::quiet_NaN();
+        }
+        t.sample4(in[0], in[1], in[2], in[3], in[4], in[5], mode, mode, out);
+        for (int k = 0; k < 4; ++k) {
+          const Eigen::Vector3f one = t.sample({in[0][k], in[1][k]}, {in[2][k], in[3][k]},
+                                               {in[4][k], in[5][k]}, mode, mode);
+          for (int c = 0; c < 3; ++c) {
+            differing += !(one[c] == out[c][k]);
+            EXPECT_TRUE(one[c] >= 0.0f && one[c] <= 1.0f + 1e-6f) << one[c];  // weights sum to 1, rounded
+          }
+        }
+      }
+      EXPECT_EQ(differing, 0) << "size " << size << ", wrap mode " << static_cast<int>(mode);
+    }
+  }
 }
 
 }  // namespace
