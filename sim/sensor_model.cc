@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <emmintrin.h>
 
 #include "sim/texture.h"
 #include "vilivo/core/counter_rng.h"
@@ -10,14 +11,18 @@ namespace vilivo::sim {
 
 namespace {
 
-// An approximately standard normal value from one 64-bit draw: the sum of four 16-bit uniforms
-// (Irwin-Hall), scaled to unit variance. Its tails end at 3.46 sigma, which sensor noise never
-// needs to pass; it costs one hash instead of a logarithm and a cosine.
-float approxNormal(uint64_t r) {
-  const float s = static_cast<float>((r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) +
-                                     (r >> 48));
-  // mean 4 * 32767.5, variance 4 * (65536^2 - 1) / 12
-  return (s - 131070.0f) * (1.0f / 37837.2f);
+// Approximately standard normal values from 64-bit draws, four at a time: the eight bytes of a
+// draw, uniform on 0..255, summed (Irwin-Hall with n = 8; psadbw adds eight bytes in one
+// instruction) and scaled to unit variance. The tails end at 4.9 sigma, which sensor noise never
+// needs to pass; a value costs one hash instead of a logarithm and a cosine.
+inline __m128 approxNormal4(const uint64_t draws[4]) {
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i a = _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(draws)), zero);
+  const __m128i b = _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(draws + 2)), zero);
+  const __m128 sums = _mm_cvtepi32_ps(_mm_castps_si128(
+      _mm_shuffle_ps(_mm_castsi128_ps(a), _mm_castsi128_ps(b), _MM_SHUFFLE(2, 0, 2, 0))));
+  // mean 8 * 127.5, variance 8 * (256^2 - 1) / 12
+  return _mm_mul_ps(_mm_sub_ps(sums, _mm_set1_ps(1020.0f)), _mm_set1_ps(1.0f / 209.021530f));
 }
 
 // round(255 * sRGB(s)) for s in [0, 1], tabulated at 1/65536 steps (the steepest part of the
@@ -56,9 +61,12 @@ void SensorModel::signals(int n, const float radiance[3][Pixels::kMax], const fl
 void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
                          const uint64_t noise_draws[3], uint8_t rgb[3]) const {
   alignas(16) float L[3][Pixels::kMax], t[Pixels::kMax] = {theta}, z[3][Pixels::kMax], s[3][Pixels::kMax];
+  alignas(16) uint64_t draws[4] = {noise_draws[0], noise_draws[1], noise_draws[2], 0};
+  alignas(16) float normal[4];
+  _mm_store_ps(normal, approxNormal4(draws));
   for (int c = 0; c < 3; ++c) {
     L[c][0] = radiance[c];
-    z[c][0] = noise ? approxNormal(noise_draws[c]) : 0.0f;
+    z[c][0] = noise ? normal[c] : 0.0f;
   }
   signals(1, L, t, theta_max, z, s);
   for (int c = 0; c < 3; ++c) rgb[c] = kSrgb(s[c][0]);
@@ -79,13 +87,24 @@ void SensorModel::exposePixel(const Eigen::Vector3f& radiance, float theta, floa
   exposePixels(theta_max, noise_prefix, &p);
 }
 
+void SensorModel::noiseDraws(uint64_t noise_prefix, uint64_t pixel, uint64_t draws[3]) {
+  // Distinct inputs to a strong 64-bit mixer: pixel indices are far below the constants' bits.
+  constexpr uint64_t kChannel[3] = {0x8e4b6d1f3a5c2971ULL, 0x3c9a7e25d10b64f3ULL, 0xd2f1058b97a3ce4dULL};
+  for (int c = 0; c < 3; ++c) draws[c] = splitmix64(noise_prefix ^ pixel ^ kChannel[c]);
+}
+
 void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p) const {
   const int n = p->count;
   alignas(16) float z[3][Pixels::kMax], s[3][Pixels::kMax];
-  for (int k = 0; k < n; ++k) {
-    if (!noise) break;
-    const CounterRng rng = CounterRng::fromPrefix(noise_prefix, p->index[k]);
-    for (int c = 0; c < 3; ++c) z[c][k] = approxNormal(rng.at(c));
+  if (noise) {
+    alignas(16) uint64_t draws[3][Pixels::kMax] = {};
+    for (int k = 0; k < n; ++k) {
+      uint64_t d[3];
+      noiseDraws(noise_prefix, p->index[k], d);
+      for (int c = 0; c < 3; ++c) draws[c][k] = d[c];
+    }
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < n; k += 4) _mm_store_ps(&z[c][k], approxNormal4(&draws[c][k]));
   }
   signals(n, p->radiance, p->theta, theta_max, z, s);
   for (int k = 0; k < n; ++k) {

@@ -30,6 +30,8 @@ struct SensorModel {
   // (noisePrefix(seed, frame, camera), pixel index), so that two backends seeing the same
   // radiance give the same bytes.
   static uint64_t noisePrefix(uint64_t seed, uint64_t frame_index, uint64_t camera);
+  // The three draws (R, G, B) of a pixel of the image keyed by noise_prefix.
+  static void noiseDraws(uint64_t noise_prefix, uint64_t pixel, uint64_t draws[3]);
   // expose() with the pixel's three draws, written as OpenCV's B, G, R.
   void exposePixel(const Eigen::Vector3f& radiance, float theta, float theta_max,
                    uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const;

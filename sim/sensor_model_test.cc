@@ -73,8 +73,8 @@ TEST(SensorModelTest, ExposePixelMatchesExposeBitForBit) {
     for (uint64_t pixel = 0; pixel < 20000; ++pixel) {
       const Eigen::Vector3f radiance(values.uniform() * 1.2, values.uniform() * 0.01, values.uniform());
       const float theta = static_cast<float>(values.uniform() * 1.66);
-      const CounterRng rng = CounterRng::fromPrefix(prefix, pixel);
-      const uint64_t draws[3] = {rng.at(0), rng.at(1), rng.at(2)};
+      uint64_t draws[3];
+      SensorModel::noiseDraws(prefix, pixel, draws);
       uint8_t rgb[3], bgr[3];
       s.expose(radiance, theta, 1.66f, draws, rgb);
       s.exposePixel(radiance, theta, 1.66f, prefix, pixel, bgr);

@@ -23,7 +23,7 @@ MipTexture::MipTexture(const TextureImage& image) {
   float to_linear[256];
   for (int i = 0; i < 256; ++i) to_linear[i] = srgbToLinear(i / 255.0f);
   const auto encode = [](float v) {
-    return static_cast<uint16_t>(std::lround(65535.0f * std::clamp(v, 0.0f, 1.0f)));
+    return static_cast<uint16_t>(std::lround(kTexelOne * std::clamp(v, 0.0f, 1.0f)));
   };
   // Linear copy of the current level, from which the next is averaged.
   int w = image.width, h = image.height;
@@ -34,8 +34,6 @@ MipTexture::MipTexture(const TextureImage& image) {
     Level level;
     level.width = w;
     level.height = h;
-    level.repeat_mask_x = (w & (w - 1)) == 0 ? w - 1 : -1;
-    level.repeat_mask_y = (h & (h - 1)) == 0 ? h - 1 : -1;
     level.row_stride = (w + 3) / 4 * 16;
     const size_t size = static_cast<size_t>(level.row_stride) * ((h + 3) / 4);
     VILIVO_CHECK_MSG(texels_.size() + size < (1u << 31), "texture '" << image.name << "' of "
@@ -92,9 +90,21 @@ inline int wrapIndex(int i, int n, WrapMode mode) {
   }
 }
 
-inline __m128 loadTexel(const std::array<uint16_t, 4>& t) {
-  const __m128i q = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t.data()));
-  return _mm_cvtepi32_ps(_mm_unpacklo_epi16(q, _mm_setzero_si128()));
+inline __m128i loadTexel(const std::array<uint16_t, 4>& t) {
+  return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t.data()));
+}
+
+// Lane k of a lookup: texels (x, y) and (x + 1, y) interpolated along x in 16-bit integers
+// (pmaddwd: t0 * (1 - ax) + t1 * ax with 15-bit weights, exact in 32 bits), the same for row
+// y + 1, then the two rows blended along y in float with the lane's weight folded in.
+template <int k>
+inline __m128 lookupLane(const std::array<uint16_t, 4>* texels, const int index[4][4], __m128i x_weights,
+                         __m128 top, __m128 bottom) {
+  const __m128i w = _mm_shuffle_epi32(x_weights, _MM_SHUFFLE(k, k, k, k));
+  const __m128i t = _mm_madd_epi16(_mm_unpacklo_epi16(loadTexel(texels[index[0][k]]), loadTexel(texels[index[1][k]])), w);
+  const __m128i b = _mm_madd_epi16(_mm_unpacklo_epi16(loadTexel(texels[index[2][k]]), loadTexel(texels[index[3][k]])), w);
+  return _mm_add_ps(_mm_mul_ps(_mm_cvtepi32_ps(t), _mm_shuffle_ps(top, top, _MM_SHUFFLE(k, k, k, k))),
+                    _mm_mul_ps(_mm_cvtepi32_ps(b), _mm_shuffle_ps(bottom, bottom, _MM_SHUFFLE(k, k, k, k))));
 }
 
 // a * b in each 32-bit lane, for products below 2^32 (SSE2 multiplies only even lanes).
@@ -231,19 +241,18 @@ void MipTexture::lookup4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapM
   _mm_store_si128(reinterpret_cast<__m128i*>(index[1]), _mm_add_epi32(ra, cb));
   _mm_store_si128(reinterpret_cast<__m128i*>(index[2]), _mm_add_epi32(rb, ca));
   _mm_store_si128(reinterpret_cast<__m128i*>(index[3]), _mm_add_epi32(rb, cb));
-  const __m128 top = _mm_mul_ps(weight, _mm_sub_ps(one, ay)), bottom = _mm_mul_ps(weight, ay);
-  alignas(16) float wt[4][4];
-  _mm_store_ps(wt[0], _mm_mul_ps(top, _mm_sub_ps(one, ax)));
-  _mm_store_ps(wt[1], _mm_mul_ps(top, ax));
-  _mm_store_ps(wt[2], _mm_mul_ps(bottom, _mm_sub_ps(one, ax)));
-  _mm_store_ps(wt[3], _mm_mul_ps(bottom, ax));
+  // Weights along x as 15-bit integers, (1 - ax, ax) in the two 16-bit halves of each lane;
+  // along y in float, with the lane's weight and the scale of the x weights folded in.
+  const __m128i wx1 = _mm_cvtps_epi32(_mm_mul_ps(ax, _mm_set1_ps(kTexelOne)));
+  const __m128i wx0 = _mm_sub_epi32(_mm_set1_epi32(kTexelOne), wx1);
+  const __m128i x_weights = _mm_or_si128(wx0, _mm_slli_epi32(wx1, 16));
+  const __m128 scaled = _mm_mul_ps(weight, _mm_set1_ps(1.0f / kTexelOne));
+  const __m128 top = _mm_mul_ps(scaled, _mm_sub_ps(one, ay)), bottom = _mm_mul_ps(scaled, ay);
   const auto* texels = texels_.data();
-  for (int k = 0; k < 4; ++k) {
-    __m128 acc = sum[k];
-    for (int c = 0; c < 4; ++c)
-      acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(wt[c][k]), loadTexel(texels[index[c][k]])));
-    sum[k] = acc;
-  }
+  sum[0] = _mm_add_ps(sum[0], lookupLane<0>(texels, index, x_weights, top, bottom));
+  sum[1] = _mm_add_ps(sum[1], lookupLane<1>(texels, index, x_weights, top, bottom));
+  sum[2] = _mm_add_ps(sum[2], lookupLane<2>(texels, index, x_weights, top, bottom));
+  sum[3] = _mm_add_ps(sum[3], lookupLane<3>(texels, index, x_weights, top, bottom));
 }
 
 Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
@@ -252,7 +261,7 @@ Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapM
   lookup4(_mm_set1_epi32(level), reduceCoordinate4(_mm_set1_ps(uv.x()), wrap_s),
           reduceCoordinate4(_mm_set1_ps(uv.y()), wrap_t), _mm_set1_ps(1.0f), wrap_s, wrap_t, sum);
   alignas(16) float rgba[4];
-  _mm_store_ps(rgba, _mm_mul_ps(sum[0], _mm_set1_ps(1.0f / 65535.0f)));
+  _mm_store_ps(rgba, _mm_mul_ps(sum[0], _mm_set1_ps(1.0f / kTexelOne)));
   return {rgba[0], rgba[1], rgba[2]};
 }
 
@@ -338,7 +347,7 @@ void MipTexture::sample4(const float u_in[4], const float v_in[4], const float d
     if (any_second) lookup4(l1, tu, tv, _mm_mul_ps(w, w1), wrap_s, wrap_t, sum);
   }
   // Back to channels by lanes, in linear RGB.
-  const __m128 scale = _mm_set1_ps(1.0f / 65535.0f);
+  const __m128 scale = _mm_set1_ps(1.0f / kTexelOne);
   __m128 r = _mm_mul_ps(sum[0], scale), g = _mm_mul_ps(sum[1], scale);
   __m128 b = _mm_mul_ps(sum[2], scale), a = _mm_mul_ps(sum[3], scale);
   _MM_TRANSPOSE4_PS(r, g, b, a);

@@ -44,15 +44,16 @@ class MipTexture final {
   int height(int level = 0) const { return levels_[level].height; }
 
  private:
-  // Texels are stored in linear light as 16-bit fixed point, four per texel (R, G, B, unused):
-  // half the memory of floats, and one SSE2 load and conversion per texel instead of three table
-  // lookups. The pyramid's levels are averaged in linear light. 16 bits resolve the darkest step
-  // of 8-bit sRGB 20 times over. Each level is stored in tiles of 4 x 4 texels (128 bytes, the
-  // pair of cache lines that the hardware fetches together), so that a bilinear lookup and its
-  // neighbours' mostly stay in one; all levels lie in one array, level after level.
+  // Texels are stored in linear light as 15-bit fixed point in 16-bit words, four per texel (R,
+  // G, B, unused): half the memory of floats, one SSE2 load per texel, and bilinear
+  // interpolation along x in integer multiply-adds. The pyramid's levels are averaged in linear
+  // light. 15 bits resolve the darkest step of 8-bit sRGB ten times over.
+  // Each level is stored in tiles of 4 x 4 texels (128 bytes, the pair of cache lines that the
+  // hardware fetches together), so that a bilinear lookup and its neighbours' mostly stay in one;
+  // all levels lie in one array, level after level.
+  static constexpr int kTexelOne = 32767;
   struct Level {
     int width = 0, height = 0;
-    int repeat_mask_x = -1, repeat_mask_y = -1;  // size - 1 where the size is a power of two
     int row_stride = 0;                          // texels from one row of tiles to the next
     int offset = 0;                              // of the level's first texel in texels_
     int index(int x, int y) const {
@@ -60,7 +61,7 @@ class MipTexture final {
     }
   };
   // Adds to sum[k] the bilinear lookup of lane k at (u, v) (within a few periods of [0, 1)) on
-  // its level, weighted by its weight; in units of 1/65535.
+  // its level, weighted by its weight; in units of 1/kTexelOne.
   void lookup4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s, WrapMode wrap_t,
                __m128 sum[4]) const;
 
