@@ -236,41 +236,35 @@ struct Renderer::Impl {
   // The primary rays of the block at (bx, by), their differentials; returns how many are live.
   static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, const Eigen::Vector3f& o,
                       int bx, int by, Packet* P) {
+    if (bx >= rays.width() || by >= rays.height()) return 0;  // a tile's part beyond the image
+    const CameraRays::Block& B = rays.block(bx / 4, by / 4);
     RTCRayHit16& rh = P->rh;
+    float* dir[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     int active = 0;
     for (int i = 0; i < kPacket; ++i) {
-      const int x = bx + i % 4, y = by + i / 4;
-      P->x[i] = x;
-      P->y[i] = y;
-      P->valid[i] = 0;
+      P->x[i] = bx + i % 4;
+      P->y[i] = by + i / 4;
+      P->valid[i] = B.valid[i] ? -1 : 0;
+      active += B.valid[i];
+      rh.ray.org_x[i] = o.x();
+      rh.ray.org_y[i] = o.y();
+      rh.ray.org_z[i] = o.z();
       rh.ray.tnear[i] = 0.0f;
-      rh.ray.tfar[i] = -kInf;  // inactive lanes
+      rh.ray.tfar[i] = B.valid[i] ? kInf : -kInf;  // inactive lanes
       rh.ray.mask[i] = kMaskCamera;
       rh.ray.flags[i] = 0;
       rh.ray.time[i] = 0.0f;
       rh.ray.id[i] = i;
       rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-      rh.ray.org_x[i] = o.x();
-      rh.ray.org_y[i] = o.y();
-      rh.ray.org_z[i] = o.z();
-      rh.ray.dir_x[i] = rh.ray.dir_y[i] = 0.0f;
-      rh.ray.dir_z[i] = 1.0f;
-      for (int c = 0; c < 3; ++c) P->ddx[c][i] = P->ddy[c][i] = 0.0f;
-      if (x >= rays.width() || y >= rays.height() || !rays.valid(x, y)) continue;
-      const Eigen::Vector3f d = R * rays.bearing(x, y);
-      const Eigen::Vector3f ddx = R * rays.dBearingDx(x, y), ddy = R * rays.dBearingDy(x, y);
-      rh.ray.dir_x[i] = d.x();
-      rh.ray.dir_y[i] = d.y();
-      rh.ray.dir_z[i] = d.z();
-      for (int c = 0; c < 3; ++c) {
-        P->ddx[c][i] = ddx[c];
-        P->ddy[c][i] = ddy[c];
-      }
-      rh.ray.tfar[i] = kInf;
-      P->valid[i] = -1;
-      ++active;
     }
+    // Camera to world; invalid lanes hold zero bearings.
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < kPacket; ++i) {
+        dir[c][i] = R(c, 0) * B.bearing[0][i] + (R(c, 1) * B.bearing[1][i] + R(c, 2) * B.bearing[2][i]);
+        P->ddx[c][i] = R(c, 0) * B.d_dx[0][i] + (R(c, 1) * B.d_dx[1][i] + R(c, 2) * B.d_dx[2][i]);
+        P->ddy[c][i] = R(c, 0) * B.d_dy[0][i] + (R(c, 1) * B.d_dy[1][i] + R(c, 2) * B.d_dy[2][i]);
+      }
     return active;
   }
 
@@ -583,7 +577,7 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
           if (!P.valid[i]) continue;
           const int x = P.x[i], y = P.y[i], k = pixels.count++;
           for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = L[c][i];
-          pixels.theta[k] = rays.theta(x, y);
+          pixels.theta[k] = rays.block(x / 4, y / 4).theta[i];
           pixels.index[k] = static_cast<uint64_t>(y) * W + x;
           pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
           out.label.at<uint8_t>(y, x) = P.label[i];

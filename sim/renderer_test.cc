@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "sim/dataset_writer.h"
 #include "sim/test_scenes.h"
 #include "sim/texture.h"
 #include "vilivo/core/bev_grid.h"
@@ -418,23 +419,29 @@ TEST_P(BackendTest, BitwiseIdenticalWhateverTheThreadCount) {
   EXPECT_TRUE(same(one.cameras[0].label, other.cameras[0].label));
 }
 
+// Also at a size that is no multiple of the renderer's 8 x 8 tiles and 4 x 4 packets.
 TEST_P(BackendTest, PixelsOutsideTheLensAreBlackAndInvalid) {
-  const Rig& rig = smallRig();
-  const Scene scene = test_scenes::parkingLot(10);
-  const CameraImages img = make(scene, rig, RenderOptions{})->render(Eigen::Isometry3d::Identity(), 0).cameras[0];
-  const RigCamera& cam = rig.cameras[0];
-  int outside = 0;
-  for (int v = 0; v < img.rgb.rows; ++v)
-    for (int u = 0; u < img.rgb.cols; ++u) {
-      if (cam.model->isValidPixel(Eigen::Vector2d(u, v))) {
-        EXPECT_NE(img.label.at<uint8_t>(v, u), 0);
-        continue;
+  for (const Rig& rig : {smallRig(), rigAtResolution(smallRig(), 168, 105, "test")}) {
+    const Scene scene = test_scenes::parkingLot(10);
+    const CameraImages img = make(scene, rig, RenderOptions{})->render(Eigen::Isometry3d::Identity(), 0).cameras[0];
+    const RigCamera& cam = rig.cameras[0];
+    ASSERT_EQ(img.rgb.cols, cam.model->width());
+    ASSERT_EQ(img.rgb.rows, cam.model->height());
+    int outside = 0, inside = 0;
+    for (int v = 0; v < img.rgb.rows; ++v)
+      for (int u = 0; u < img.rgb.cols; ++u) {
+        if (cam.model->isValidPixel(Eigen::Vector2d(u, v))) {
+          EXPECT_NE(img.label.at<uint8_t>(v, u), 0) << u << ", " << v;
+          ++inside;
+          continue;
+        }
+        ++outside;
+        EXPECT_EQ(img.label.at<uint8_t>(v, u), 0);
+        EXPECT_EQ(img.rgb.at<cv::Vec3b>(v, u), cv::Vec3b(0, 0, 0));
       }
-      ++outside;
-      EXPECT_EQ(img.label.at<uint8_t>(v, u), 0);
-      EXPECT_EQ(img.rgb.at<cv::Vec3b>(v, u), cv::Vec3b(0, 0, 0));
-    }
-  EXPECT_GT(outside, 1000);  // the image circle's corners
+    EXPECT_GT(outside, img.rgb.total() / 200);  // the image circle's corners
+    EXPECT_GT(inside, img.rgb.total() / 2);
+  }
 }
 
 }  // namespace

@@ -47,15 +47,23 @@ const SrgbEncoder kSrgb;
 void SensorModel::signals(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
                           float theta_max, const float normal[3][Pixels::kMax],
                           float out[3][Pixels::kMax]) const {
-  const float read_variance = read_noise * read_noise;
-  for (int c = 0; c < 3; ++c)
-    for (int k = 0; k < n; ++k) {
-      const float r = theta_max > 0.0f ? theta[k] / theta_max : 0.0f;
-      const float gain = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
-      const float s = gain * radiance[c][k];
-      const float variance = std::max(s, 0.0f) / full_well + read_variance;
-      out[c][k] = noise ? s + std::sqrt(variance) * normal[c][k] : s;
+  const float inv_theta_max = theta_max > 0.0f ? 1.0f / theta_max : 0.0f;
+  const float inv_full_well = 1.0f / full_well, read_variance = read_noise * read_noise;
+  alignas(16) float gain[Pixels::kMax];
+  for (int k = 0; k < n; ++k) {
+    const float r = theta[k] * inv_theta_max;
+    gain[k] = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
+  }
+  for (int c = 0; c < 3; ++c) {
+    if (!noise) {
+      for (int k = 0; k < n; ++k) out[c][k] = gain[k] * radiance[c][k];
+      continue;
     }
+    for (int k = 0; k < n; ++k) {
+      const float s = gain[k] * radiance[c][k];
+      out[c][k] = s + std::sqrt(std::max(s, 0.0f) * inv_full_well + read_variance) * normal[c][k];
+    }
+  }
 }
 
 void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
