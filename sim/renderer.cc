@@ -23,7 +23,8 @@ namespace vilivo::sim {
 namespace {
 
 constexpr int kPacket = 16;         // rays per Embree packet: a 4 x 4 block of pixels
-constexpr int kTile = 8;            // pixels per side of a work item: four packets
+constexpr int kTileWidth = 16;      // a work item: four packets side by side, 16 x 4 pixels,
+                                    // whose rays lie one after the other in CameraRays
 static_assert(kPacket <= SensorModel::Pixels::kMax, "a packet is one sensor batch");
 constexpr float kInvPi = 0.318309886f;
 constexpr float kPi = 3.14159265f;
@@ -233,11 +234,40 @@ struct Renderer::Impl {
     for (const RigCamera& c : rig.cameras) rays.emplace_back(*c.model);
   }
 
+  // out = r * v, lane by lane.
+  static void rotate(const float r[3][3], const float v[3][kPacket], float* const out[3]) {
+    for (int c = 0; c < 3; ++c) {
+      float* __restrict o = out[c];
+      for (int i = 0; i < kPacket; ++i) o[i] = r[c][0] * v[0][i] + (r[c][1] * v[1][i] + r[c][2] * v[2][i]);
+    }
+  }
+
+  // What the primary rays of a camera share, which Embree leaves as it is: origin, range start,
+  // mask, flags, time, id.
+  static void initPacket(const Eigen::Vector3f& o, Packet* P) {
+    RTCRayHit16& rh = P->rh;
+    for (int i = 0; i < kPacket; ++i) {
+      rh.ray.org_x[i] = o.x();
+      rh.ray.org_y[i] = o.y();
+      rh.ray.org_z[i] = o.z();
+      rh.ray.tnear[i] = 0.0f;
+      rh.ray.mask[i] = kMaskCamera;
+      rh.ray.flags[i] = 0;
+      rh.ray.time[i] = 0.0f;
+      rh.ray.id[i] = i;
+    }
+  }
+
   // The primary rays of the block at (bx, by), their differentials; returns how many are live.
-  static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, const Eigen::Vector3f& o,
-                      int bx, int by, Packet* P) {
+  // The packet holds initPacket()'s fields for this camera.
+  static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, int bx, int by, Packet* P) {
     if (bx >= rays.width() || by >= rays.height()) return 0;  // a tile's part beyond the image
     const CameraRays::Block& B = rays.block(bx / 4, by / 4);
+    // The blocks of a row lie one after the other; the table is far larger than the caches, so
+    // fetch two packets ahead (the hardware prefetcher does not keep up beside the texels).
+    const char* ahead = reinterpret_cast<const char*>(&B + 2);
+    if (bx + 8 < rays.width())
+      for (size_t line = 0; line < sizeof(CameraRays::Block); line += 64) _mm_prefetch(ahead + line, _MM_HINT_T0);
     RTCRayHit16& rh = P->rh;
     float* dir[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     int active = 0;
@@ -246,25 +276,19 @@ struct Renderer::Impl {
       P->y[i] = by + i / 4;
       P->valid[i] = B.valid[i] ? -1 : 0;
       active += B.valid[i];
-      rh.ray.org_x[i] = o.x();
-      rh.ray.org_y[i] = o.y();
-      rh.ray.org_z[i] = o.z();
-      rh.ray.tnear[i] = 0.0f;
       rh.ray.tfar[i] = B.valid[i] ? kInf : -kInf;  // inactive lanes
-      rh.ray.mask[i] = kMaskCamera;
-      rh.ray.flags[i] = 0;
-      rh.ray.time[i] = 0.0f;
-      rh.ray.id[i] = i;
       rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     }
     // Camera to world; invalid lanes hold zero bearings.
-    for (int c = 0; c < 3; ++c)
-      for (int i = 0; i < kPacket; ++i) {
-        dir[c][i] = R(c, 0) * B.bearing[0][i] + (R(c, 1) * B.bearing[1][i] + R(c, 2) * B.bearing[2][i]);
-        P->ddx[c][i] = R(c, 0) * B.d_dx[0][i] + (R(c, 1) * B.d_dx[1][i] + R(c, 2) * B.d_dx[2][i]);
-        P->ddy[c][i] = R(c, 0) * B.d_dy[0][i] + (R(c, 1) * B.d_dy[1][i] + R(c, 2) * B.d_dy[2][i]);
-      }
+    float r[3][3];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) r[a][b] = R(a, b);
+    rotate(r, B.bearing, dir);
+    float* ddx[3] = {P->ddx[0], P->ddx[1], P->ddx[2]};
+    float* ddy[3] = {P->ddy[0], P->ddy[1], P->ddy[2]};
+    rotate(r, B.d_dx, ddx);
+    rotate(r, B.d_dy, ddy);
     return active;
   }
 
@@ -543,7 +567,7 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
   const Eigen::Matrix3f R = T_W_C.linear().cast<float>();
   const Eigen::Vector3f o = T_W_C.translation().cast<float>();
   const float theta_max = static_cast<float>(cam.model->maxTheta());
-  const int tiles_x = (W + kTile - 1) / kTile, tiles_y = (H + kTile - 1) / kTile;
+  const int tiles_x = (W + kTileWidth - 1) / kTileWidth, tiles_y = (H + 3) / 4;
   std::atomic<uint64_t> primary{0}, shadow{0};
   const Impl& impl = *impl_;
   const RenderOptions& opt = options_;
@@ -554,10 +578,11 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
     uint64_t n_primary = 0, n_shadow = 0;
     RTCIntersectContext ctx;
     Packet P;
+    Impl::initPacket(o, &P);
     for (int tile = r.begin(); tile != r.end(); ++tile) {
-      const int tx = (tile % tiles_x) * kTile, ty = (tile / tiles_x) * kTile;
+      const int tx = (tile % tiles_x) * kTileWidth, ty = (tile / tiles_x) * 4;
       for (int sub = 0; sub < 4; ++sub) {
-        const int active = Impl::generate(rays, R, o, tx + (sub % 2) * 4, ty + (sub / 2) * 4, &P);
+        const int active = Impl::generate(rays, R, tx + 4 * sub, ty, &P);
         if (active == 0) continue;
         n_primary += active;
         rtcInitIntersectContext(&ctx);
