@@ -343,57 +343,76 @@ struct Renderer::Impl {
           for (int c = 0; c < 3; ++c) duv_dp[3 * r + c][i] = M(r, c);
       }
     }
-    // Four lanes at a time.
+    // Four lanes at a time in SSE (the same IEEE operations as one lane at a time; a sign flip
+    // is a multiplication by -1, exact).
+    const __m128 zero = _mm_setzero_ps(), minus = _mm_set1_ps(-1.0f), plus = _mm_set1_ps(1.0f);
+    const auto dot = [](__m128 a0, __m128 a1, __m128 a2, __m128 b0, __m128 b1, __m128 b2) {
+      return _mm_add_ps(_mm_mul_ps(a0, b0), _mm_add_ps(_mm_mul_ps(a1, b1), _mm_mul_ps(a2, b2)));
+    };
+    const auto select = [](__m128 mask, __m128 a, __m128 b) {
+      return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+    };
+    const auto load = [](const float* p) { return _mm_load_ps(p); };
     alignas(16) float duv[4][kPacket];  // du/dx, dv/dx, du/dy, dv/dy
+    alignas(16) float lit_mask[kPacket], normals_mask[kPacket];
     for (int i = 0; i < kPacket; ++i) {
-      const float dx = d[0][i], dy = d[1][i], dz = d[2][i];
+      lit_mask[i] = P->lit[i] ? -kInf : 0.0f;  // any nonzero: compared below
+      normals_mask[i] = has_normals[i] ? -kInf : 0.0f;
+    }
+    for (int i = 0; i < kPacket; i += 4) {
+      const __m128 dx = load(d[0] + i), dy = load(d[1] + i), dz = load(d[2] + i);
+      const __m128 lit = _mm_cmpneq_ps(load(lit_mask + i), zero);
       // The sky, for lanes that see it.
-      const float s = std::sqrt(std::max(dz, 0.0f));
+      const __m128 s = _mm_sqrt_ps(_mm_max_ps(dz, zero));
+      const __m128 below_horizon = _mm_cmplt_ps(dz, zero);
       for (int c = 0; c < 3; ++c) {
-        const float h = scene.sky_horizon[c], z = scene.sky_zenith[c];
-        const float sky = dz < 0.0f ? 0.6f * h : h + s * (z - h);
-        P->radiance[c][i] = P->lit[i] ? P->radiance[c][i] : sky;
+        const __m128 h = _mm_set1_ps(scene.sky_horizon[c]), z = _mm_set1_ps(scene.sky_zenith[c]);
+        const __m128 sky = select(below_horizon, _mm_mul_ps(_mm_set1_ps(0.6f), h),
+                                  _mm_add_ps(h, _mm_mul_ps(s, _mm_sub_ps(z, h))));
+        _mm_store_ps(P->radiance[c] + i, select(lit, load(P->radiance[c] + i), sky));
       }
-      float gx = P->ng[0][i], gy = P->ng[1][i], gz = P->ng[2][i];
-      if (dot3(gx, gy, gz, dx, dy, dz) > 0.0f) {
-        gx = -gx;
-        gy = -gy;
-        gz = -gz;
-      }
-      float nx = gx, ny = gy, nz = gz;
-      if (has_normals[i]) {
-        const float len = std::sqrt(dot3(P->n[0][i], P->n[1][i], P->n[2][i], P->n[0][i], P->n[1][i], P->n[2][i]));
-        if (len > 0.0f) {
-          nx = P->n[0][i] / len;
-          ny = P->n[1][i] / len;
-          nz = P->n[2][i] / len;
-        }
-        if (dot3(nx, ny, nz, gx, gy, gz) < 0.0f) {
-          nx = -nx;
-          ny = -ny;
-          nz = -nz;
-        }
-      }
-      P->n[0][i] = nx;
-      P->n[1][i] = ny;
-      P->n[2][i] = nz;
-      P->ng[0][i] = gx;
-      P->ng[1][i] = gy;
-      P->ng[2][i] = gz;
+      __m128 gx = load(P->ng[0] + i), gy = load(P->ng[1] + i), gz = load(P->ng[2] + i);
+      const __m128 g_sign = select(_mm_cmpgt_ps(dot(gx, gy, gz, dx, dy, dz), zero), minus, plus);
+      gx = _mm_mul_ps(g_sign, gx);
+      gy = _mm_mul_ps(g_sign, gy);
+      gz = _mm_mul_ps(g_sign, gz);
+      const __m128 mx = load(P->n[0] + i), my = load(P->n[1] + i), mz = load(P->n[2] + i);
+      const __m128 len = _mm_sqrt_ps(dot(mx, my, mz, mx, my, mz));
+      const __m128 normalised = _mm_and_ps(_mm_cmpneq_ps(load(normals_mask + i), zero), _mm_cmpgt_ps(len, zero));
+      __m128 nx = select(normalised, _mm_div_ps(mx, len), gx);
+      __m128 ny = select(normalised, _mm_div_ps(my, len), gy);
+      __m128 nz = select(normalised, _mm_div_ps(mz, len), gz);
+      const __m128 n_sign = select(_mm_cmplt_ps(dot(nx, ny, nz, gx, gy, gz), zero), minus, plus);
+      nx = _mm_mul_ps(n_sign, nx);
+      ny = _mm_mul_ps(n_sign, ny);
+      nz = _mm_mul_ps(n_sign, nz);
+      _mm_store_ps(P->n[0] + i, nx);
+      _mm_store_ps(P->n[1] + i, ny);
+      _mm_store_ps(P->n[2] + i, nz);
+      _mm_store_ps(P->ng[0] + i, gx);
+      _mm_store_ps(P->ng[1] + i, gy);
+      _mm_store_ps(P->ng[2] + i, gz);
       // The footprint's texture-space axes.
-      const float t = rh.ray.tfar[i];
-      const float dn = dot3(dx, dy, dz, gx, gy, gz);
-      const bool grazing = !(std::abs(dn) > 1e-6f);
-      const float kx = dot3(P->ddx[0][i], P->ddx[1][i], P->ddx[2][i], gx, gy, gz) / dn;
-      const float ky = dot3(P->ddy[0][i], P->ddy[1][i], P->ddy[2][i], gx, gy, gz) / dn;
-      const float px = t * (P->ddx[0][i] - kx * dx), py = t * (P->ddx[1][i] - kx * dy),
-                  pz = t * (P->ddx[2][i] - kx * dz);
-      const float qx = t * (P->ddy[0][i] - ky * dx), qy = t * (P->ddy[1][i] - ky * dy),
-                  qz = t * (P->ddy[2][i] - ky * dz);
-      duv[0][i] = grazing ? kInf : dot3(duv_dp[0][i], duv_dp[1][i], duv_dp[2][i], px, py, pz);
-      duv[1][i] = grazing ? kInf : dot3(duv_dp[3][i], duv_dp[4][i], duv_dp[5][i], px, py, pz);
-      duv[2][i] = grazing ? kInf : dot3(duv_dp[0][i], duv_dp[1][i], duv_dp[2][i], qx, qy, qz);
-      duv[3][i] = grazing ? kInf : dot3(duv_dp[3][i], duv_dp[4][i], duv_dp[5][i], qx, qy, qz);
+      const __m128 t = load(rh.ray.tfar + i);
+      const __m128 dn = dot(dx, dy, dz, gx, gy, gz);
+      const __m128 grazing = _mm_cmpngt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), dn), _mm_set1_ps(1e-6f));
+      const __m128 ax = load(P->ddx[0] + i), ay = load(P->ddx[1] + i), az = load(P->ddx[2] + i);
+      const __m128 bx = load(P->ddy[0] + i), by = load(P->ddy[1] + i), bz = load(P->ddy[2] + i);
+      const __m128 kx = _mm_div_ps(dot(ax, ay, az, gx, gy, gz), dn);
+      const __m128 ky = _mm_div_ps(dot(bx, by, bz, gx, gy, gz), dn);
+      const __m128 px = _mm_mul_ps(t, _mm_sub_ps(ax, _mm_mul_ps(kx, dx)));
+      const __m128 py = _mm_mul_ps(t, _mm_sub_ps(ay, _mm_mul_ps(kx, dy)));
+      const __m128 pz = _mm_mul_ps(t, _mm_sub_ps(az, _mm_mul_ps(kx, dz)));
+      const __m128 qx = _mm_mul_ps(t, _mm_sub_ps(bx, _mm_mul_ps(ky, dx)));
+      const __m128 qy = _mm_mul_ps(t, _mm_sub_ps(by, _mm_mul_ps(ky, dy)));
+      const __m128 qz = _mm_mul_ps(t, _mm_sub_ps(bz, _mm_mul_ps(ky, dz)));
+      const __m128 inf = _mm_set1_ps(kInf);
+      const __m128 m0 = load(duv_dp[0] + i), m1 = load(duv_dp[1] + i), m2 = load(duv_dp[2] + i);
+      const __m128 m3 = load(duv_dp[3] + i), m4 = load(duv_dp[4] + i), m5 = load(duv_dp[5] + i);
+      _mm_store_ps(duv[0] + i, select(grazing, inf, dot(m0, m1, m2, px, py, pz)));
+      _mm_store_ps(duv[1] + i, select(grazing, inf, dot(m3, m4, m5, px, py, pz)));
+      _mm_store_ps(duv[2] + i, select(grazing, inf, dot(m0, m1, m2, qx, qy, qz)));
+      _mm_store_ps(duv[3] + i, select(grazing, inf, dot(m3, m4, m5, qx, qy, qz)));
     }
     // Texels, a batch of lanes per texture and wrap mode (usually one for the whole packet).
     bool done[kPacket];
