@@ -35,6 +35,24 @@ TEST(SensorModelTest, VignettingDarkensTheEdge) {
   EXPECT_GT(centre[0], edge[0]);
 }
 
+// The 8-bit value of every 1/65536 step of the signal is round(255 sRGB(s)).
+TEST(SensorModelTest, QuantisationIsExactAtEveryStep) {
+  SensorModel s;
+  s.noise = false;
+  s.vignetting = 0.0f;
+  s.exposure = 1.0f;
+  const uint64_t draws[3] = {0, 0, 0};
+  int differing = 0;
+  for (int i = 0; i <= 65536; ++i) {
+    const float v = static_cast<float>(i) / 65536.0f;
+    uint8_t rgb[3];
+    s.expose(Eigen::Vector3f::Constant(v), 0.0f, 1.0f, draws, rgb);
+    const auto expected = static_cast<uint8_t>(std::lround(255.0f * linearToSrgb(v)));
+    differing += rgb[0] != expected || rgb[1] != expected || rgb[2] != expected;
+  }
+  EXPECT_EQ(differing, 0);
+}
+
 // The spread of the noise matches the model: sigma^2 = signal / full_well + read_noise^2.
 TEST(SensorModelTest, NoiseHasTheModelledSpread) {
   SensorModel s;
