@@ -571,69 +571,102 @@ Renderer::~Renderer() = default;
 
 double Renderer::bvhBuildMilliseconds() const { return impl_->bvh.buildMilliseconds(); }
 
-CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_B,
-                                    uint64_t frame_index, RenderStats* stats) const {
-  const RigCamera& cam = rig_.cameras.at(camera);
-  const CameraRays& rays = impl_->rays[camera];
-  const int W = rays.width(), H = rays.height();
-  CameraImages out;
-  out.camera = cam.name;
-  out.rgb = cv::Mat(H, W, CV_8UC3, cv::Scalar(0, 0, 0));
-  out.label = cv::Mat(H, W, CV_8UC1, cv::Scalar(0));
-  if (options_.depth) out.range_mm = cv::Mat(H, W, CV_16UC1, cv::Scalar(0));
+// One camera's part of a frame: where it is, where its images go, and its tiles of 16 x 4
+// pixels (four packets side by side), the renderer's work items.
+struct Renderer::CameraJob {
+  const CameraRays* rays = nullptr;
+  Eigen::Matrix3f R;  // camera to world
+  Eigen::Vector3f o;  // camera centre, world
+  float theta_max = 0.0f;
+  uint64_t noise_prefix = 0;
+  int tiles_x = 0, tiles = 0;
+  CameraImages* out = nullptr;
+};
 
+Renderer::CameraJob Renderer::cameraJob(size_t camera, const Eigen::Isometry3d& T_W_B,
+                                        uint64_t frame_index, CameraImages* out) const {
+  const RigCamera& cam = rig_.cameras.at(camera);
+  CameraJob job;
+  job.rays = &impl_->rays[camera];
+  const int W = job.rays->width(), H = job.rays->height();
+  out->camera = cam.name;
+  out->rgb = cv::Mat(H, W, CV_8UC3, cv::Scalar(0, 0, 0));
+  out->label = cv::Mat(H, W, CV_8UC1, cv::Scalar(0));
+  if (options_.depth) out->range_mm = cv::Mat(H, W, CV_16UC1, cv::Scalar(0));
+  job.out = out;
   const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C;
-  const Eigen::Matrix3f R = T_W_C.linear().cast<float>();
-  const Eigen::Vector3f o = T_W_C.translation().cast<float>();
-  const float theta_max = static_cast<float>(cam.model->maxTheta());
-  const int tiles_x = (W + kTileWidth - 1) / kTileWidth, tiles_y = (H + 3) / 4;
-  std::atomic<uint64_t> primary{0}, shadow{0};
+  job.R = T_W_C.linear().cast<float>();
+  job.o = T_W_C.translation().cast<float>();
+  job.theta_max = static_cast<float>(cam.model->maxTheta());
+  job.noise_prefix = SensorModel::noisePrefix(options_.seed, frame_index, camera);
+  job.tiles_x = (W + kTileWidth - 1) / kTileWidth;
+  job.tiles = job.tiles_x * ((H + 3) / 4);
+  return job;
+}
+
+void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStats* stats) const {
+  FlushDenormals ftz;
   const Impl& impl = *impl_;
   const RenderOptions& opt = options_;
-  const uint64_t noise_prefix = SensorModel::noisePrefix(opt.seed, frame_index, camera);
-
-  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& r) {
-    FlushDenormals ftz;
-    uint64_t n_primary = 0, n_shadow = 0;
-    RTCIntersectContext ctx;
-    Packet P;
-    Impl::initPacket(o, &P);
-    for (int tile = r.begin(); tile != r.end(); ++tile) {
-      const int tx = (tile % tiles_x) * kTileWidth, ty = (tile / tiles_x) * 4;
-      for (int sub = 0; sub < 4; ++sub) {
-        const int active = Impl::generate(rays, R, tx + 4 * sub, ty, &P);
-        if (active == 0) continue;
-        n_primary += active;
-        rtcInitIntersectContext(&ctx);
-        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        rtcIntersect16(P.valid, impl.bvh.handle(), &ctx, &P.rh);
-        impl.surface(&P);
-        if (opt.lighting) {
-          impl.light(opt.shadowed_lamps, &P);
-          n_shadow += impl.shadows(&P);
-        }
-        alignas(16) float L[3][kPacket];
-        Impl::integrate(P, opt.lighting, L);
-
-        // The sensor, on the live lanes.
-        SensorModel::Pixels pixels;
-        for (int i = 0; i < kPacket; ++i) {
-          if (!P.valid[i]) continue;
-          const int x = P.x[i], y = P.y[i], k = pixels.count++;
-          for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = L[c][i];
-          pixels.theta[k] = rays.block(x / 4, y / 4).theta[i];
-          pixels.index[k] = static_cast<uint64_t>(y) * W + x;
-          pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
-          out.label.at<uint8_t>(y, x) = P.label[i];
-          if (opt.depth && P.rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID)
-            out.range_mm.at<uint16_t>(y, x) = static_cast<uint16_t>(
-                std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
-        }
-        opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
+  const CameraRays& rays = *job.rays;
+  const int W = rays.width();
+  const Eigen::Matrix3f& R = job.R;
+  const float theta_max = job.theta_max;
+  const uint64_t noise_prefix = job.noise_prefix;
+  CameraImages& out = *job.out;
+  const int tiles_x = job.tiles_x;
+  uint64_t n_primary = 0, n_shadow = 0;
+  RTCIntersectContext ctx;
+  Packet P;
+  Impl::initPacket(job.o, &P);
+  for (int tile = first; tile != last; ++tile) {
+    const int tx = (tile % tiles_x) * kTileWidth, ty = (tile / tiles_x) * 4;
+    for (int sub = 0; sub < 4; ++sub) {
+      const int active = Impl::generate(rays, R, tx + 4 * sub, ty, &P);
+      if (active == 0) continue;
+      n_primary += active;
+      rtcInitIntersectContext(&ctx);
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      rtcIntersect16(P.valid, impl.bvh.handle(), &ctx, &P.rh);
+      impl.surface(&P);
+      if (opt.lighting) {
+        impl.light(opt.shadowed_lamps, &P);
+        n_shadow += impl.shadows(&P);
       }
+      alignas(16) float L[3][kPacket];
+      Impl::integrate(P, opt.lighting, L);
+
+      // The sensor, on the live lanes.
+      SensorModel::Pixels pixels;
+      for (int i = 0; i < kPacket; ++i) {
+        if (!P.valid[i]) continue;
+        const int x = P.x[i], y = P.y[i], k = pixels.count++;
+        for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = L[c][i];
+        pixels.theta[k] = rays.block(x / 4, y / 4).theta[i];
+        pixels.index[k] = static_cast<uint64_t>(y) * W + x;
+        pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
+        out.label.at<uint8_t>(y, x) = P.label[i];
+        if (opt.depth && P.rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID)
+          out.range_mm.at<uint16_t>(y, x) = static_cast<uint16_t>(
+              std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
+      }
+      opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
     }
-    primary += n_primary;
-    shadow += n_shadow;
+  }
+  stats->primary_rays += n_primary;
+  stats->shadow_rays += n_shadow;
+}
+
+CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_B,
+                                    uint64_t frame_index, RenderStats* stats) const {
+  CameraImages out;
+  const CameraJob job = cameraJob(camera, T_W_B, frame_index, &out);
+  std::atomic<uint64_t> primary{0}, shadow{0};
+  tbb::parallel_for(tbb::blocked_range<int>(0, job.tiles), [&](const tbb::blocked_range<int>& r) {
+    RenderStats s;
+    renderTiles(job, r.begin(), r.end(), &s);
+    primary += s.primary_rays;
+    shadow += s.shadow_rays;
   });
   if (stats) {
     stats->primary_rays += primary;
@@ -642,69 +675,115 @@ CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_
   return out;
 }
 
-cv::Mat Renderer::freeSpace(const Eigen::Isometry3d& T_W_B) const {
+cv::Mat Renderer::newFreeSpace() const {
+  const int N = BevGrid(rig_.vehicle.footprintCentre()).size();
+  return cv::Mat(N, N, CV_8UC1, cv::Scalar(kBevOccupied));
+}
+
+// A vertical ray down from the clearance height above each cell's ground point; the cells under
+// the vehicle are its own.
+void Renderer::freeSpaceRows(const Eigen::Isometry3d& T_W_B, int first, int last,
+                             cv::Mat* free_space) const {
+  FlushDenormals ftz;
   const VehicleParams& v = rig_.vehicle;
   const BevGrid grid(v.footprintCentre());
   const int N = grid.size();
-  cv::Mat out(N, N, CV_8UC1, cv::Scalar(kBevOccupied));
+  cv::Mat& out = *free_space;
   const float top = options_.free_space_clearance;
   const Impl& impl = *impl_;
-  tbb::parallel_for(tbb::blocked_range<int>(0, N), [&](const tbb::blocked_range<int>& r) {
-    FlushDenormals ftz;
-    RTCIntersectContext ctx;
-    for (int row = r.begin(); row != r.end(); ++row) {
-      for (int col0 = 0; col0 < N; col0 += kPacket) {
-        alignas(64) RTCRayHit16 rh;
-        alignas(64) int valid[kPacket];
-        for (int i = 0; i < kPacket; ++i) {
-          const int col = col0 + i;
-          valid[i] = 0;
-          rh.ray.tnear[i] = 0.0f;
-          rh.ray.tfar[i] = -kInf;
-          rh.ray.mask[i] = kMaskFreeSpace;
-          rh.ray.flags[i] = 0;
-          rh.ray.time[i] = 0.0f;
-          rh.ray.id[i] = i;
-          rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-          rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
-          if (col >= N) continue;
-          const Eigen::Vector2d p_B = grid.pixelToBase(Eigen::Vector2d(col, row));
-          if (p_B.x() >= -v.rear_overhang && p_B.x() <= v.length - v.rear_overhang &&
-              std::abs(p_B.y()) <= 0.5 * v.width) {
-            out.at<uint8_t>(row, col) = kBevEgo;
-            continue;
-          }
-          // A vertical ray down from the clearance height above the ground point.
-          const Eigen::Vector3d o_W = T_W_B * Eigen::Vector3d(p_B.x(), p_B.y(), top);
-          const Eigen::Vector3d d_W = T_W_B.linear() * Eigen::Vector3d(0, 0, -1);
-          rh.ray.org_x[i] = static_cast<float>(o_W.x());
-          rh.ray.org_y[i] = static_cast<float>(o_W.y());
-          rh.ray.org_z[i] = static_cast<float>(o_W.z());
-          rh.ray.dir_x[i] = static_cast<float>(d_W.x());
-          rh.ray.dir_y[i] = static_cast<float>(d_W.y());
-          rh.ray.dir_z[i] = static_cast<float>(d_W.z());
-          rh.ray.tfar[i] = top + 1.0f;
-          valid[i] = -1;
+  RTCIntersectContext ctx;
+  for (int row = first; row != last; ++row) {
+    for (int col0 = 0; col0 < N; col0 += kPacket) {
+      alignas(64) RTCRayHit16 rh;
+      alignas(64) int valid[kPacket];
+      for (int i = 0; i < kPacket; ++i) {
+        const int col = col0 + i;
+        valid[i] = 0;
+        rh.ray.tnear[i] = 0.0f;
+        rh.ray.tfar[i] = -kInf;
+        rh.ray.mask[i] = kMaskFreeSpace;
+        rh.ray.flags[i] = 0;
+        rh.ray.time[i] = 0.0f;
+        rh.ray.id[i] = i;
+        rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+        if (col >= N) continue;
+        const Eigen::Vector2d p_B = grid.pixelToBase(Eigen::Vector2d(col, row));
+        if (p_B.x() >= -v.rear_overhang && p_B.x() <= v.length - v.rear_overhang &&
+            std::abs(p_B.y()) <= 0.5 * v.width) {
+          out.at<uint8_t>(row, col) = kBevEgo;
+          continue;
         }
-        rtcInitIntersectContext(&ctx);
-        ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        rtcIntersect16(valid, impl.bvh.handle(), &ctx, &rh);
-        for (int i = 0; i < kPacket; ++i) {
-          if (!valid[i] || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
-          if (isFreeSpace(impl.scene.meshes[rh.hit.geomID[i]].semantic_class))
-            out.at<uint8_t>(row, col0 + i) = kBevFree;
-        }
+        const Eigen::Vector3d o_W = T_W_B * Eigen::Vector3d(p_B.x(), p_B.y(), top);
+        const Eigen::Vector3d d_W = T_W_B.linear() * Eigen::Vector3d(0, 0, -1);
+        rh.ray.org_x[i] = static_cast<float>(o_W.x());
+        rh.ray.org_y[i] = static_cast<float>(o_W.y());
+        rh.ray.org_z[i] = static_cast<float>(o_W.z());
+        rh.ray.dir_x[i] = static_cast<float>(d_W.x());
+        rh.ray.dir_y[i] = static_cast<float>(d_W.y());
+        rh.ray.dir_z[i] = static_cast<float>(d_W.z());
+        rh.ray.tfar[i] = top + 1.0f;
+        valid[i] = -1;
+      }
+      rtcInitIntersectContext(&ctx);
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      rtcIntersect16(valid, impl.bvh.handle(), &ctx, &rh);
+      for (int i = 0; i < kPacket; ++i) {
+        if (!valid[i] || rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+        if (isFreeSpace(impl.scene.meshes[rh.hit.geomID[i]].semantic_class))
+          out.at<uint8_t>(row, col0 + i) = kBevFree;
       }
     }
+  }
+}
+
+cv::Mat Renderer::freeSpace(const Eigen::Isometry3d& T_W_B) const {
+  cv::Mat out = newFreeSpace();
+  tbb::parallel_for(tbb::blocked_range<int>(0, out.rows), [&](const tbb::blocked_range<int>& r) {
+    freeSpaceRows(T_W_B, r.begin(), r.end(), &out);
   });
   return out;
 }
 
 RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const {
+  return render(T_W_B, frame_index, nullptr);
+}
+
+// The four cameras' tiles and the free space's rows are one range of work items, so that both
+// threads stay busy to the end of the frame rather than to the end of each camera.
+RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
+                               RenderStats* stats) const {
   RenderedFrame f;
-  for (size_t c = 0; c < rig_.cameras.size(); ++c)
-    f.cameras.push_back(renderCamera(c, T_W_B, frame_index));
-  if (options_.free_space) f.free_space = freeSpace(T_W_B);
+  f.cameras.resize(rig_.cameras.size());
+  std::vector<CameraJob> jobs;
+  std::vector<int> first_item{0};  // of each camera, then of the free space
+  for (size_t c = 0; c < rig_.cameras.size(); ++c) {
+    jobs.push_back(cameraJob(c, T_W_B, frame_index, &f.cameras[c]));
+    first_item.push_back(first_item.back() + jobs.back().tiles);
+  }
+  if (options_.free_space) f.free_space = newFreeSpace();
+  const int items = first_item.back() + f.free_space.rows;
+  std::atomic<uint64_t> primary{0}, shadow{0};
+  tbb::parallel_for(tbb::blocked_range<int>(0, items), [&](const tbb::blocked_range<int>& r) {
+    RenderStats s;
+    for (int item = r.begin(); item < r.end();) {
+      const size_t c = std::upper_bound(first_item.begin(), first_item.end(), item) - first_item.begin() - 1;
+      if (c < jobs.size()) {
+        const int last = std::min(r.end(), first_item[c + 1]);
+        renderTiles(jobs[c], item - first_item[c], last - first_item[c], &s);
+        item = last;
+      } else {
+        freeSpaceRows(T_W_B, item - first_item.back(), r.end() - first_item.back(), &f.free_space);
+        item = r.end();
+      }
+    }
+    primary += s.primary_rays;
+    shadow += s.shadow_rays;
+  });
+  if (stats) {
+    stats->primary_rays += primary;
+    stats->shadow_rays += shadow;
+  }
   return f;
 }
 

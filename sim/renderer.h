@@ -35,6 +35,8 @@ class Renderer final : public FrameRenderer {
   ~Renderer();
 
   RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const override;
+  // render(), counting the rays traced into *stats.
+  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index, RenderStats* stats) const;
   RendererBackend backend() const override { return RendererBackend::kEmbree; }
   CameraImages renderCamera(size_t camera, const Eigen::Isometry3d& T_W_B,
                             uint64_t frame_index, RenderStats* stats = nullptr) const;
@@ -46,6 +48,12 @@ class Renderer final : public FrameRenderer {
 
  private:
   struct Impl;
+  struct CameraJob;
+  CameraJob cameraJob(size_t camera, const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
+                      CameraImages* out) const;
+  void renderTiles(const CameraJob& job, int first, int last, RenderStats* stats) const;
+  cv::Mat newFreeSpace() const;
+  void freeSpaceRows(const Eigen::Isometry3d& T_W_B, int first, int last, cv::Mat* free_space) const;
   std::unique_ptr<Impl> impl_;
   const Rig& rig_;
   RenderOptions options_;

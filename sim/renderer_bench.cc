@@ -32,12 +32,8 @@ void renderFrames(benchmark::State& state, const char* rig_path, const sim::Scen
   sim::RenderStats stats;
   for (auto _ : state) {
     const Eigen::Isometry3d T_W_B = benchPose(frame);
-    for (size_t c = 0; c < rig.cameras.size(); ++c) {
-      sim::CameraImages img = renderer.renderCamera(c, T_W_B, frame, &stats);
-      benchmark::DoNotOptimize(img.rgb.data);
-    }
-    cv::Mat fs = renderer.freeSpace(T_W_B);
-    benchmark::DoNotOptimize(fs.data);
+    const sim::RenderedFrame f = renderer.render(T_W_B, frame, &stats);
+    benchmark::DoNotOptimize(f.cameras[0].rgb.data);
     ++frame;
   }
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frame), benchmark::Counter::kIsRate);
