@@ -10,11 +10,16 @@
 namespace vilivo::sim {
 namespace {
 
-TEST(SensorModelTest, NoiselessExposureIsSrgbOfTheSignal) {
+SensorModel noiseless(float exposure, float vignetting) {
   SensorModel s;
   s.noise = false;
-  s.vignetting = 0.0f;
-  s.exposure = 2.0f;
+  s.exposure = exposure;
+  s.vignetting = vignetting;
+  return s;
+}
+
+TEST(SensorModelTest, NoiselessExposureIsSrgbOfTheSignal) {
+  const SensorModel s = noiseless(2.0f, 0.0f);
   const uint64_t draws[3] = {0, 0, 0};
   uint8_t rgb[3];
   s.expose(Eigen::Vector3f(0.1f, 0.25f, 0.6f), 0.0f, 1.0f, draws, rgb);
@@ -24,9 +29,7 @@ TEST(SensorModelTest, NoiselessExposureIsSrgbOfTheSignal) {
 }
 
 TEST(SensorModelTest, VignettingDarkensTheEdge) {
-  SensorModel s;
-  s.noise = false;
-  s.vignetting = 0.4f;
+  const SensorModel s = noiseless(1.0f, 0.4f);
   const uint64_t draws[3] = {0, 0, 0};
   uint8_t centre[3], edge[3];
   s.expose(Eigen::Vector3f::Constant(0.5f), 0.0f, 1.6f, draws, centre);
@@ -37,10 +40,7 @@ TEST(SensorModelTest, VignettingDarkensTheEdge) {
 
 // The 8-bit value of every 1/65536 step of the signal is round(255 sRGB(s)).
 TEST(SensorModelTest, QuantisationIsExactAtEveryStep) {
-  SensorModel s;
-  s.noise = false;
-  s.vignetting = 0.0f;
-  s.exposure = 1.0f;
+  const SensorModel s = noiseless(1.0f, 0.0f);
   const uint64_t draws[3] = {0, 0, 0};
   int differing = 0;
   for (int i = 0; i <= 65536; ++i) {

@@ -202,14 +202,13 @@ void MipTexture::lookup4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapM
   const __m128 one = _mm_set1_ps(1.0f);
   // 2^-level, exactly, from the exponent bits.
   const __m128 scale = _mm_castsi128_ps(_mm_slli_epi32(_mm_sub_epi32(_mm_set1_epi32(127), level), 23));
-  __m128 W, H;
-  __m128i w, h;
-  floorPs(_mm_mul_ps(_mm_set1_ps(static_cast<float>(levels_[0].width)), scale), &W, &w);
-  floorPs(_mm_mul_ps(_mm_set1_ps(static_cast<float>(levels_[0].height)), scale), &H, &h);
-  W = _mm_max_ps(W, one);
-  H = _mm_max_ps(H, one);
-  w = _mm_cvttps_epi32(W);
-  h = _mm_cvttps_epi32(H);
+  // Positive: truncation is the floor.
+  const auto size = [&](int level0) {
+    const __m128i t = _mm_cvttps_epi32(_mm_mul_ps(_mm_set1_ps(static_cast<float>(level0)), scale));
+    return _mm_max_ps(_mm_cvtepi32_ps(t), one);
+  };
+  const __m128 W = size(levels_[0].width), H = size(levels_[0].height);
+  const __m128i w = _mm_cvttps_epi32(W), h = _mm_cvttps_epi32(H);
   // Texel centres sit at half-integer coordinates.
   const __m128 half = _mm_set1_ps(0.5f);
   const __m128 x = _mm_sub_ps(_mm_mul_ps(u, W), half), y = _mm_sub_ps(_mm_mul_ps(v, H), half);
