@@ -197,8 +197,8 @@ inline int horizontalMax(__m128i v) {
 // Lane k's level l has max(1, floor(size / 2^l)) texels a side (Level's sizes, computed here
 // in registers), its texel indices and weights are computed four lanes at a time, and its four
 // texels are then loaded, weighted and added one lane after the other.
-void MipTexture::lookup4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s,
-                         WrapMode wrap_t, __m128 sum[4]) const {
+void MipTexture::address4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s,
+                          WrapMode wrap_t, Lookup4* out) const {
   const __m128 one = _mm_set1_ps(1.0f);
   // 2^-level, exactly, from the exponent bits.
   const __m128 scale = _mm_castsi128_ps(_mm_slli_epi32(_mm_sub_epi32(_mm_set1_epi32(127), level), 23));
@@ -235,30 +235,40 @@ void MipTexture::lookup4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapM
                          _mm_slli_epi32(_mm_and_si128(r, three), 2));
   };
   const __m128i ca = column(xa), cb = column(xb), ra = row(ya), rb = row(yb);
-  alignas(16) int index[4][4];  // texel (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) of each lane
-  _mm_store_si128(reinterpret_cast<__m128i*>(index[0]), _mm_add_epi32(ra, ca));
-  _mm_store_si128(reinterpret_cast<__m128i*>(index[1]), _mm_add_epi32(ra, cb));
-  _mm_store_si128(reinterpret_cast<__m128i*>(index[2]), _mm_add_epi32(rb, ca));
-  _mm_store_si128(reinterpret_cast<__m128i*>(index[3]), _mm_add_epi32(rb, cb));
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[0]), _mm_add_epi32(ra, ca));
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[1]), _mm_add_epi32(ra, cb));
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[2]), _mm_add_epi32(rb, ca));
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[3]), _mm_add_epi32(rb, cb));
   // Weights along x as 15-bit integers, (1 - ax, ax) in the two 16-bit halves of each lane;
   // along y in float, with the lane's weight and the scale of the x weights folded in.
   const __m128i wx1 = _mm_cvtps_epi32(_mm_mul_ps(ax, _mm_set1_ps(kTexelOne)));
   const __m128i wx0 = _mm_sub_epi32(_mm_set1_epi32(kTexelOne), wx1);
-  const __m128i x_weights = _mm_or_si128(wx0, _mm_slli_epi32(wx1, 16));
+  out->x_weights = _mm_or_si128(wx0, _mm_slli_epi32(wx1, 16));
   const __m128 scaled = _mm_mul_ps(weight, _mm_set1_ps(1.0f / kTexelOne));
-  const __m128 top = _mm_mul_ps(scaled, _mm_sub_ps(one, ay)), bottom = _mm_mul_ps(scaled, ay);
+  out->top = _mm_mul_ps(scaled, _mm_sub_ps(one, ay));
+  out->bottom = _mm_mul_ps(scaled, ay);
+  const char* texels = reinterpret_cast<const char*>(texels_.data());
+  for (int k = 0; k < 4; ++k) {
+    _mm_prefetch(texels + sizeof(texels_[0]) * static_cast<unsigned>(out->index[0][k]), _MM_HINT_T0);
+    _mm_prefetch(texels + sizeof(texels_[0]) * static_cast<unsigned>(out->index[3][k]), _MM_HINT_T0);
+  }
+}
+
+void MipTexture::accumulate4(const Lookup4& q, __m128 sum[4]) const {
   const auto* texels = texels_.data();
-  sum[0] = _mm_add_ps(sum[0], lookupLane<0>(texels, index, x_weights, top, bottom));
-  sum[1] = _mm_add_ps(sum[1], lookupLane<1>(texels, index, x_weights, top, bottom));
-  sum[2] = _mm_add_ps(sum[2], lookupLane<2>(texels, index, x_weights, top, bottom));
-  sum[3] = _mm_add_ps(sum[3], lookupLane<3>(texels, index, x_weights, top, bottom));
+  sum[0] = _mm_add_ps(sum[0], lookupLane<0>(texels, q.index, q.x_weights, q.top, q.bottom));
+  sum[1] = _mm_add_ps(sum[1], lookupLane<1>(texels, q.index, q.x_weights, q.top, q.bottom));
+  sum[2] = _mm_add_ps(sum[2], lookupLane<2>(texels, q.index, q.x_weights, q.top, q.bottom));
+  sum[3] = _mm_add_ps(sum[3], lookupLane<3>(texels, q.index, q.x_weights, q.top, q.bottom));
 }
 
 Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                                      WrapMode wrap_t) const {
   __m128 sum[4] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
-  lookup4(_mm_set1_epi32(level), reduceCoordinate4(_mm_set1_ps(uv.x()), wrap_s),
-          reduceCoordinate4(_mm_set1_ps(uv.y()), wrap_t), _mm_set1_ps(1.0f), wrap_s, wrap_t, sum);
+  Lookup4 q;
+  address4(_mm_set1_epi32(level), reduceCoordinate4(_mm_set1_ps(uv.x()), wrap_s),
+           reduceCoordinate4(_mm_set1_ps(uv.y()), wrap_t), _mm_set1_ps(1.0f), wrap_s, wrap_t, &q);
+  accumulate4(q, sum);
   alignas(16) float rgba[4];
   _mm_store_ps(rgba, _mm_mul_ps(sum[0], _mm_set1_ps(1.0f / kTexelOne)));
   return {rgba[0], rgba[1], rgba[2]};
@@ -337,14 +347,19 @@ void MipTexture::sample4(const float u_in[4], const float v_in[4], const float d
   __m128 sum[4] = {zero, zero, zero, zero};
   const int max_taps = horizontalMax(taps);
   const bool any_second = _mm_movemask_ps(two_levels) != 0;
+  Lookup4 lookups[2 * kMaxAnisotropy];
+  int count = 0;
   for (int j = 0; j < max_taps; ++j) {
     // Tap j at (j + 0.5) / taps - 0.5 of the major axis: spread evenly over its length.
     const __m128 s = _mm_sub_ps(_mm_mul_ps(_mm_set1_ps(j + 0.5f), inv_taps), _mm_set1_ps(0.5f));
     const __m128 tu = _mm_add_ps(u, _mm_mul_ps(s, mu)), tv = _mm_add_ps(v, _mm_mul_ps(s, mv));
     const __m128 w = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(taps, _mm_set1_epi32(j))), inv_taps);
-    lookup4(l0, tu, tv, _mm_mul_ps(w, w0), wrap_s, wrap_t, sum);
-    if (any_second) lookup4(l1, tu, tv, _mm_mul_ps(w, w1), wrap_s, wrap_t, sum);
+    address4(l0, tu, tv, _mm_mul_ps(w, w0), wrap_s, wrap_t, &lookups[count++]);
+    if (any_second) address4(l1, tu, tv, _mm_mul_ps(w, w1), wrap_s, wrap_t, &lookups[count++]);
   }
+  // All addresses first, their texels prefetched, then the sums: the loads of one lookup do not
+  // wait for the arithmetic of the previous one.
+  for (int k = 0; k < count; ++k) accumulate4(lookups[k], sum);
   // Back to channels by lanes, in linear RGB.
   const __m128 scale = _mm_set1_ps(1.0f / kTexelOne);
   __m128 r = _mm_mul_ps(sum[0], scale), g = _mm_mul_ps(sum[1], scale);

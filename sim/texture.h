@@ -60,10 +60,18 @@ class MipTexture final {
       return offset + (y >> 2) * row_stride + ((x >> 2) << 4) + ((y & 3) << 2) + (x & 3);
     }
   };
-  // Adds to sum[k] the bilinear lookup of lane k at (u, v) (within a few periods of [0, 1)) on
-  // its level, weighted by its weight; in units of 1/kTexelOne.
-  void lookup4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s, WrapMode wrap_t,
-               __m128 sum[4]) const;
+  // The bilinear lookups of four lanes, each at (u, v) (within a few periods of [0, 1)) on its
+  // level with its weight: the indices of each lane's four texels and their weights.
+  struct Lookup4 {
+    alignas(16) int index[4][4];  // texel (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) of each lane
+    __m128i x_weights;             // (1 - ax, ax) as 15-bit integers in each lane's 16-bit halves
+    __m128 top, bottom;            // the rows' weights, the lane's weight and 1/kTexelOne folded in
+  };
+  // lookup4 of the lanes, their texels prefetched.
+  void address4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s, WrapMode wrap_t,
+                Lookup4* out) const;
+  // Adds to sum[k] lane k's weighted texels; in units of 1/kTexelOne.
+  void accumulate4(const Lookup4& q, __m128 sum[4]) const;
 
   std::vector<Level> levels_;
   std::vector<std::array<uint16_t, 4>> texels_;
