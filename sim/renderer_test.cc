@@ -419,7 +419,7 @@ TEST_P(BackendTest, BitwiseIdenticalWhateverTheThreadCount) {
   EXPECT_TRUE(same(one.cameras[0].label, other.cameras[0].label));
 }
 
-// Also at a size that is no multiple of the renderer's 8 x 8 tiles and 4 x 4 packets.
+// Also at a size that is no multiple of the renderer's 16 x 4 tiles and 4 x 4 packets.
 TEST_P(BackendTest, PixelsOutsideTheLensAreBlackAndInvalid) {
   for (const Rig& rig : {smallRig(), rigAtResolution(smallRig(), 168, 105, "test")}) {
     const Scene scene = test_scenes::parkingLot(10);
