@@ -201,6 +201,7 @@ struct Packet {
   // What the ray found. `lit`: a surface to shade (a hit, not the sky).
   bool lit[kPacket];
   uint8_t label[kPacket];
+  alignas(16) float p[3][kPacket];    // the hit point, world
   alignas(16) float n[3][kPacket];    // shading normal, facing the camera
   alignas(16) float ng[3][kPacket];   // geometric normal, facing the camera
   alignas(16) float albedo[3][kPacket];
@@ -392,8 +393,11 @@ struct Renderer::Impl {
       _mm_store_ps(P->ng[0] + i, gx);
       _mm_store_ps(P->ng[1] + i, gy);
       _mm_store_ps(P->ng[2] + i, gz);
-      // The footprint's texture-space axes.
       const __m128 t = load(rh.ray.tfar + i);
+      _mm_store_ps(P->p[0] + i, _mm_add_ps(load(rh.ray.org_x + i), _mm_mul_ps(t, dx)));
+      _mm_store_ps(P->p[1] + i, _mm_add_ps(load(rh.ray.org_y + i), _mm_mul_ps(t, dy)));
+      _mm_store_ps(P->p[2] + i, _mm_add_ps(load(rh.ray.org_z + i), _mm_mul_ps(t, dz)));
+      // The footprint's texture-space axes.
       const __m128 dn = dot(dx, dy, dz, gx, gy, gz);
       const __m128 grazing = _mm_cmpngt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), dn), _mm_set1_ps(1e-6f));
       const __m128 ax = load(P->ddx[0] + i), ay = load(P->ddx[1] + i), az = load(P->ddx[2] + i);
@@ -478,10 +482,7 @@ struct Renderer::Impl {
       if (!P->lit[i]) continue;
       const Eigen::Vector3f n(P->n[0][i], P->n[1][i], P->n[2][i]);
       const Eigen::Vector3f ng(P->ng[0][i], P->ng[1][i], P->ng[2][i]);
-      const float t = P->rh.ray.tfar[i];
-      const Eigen::Vector3f p(P->rh.ray.org_x[i] + t * P->rh.ray.dir_x[i],
-                              P->rh.ray.org_y[i] + t * P->rh.ray.dir_y[i],
-                              P->rh.ray.org_z[i] + t * P->rh.ray.dir_z[i]);
+      const Eigen::Vector3f p(P->p[0][i], P->p[1][i], P->p[2][i]);
       Eigen::Vector3f total = Eigen::Vector3f::Zero();
       LampGrid::Strongest strongest;
       lamps.light(p, n, ng, shadowed_lamps, &total, &strongest);
@@ -505,6 +506,12 @@ struct Renderer::Impl {
     for (int i = 0; i < kPacket; ++i) max_lights = std::max(max_lights, P->lit[i] ? P->lights[i] : 0);
     uint64_t traced = 0;
     RTCIntersectContext ctx;
+    // Off the surface by a margin that grows with the distance (float precision of the hit).
+    alignas(16) float origin[3][kPacket];
+    for (int i = 0; i < kPacket; ++i) {
+      const float offset = 2e-3f * std::max(1.0f, P->rh.ray.tfar[i] * 1e-3f);
+      for (int c = 0; c < 3; ++c) origin[c][i] = P->p[c][i] + offset * P->ng[c][i];
+    }
     for (int k = 0; k < max_lights; ++k) {
       alignas(64) RTCRay16 sr;
       alignas(64) int svalid[kPacket];
@@ -519,12 +526,9 @@ struct Renderer::Impl {
         sr.id[i] = i;
         P->visible[k][i] = false;
         if (!P->lit[i] || k >= P->lights[i]) continue;
-        // Off the surface by a margin that grows with the distance (float precision of the hit).
-        const float t = P->rh.ray.tfar[i];
-        const float offset = 2e-3f * std::max(1.0f, t * 1e-3f);
-        sr.org_x[i] = (P->rh.ray.org_x[i] + t * P->rh.ray.dir_x[i]) + offset * P->ng[0][i];
-        sr.org_y[i] = (P->rh.ray.org_y[i] + t * P->rh.ray.dir_y[i]) + offset * P->ng[1][i];
-        sr.org_z[i] = (P->rh.ray.org_z[i] + t * P->rh.ray.dir_z[i]) + offset * P->ng[2][i];
+        sr.org_x[i] = origin[0][i];
+        sr.org_y[i] = origin[1][i];
+        sr.org_z[i] = origin[2][i];
         sr.dir_x[i] = P->light_dir[k][0][i];
         sr.dir_y[i] = P->light_dir[k][1][i];
         sr.dir_z[i] = P->light_dir[k][2][i];
@@ -638,11 +642,12 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
 
       // The sensor, on the live lanes.
       SensorModel::Pixels pixels;
+      const CameraRays::Block& block = rays.block(P.x[0] / 4, P.y[0] / 4);
       for (int i = 0; i < kPacket; ++i) {
         if (!P.valid[i]) continue;
         const int x = P.x[i], y = P.y[i], k = pixels.count++;
         for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = L[c][i];
-        pixels.theta[k] = rays.block(x / 4, y / 4).theta[i];
+        pixels.theta[k] = block.theta[i];
         pixels.index[k] = static_cast<uint64_t>(y) * W + x;
         pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
         out.label.at<uint8_t>(y, x) = P.label[i];

@@ -67,7 +67,7 @@ class MipTexture final {
     __m128i x_weights;             // (1 - ax, ax) as 15-bit integers in each lane's 16-bit halves
     __m128 top, bottom;            // the rows' weights, the lane's weight and 1/kTexelOne folded in
   };
-  // lookup4 of the lanes, their texels prefetched.
+  // The lanes' Lookup4, their texels prefetched.
   void address4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s, WrapMode wrap_t,
                 Lookup4* out) const;
   // Adds to sum[k] lane k's weighted texels; in units of 1/kTexelOne.
