@@ -8,6 +8,7 @@ add_library(vilivo_dataset
   dataset_reader.cc
   euroc_export.cc
   png_encoder.cc
+  run_deflate.cc
 )
 target_include_directories(vilivo_dataset PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_dataset
@@ -15,5 +16,5 @@ target_link_libraries(vilivo_dataset
   PRIVATE yaml-cpp opencv_imgcodecs nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ZLIB::ZLIB)
 
 vilivo_add_test(vilivo_dataset_test
-  SOURCES png_encoder_test.cc
-  LIBS vilivo_dataset opencv_core opencv_imgcodecs)
+  SOURCES png_encoder_test.cc run_deflate_test.cc
+  LIBS vilivo_dataset opencv_core opencv_imgcodecs ZLIB::ZLIB)

@@ -4,9 +4,11 @@
 #include <zlib.h>
 
 #include <csetjmp>
+#include <memory>
 #include <string>
 
 #include "vilivo/core/error.h"
+#include "vilivo/dataset/run_deflate.h"
 
 namespace vilivo {
 
@@ -67,12 +69,70 @@ bool encodeRows(const cv::Mat& image, int level, Sink* sink) {
   return true;
 }
 
+void appendBigEndian(uint32_t v, std::vector<uint8_t>* out) {
+  for (int shift = 24; shift >= 0; shift -= 8) out->push_back(static_cast<uint8_t>(v >> shift));
+}
+
+// A PNG chunk: length, type, the bytes `write` appends, CRC of type and bytes.
+template <typename Write>
+void appendChunk(const char* type, std::vector<uint8_t>* out, Write write) {
+  const size_t at = out->size();
+  appendBigEndian(0, out);
+  out->insert(out->end(), type, type + 4);
+  write();
+  const uint32_t n = static_cast<uint32_t>(out->size() - at - 8);
+  for (int k = 0; k < 4; ++k) (*out)[at + k] = static_cast<uint8_t>(n >> (24 - 8 * k));
+  appendBigEndian(static_cast<uint32_t>(crc32_z(0, out->data() + at + 4, n + 4)), out);
+}
+
+// The 8-bit images at level 1: the rows filtered as libpng would (Sub, BGR to RGB; Up), then
+// appendRunDeflate, which does what zlib's run-length strategy does at twice its speed.
+std::vector<uint8_t> encodeRunLength(const cv::Mat& image) {
+  const int W = image.cols, H = image.rows, channels = image.channels();
+  const size_t row_bytes = static_cast<size_t>(W) * channels + 1;  // the filter type first
+  const size_t size = row_bytes * H;
+  const std::unique_ptr<uint8_t[]> rows(new uint8_t[size]);
+  for (int y = 0; y < H; ++y) {
+    uint8_t* d = rows.get() + y * row_bytes;
+    const uint8_t* s = image.ptr<uint8_t>(y);
+    if (channels == 3) {
+      d[0] = 1;  // Sub: each byte minus the same channel's a pixel to the left
+      d[1] = s[2], d[2] = s[1], d[3] = s[0];
+      for (int x = 1; x < W; ++x) {
+        d[1 + 3 * x] = static_cast<uint8_t>(s[3 * x + 2] - s[3 * x - 1]);
+        d[2 + 3 * x] = static_cast<uint8_t>(s[3 * x + 1] - s[3 * x - 2]);
+        d[3 + 3 * x] = static_cast<uint8_t>(s[3 * x] - s[3 * x - 3]);
+      }
+    } else {
+      d[0] = 2;  // Up: each byte minus the one above
+      if (y == 0) {
+        std::copy(s, s + W, d + 1);
+      } else {
+        const uint8_t* up = image.ptr<uint8_t>(y - 1);
+        for (int x = 0; x < W; ++x) d[1 + x] = static_cast<uint8_t>(s[x] - up[x]);
+      }
+    }
+  }
+  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  out.reserve(size + size / 8 + 1024);
+  appendChunk("IHDR", &out, [&] {
+    appendBigEndian(static_cast<uint32_t>(W), &out);
+    appendBigEndian(static_cast<uint32_t>(H), &out);
+    const uint8_t rest[5] = {8, static_cast<uint8_t>(channels == 3 ? 2 : 0), 0, 0, 0};  // depth, colour type, deflate, filters, no interlace
+    out.insert(out.end(), rest, rest + 5);
+  });
+  appendChunk("IDAT", &out, [&] { appendRunDeflate(rows.get(), size, &out); });
+  appendChunk("IEND", &out, [] {});
+  return out;
+}
+
 }  // namespace
 
 std::vector<uint8_t> encodePng(const cv::Mat& image, int compression_level) {
   VILIVO_CHECK(image.type() == CV_8UC3 || image.type() == CV_8UC1 || image.type() == CV_16UC1);
   VILIVO_CHECK(!image.empty());
   VILIVO_CHECK(compression_level >= 0 && compression_level <= 9);
+  if (compression_level == 1 && image.depth() == CV_8U) return encodeRunLength(image);
   std::vector<uint8_t> out;
   out.reserve(image.total() * image.elemSize() / 2 + 1024);
   Sink sink{&out, {}};
