@@ -1,5 +1,6 @@
 #include "vilivo/dataset/run_deflate.h"
 
+#include <emmintrin.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -113,39 +114,42 @@ const std::array<LengthCode, kMaxRun + 1>& lengthCodes() {
   return table;
 }
 
-// Bits into out from `pos`, least significant first, 32 at a time; the caller reserves room.
+// Bits into *out, least significant first. Each put stores the eight bytes from the cursor
+// (room the caller reserves) and moves the cursor over the whole bytes: no branch, and at most
+// seven bits pending between puts.
 struct BitSink {
   std::vector<uint8_t>* out;
-  size_t pos;
+  uint8_t* p;  // the byte that holds the pending bits
   uint64_t bits = 0;
   int count = 0;
 
+  explicit BitSink(std::vector<uint8_t>* o) : out(o), p(o->data() + o->size()) {}
+  size_t pos() const { return static_cast<size_t>(p - out->data()); }
   void reserve(size_t bytes) {
-    if (out->size() < pos + bytes + 8) out->resize(pos + bytes + 8);
+    const size_t at = pos();
+    if (out->size() < at + bytes + 8) out->resize(at + bytes + 8);
+    p = out->data() + at;
   }
-  void put(uint32_t value, int n) {
-    bits |= static_cast<uint64_t>(value) << count;
+  void put(uint64_t value, int n) {  // n <= 56
+    bits |= value << count;
     count += n;
-    if (count >= 32) {
-      const uint32_t word = static_cast<uint32_t>(bits);
-      std::memcpy(out->data() + pos, &word, 4);
-      pos += 4;
-      bits >>= 32;
-      count -= 32;
-    }
+    std::memcpy(p, &bits, 8);
+    p += count >> 3;
+    bits >>= count & ~7;
+    count &= 7;
   }
-  // Pads to a byte boundary and writes out what is pending.
+  // Pads the pending bits to a byte.
   void align() {
-    for (; count > 0; count -= 8, bits >>= 8) (*out)[pos++] = static_cast<uint8_t>(bits);
-    count = 0;
+    if (count) *p++ = static_cast<uint8_t>(bits);
     bits = 0;
+    count = 0;
   }
 };
 
 // One block: literals and runs in `tokens` (a byte, or 0x8000 | run length), its code, written.
 class BlockCoder {
  public:
-  explicit BlockCoder(size_t max_block) : tokens_(max_block) {}
+  explicit BlockCoder(size_t max_block) : tokens_(max_block + 16) {}
 
   void code(const uint8_t* data, size_t size, bool last, BitSink* sink) {
     const size_t n_tokens = tokenize(data, size);
@@ -225,16 +229,23 @@ class BlockCoder {
     uint32_t packed[kLitLenSymbols];  // code | length << 16
     for (int s = 0; s < kLitLenSymbols; ++s) packed[s] = code[s] | static_cast<uint32_t>(len[s]) << 16;
     BitSink s = *sink;
-    for (size_t k = 0; k < n_tokens; ++k) {
+    for (size_t k = 0; k < n_tokens;) {
       const uint16_t t = tokens_[k];
-      if (t < 0x8000) {
+      if (k + 2 < n_tokens && (t | tokens_[k + 1] | tokens_[k + 2]) < 0x8000) {  // three literals, <= 45 bits
+        const uint32_t a = packed[t], b = packed[tokens_[k + 1]], c = packed[tokens_[k + 2]];
+        const int la = static_cast<int>(a >> 16), lb = static_cast<int>(b >> 16);
+        s.put((a & 0xffff) | uint64_t{b & 0xffff} << la | uint64_t{c & 0xffff} << (la + lb),
+              la + lb + static_cast<int>(c >> 16));
+        k += 3;
+      } else if (t < 0x8000) {
         s.put(packed[t] & 0xffff, static_cast<int>(packed[t] >> 16));
-      } else {
+        ++k;
+      } else {  // the length's code, its extra bits, distance 1 (code 0, one bit)
         const int run = t & 0x7fff;
         const LengthCode& c = lc[run];
-        s.put(packed[c.symbol] & 0xffff, static_cast<int>(packed[c.symbol] >> 16));
-        if (c.extra) s.put(run - c.base, c.extra);
-        s.put(0, 1);  // distance 1
+        const int n = static_cast<int>(packed[c.symbol] >> 16);
+        s.put((packed[c.symbol] & 0xffff) | uint64_t(run - c.base) << n, n + c.extra + 1);
+        ++k;
       }
     }
     s.put(packed[kEndOfBlock] & 0xffff, static_cast<int>(packed[kEndOfBlock] >> 16));
@@ -248,27 +259,44 @@ class BlockCoder {
 
   // Literals, and runs of kMinRun or more copies of the byte before. Counts the symbols into
   // freq_ (literals into four tables in turn: noise residues repeat the same few values, and one
-  // table would make each count wait for the last).
+  // table would make each count wait for the last). Sixteen bytes at a time where no run starts
+  // among them, which SSE2 tells from the bytes equal to their predecessor.
   size_t tokenize(const uint8_t* data, size_t size) {
     uint32_t lit[4][256] = {{0}};
     std::fill(std::begin(freq_), std::end(freq_), 0u);
     const auto& lc = lengthCodes();
+    const __m128i zero = _mm_setzero_si128();
     size_t n = 0;
     for (size_t i = 0; i < size;) {
-      if (i > 0 && data[i] == data[i - 1] && i + kMinRun <= size) {
-        uint64_t next8, same = 0x0101010101010101ull * data[i - 1];
-        std::memcpy(&next8, data + i, 8);
-        if (next8 == same) {
-          size_t run = kMinRun;
-          while (run < kMaxRun && i + run < size && data[i + run] == data[i - 1]) ++run;
-          tokens_[n++] = static_cast<uint16_t>(0x8000 | run);
-          ++freq_[lc[run].symbol];
-          i += run;
-          continue;
-        }
+      if (i > 0 && i + 32 <= size) {
+        // Bit j of `same`: byte i + j equals byte i + j - 1; of `run`: so do the seven after it.
+        const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i));
+        const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i + 16));
+        const uint32_t same =
+            static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(lo, _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i - 1))))) |
+            static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(hi, _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i + 15))))) << 16;
+        uint32_t run = same & (same >> 1);
+        run &= run >> 2;
+        run &= run >> 4;
+        const int literals = (run & 0xffff) ? __builtin_ctz(run) : 16;
+        for (int k = 0; k < literals; ++k) ++lit[k & 3][data[i + k]];
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(&tokens_[n]), _mm_unpacklo_epi8(lo, zero));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(&tokens_[n + 8]), _mm_unpackhi_epi8(lo, zero));
+        n += literals;  // the tokens stored beyond are overwritten next
+        i += literals;
+        if (literals == 16) continue;
+      } else if (!(i > 0 && i + kMinRun <= size && data[i] == data[i - 1] &&
+                   std::memcmp(data + i, data + i - 1, kMinRun) == 0)) {
+        ++lit[0][data[i]];
+        tokens_[n++] = data[i++];
+        continue;
       }
-      ++lit[n & 3][data[i]];
-      tokens_[n++] = data[i++];
+      // A run of data[i - 1] starts at i.
+      size_t length = kMinRun;
+      while (length < kMaxRun && i + length < size && data[i + length] == data[i - 1]) ++length;
+      tokens_[n++] = static_cast<uint16_t>(0x8000 | length);
+      ++freq_[lc[length].symbol];
+      i += length;
     }
     for (int b = 0; b < 256; ++b) freq_[b] = lit[0][b] + lit[1][b] + lit[2][b] + lit[3][b];
     freq_[kEndOfBlock] = 1;
@@ -285,9 +313,9 @@ class BlockCoder {
       sink->align();
       const uint8_t head[4] = {static_cast<uint8_t>(n), static_cast<uint8_t>(n >> 8),
                                static_cast<uint8_t>(~n), static_cast<uint8_t>(~n >> 8)};
-      std::memcpy(sink->out->data() + sink->pos, head, 4);
-      std::memcpy(sink->out->data() + sink->pos + 4, data + done, n);
-      sink->pos += 4 + n;
+      std::memcpy(sink->p, head, 4);
+      std::memcpy(sink->p + 4, data + done, n);
+      sink->p += 4 + n;
       done += n;
     } while (done < size);
   }
@@ -303,7 +331,7 @@ void appendRunDeflate(const uint8_t* data, size_t size, std::vector<uint8_t>* ou
   VILIVO_CHECK(data != nullptr || size == 0);
   out->push_back(0x78);  // deflate, 32 KB window
   out->push_back(0x01);  // fastest; (0x78 * 256 + 0x01) % 31 == 0
-  BitSink sink{out, out->size()};
+  BitSink sink(out);
   BlockCoder coder(std::min(size, block_bytes));
   size_t done = 0;
   do {
@@ -313,7 +341,7 @@ void appendRunDeflate(const uint8_t* data, size_t size, std::vector<uint8_t>* ou
   } while (done < size);
   sink.reserve(4);
   sink.align();
-  out->resize(sink.pos);
+  out->resize(sink.pos());
   const uint32_t adler = static_cast<uint32_t>(adler32_z(1, data, size));
   for (int shift = 24; shift >= 0; shift -= 8) out->push_back(static_cast<uint8_t>(adler >> shift));
 }
