@@ -185,8 +185,9 @@ void addSimCommands(CLI::App& app, Action* action) {
       o.progress = ::isatty(2) != 0;
       const sim::Scenario s = sim::loadScenario(sa->scenario);
       const sim::WriterResult r = sim::writeDataset(s, sa->output, o);
-      std::printf("%s: %zu frames in the scenario, %zu rendered (%.1f frames/s), %zu already there; %s\n",
-                  sa->output.c_str(), r.frames, r.rendered, r.seconds > 0 ? r.rendered / r.seconds : 0.0, r.skipped,
+      std::printf("%s: %zu frames in the scenario, %zu rendered (%.1f frames/s; %.1f after %.1f s of set-up), %zu already there; %s\n",
+                  sa->output.c_str(), r.frames, r.rendered, r.seconds > 0 ? r.rendered / r.seconds : 0.0,
+                  r.frames_seconds > 0 ? r.rendered / r.frames_seconds : 0.0, r.seconds - r.frames_seconds, r.skipped,
                   r.complete ? "complete (manifest.json written)" : "incomplete (no manifest yet)");
       return 0;
     };

@@ -180,6 +180,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     RenderOptions render_options = renderOptions(scenario);
     render_options.backend = options.renderer;
     const std::unique_ptr<FrameRenderer> renderer = makeRenderer(scene, rig, render_options);
+    const auto t_frames = Clock::now();
     const std::vector<int> jpg = {cv::IMWRITE_JPEG_QUALITY, scenario.output.jpeg_quality};
     size_t next = 0, done = 0;
     double render_seconds = 0.0;
@@ -238,6 +239,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
               bar.update(++done);
             }));
     bar.finish();
+    result.frames_seconds = std::chrono::duration<double>(Clock::now() - t_frames).count();
     result.rendered = done;
     result.render_seconds = render_seconds;
   }

@@ -36,7 +36,8 @@ struct WriterResult {
   size_t rendered = 0;         // by this run
   size_t skipped = 0;          // already complete
   bool complete = false;       // manifest.json written (now or before)
-  double seconds = 0.0;        // rendering and writing
+  double seconds = 0.0;        // set-up (scene, trajectory, renderer), rendering and writing
+  double frames_seconds = 0.0;  // of which the frames: rendering, encoding, writing
   double render_seconds = 0.0;  // of which inside Renderer::render (summed over frames)
 };
 

@@ -1,6 +1,7 @@
 // Where the dataset writer's time goes at 640 x 400: rendering one frame (four cameras, labels,
 // free space), encoding its nine PNGs (in parallel, at the scenario's compression level), and the
-// whole writer (pipeline, files) over 20 frames of outdoor-park.
+// whole writer (set-up, pipeline, files) over 100 frames of outdoor-park, with the rate of the
+// frames alone beside it.
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -89,6 +90,7 @@ void BM_WriteDataset(benchmark::State& state) {
   Fixture& f = fixture();
   const fs::path dir = fs::temp_directory_path() / "vilivo_writer_bench";
   size_t frames = 0;
+  double frames_seconds = 0.0;
   for (auto _ : state) {
     state.PauseTiming();
     fs::remove_all(dir);
@@ -96,12 +98,14 @@ void BM_WriteDataset(benchmark::State& state) {
     WriterOptions o;
     o.threads = 2;
     o.first_frame = 250;
-    o.end_frame = 270;
+    o.end_frame = 350;
     const WriterResult r = writeDataset(f.scenario, dir.string(), o);
     frames += r.rendered;
+    frames_seconds += r.frames_seconds;
   }
   fs::remove_all(dir);
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["frames/s_after_setup"] = frames / frames_seconds;
 }
 BENCHMARK(BM_WriteDataset)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 

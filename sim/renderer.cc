@@ -418,7 +418,15 @@ struct Renderer::Impl {
       _mm_store_ps(duv[2] + i, select(grazing, inf, dot(m0, m1, m2, qx, qy, qz)));
       _mm_store_ps(duv[3] + i, select(grazing, inf, dot(m3, m4, m5, qx, qy, qz)));
     }
-    // Texels, a batch of lanes per texture and wrap mode (usually one for the whole packet).
+    // Texels, a batch of lanes per texture and wrap mode (usually one for the whole packet), four
+    // lanes at a time, the last repeated to fill a four. Every batch is addressed (its texels
+    // prefetched) before any is summed.
+    struct Batch {
+      int texture, lanes, lane[4];
+      MipTexture::Footprint4 footprint;
+    };
+    Batch batches[kPacket];
+    int n_batches = 0;
     bool done[kPacket];
     for (int i = 0; i < kPacket; ++i) done[i] = texture[i] < 0;
     for (int first = 0; first < kPacket; ++first) {
@@ -434,19 +442,27 @@ struct Renderer::Impl {
         done[i] = true;
         lane[n++] = i;
       }
-      // Four lanes at a time, the last repeated to fill a four.
       for (int k0 = 0; k0 < n; k0 += 4) {
-        alignas(16) float in[6][4], texel[3][4];
+        Batch& b = batches[n_batches++];
+        b.texture = tex;
+        b.lanes = std::min(4, n - k0);
+        alignas(16) float in[6][4];
         for (int k = 0; k < 4; ++k) {
           const int i = lane[std::min(k0 + k, n - 1)];
+          b.lane[k] = i;
           in[0][k] = uv[0][i];
           in[1][k] = uv[1][i];
           for (int c = 0; c < 4; ++c) in[2 + c][k] = duv[c][i];
         }
-        textures[tex].sample4(in[0], in[1], in[2], in[3], in[4], in[5], wrap_s, wrap_t, texel);
-        for (int k = 0; k < 4 && k0 + k < n; ++k)
-          for (int c = 0; c < 3; ++c) P->albedo[c][lane[k0 + k]] *= texel[c][k];
+        textures[tex].footprint4(in[0], in[1], in[2], in[3], in[4], in[5], wrap_s, wrap_t, &b.footprint);
       }
+    }
+    for (int j = 0; j < n_batches; ++j) {
+      const Batch& b = batches[j];
+      alignas(16) float texel[3][4];
+      textures[b.texture].resolve4(b.footprint, texel);
+      for (int k = 0; k < b.lanes; ++k)
+        for (int c = 0; c < 3; ++c) P->albedo[c][b.lane[k]] *= texel[c][k];
     }
   }
 

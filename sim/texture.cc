@@ -290,6 +290,14 @@ Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv, const Eigen::Vecto
 void MipTexture::sample4(const float u_in[4], const float v_in[4], const float du_dx[4],
                          const float dv_dx[4], const float du_dy[4], const float dv_dy[4],
                          WrapMode wrap_s, WrapMode wrap_t, float out[3][4]) const {
+  Footprint4 f;
+  footprint4(u_in, v_in, du_dx, dv_dx, du_dy, dv_dy, wrap_s, wrap_t, &f);
+  resolve4(f, out);
+}
+
+void MipTexture::footprint4(const float u_in[4], const float v_in[4], const float du_dx[4],
+                            const float dv_dx[4], const float du_dy[4], const float dv_dy[4],
+                            WrapMode wrap_s, WrapMode wrap_t, Footprint4* footprint) const {
   const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
   const __m128 u = reduceCoordinate4(_mm_loadu_ps(u_in), wrap_s);
   const __m128 v = reduceCoordinate4(_mm_loadu_ps(v_in), wrap_t);
@@ -344,11 +352,11 @@ void MipTexture::sample4(const float u_in[4], const float v_in[4], const float d
   const __m128 inv_n = select(long_axis, _mm_div_ps(one, _mm_sqrt_ps(n2)), one);
   mu = _mm_mul_ps(mu, inv_n);
   mv = _mm_mul_ps(mv, inv_n);
-  __m128 sum[4] = {zero, zero, zero, zero};
   const int max_taps = horizontalMax(taps);
   const bool any_second = _mm_movemask_ps(two_levels) != 0;
-  Lookup4 lookups[2 * kMaxAnisotropy];
-  int count = 0;
+  Lookup4* lookups = footprint->lookups;
+  int& count = footprint->count;
+  count = 0;
   for (int j = 0; j < max_taps; ++j) {
     // Tap j at (j + 0.5) / taps - 0.5 of the major axis: spread evenly over its length.
     const __m128 s = _mm_sub_ps(_mm_mul_ps(_mm_set1_ps(j + 0.5f), inv_taps), _mm_set1_ps(0.5f));
@@ -357,9 +365,14 @@ void MipTexture::sample4(const float u_in[4], const float v_in[4], const float d
     address4(l0, tu, tv, _mm_mul_ps(w, w0), wrap_s, wrap_t, &lookups[count++]);
     if (any_second) address4(l1, tu, tv, _mm_mul_ps(w, w1), wrap_s, wrap_t, &lookups[count++]);
   }
-  // All addresses first, their texels prefetched, then the sums: the loads of one lookup do not
-  // wait for the arithmetic of the previous one.
-  for (int k = 0; k < count; ++k) accumulate4(lookups[k], sum);
+}
+
+// After all the addresses (their texels prefetched) the sums: the loads of one lookup do not wait
+// for the arithmetic of the previous one.
+void MipTexture::resolve4(const Footprint4& footprint, float out[3][4]) const {
+  const __m128 zero = _mm_setzero_ps();
+  __m128 sum[4] = {zero, zero, zero, zero};
+  for (int k = 0; k < footprint.count; ++k) accumulate4(footprint.lookups[k], sum);
   // Back to channels by lanes, in linear RGB.
   const __m128 scale = _mm_set1_ps(1.0f / kTexelOne);
   __m128 r = _mm_mul_ps(sum[0], scale), g = _mm_mul_ps(sum[1], scale);

@@ -35,6 +35,14 @@ class MipTexture final {
                const float du_dy[4], const float dv_dy[4], WrapMode wrap_s, WrapMode wrap_t,
                float out[3][4]) const;
 
+  // sample4() in two steps, so that a caller can address several batches' texels (which
+  // prefetches them) before it sums any: footprint4 finds the lookups, resolve4 sums them.
+  // sample4 is the two in a row; the same bytes either way.
+  struct Footprint4;
+  void footprint4(const float u[4], const float v[4], const float du_dx[4], const float dv_dx[4],
+                  const float du_dy[4], const float dv_dy[4], WrapMode wrap_s, WrapMode wrap_t,
+                  Footprint4* out) const;
+  void resolve4(const Footprint4& footprint, float out[3][4]) const;
   // Bilinear lookup in one level, linear RGB.
   Eigen::Vector3f bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                            WrapMode wrap_t) const;
@@ -67,6 +75,14 @@ class MipTexture final {
     __m128i x_weights;             // (1 - ax, ax) as 15-bit integers in each lane's 16-bit halves
     __m128 top, bottom;            // the rows' weights, the lane's weight and 1/kTexelOne folded in
   };
+
+ public:
+  struct Footprint4 {
+    Lookup4 lookups[2 * kMaxAnisotropy];  // a level or two for each tap
+    int count = 0;
+  };
+
+ private:
   // The lanes' Lookup4, their texels prefetched.
   void address4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s, WrapMode wrap_t,
                 Lookup4* out) const;
