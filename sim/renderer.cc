@@ -213,6 +213,14 @@ struct Packet {
   alignas(16) float light_dir[kMaxLights][3][kPacket];  // unit, towards the light
   alignas(16) float light_dist[kMaxLights][kPacket];
   bool visible[kMaxLights][kPacket];
+  // Lanes that sample one texture (with one wrap mode), four at a time, the last repeated to
+  // fill a four: addressed by surface(), which prefetches their texels, summed by albedo().
+  struct TextureBatch {
+    int texture, lanes, lane[4];
+    MipTexture::Footprint4 footprint;
+  };
+  TextureBatch batches[kPacket];
+  int n_batches = 0;
 };
 
 inline float dot3(float a0, float a1, float a2, float b0, float b1, float b2) {
@@ -293,9 +301,10 @@ struct Renderer::Impl {
     return active;
   }
 
-  // The surface at each hit: label, normals facing the camera, albedo (texture filtered by the
-  // footprint: the neighbouring pixels' rays meet the hit's tangent plane at p + dp, and their
-  // texture coordinates differ by duv_dp * dp), emission; the sky where the ray escapes.
+  // The surface at each hit: label, normals facing the camera, the material's albedo and the
+  // texture lookups that will filter it (by the footprint: the neighbouring pixels' rays meet the
+  // hit's tangent plane at p + dp, and their texture coordinates differ by duv_dp * dp),
+  // emission; the sky where the ray escapes.
   void surface(Packet* P) const {
     const RTCRayHit16& rh = P->rh;
     const float* d[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
@@ -418,15 +427,8 @@ struct Renderer::Impl {
       _mm_store_ps(duv[2] + i, select(grazing, inf, dot(m0, m1, m2, qx, qy, qz)));
       _mm_store_ps(duv[3] + i, select(grazing, inf, dot(m3, m4, m5, qx, qy, qz)));
     }
-    // Texels, a batch of lanes per texture and wrap mode (usually one for the whole packet), four
-    // lanes at a time, the last repeated to fill a four. Every batch is addressed (its texels
-    // prefetched) before any is summed.
-    struct Batch {
-      int texture, lanes, lane[4];
-      MipTexture::Footprint4 footprint;
-    };
-    Batch batches[kPacket];
-    int n_batches = 0;
+    // The texture batches: usually one for the whole packet.
+    P->n_batches = 0;
     bool done[kPacket];
     for (int i = 0; i < kPacket; ++i) done[i] = texture[i] < 0;
     for (int first = 0; first < kPacket; ++first) {
@@ -443,7 +445,7 @@ struct Renderer::Impl {
         lane[n++] = i;
       }
       for (int k0 = 0; k0 < n; k0 += 4) {
-        Batch& b = batches[n_batches++];
+        Packet::TextureBatch& b = P->batches[P->n_batches++];
         b.texture = tex;
         b.lanes = std::min(4, n - k0);
         alignas(16) float in[6][4];
@@ -457,8 +459,12 @@ struct Renderer::Impl {
         textures[tex].footprint4(in[0], in[1], in[2], in[3], in[4], in[5], wrap_s, wrap_t, &b.footprint);
       }
     }
-    for (int j = 0; j < n_batches; ++j) {
-      const Batch& b = batches[j];
+  }
+
+  // The albedo of textured lanes times their filtered texels (surface() addressed them).
+  void albedo(Packet* P) const {
+    for (int j = 0; j < P->n_batches; ++j) {
+      const Packet::TextureBatch& b = P->batches[j];
       alignas(16) float texel[3][4];
       textures[b.texture].resolve4(b.footprint, texel);
       for (int k = 0; k < b.lanes; ++k)
@@ -636,44 +642,55 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
   CameraImages& out = *job.out;
   const int tiles_x = job.tiles_x;
   uint64_t n_primary = 0, n_shadow = 0;
-  RTCIntersectContext ctx;
-  Packet P;
-  Impl::initPacket(job.o, &P);
-  for (int tile = first; tile != last; ++tile) {
+  // Two packets in flight: packet j is traced and its texels addressed (prefetched) before the
+  // shading of packet j - 1 finishes, so that the texels arrive while the CPU traces rays.
+  Packet packets[2];
+  Impl::initPacket(job.o, &packets[0]);
+  Impl::initPacket(job.o, &packets[1]);
+  Packet* pending = nullptr;
+  const auto finish = [&](Packet& P) {
+    impl.albedo(&P);
+    if (opt.lighting) {
+      impl.light(opt.shadowed_lamps, &P);
+      n_shadow += impl.shadows(&P);
+    }
+    alignas(16) float L[3][kPacket];
+    Impl::integrate(P, opt.lighting, L);
+
+    // The sensor, on the live lanes.
+    SensorModel::Pixels pixels;
+    const CameraRays::Block& block = rays.block(P.x[0] / 4, P.y[0] / 4);
+    for (int i = 0; i < kPacket; ++i) {
+      if (!P.valid[i]) continue;
+      const int x = P.x[i], y = P.y[i], k = pixels.count++;
+      for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = L[c][i];
+      pixels.theta[k] = block.theta[i];
+      pixels.index[k] = static_cast<uint64_t>(y) * W + x;
+      pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
+      out.label.at<uint8_t>(y, x) = P.label[i];
+      if (opt.depth && P.rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID)
+        out.range_mm.at<uint16_t>(y, x) = static_cast<uint16_t>(
+            std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
+    }
+    opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
+  };
+  for (int j = 4 * first; j != 4 * last; ++j) {
+    const int tile = j / 4, sub = j % 4;
     const int tx = (tile % tiles_x) * kTileWidth, ty = (tile / tiles_x) * 4;
-    for (int sub = 0; sub < 4; ++sub) {
-      const int active = Impl::generate(rays, R, tx + 4 * sub, ty, &P);
-      if (active == 0) continue;
+    Packet& P = packets[j & 1];
+    const int active = Impl::generate(rays, R, tx + 4 * sub, ty, &P);
+    if (active > 0) {
       n_primary += active;
+      RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
       ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
       rtcIntersect16(P.valid, impl.bvh.handle(), &ctx, &P.rh);
       impl.surface(&P);
-      if (opt.lighting) {
-        impl.light(opt.shadowed_lamps, &P);
-        n_shadow += impl.shadows(&P);
-      }
-      alignas(16) float L[3][kPacket];
-      Impl::integrate(P, opt.lighting, L);
-
-      // The sensor, on the live lanes.
-      SensorModel::Pixels pixels;
-      const CameraRays::Block& block = rays.block(P.x[0] / 4, P.y[0] / 4);
-      for (int i = 0; i < kPacket; ++i) {
-        if (!P.valid[i]) continue;
-        const int x = P.x[i], y = P.y[i], k = pixels.count++;
-        for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = L[c][i];
-        pixels.theta[k] = block.theta[i];
-        pixels.index[k] = static_cast<uint64_t>(y) * W + x;
-        pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
-        out.label.at<uint8_t>(y, x) = P.label[i];
-        if (opt.depth && P.rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID)
-          out.range_mm.at<uint16_t>(y, x) = static_cast<uint16_t>(
-              std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
-      }
-      opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
     }
+    if (pending) finish(*pending);
+    pending = active > 0 ? &P : nullptr;
   }
+  if (pending) finish(*pending);
   stats->primary_rays += n_primary;
   stats->shadow_rays += n_shadow;
 }
