@@ -233,14 +233,30 @@ struct Renderer::Impl {
   const Scene& scene;
   EmbreeScene bvh;
   std::vector<MipTexture> textures;
+  // The primary rays of each distinct lens; cameras with the same lens (as a production rig's
+  // four usually are) share a table, which then stays in the caches a quarter as long.
   std::vector<CameraRays> rays;
+  std::vector<size_t> camera_rays;  // of each camera, an index into rays
   LampGrid lamps;
 
   Impl(const Scene& s, const Rig& rig, float lamp_radius)
       : scene(s), bvh(s), lamps(s.lamps, lamp_radius) {
     textures.reserve(s.textures.size());
     for (const TextureImage& t : s.textures) textures.emplace_back(t);
-    for (const RigCamera& c : rig.cameras) rays.emplace_back(*c.model);
+    const auto same_lens = [](const CameraModel& a, const CameraModel& b) {
+      return a.modelName() == b.modelName() && a.params() == b.params() && a.width() == b.width() &&
+             a.height() == b.height() && a.maxTheta() == b.maxTheta();
+    };
+    for (size_t c = 0; c < rig.cameras.size(); ++c) {
+      size_t same = 0;
+      while (same < c && !same_lens(*rig.cameras[same].model, *rig.cameras[c].model)) ++same;
+      if (same < c) {
+        camera_rays.push_back(camera_rays[same]);
+      } else {
+        camera_rays.push_back(rays.size());
+        rays.emplace_back(*rig.cameras[c].model);
+      }
+    }
   }
 
   // out = r * v, lane by lane.
@@ -613,7 +629,7 @@ Renderer::CameraJob Renderer::cameraJob(size_t camera, const Eigen::Isometry3d& 
                                         uint64_t frame_index, CameraImages* out) const {
   const RigCamera& cam = rig_.cameras.at(camera);
   CameraJob job;
-  job.rays = &impl_->rays[camera];
+  job.rays = &impl_->rays[impl_->camera_rays[camera]];
   const int W = job.rays->width(), H = job.rays->height();
   out->camera = cam.name;
   out->rgb = cv::Mat(H, W, CV_8UC3, cv::Scalar(0, 0, 0));
