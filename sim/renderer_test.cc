@@ -446,3 +446,37 @@ TEST_P(BackendTest, PixelsOutsideTheLensAreBlackAndInvalid) {
 
 }  // namespace
 }  // namespace vilivo::sim
+
+namespace vilivo::sim {
+namespace {
+
+// Cameras share a ray table only where their lenses are the same: a rig of one lens at two
+// sizes and another lens renders each camera at its own size, black exactly outside its own
+// image circle, and the two alike cameras' images equal those of a rig of that lens alone.
+TEST(RendererTest, CamerasWithOtherLensesKeepTheirOwnRays) {
+  Rig rig = smallRig();
+  rig.cameras[1].model = rig.cameras[1].model->scaled(0.25);  // 160 x 100
+  rig.cameras[2].model = rig.cameras[2].model->scaled(0.2625);  // 168 x 105
+  Rig alone = rig;
+  alone.cameras = {rig.cameras[0], rig.cameras[3]};
+  const Scene scene = test_scenes::parkingLot(10);
+  const Eigen::Isometry3d T_W_B = pose(0.5, -1.0, 0.2);
+  const RenderedFrame f = Renderer(scene, rig, noiseless()).render(T_W_B, 0);
+  const RenderedFrame g = Renderer(scene, alone, noiseless()).render(T_W_B, 0);
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    const CameraModel& model = *rig.cameras[c].model;
+    const CameraImages& img = f.cameras[c];
+    ASSERT_EQ(img.label.cols, model.width()) << c;
+    ASSERT_EQ(img.label.rows, model.height()) << c;
+    int wrong = 0;
+    for (int v = 0; v < img.label.rows; ++v)
+      for (int u = 0; u < img.label.cols; ++u)
+        wrong += model.isValidPixel(Eigen::Vector2d(u, v)) != (img.label.at<uint8_t>(v, u) != 0);
+    EXPECT_EQ(wrong, 0) << "camera " << c;
+  }
+  EXPECT_EQ(cv::norm(f.cameras[0].rgb, g.cameras[0].rgb, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(f.cameras[3].rgb, g.cameras[1].rgb, cv::NORM_INF), 0.0);
+}
+
+}  // namespace
+}  // namespace vilivo::sim
