@@ -59,7 +59,16 @@ void SensorModel::signals(int n, const float radiance[3][Pixels::kMax], const fl
       for (int k = 0; k < n; ++k) out[c][k] = gain[k] * radiance[c][k];
       continue;
     }
-    for (int k = 0; k < n; ++k) {
+    // Four at a time in SSE (std::sqrt stays scalar for errno's sake; the square root is
+    // correctly rounded either way), the rest one by one.
+    int k = 0;
+    const __m128 zero = _mm_setzero_ps(), a = _mm_set1_ps(inv_full_well), b = _mm_set1_ps(read_variance);
+    for (; k + 4 <= n; k += 4) {
+      const __m128 s = _mm_mul_ps(_mm_loadu_ps(gain + k), _mm_loadu_ps(radiance[c] + k));
+      const __m128 sigma = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(_mm_max_ps(zero, s), a), b));  // max(0, s): std::max(s, 0)
+      _mm_storeu_ps(out[c] + k, _mm_add_ps(s, _mm_mul_ps(sigma, _mm_loadu_ps(normal[c] + k))));
+    }
+    for (; k < n; ++k) {
       const float s = gain[k] * radiance[c][k];
       out[c][k] = s + std::sqrt(std::max(s, 0.0f) * inv_full_well + read_variance) * normal[c][k];
     }
