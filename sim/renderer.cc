@@ -259,11 +259,14 @@ struct Renderer::Impl {
     }
   }
 
-  // out = r * v, lane by lane.
+  // out = r * v, lane by lane, four lanes at a time.
   static void rotate(const float r[3][3], const float v[3][kPacket], float* const out[3]) {
     for (int c = 0; c < 3; ++c) {
-      float* __restrict o = out[c];
-      for (int i = 0; i < kPacket; ++i) o[i] = r[c][0] * v[0][i] + (r[c][1] * v[1][i] + r[c][2] * v[2][i]);
+      const __m128 r0 = _mm_set1_ps(r[c][0]), r1 = _mm_set1_ps(r[c][1]), r2 = _mm_set1_ps(r[c][2]);
+      for (int i = 0; i < kPacket; i += 4)
+        _mm_storeu_ps(out[c] + i, _mm_add_ps(_mm_mul_ps(r0, _mm_loadu_ps(v[0] + i)),
+                                             _mm_add_ps(_mm_mul_ps(r1, _mm_loadu_ps(v[1] + i)),
+                                                        _mm_mul_ps(r2, _mm_loadu_ps(v[2] + i)))));
     }
   }
 
