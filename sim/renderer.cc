@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "sim/embree_scene.h"
@@ -225,6 +226,23 @@ struct Packet {
 
 inline float dot3(float a0, float a1, float a2, float b0, float b1, float b2) {
   return a0 * b0 + (a1 * b1 + a2 * b2);
+}
+
+inline __m128 dot3(__m128 a0, __m128 a1, __m128 a2, __m128 b0, __m128 b1, __m128 b2) {
+  return _mm_add_ps(_mm_mul_ps(a0, b0), _mm_add_ps(_mm_mul_ps(a1, b1), _mm_mul_ps(a2, b2)));
+}
+
+// Lanes i..i+3 of a packet's bools as an SSE mask.
+inline __m128 mask4(const bool* b) {
+  int32_t bytes;
+  std::memcpy(&bytes, b, 4);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i lanes = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(bytes), zero), zero);
+  return _mm_castsi128_ps(_mm_cmpgt_epi32(lanes, zero));
+}
+
+inline __m128 select4(__m128 mask, __m128 a, __m128 b) {
+  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
 }
 
 }  // namespace
@@ -504,18 +522,25 @@ struct Renderer::Impl {
       for (int c = 0; c < 3; ++c) P->light_e[0][c][i] = P->light_dir[0][c][i] = 0.0f;
       P->light_dist[0][i] = 0.0f;
     }
+    // The first sun that a lit point faces, four lanes at a time.
     for (const DirectionalLight& sun : scene.suns) {
-      const Eigen::Vector3f& l = sun.direction_to_light;
-      for (int i = 0; i < kPacket; ++i) {
-        const float c = dot3(P->n[0][i], P->n[1][i], P->n[2][i], l.x(), l.y(), l.z());
-        const float cg = dot3(P->ng[0][i], P->ng[1][i], P->ng[2][i], l.x(), l.y(), l.z());
-        const bool lit = P->lit[i] && P->lights[i] == 0 && c > 0.0f && cg > 0.0f;  // one sun
+      const __m128 l[3] = {_mm_set1_ps(sun.direction_to_light.x()), _mm_set1_ps(sun.direction_to_light.y()),
+                           _mm_set1_ps(sun.direction_to_light.z())};
+      const __m128 zero = _mm_setzero_ps();
+      const auto load = [](const float* p) { return _mm_load_ps(p); };
+      for (int i = 0; i < kPacket; i += 4) {
+        const __m128 c = dot3(load(P->n[0] + i), load(P->n[1] + i), load(P->n[2] + i), l[0], l[1], l[2]);
+        const __m128 cg = dot3(load(P->ng[0] + i), load(P->ng[1] + i), load(P->ng[2] + i), l[0], l[1], l[2]);
+        const __m128i lights = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P->lights + i));
+        const __m128 lit = _mm_and_ps(_mm_and_ps(mask4(P->lit + i), _mm_castsi128_ps(_mm_cmpeq_epi32(lights, _mm_setzero_si128()))),
+                                      _mm_and_ps(_mm_cmpgt_ps(c, zero), _mm_cmpgt_ps(cg, zero)));
         for (int k = 0; k < 3; ++k) {
-          P->light_e[0][k][i] = lit ? c * sun.irradiance[k] : P->light_e[0][k][i];
-          P->light_dir[0][k][i] = lit ? l[k] : P->light_dir[0][k][i];
+          _mm_store_ps(P->light_e[0][k] + i, select4(lit, _mm_mul_ps(c, _mm_set1_ps(sun.irradiance[k])), load(P->light_e[0][k] + i)));
+          _mm_store_ps(P->light_dir[0][k] + i, select4(lit, l[k], load(P->light_dir[0][k] + i)));
         }
-        P->light_dist[0][i] = lit ? kInf : P->light_dist[0][i];
-        P->lights[i] = lit ? 1 : P->lights[i];
+        _mm_store_ps(P->light_dist[0] + i, select4(lit, _mm_set1_ps(kInf), load(P->light_dist[0] + i)));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(P->lights + i),
+                         _mm_castps_si128(select4(lit, _mm_castsi128_ps(_mm_set1_epi32(1)), _mm_castsi128_ps(lights))));
       }
     }
     if (scene.lamps.empty()) return;
@@ -549,9 +574,12 @@ struct Renderer::Impl {
     RTCIntersectContext ctx;
     // Off the surface by a margin that grows with the distance (float precision of the hit).
     alignas(16) float origin[3][kPacket];
-    for (int i = 0; i < kPacket; ++i) {
-      const float offset = 2e-3f * std::max(1.0f, P->rh.ray.tfar[i] * 1e-3f);
-      for (int c = 0; c < 3; ++c) origin[c][i] = P->p[c][i] + offset * P->ng[c][i];
+    for (int i = 0; i < kPacket; i += 4) {
+      // max(t / 1000, 1) as std::max(1, t / 1000) takes it, 1 where t is undefined
+      const __m128 scale = _mm_max_ps(_mm_mul_ps(_mm_load_ps(P->rh.ray.tfar + i), _mm_set1_ps(1e-3f)), _mm_set1_ps(1.0f));
+      const __m128 offset = _mm_mul_ps(_mm_set1_ps(2e-3f), scale);
+      for (int c = 0; c < 3; ++c)
+        _mm_store_ps(origin[c] + i, _mm_add_ps(_mm_load_ps(P->p[c] + i), _mm_mul_ps(offset, _mm_load_ps(P->ng[c] + i))));
     }
     for (int k = 0; k < max_lights; ++k) {
       alignas(64) RTCRay16 sr;
@@ -595,12 +623,20 @@ struct Renderer::Impl {
         for (int i = 0; i < kPacket; ++i) L[c][i] = P.radiance[c][i] + (P.lit[i] ? P.albedo[c][i] : 0.0f);
       return;
     }
+    // Four lanes at a time: a light a lane lacks or that is shadowed adds +0, which leaves E
+    // (never -0) as it is.
+    int max_lights = 0;
+    for (int i = 0; i < kPacket; ++i) max_lights = std::max(max_lights, P.lights[i]);
     for (int c = 0; c < 3; ++c)
-      for (int i = 0; i < kPacket; ++i) {
-        float E = P.irradiance[c][i];
-        for (int k = 0; k < P.lights[i]; ++k)
-          if (P.visible[k][i]) E += P.light_e[k][c][i];
-        L[c][i] = P.radiance[c][i] + (P.lit[i] ? kInvPi * (P.albedo[c][i] * E) : 0.0f);
+      for (int i = 0; i < kPacket; i += 4) {
+        __m128 E = _mm_load_ps(P.irradiance[c] + i);
+        const __m128i lights = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P.lights + i));
+        for (int k = 0; k < max_lights; ++k) {
+          const __m128 on = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(lights, _mm_set1_epi32(k))), mask4(P.visible[k] + i));
+          E = _mm_add_ps(E, _mm_and_ps(on, _mm_load_ps(P.light_e[k][c] + i)));
+        }
+        const __m128 reflected = _mm_mul_ps(_mm_set1_ps(kInvPi), _mm_mul_ps(_mm_load_ps(P.albedo[c] + i), E));
+        _mm_store_ps(L[c] + i, _mm_add_ps(_mm_load_ps(P.radiance[c] + i), _mm_and_ps(mask4(P.lit + i), reflected)));
       }
   }
 };
