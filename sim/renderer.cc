@@ -572,8 +572,17 @@ struct Renderer::Impl {
     for (int i = 0; i < kPacket; ++i) max_lights = std::max(max_lights, P->lit[i] ? P->lights[i] : 0);
     uint64_t traced = 0;
     RTCIntersectContext ctx;
+    // The fields a light does not change, once; Embree writes only tfar.
+    alignas(64) RTCRay16 sr;
+    for (int i = 0; i < kPacket; ++i) {
+      sr.tnear[i] = 0.0f;
+      sr.mask[i] = kMaskShadow;
+      sr.flags[i] = 0;
+      sr.time[i] = 0.0f;
+      sr.id[i] = i;
+    }
     // Off the surface by a margin that grows with the distance (float precision of the hit).
-    alignas(16) float origin[3][kPacket];
+    float* origin[3] = {sr.org_x, sr.org_y, sr.org_z};
     for (int i = 0; i < kPacket; i += 4) {
       // max(t / 1000, 1) as std::max(1, t / 1000) takes it, 1 where t is undefined
       const __m128 scale = _mm_max_ps(_mm_mul_ps(_mm_load_ps(P->rh.ray.tfar + i), _mm_set1_ps(1e-3f)), _mm_set1_ps(1.0f));
@@ -581,29 +590,21 @@ struct Renderer::Impl {
       for (int c = 0; c < 3; ++c)
         _mm_store_ps(origin[c] + i, _mm_add_ps(_mm_load_ps(P->p[c] + i), _mm_mul_ps(offset, _mm_load_ps(P->ng[c] + i))));
     }
+    float* dir[3] = {sr.dir_x, sr.dir_y, sr.dir_z};
     for (int k = 0; k < max_lights; ++k) {
-      alignas(64) RTCRay16 sr;
+      // Lanes with a k-th light; up to it, less a millimetre, or unbounded towards a sun.
       alignas(64) int svalid[kPacket];
       int any = 0;
-      for (int i = 0; i < kPacket; ++i) {
-        svalid[i] = 0;
-        sr.tnear[i] = 0.0f;
-        sr.tfar[i] = -kInf;
-        sr.mask[i] = kMaskShadow;
-        sr.flags[i] = 0;
-        sr.time[i] = 0.0f;
-        sr.id[i] = i;
-        P->visible[k][i] = false;
-        if (!P->lit[i] || k >= P->lights[i]) continue;
-        sr.org_x[i] = origin[0][i];
-        sr.org_y[i] = origin[1][i];
-        sr.org_z[i] = origin[2][i];
-        sr.dir_x[i] = P->light_dir[k][0][i];
-        sr.dir_y[i] = P->light_dir[k][1][i];
-        sr.dir_z[i] = P->light_dir[k][2][i];
-        sr.tfar[i] = std::isinf(P->light_dist[k][i]) ? kInf : P->light_dist[k][i] - 1e-3f;
-        svalid[i] = -1;
-        ++any;
+      std::fill(P->visible[k], P->visible[k] + kPacket, false);
+      for (int i = 0; i < kPacket; i += 4) {
+        const __m128i lights = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P->lights + i));
+        const __m128 on = _mm_and_ps(mask4(P->lit + i), _mm_castsi128_ps(_mm_cmpgt_epi32(lights, _mm_set1_epi32(k))));
+        _mm_store_si128(reinterpret_cast<__m128i*>(svalid + i), _mm_castps_si128(on));
+        any += __builtin_popcount(static_cast<unsigned>(_mm_movemask_ps(on)));
+        const __m128 d = _mm_load_ps(P->light_dist[k] + i), inf = _mm_set1_ps(kInf);
+        const __m128 unbounded = _mm_cmpeq_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), d), inf);  // std::isinf
+        _mm_store_ps(sr.tfar + i, select4(on, select4(unbounded, inf, _mm_sub_ps(d, _mm_set1_ps(1e-3f))), _mm_set1_ps(-kInf)));
+        for (int c = 0; c < 3; ++c) _mm_store_ps(dir[c] + i, _mm_load_ps(P->light_dir[k][c] + i));  // unread where off
       }
       if (!any) continue;
       traced += any;
