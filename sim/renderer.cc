@@ -710,16 +710,15 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
       impl.light(opt.shadowed_lamps, &P);
       n_shadow += impl.shadows(&P);
     }
-    alignas(16) float L[3][kPacket];
-    Impl::integrate(P, opt.lighting, L);
-
-    // The sensor, on the live lanes.
+    // The sensor, on the live lanes: their radiance moved down over the dead ones, in place.
     SensorModel::Pixels pixels;
+    Impl::integrate(P, opt.lighting, pixels.radiance);
     const CameraRays::Block& block = rays.block(P.x[0] / 4, P.y[0] / 4);
     for (int i = 0; i < kPacket; ++i) {
       if (!P.valid[i]) continue;
       const int x = P.x[i], y = P.y[i], k = pixels.count++;
-      for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = L[c][i];
+      if (k != i)
+        for (int c = 0; c < 3; ++c) pixels.radiance[c][k] = pixels.radiance[c][i];
       pixels.theta[k] = block.theta[i];
       pixels.index[k] = static_cast<uint64_t>(y) * W + x;
       pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
