@@ -348,15 +348,17 @@ struct Renderer::Impl {
     bool has_normals[kPacket];
     int texture[kPacket];
     alignas(16) float uv[2][kPacket], duv_dp[6][kPacket];
-    // Gathered lane by lane.
+    // What a miss leaves, whole arrays at a time; then the hits, gathered lane by lane.
+    std::fill_n(P->lit, kPacket, false);
+    std::fill_n(P->label, kPacket, static_cast<uint8_t>(SemanticClass::kSky));
+    std::fill_n(has_normals, kPacket, false);
+    std::fill_n(texture, kPacket, -1);
+    for (int c = 0; c < 3; ++c)
+      for (float* a : {P->n[c], P->ng[c], P->albedo[c], P->radiance[c]}) std::fill_n(a, kPacket, 0.0f);
+    for (int c = 0; c < 6; ++c) std::fill_n(duv_dp[c], kPacket, 0.0f);
+    std::fill_n(uv[0], kPacket, 0.0f);
+    std::fill_n(uv[1], kPacket, 0.0f);
     for (int i = 0; i < kPacket; ++i) {
-      P->lit[i] = false;
-      P->label[i] = static_cast<uint8_t>(SemanticClass::kSky);
-      has_normals[i] = false;
-      texture[i] = -1;
-      for (int c = 0; c < 3; ++c) P->n[c][i] = P->ng[c][i] = P->albedo[c][i] = P->radiance[c][i] = 0.0f;
-      for (int c = 0; c < 6; ++c) duv_dp[c][i] = 0.0f;
-      uv[0][i] = uv[1][i] = 0.0f;
       const unsigned geom = rh.hit.geomID[i];
       if (!P->valid[i] || geom == RTC_INVALID_GEOMETRY_ID) continue;
       const Mesh& mesh = scene.meshes[geom];
