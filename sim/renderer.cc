@@ -358,38 +358,62 @@ struct Renderer::Impl {
     for (int c = 0; c < 6; ++c) std::fill_n(duv_dp[c], kPacket, 0.0f);
     std::fill_n(uv[0], kPacket, 0.0f);
     std::fill_n(uv[1], kPacket, 0.0f);
+    // Neighbouring lanes mostly hit one triangle: its mesh, material and vertices are looked up
+    // again only where the triangle changes.
+    unsigned last_geom = RTC_INVALID_GEOMETRY_ID, last_prim = 0;
+    const Mesh* mesh = nullptr;
+    const Material* mat = nullptr;
+    const Eigen::Vector3f* ng = nullptr;
+    const Eigen::Vector3f* normal[3] = {nullptr, nullptr, nullptr};
+    const Eigen::Vector2f* tex_uv[3] = {nullptr, nullptr, nullptr};
+    const Eigen::Matrix<float, 2, 3>* M = nullptr;
+    bool textured = false;
     for (int i = 0; i < kPacket; ++i) {
       const unsigned geom = rh.hit.geomID[i];
       if (!P->valid[i] || geom == RTC_INVALID_GEOMETRY_ID) continue;
-      const Mesh& mesh = scene.meshes[geom];
-      P->label[i] = static_cast<uint8_t>(mesh.semantic_class);
-      if (mesh.semantic_class == SemanticClass::kSky) continue;  // no shading, no shadows
-      P->lit[i] = true;
       const unsigned prim = rh.hit.primID[i];
-      const Eigen::Vector3f& ng = bvh.geometricNormal(geom, prim);
+      if (geom != last_geom) {
+        mesh = &scene.meshes[geom];
+        mat = mesh->material >= 0 ? &scene.materials[mesh->material] : nullptr;
+        textured = mat && mat->base_colour_texture >= 0 && !mesh->uvs.empty();
+      }
+      P->label[i] = static_cast<uint8_t>(mesh->semantic_class);
+      if (mesh->semantic_class == SemanticClass::kSky) {  // no shading, no shadows
+        last_geom = geom;
+        last_prim = ~0u;  // no triangle looked up
+        continue;
+      }
+      if (geom != last_geom || prim != last_prim) {
+        ng = &bvh.geometricNormal(geom, prim);
+        const uint32_t* v = &mesh->indices[3 * prim];
+        for (int k = 0; k < 3; ++k) {
+          if (!mesh->normals.empty()) normal[k] = &mesh->normals[v[k]];
+          if (textured) tex_uv[k] = &mesh->uvs[v[k]];
+        }
+        if (textured) M = &bvh.dUvDp(geom, prim);
+        last_geom = geom;
+        last_prim = prim;
+      }
+      P->lit[i] = true;
       const float bu = rh.hit.u[i], bv = rh.hit.v[i], bw = 1.0f - bu - bv;
-      const uint32_t i0 = mesh.indices[3 * prim], i1 = mesh.indices[3 * prim + 1],
-                     i2 = mesh.indices[3 * prim + 2];
-      if (!mesh.normals.empty()) {
+      if (!mesh->normals.empty()) {
         has_normals[i] = true;
-        const Eigen::Vector3f n = bw * mesh.normals[i0] + bu * mesh.normals[i1] + bv * mesh.normals[i2];
+        const Eigen::Vector3f n = bw * *normal[0] + bu * *normal[1] + bv * *normal[2];
         for (int c = 0; c < 3; ++c) P->n[c][i] = n[c];
       }
-      for (int c = 0; c < 3; ++c) P->ng[c][i] = ng[c];
-      const Material* mat = mesh.material >= 0 ? &scene.materials[mesh.material] : nullptr;
+      for (int c = 0; c < 3; ++c) P->ng[c][i] = (*ng)[c];
       const Eigen::Vector3f albedo = mat ? mat->base_colour : Eigen::Vector3f::Ones();
       for (int c = 0; c < 3; ++c) {
         P->albedo[c][i] = albedo[c];
         P->radiance[c][i] = mat ? mat->emissive[c] : 0.0f;
       }
-      if (mat && mat->base_colour_texture >= 0 && !mesh.uvs.empty()) {
+      if (textured) {
         texture[i] = mat->base_colour_texture;
-        const Eigen::Vector2f t = bw * mesh.uvs[i0] + bu * mesh.uvs[i1] + bv * mesh.uvs[i2];
+        const Eigen::Vector2f t = bw * *tex_uv[0] + bu * *tex_uv[1] + bv * *tex_uv[2];
         uv[0][i] = t.x();
         uv[1][i] = t.y();
-        const Eigen::Matrix<float, 2, 3>& M = bvh.dUvDp(geom, prim);
         for (int r = 0; r < 2; ++r)
-          for (int c = 0; c < 3; ++c) duv_dp[3 * r + c][i] = M(r, c);
+          for (int c = 0; c < 3; ++c) duv_dp[3 * r + c][i] = (*M)(r, c);
       }
     }
     // Four lanes at a time in SSE (the same IEEE operations as one lane at a time; a sign flip
