@@ -317,14 +317,17 @@ struct Renderer::Impl {
     RTCRayHit16& rh = P->rh;
     float* dir[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     int active = 0;
-    for (int i = 0; i < kPacket; ++i) {
-      P->x[i] = bx + i % 4;
-      P->y[i] = by + i / 4;
-      P->valid[i] = B.valid[i] ? -1 : 0;
-      active += B.valid[i];
-      rh.ray.tfar[i] = B.valid[i] ? kInf : -kInf;  // inactive lanes
-      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    const __m128i x = _mm_add_epi32(_mm_set1_epi32(bx), _mm_setr_epi32(0, 1, 2, 3));
+    const __m128i none = _mm_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID));
+    for (int i = 0; i < kPacket; i += 4) {  // a row of the block
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(P->x + i), x);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(P->y + i), _mm_set1_epi32(by + i / 4));
+      const __m128 valid = mask4(B.valid + i);
+      _mm_store_si128(reinterpret_cast<__m128i*>(P->valid + i), _mm_castps_si128(valid));
+      active += __builtin_popcount(static_cast<unsigned>(_mm_movemask_ps(valid)));
+      _mm_store_ps(rh.ray.tfar + i, select4(valid, _mm_set1_ps(kInf), _mm_set1_ps(-kInf)));  // inactive lanes
+      _mm_store_si128(reinterpret_cast<__m128i*>(rh.hit.geomID + i), none);
+      _mm_store_si128(reinterpret_cast<__m128i*>(rh.hit.instID[0] + i), none);
     }
     // Camera to world; invalid lanes hold zero bearings.
     float r[3][3];
