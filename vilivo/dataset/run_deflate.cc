@@ -314,7 +314,7 @@ class BlockCoder {
       const uint8_t head[4] = {static_cast<uint8_t>(n), static_cast<uint8_t>(n >> 8),
                                static_cast<uint8_t>(~n), static_cast<uint8_t>(~n >> 8)};
       std::memcpy(sink->p, head, 4);
-      std::memcpy(sink->p + 4, data + done, n);
+      if (n > 0) std::memcpy(sink->p + 4, data + done, n);  // an empty input may have no buffer
       sink->p += 4 + n;
       done += n;
     } while (done < size);
