@@ -701,9 +701,11 @@ Renderer::CameraJob Renderer::cameraJob(size_t camera, const Eigen::Isometry3d& 
   job.rays = &impl_->rays[impl_->camera_rays[camera]];
   const int W = job.rays->width(), H = job.rays->height();
   out->camera = cam.name;
-  out->rgb = cv::Mat(H, W, CV_8UC3, cv::Scalar(0, 0, 0));
-  out->label = cv::Mat(H, W, CV_8UC1, cv::Scalar(0));
-  if (options_.depth) out->range_mm = cv::Mat(H, W, CV_16UC1, cv::Scalar(0));
+  // Not cleared here: renderTiles writes every pixel, the dead ones (outside the lens) black, in
+  // parallel instead of before the work starts.
+  out->rgb.create(H, W, CV_8UC3);
+  out->label.create(H, W, CV_8UC1);
+  if (options_.depth) out->range_mm.create(H, W, CV_16UC1);
   job.out = out;
   const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C;
   job.R = T_W_C.linear().cast<float>();
@@ -752,9 +754,10 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
       pixels.index[k] = static_cast<uint64_t>(y) * W + x;
       pixels.bgr[k] = out.rgb.ptr<uint8_t>(y) + 3 * x;
       out.label.at<uint8_t>(y, x) = P.label[i];
-      if (opt.depth && P.rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID)
-        out.range_mm.at<uint16_t>(y, x) = static_cast<uint16_t>(
-            std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
+      if (opt.depth)
+        out.range_mm.at<uint16_t>(y, x) = P.rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID
+                                              ? 0
+                                              : static_cast<uint16_t>(std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
     }
     opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
   };
@@ -763,6 +766,17 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
     const int tx = (tile % tiles_x) * kTileWidth, ty = (tile / tiles_x) * 4;
     Packet& P = packets[j & 1];
     const int active = Impl::generate(rays, R, tx + 4 * sub, ty, &P);
+    if (active < kPacket && tx + 4 * sub < W && ty < rays.height()) {
+      // The block's pixels outside the lens: black, invalid, no range.
+      for (int i = 0; i < kPacket; ++i) {
+        const int x = P.x[i], y = P.y[i];
+        if (P.valid[i] || x >= W || y >= rays.height()) continue;
+        uint8_t* bgr = out.rgb.ptr<uint8_t>(y) + 3 * x;
+        bgr[0] = bgr[1] = bgr[2] = 0;
+        out.label.at<uint8_t>(y, x) = 0;
+        if (opt.depth) out.range_mm.at<uint16_t>(y, x) = 0;
+      }
+    }
     if (active > 0) {
       n_primary += active;
       RTCIntersectContext ctx;

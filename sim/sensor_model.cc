@@ -114,12 +114,14 @@ void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p
   const int n = p->count;
   alignas(16) float z[3][Pixels::kMax], s[3][Pixels::kMax];
   if (noise) {
-    alignas(16) uint64_t draws[3][Pixels::kMax] = {};
+    alignas(16) uint64_t draws[3][Pixels::kMax];
     for (int k = 0; k < n; ++k) {
       uint64_t d[3];
       noiseDraws(noise_prefix, p->index[k], d);
       for (int c = 0; c < 3; ++c) draws[c][k] = d[c];
     }
+    for (int k = n; k % 4; ++k)  // the last four's unused lanes
+      for (int c = 0; c < 3; ++c) draws[c][k] = 0;
     for (int c = 0; c < 3; ++c)
       for (int k = 0; k < n; k += 4) _mm_store_ps(&z[c][k], approxNormal4(&draws[c][k]));
   }
