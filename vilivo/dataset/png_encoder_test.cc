@@ -32,6 +32,20 @@ TEST(PngEncoderTest, DecodesToTheSamePixelsForEveryImageType) {
   }
 }
 
+// The row filters' edge cases: one row (Up against nothing), one column (Sub against nothing),
+// one pixel, and an image larger than one deflate block.
+TEST(PngEncoderTest, DecodesEveryShapeAtTheFastLevel) {
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(7, 1), cv::Size(1, 7), cv::Size(1280, 300)})
+    for (const int type : {CV_8UC3, CV_8UC1}) {
+      cv::Mat image(size, type);
+      CounterRng rng(size.area() + type, RandomStream::kSensorNoise);
+      for (size_t i = 0; i < image.total() * image.elemSize(); ++i) image.data[i] = static_cast<uint8_t>(rng.next() >> 60);
+      const cv::Mat back = cv::imdecode(encodePng(image, 1), cv::IMREAD_UNCHANGED);
+      ASSERT_EQ(back.size(), size);
+      EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0) << size << " type " << type;
+    }
+}
+
 TEST(PngEncoderTest, WritesColourAsRgbLikeOpenCv) {
   cv::Mat bgr(4, 4, CV_8UC3, cv::Scalar(10, 20, 200));  // B, G, R
   std::vector<uint8_t> ours = encodePng(bgr), theirs;
