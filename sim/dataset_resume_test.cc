@@ -56,7 +56,7 @@ size_t countFiles(const fs::path& dir) {
 }
 
 TEST(DatasetResume, KilledRunResumesByteIdentical) {
-  const fs::path root = fs::path(::testing::TempDir()) / "dataset_resume_test";
+  const fs::path root = fs::path(::testing::TempDir()) / ("dataset_resume_test_" + std::to_string(::getpid()));
   fs::remove_all(root);
   fs::create_directories(root);
   const std::string cwd = fs::current_path().string();

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <unistd.h>
 
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
@@ -43,7 +44,8 @@ class DatasetWriterTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::path(::testing::TempDir()) /
-           ("dataset_writer_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("dataset_writer_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+            "_" + std::to_string(::getpid()));  // two builds' suites may run at once
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }

@@ -224,10 +224,7 @@ struct Packet {
   int n_batches = 0;
 };
 
-inline float dot3(float a0, float a1, float a2, float b0, float b1, float b2) {
-  return a0 * b0 + (a1 * b1 + a2 * b2);
-}
-
+// a0 b0 + (a1 b1 + a2 b2), four lanes at a time: the order of Eigen's dot().
 inline __m128 dot3(__m128 a0, __m128 a1, __m128 a2, __m128 b0, __m128 b1, __m128 b2) {
   return _mm_add_ps(_mm_mul_ps(a0, b0), _mm_add_ps(_mm_mul_ps(a1, b1), _mm_mul_ps(a2, b2)));
 }
@@ -241,6 +238,7 @@ inline __m128 mask4(const bool* b) {
   return _mm_castsi128_ps(_mm_cmpgt_epi32(lanes, zero));
 }
 
+// a where the mask is set, b elsewhere.
 inline __m128 select4(__m128 mask, __m128 a, __m128 b) {
   return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
 }
@@ -422,43 +420,32 @@ struct Renderer::Impl {
     // Four lanes at a time in SSE (the same IEEE operations as one lane at a time; a sign flip
     // is a multiplication by -1, exact).
     const __m128 zero = _mm_setzero_ps(), minus = _mm_set1_ps(-1.0f), plus = _mm_set1_ps(1.0f);
-    const auto dot = [](__m128 a0, __m128 a1, __m128 a2, __m128 b0, __m128 b1, __m128 b2) {
-      return _mm_add_ps(_mm_mul_ps(a0, b0), _mm_add_ps(_mm_mul_ps(a1, b1), _mm_mul_ps(a2, b2)));
-    };
-    const auto select = [](__m128 mask, __m128 a, __m128 b) {
-      return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
-    };
     const auto load = [](const float* p) { return _mm_load_ps(p); };
     alignas(16) float duv[4][kPacket];  // du/dx, dv/dx, du/dy, dv/dy
-    alignas(16) float lit_mask[kPacket], normals_mask[kPacket];
-    for (int i = 0; i < kPacket; ++i) {
-      lit_mask[i] = P->lit[i] ? -kInf : 0.0f;  // any nonzero: compared below
-      normals_mask[i] = has_normals[i] ? -kInf : 0.0f;
-    }
     for (int i = 0; i < kPacket; i += 4) {
       const __m128 dx = load(d[0] + i), dy = load(d[1] + i), dz = load(d[2] + i);
-      const __m128 lit = _mm_cmpneq_ps(load(lit_mask + i), zero);
+      const __m128 lit = mask4(P->lit + i);
       // The sky, for lanes that see it.
       const __m128 s = _mm_sqrt_ps(_mm_max_ps(dz, zero));
       const __m128 below_horizon = _mm_cmplt_ps(dz, zero);
       for (int c = 0; c < 3; ++c) {
         const __m128 h = _mm_set1_ps(scene.sky_horizon[c]), z = _mm_set1_ps(scene.sky_zenith[c]);
-        const __m128 sky = select(below_horizon, _mm_mul_ps(_mm_set1_ps(0.6f), h),
+        const __m128 sky = select4(below_horizon, _mm_mul_ps(_mm_set1_ps(0.6f), h),
                                   _mm_add_ps(h, _mm_mul_ps(s, _mm_sub_ps(z, h))));
-        _mm_store_ps(P->radiance[c] + i, select(lit, load(P->radiance[c] + i), sky));
+        _mm_store_ps(P->radiance[c] + i, select4(lit, load(P->radiance[c] + i), sky));
       }
       __m128 gx = load(P->ng[0] + i), gy = load(P->ng[1] + i), gz = load(P->ng[2] + i);
-      const __m128 g_sign = select(_mm_cmpgt_ps(dot(gx, gy, gz, dx, dy, dz), zero), minus, plus);
+      const __m128 g_sign = select4(_mm_cmpgt_ps(dot3(gx, gy, gz, dx, dy, dz), zero), minus, plus);
       gx = _mm_mul_ps(g_sign, gx);
       gy = _mm_mul_ps(g_sign, gy);
       gz = _mm_mul_ps(g_sign, gz);
       const __m128 mx = load(P->n[0] + i), my = load(P->n[1] + i), mz = load(P->n[2] + i);
-      const __m128 len = _mm_sqrt_ps(dot(mx, my, mz, mx, my, mz));
-      const __m128 normalised = _mm_and_ps(_mm_cmpneq_ps(load(normals_mask + i), zero), _mm_cmpgt_ps(len, zero));
-      __m128 nx = select(normalised, _mm_div_ps(mx, len), gx);
-      __m128 ny = select(normalised, _mm_div_ps(my, len), gy);
-      __m128 nz = select(normalised, _mm_div_ps(mz, len), gz);
-      const __m128 n_sign = select(_mm_cmplt_ps(dot(nx, ny, nz, gx, gy, gz), zero), minus, plus);
+      const __m128 len = _mm_sqrt_ps(dot3(mx, my, mz, mx, my, mz));
+      const __m128 normalised = _mm_and_ps(mask4(has_normals + i), _mm_cmpgt_ps(len, zero));
+      __m128 nx = select4(normalised, _mm_div_ps(mx, len), gx);
+      __m128 ny = select4(normalised, _mm_div_ps(my, len), gy);
+      __m128 nz = select4(normalised, _mm_div_ps(mz, len), gz);
+      const __m128 n_sign = select4(_mm_cmplt_ps(dot3(nx, ny, nz, gx, gy, gz), zero), minus, plus);
       nx = _mm_mul_ps(n_sign, nx);
       ny = _mm_mul_ps(n_sign, ny);
       nz = _mm_mul_ps(n_sign, nz);
@@ -473,12 +460,12 @@ struct Renderer::Impl {
       _mm_store_ps(P->p[1] + i, _mm_add_ps(load(rh.ray.org_y + i), _mm_mul_ps(t, dy)));
       _mm_store_ps(P->p[2] + i, _mm_add_ps(load(rh.ray.org_z + i), _mm_mul_ps(t, dz)));
       // The footprint's texture-space axes.
-      const __m128 dn = dot(dx, dy, dz, gx, gy, gz);
+      const __m128 dn = dot3(dx, dy, dz, gx, gy, gz);
       const __m128 grazing = _mm_cmpngt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), dn), _mm_set1_ps(1e-6f));
       const __m128 ax = load(P->ddx[0] + i), ay = load(P->ddx[1] + i), az = load(P->ddx[2] + i);
       const __m128 bx = load(P->ddy[0] + i), by = load(P->ddy[1] + i), bz = load(P->ddy[2] + i);
-      const __m128 kx = _mm_div_ps(dot(ax, ay, az, gx, gy, gz), dn);
-      const __m128 ky = _mm_div_ps(dot(bx, by, bz, gx, gy, gz), dn);
+      const __m128 kx = _mm_div_ps(dot3(ax, ay, az, gx, gy, gz), dn);
+      const __m128 ky = _mm_div_ps(dot3(bx, by, bz, gx, gy, gz), dn);
       const __m128 px = _mm_mul_ps(t, _mm_sub_ps(ax, _mm_mul_ps(kx, dx)));
       const __m128 py = _mm_mul_ps(t, _mm_sub_ps(ay, _mm_mul_ps(kx, dy)));
       const __m128 pz = _mm_mul_ps(t, _mm_sub_ps(az, _mm_mul_ps(kx, dz)));
@@ -488,10 +475,10 @@ struct Renderer::Impl {
       const __m128 inf = _mm_set1_ps(kInf);
       const __m128 m0 = load(duv_dp[0] + i), m1 = load(duv_dp[1] + i), m2 = load(duv_dp[2] + i);
       const __m128 m3 = load(duv_dp[3] + i), m4 = load(duv_dp[4] + i), m5 = load(duv_dp[5] + i);
-      _mm_store_ps(duv[0] + i, select(grazing, inf, dot(m0, m1, m2, px, py, pz)));
-      _mm_store_ps(duv[1] + i, select(grazing, inf, dot(m3, m4, m5, px, py, pz)));
-      _mm_store_ps(duv[2] + i, select(grazing, inf, dot(m0, m1, m2, qx, qy, qz)));
-      _mm_store_ps(duv[3] + i, select(grazing, inf, dot(m3, m4, m5, qx, qy, qz)));
+      _mm_store_ps(duv[0] + i, select4(grazing, inf, dot3(m0, m1, m2, px, py, pz)));
+      _mm_store_ps(duv[1] + i, select4(grazing, inf, dot3(m3, m4, m5, px, py, pz)));
+      _mm_store_ps(duv[2] + i, select4(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
+      _mm_store_ps(duv[3] + i, select4(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
     }
     // The texture batches: usually one for the whole packet.
     P->n_batches = 0;

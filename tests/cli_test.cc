@@ -80,7 +80,7 @@ TEST(CliTest, CalibCheckFailsARigThatCannotMakeASurroundView) {
 }
 
 TEST(CliTest, CalibImportWoodScape) {
-  const std::string out = ::testing::TempDir() + "/vilivo_ws_rig.yaml";
+  const std::string out = ::testing::TempDir() + "/vilivo_ws_rig_" + std::to_string(::getpid()) + ".yaml";
   const CliRun r = vilivo("calib import --woodscape tests/data/calib/woodscape_fv.json --vehicle-from "
                        "scenes/rigs/default.yaml -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.output;
