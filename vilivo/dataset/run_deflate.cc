@@ -93,6 +93,13 @@ void canonicalCodes(const uint8_t* len, int n, uint16_t* code) {
   }
 }
 
+// The length symbols 257..285 (RFC 1951, 3.2.5): the shortest match each codes, and how many
+// extra bits follow it.
+constexpr int kLengthBase[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
+                                 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+constexpr int kLengthExtraBits[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+                                      2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+
 // Match length 3..258 -> its symbol, the base length of that symbol and its count of extra bits.
 struct LengthCode {
   uint16_t symbol, base;
@@ -100,14 +107,11 @@ struct LengthCode {
 };
 const std::array<LengthCode, kMaxRun + 1>& lengthCodes() {
   static const std::array<LengthCode, kMaxRun + 1> table = [] {
-    constexpr int base[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
-                              31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
-    constexpr int extra[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
-                               2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
     std::array<LengthCode, kMaxRun + 1> t{};
     for (int length = 3, k = 0; length <= static_cast<int>(kMaxRun); ++length) {
-      while (k < 28 && base[k + 1] <= length) ++k;
-      t[length] = {static_cast<uint16_t>(257 + k), static_cast<uint16_t>(base[k]), static_cast<uint8_t>(extra[k])};
+      while (k < 28 && kLengthBase[k + 1] <= length) ++k;
+      t[length] = {static_cast<uint16_t>(257 + k), static_cast<uint16_t>(kLengthBase[k]),
+                   static_cast<uint8_t>(kLengthExtraBits[k])};
     }
     return t;
   }();
@@ -205,7 +209,7 @@ class BlockCoder {
     for (int k = 0; k < n_cl; ++k) bits += cl_len[cl[k].symbol] + kExtraBits[cl[k].symbol];
     const auto& lc = lengthCodes();
     for (int s = 0; s < kLitLenSymbols; ++s) bits += static_cast<uint64_t>(freq_[s]) * len[s];
-    for (int s = 257; s < kLitLenSymbols; ++s) bits += static_cast<uint64_t>(freq_[s]) * (1 + runExtraBits(s));
+    for (int s = 257; s < kLitLenSymbols; ++s) bits += static_cast<uint64_t>(freq_[s]) * (1 + kLengthExtraBits[s - 257]);
     const uint64_t stored_bits = 8 * (size + 5 * ((size + kMaxStored - 1) / kMaxStored + 1)) + 7;
     if (bits > stored_bits) {
       writeStored(data, size, last, sink);
@@ -253,10 +257,6 @@ class BlockCoder {
   }
 
  private:
-  static int runExtraBits(int symbol) {
-    return symbol < 265 || symbol == 285 ? 0 : (symbol - 261) / 4;
-  }
-
   // Literals, and runs of kMinRun or more copies of the byte before. Counts the symbols into
   // freq_ (literals into four tables in turn: noise residues repeat the same few values, and one
   // table would make each count wait for the last). Sixteen bytes at a time where no run starts
