@@ -10,11 +10,11 @@
 #include <array>
 #include <atomic>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
 #include "sim/embree_scene.h"
 #include "sim/fisheye_rays.h"
+#include "sim/sse.h"
 #include "sim/texture.h"
 #include "vilivo/core/bev_grid.h"
 #include "vilivo/core/error.h"
@@ -224,25 +224,6 @@ struct Packet {
   int n_batches = 0;
 };
 
-// a0 b0 + (a1 b1 + a2 b2), four lanes at a time: the order of Eigen's dot().
-inline __m128 dot3(__m128 a0, __m128 a1, __m128 a2, __m128 b0, __m128 b1, __m128 b2) {
-  return _mm_add_ps(_mm_mul_ps(a0, b0), _mm_add_ps(_mm_mul_ps(a1, b1), _mm_mul_ps(a2, b2)));
-}
-
-// Lanes i..i+3 of a packet's bools as an SSE mask.
-inline __m128 mask4(const bool* b) {
-  int32_t bytes;
-  std::memcpy(&bytes, b, 4);
-  const __m128i zero = _mm_setzero_si128();
-  const __m128i lanes = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(bytes), zero), zero);
-  return _mm_castsi128_ps(_mm_cmpgt_epi32(lanes, zero));
-}
-
-// a where the mask is set, b elsewhere.
-inline __m128 select4(__m128 mask, __m128 a, __m128 b) {
-  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
-}
-
 }  // namespace
 
 struct Renderer::Impl {
@@ -323,7 +304,7 @@ struct Renderer::Impl {
       const __m128 valid = mask4(B.valid + i);
       _mm_store_si128(reinterpret_cast<__m128i*>(P->valid + i), _mm_castps_si128(valid));
       active += __builtin_popcount(static_cast<unsigned>(_mm_movemask_ps(valid)));
-      _mm_store_ps(rh.ray.tfar + i, select4(valid, _mm_set1_ps(kInf), _mm_set1_ps(-kInf)));  // inactive lanes
+      _mm_store_ps(rh.ray.tfar + i, select(valid, _mm_set1_ps(kInf), _mm_set1_ps(-kInf)));  // inactive lanes
       _mm_store_si128(reinterpret_cast<__m128i*>(rh.hit.geomID + i), none);
       _mm_store_si128(reinterpret_cast<__m128i*>(rh.hit.instID[0] + i), none);
     }
@@ -430,22 +411,22 @@ struct Renderer::Impl {
       const __m128 below_horizon = _mm_cmplt_ps(dz, zero);
       for (int c = 0; c < 3; ++c) {
         const __m128 h = _mm_set1_ps(scene.sky_horizon[c]), z = _mm_set1_ps(scene.sky_zenith[c]);
-        const __m128 sky = select4(below_horizon, _mm_mul_ps(_mm_set1_ps(0.6f), h),
+        const __m128 sky = select(below_horizon, _mm_mul_ps(_mm_set1_ps(0.6f), h),
                                   _mm_add_ps(h, _mm_mul_ps(s, _mm_sub_ps(z, h))));
-        _mm_store_ps(P->radiance[c] + i, select4(lit, load(P->radiance[c] + i), sky));
+        _mm_store_ps(P->radiance[c] + i, select(lit, load(P->radiance[c] + i), sky));
       }
       __m128 gx = load(P->ng[0] + i), gy = load(P->ng[1] + i), gz = load(P->ng[2] + i);
-      const __m128 g_sign = select4(_mm_cmpgt_ps(dot3(gx, gy, gz, dx, dy, dz), zero), minus, plus);
+      const __m128 g_sign = select(_mm_cmpgt_ps(dot3(gx, gy, gz, dx, dy, dz), zero), minus, plus);
       gx = _mm_mul_ps(g_sign, gx);
       gy = _mm_mul_ps(g_sign, gy);
       gz = _mm_mul_ps(g_sign, gz);
       const __m128 mx = load(P->n[0] + i), my = load(P->n[1] + i), mz = load(P->n[2] + i);
       const __m128 len = _mm_sqrt_ps(dot3(mx, my, mz, mx, my, mz));
       const __m128 normalised = _mm_and_ps(mask4(has_normals + i), _mm_cmpgt_ps(len, zero));
-      __m128 nx = select4(normalised, _mm_div_ps(mx, len), gx);
-      __m128 ny = select4(normalised, _mm_div_ps(my, len), gy);
-      __m128 nz = select4(normalised, _mm_div_ps(mz, len), gz);
-      const __m128 n_sign = select4(_mm_cmplt_ps(dot3(nx, ny, nz, gx, gy, gz), zero), minus, plus);
+      __m128 nx = select(normalised, _mm_div_ps(mx, len), gx);
+      __m128 ny = select(normalised, _mm_div_ps(my, len), gy);
+      __m128 nz = select(normalised, _mm_div_ps(mz, len), gz);
+      const __m128 n_sign = select(_mm_cmplt_ps(dot3(nx, ny, nz, gx, gy, gz), zero), minus, plus);
       nx = _mm_mul_ps(n_sign, nx);
       ny = _mm_mul_ps(n_sign, ny);
       nz = _mm_mul_ps(n_sign, nz);
@@ -475,10 +456,10 @@ struct Renderer::Impl {
       const __m128 inf = _mm_set1_ps(kInf);
       const __m128 m0 = load(duv_dp[0] + i), m1 = load(duv_dp[1] + i), m2 = load(duv_dp[2] + i);
       const __m128 m3 = load(duv_dp[3] + i), m4 = load(duv_dp[4] + i), m5 = load(duv_dp[5] + i);
-      _mm_store_ps(duv[0] + i, select4(grazing, inf, dot3(m0, m1, m2, px, py, pz)));
-      _mm_store_ps(duv[1] + i, select4(grazing, inf, dot3(m3, m4, m5, px, py, pz)));
-      _mm_store_ps(duv[2] + i, select4(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
-      _mm_store_ps(duv[3] + i, select4(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
+      _mm_store_ps(duv[0] + i, select(grazing, inf, dot3(m0, m1, m2, px, py, pz)));
+      _mm_store_ps(duv[1] + i, select(grazing, inf, dot3(m3, m4, m5, px, py, pz)));
+      _mm_store_ps(duv[2] + i, select(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
+      _mm_store_ps(duv[3] + i, select(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
     }
     // The texture batches: usually one for the whole packet.
     P->n_batches = 0;
@@ -551,12 +532,12 @@ struct Renderer::Impl {
         const __m128 lit = _mm_and_ps(_mm_and_ps(mask4(P->lit + i), _mm_castsi128_ps(_mm_cmpeq_epi32(lights, _mm_setzero_si128()))),
                                       _mm_and_ps(_mm_cmpgt_ps(c, zero), _mm_cmpgt_ps(cg, zero)));
         for (int k = 0; k < 3; ++k) {
-          _mm_store_ps(P->light_e[0][k] + i, select4(lit, _mm_mul_ps(c, _mm_set1_ps(sun.irradiance[k])), load(P->light_e[0][k] + i)));
-          _mm_store_ps(P->light_dir[0][k] + i, select4(lit, l[k], load(P->light_dir[0][k] + i)));
+          _mm_store_ps(P->light_e[0][k] + i, select(lit, _mm_mul_ps(c, _mm_set1_ps(sun.irradiance[k])), load(P->light_e[0][k] + i)));
+          _mm_store_ps(P->light_dir[0][k] + i, select(lit, l[k], load(P->light_dir[0][k] + i)));
         }
-        _mm_store_ps(P->light_dist[0] + i, select4(lit, _mm_set1_ps(kInf), load(P->light_dist[0] + i)));
+        _mm_store_ps(P->light_dist[0] + i, select(lit, _mm_set1_ps(kInf), load(P->light_dist[0] + i)));
         _mm_storeu_si128(reinterpret_cast<__m128i*>(P->lights + i),
-                         _mm_castps_si128(select4(lit, _mm_castsi128_ps(_mm_set1_epi32(1)), _mm_castsi128_ps(lights))));
+                         _mm_castps_si128(select(lit, _mm_castsi128_ps(_mm_set1_epi32(1)), _mm_castsi128_ps(lights))));
       }
     }
     if (scene.lamps.empty()) return;
@@ -619,7 +600,7 @@ struct Renderer::Impl {
         any += __builtin_popcount(static_cast<unsigned>(_mm_movemask_ps(on)));
         const __m128 d = _mm_load_ps(P->light_dist[k] + i), inf = _mm_set1_ps(kInf);
         const __m128 unbounded = _mm_cmpeq_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), d), inf);  // std::isinf
-        _mm_store_ps(sr.tfar + i, select4(on, select4(unbounded, inf, _mm_sub_ps(d, _mm_set1_ps(1e-3f))), _mm_set1_ps(-kInf)));
+        _mm_store_ps(sr.tfar + i, select(on, select(unbounded, inf, _mm_sub_ps(d, _mm_set1_ps(1e-3f))), _mm_set1_ps(-kInf)));
         for (int c = 0; c < 3; ++c) _mm_store_ps(dir[c] + i, _mm_load_ps(P->light_dir[k][c] + i));  // unread where off
       }
       if (!any) continue;

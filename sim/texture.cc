@@ -6,6 +6,7 @@
 #include <limits>
 #include <emmintrin.h>
 
+#include "sim/sse.h"
 #include "vilivo/core/error.h"
 
 namespace vilivo::sim {
@@ -145,13 +146,6 @@ inline void wrapPair(__m128i i, __m128i n, WrapMode mode, __m128i* a, __m128i* b
   }
   *a = _mm_load_si128(reinterpret_cast<const __m128i*>(ia));
   *b = _mm_load_si128(reinterpret_cast<const __m128i*>(ib));
-}
-
-inline __m128 select(__m128 mask, __m128 a, __m128 b) {
-  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
-}
-inline __m128i select(__m128i mask, __m128i a, __m128i b) {
-  return _mm_or_si128(_mm_and_si128(mask, a), _mm_andnot_si128(mask, b));
 }
 
 // The same point of the texture with a coordinate of small magnitude, four lanes at a time:
