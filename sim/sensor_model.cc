@@ -45,7 +45,7 @@ const SrgbEncoder kSrgb;
 }  // namespace
 
 void SensorModel::signals(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
-                          float theta_max, const float normal[3][Pixels::kMax],
+                          float theta_max, const uint64_t draws[3][Pixels::kMax],
                           float out[3][Pixels::kMax]) const {
   const float inv_theta_max = theta_max > 0.0f ? 1.0f / theta_max : 0.0f;
   const float inv_full_well = 1.0f / full_well, read_variance = read_noise * read_noise;
@@ -59,6 +59,8 @@ void SensorModel::signals(int n, const float radiance[3][Pixels::kMax], const fl
       for (int k = 0; k < n; ++k) out[c][k] = gain[k] * radiance[c][k];
       continue;
     }
+    alignas(16) float normal[Pixels::kMax];
+    for (int k = 0; k < n; k += 4) _mm_store_ps(normal + k, approxNormal4(&draws[c][k]));
     // Four at a time in SSE (std::sqrt stays scalar for errno's sake; the square root is
     // correctly rounded either way), the rest one by one.
     int k = 0;
@@ -66,26 +68,24 @@ void SensorModel::signals(int n, const float radiance[3][Pixels::kMax], const fl
     for (; k + 4 <= n; k += 4) {
       const __m128 s = _mm_mul_ps(_mm_loadu_ps(gain + k), _mm_loadu_ps(radiance[c] + k));
       const __m128 sigma = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(_mm_max_ps(zero, s), a), b));  // max(0, s): std::max(s, 0)
-      _mm_storeu_ps(out[c] + k, _mm_add_ps(s, _mm_mul_ps(sigma, _mm_loadu_ps(normal[c] + k))));
+      _mm_storeu_ps(out[c] + k, _mm_add_ps(s, _mm_mul_ps(sigma, _mm_load_ps(normal + k))));
     }
     for (; k < n; ++k) {
       const float s = gain[k] * radiance[c][k];
-      out[c][k] = s + std::sqrt(std::max(s, 0.0f) * inv_full_well + read_variance) * normal[c][k];
+      out[c][k] = s + std::sqrt(std::max(s, 0.0f) * inv_full_well + read_variance) * normal[k];
     }
   }
 }
 
 void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
                          const uint64_t noise_draws[3], uint8_t rgb[3]) const {
-  alignas(16) float L[3][Pixels::kMax], t[Pixels::kMax] = {theta}, z[3][Pixels::kMax], s[3][Pixels::kMax];
-  alignas(16) uint64_t draws[4] = {noise_draws[0], noise_draws[1], noise_draws[2], 0};
-  alignas(16) float normal[4];
-  _mm_store_ps(normal, approxNormal4(draws));
+  alignas(16) float L[3][Pixels::kMax], t[Pixels::kMax] = {theta}, s[3][Pixels::kMax];
+  alignas(16) uint64_t draws[3][Pixels::kMax] = {};
   for (int c = 0; c < 3; ++c) {
     L[c][0] = radiance[c];
-    z[c][0] = noise ? normal[c] : 0.0f;
+    draws[c][0] = noise_draws[c];
   }
-  signals(1, L, t, theta_max, z, s);
+  signals(1, L, t, theta_max, draws, s);
   for (int c = 0; c < 3; ++c) rgb[c] = kSrgb(s[c][0]);
 }
 
@@ -112,9 +112,9 @@ void SensorModel::noiseDraws(uint64_t noise_prefix, uint64_t pixel, uint64_t dra
 
 void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p) const {
   const int n = p->count;
-  alignas(16) float z[3][Pixels::kMax], s[3][Pixels::kMax];
+  alignas(16) float s[3][Pixels::kMax];
+  alignas(16) uint64_t draws[3][Pixels::kMax];
   if (noise) {
-    alignas(16) uint64_t draws[3][Pixels::kMax];
     for (int k = 0; k < n; ++k) {
       uint64_t d[3];
       noiseDraws(noise_prefix, p->index[k], d);
@@ -122,10 +122,8 @@ void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p
     }
     for (int k = n; k % 4; ++k)  // the last four's unused lanes
       for (int c = 0; c < 3; ++c) draws[c][k] = 0;
-    for (int c = 0; c < 3; ++c)
-      for (int k = 0; k < n; k += 4) _mm_store_ps(&z[c][k], approxNormal4(&draws[c][k]));
   }
-  signals(n, p->radiance, p->theta, theta_max, z, s);
+  signals(n, p->radiance, p->theta, theta_max, draws, s);
   for (int k = 0; k < n; ++k) {
     p->bgr[k][0] = kSrgb(s[2][k]);
     p->bgr[k][1] = kSrgb(s[1][k]);

@@ -49,10 +49,10 @@ struct SensorModel {
   void exposePixels(float theta_max, uint64_t noise_prefix, Pixels* pixels) const;
 
  private:
-  // The linear signals of n pixels after exposure, vignetting and noise; `normal` are the
-  // standard normal draws of each channel, read only when noise is on.
+  // The linear signals of n pixels after exposure, vignetting and noise; `draws` are each
+  // channel's 64-bit draws, read only when noise is on, in lanes up to n rounded up to four.
   void signals(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
-               float theta_max, const float normal[3][Pixels::kMax], float out[3][Pixels::kMax]) const;
+               float theta_max, const uint64_t draws[3][Pixels::kMax], float out[3][Pixels::kMax]) const;
 };
 
 }  // namespace vilivo::sim
