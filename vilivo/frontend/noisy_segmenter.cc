@@ -7,6 +7,7 @@
 
 #include "vilivo/core/counter_rng.h"
 #include "vilivo/core/error.h"
+#include "vilivo/frontend/banded_distance.h"
 
 namespace vilivo {
 
@@ -82,19 +83,52 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
   const SegmentationNoiseParams& P = params_;
   const int n = mask.rows;
   cv::Mat obstacle = mask == kMaskObstacle;  // 255 where obstacle
-  cv::Mat dist_in;  // distance from an obstacle pixel to the nearest free one, once computed
-  bool dist_in_current = false;  // ... and still that of `obstacle`
+
+  // The displacement field d first: how far it reaches bounds the distances needed below.
+  const bool displace = P.boundary_bias_px != 0.0 || P.boundary_sigma_px > 0.0 ||
+                        P.flicker_sigma_px > 0.0;
+  cv::Mat d_field;
+  double d_min = 0.0, d_max = 0.0;
+  if (displace) {
+    d_field = cv::Mat(n, n, CV_32F, cv::Scalar(P.boundary_bias_px));
+    if (P.boundary_sigma_px > 0.0) {
+      const int period = std::max(1, P.boundary_period_frames);
+      const uint64_t epoch = frame / period;
+      const double a = smoothstep(static_cast<double>(frame % period) / period);
+      const double norm = std::sqrt((1 - a) * (1 - a) + a * a);
+      addSmoothField(d_field, P.boundary_length_px, P.seed, epoch, kSlowField,
+                     (1 - a) / norm * P.boundary_sigma_px);
+      addSmoothField(d_field, P.boundary_length_px, P.seed, epoch + 1, kSlowField,
+                     a / norm * P.boundary_sigma_px);
+    }
+    if (P.flicker_sigma_px > 0.0)
+      addSmoothField(d_field, P.flicker_length_px, P.seed, frame, kFlickerField, P.flicker_sigma_px);
+    cv::minMaxLoc(d_field, &d_min, &d_max);
+  }
+  // Every decision below compares a distance to the other kind with a threshold of at most
+  // `reach` px: a free pixel stays free when its distance - 1/2 exceeds d, an obstacle pixel
+  // turns free when its distance is below 1/2 - d, a component is thin when no pixel of it lies
+  // deeper than (thin_obstacle_px + 1) / 2. So distances are needed exactly only up to a band
+  // just beyond that reach; anything farther decides the same way.
+  double reach = 0.0;
+  if (P.miss_probability > 0.0) reach = (P.thin_obstacle_px + 1.0) / 2.0;
+  if (displace) reach = std::max({reach, d_max + 0.5, 0.5 - d_min});
+  VILIVO_CHECK_MSG(std::isfinite(reach) && reach < 1e6,
+                   "segmentation noise: the boundary field reaches " << reach << " px");
+  const int band = static_cast<int>(std::ceil(reach)) + 1;
+  cv::Mat dist;  // distanceToOtherKind(obstacle, band), once computed
+  bool dist_current = false;  // ... and still that of `obstacle`
 
   // 1. Missed thin obstacles.
   if (P.miss_probability > 0.0) {
-    cv::distanceTransform(obstacle, dist_in, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    dist = distanceToOtherKind(obstacle, band);
     cv::Mat labels;
     const int count = cv::connectedComponents(obstacle, labels, 8, CV_32S);
     std::vector<float> max_dist(count, 0.0f);
     std::vector<int64_t> first(count, -1);
     for (int v = 0; v < n; ++v) {
       const int* l = labels.ptr<int>(v);
-      const float* d = dist_in.ptr<float>(v);
+      const float* d = dist.ptr<float>(v);
       for (int u = 0; u < n; ++u) {
         if (!l[u]) continue;
         max_dist[l[u]] = std::max(max_dist[l[u]], d[u]);
@@ -110,7 +144,7 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
                      static_cast<uint64_t>(first[c]));
       if (rng.uniform() < P.miss_probability) missed[c] = any = 1;
     }
-    dist_in_current = !any;
+    dist_current = !any;
     if (any)
       for (int v = 0; v < n; ++v) {
         const int* l = labels.ptr<int>(v);
@@ -122,42 +156,15 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
 
   // 2. Boundary displacement on the signed distance.
   cv::Mat out(n, n, CV_8UC1);
-  const bool displace = P.boundary_bias_px != 0.0 || P.boundary_sigma_px > 0.0 ||
-                        P.flicker_sigma_px > 0.0;
   if (displace) {
-    cv::Mat freebin;
-    cv::bitwise_not(obstacle, freebin);
-    cv::Mat d_free, d_obst;  // distance to the nearest pixel of the other kind
-    cv::distanceTransform(freebin, d_free, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    cv::Mat d_field(n, n, CV_32F, cv::Scalar(P.boundary_bias_px));
-    if (P.boundary_sigma_px > 0.0) {
-      const int period = std::max(1, P.boundary_period_frames);
-      const uint64_t epoch = frame / period;
-      const double a = smoothstep(static_cast<double>(frame % period) / period);
-      const double norm = std::sqrt((1 - a) * (1 - a) + a * a);
-      addSmoothField(d_field, P.boundary_length_px, P.seed, epoch, kSlowField,
-                     (1 - a) / norm * P.boundary_sigma_px);
-      addSmoothField(d_field, P.boundary_length_px, P.seed, epoch + 1, kSlowField,
-                     a / norm * P.boundary_sigma_px);
-    }
-    if (P.flicker_sigma_px > 0.0)
-      addSmoothField(d_field, P.flicker_length_px, P.seed, frame, kFlickerField, P.flicker_sigma_px);
-    const bool any_obstacle = cv::countNonZero(obstacle) > 0;
-    if (any_obstacle) {
-      if (dist_in_current)
-        d_obst = dist_in;
-      else
-        cv::distanceTransform(obstacle, d_obst, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    }
+    if (!dist_current) dist = distanceToOtherKind(obstacle, band);
     for (int v = 0; v < n; ++v) {
       const uint8_t* o = obstacle.ptr<uint8_t>(v);
-      const float* df = d_free.ptr<float>(v);
+      const float* d = dist.ptr<float>(v);
       const float* dfield = d_field.ptr<float>(v);
       uint8_t* dst = out.ptr<uint8_t>(v);
       for (int u = 0; u < n; ++u) {
-        float sd;
-        if (!any_obstacle) sd = 1e9f;
-        else sd = o[u] ? -(d_obst.ptr<float>(v)[u] - 0.5f) : df[u] - 0.5f;
+        const float sd = o[u] ? -(d[u] - 0.5f) : d[u] - 0.5f;
         dst[u] = sd > dfield[u] ? kMaskFree : kMaskObstacle;
       }
     }

@@ -90,10 +90,12 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
       if (progress) progress(f - first + 1, end - first);
       continue;
     }
-    const auto t_frame = std::chrono::steady_clock::now();
     PipelineFrame pf;
     auto t0 = std::chrono::steady_clock::now();
     const SequenceFrame frame = source.frame(f);
+    pf.t_read_ms = msSince(t0);
+    const auto t_frame = std::chrono::steady_clock::now();
+    t0 = t_frame;
     VILIVO_CHECK(frame.rgb.size() == rig.cameras.size() && frame.label.size() == rig.cameras.size());
     bool labels_ok = true;
     for (size_t c = 0; c < rig.cameras.size(); ++c) {
@@ -165,19 +167,19 @@ void writeOdometryRun(const std::string& dir, const OdometryRun& run) {
   writeTum(dir + "/keyframes.tum", run.keyframes);
   std::string csv =
       "frame,timestamp,features,feature_matches,feature_inliers,scan_points,scan_correspondences,"
-      "scan_inliers,fallback,keyframe,local_ba,missing_images,segmentation_iou,t_surround_ms,"
+      "scan_inliers,fallback,keyframe,local_ba,missing_images,segmentation_iou,t_read_ms,t_surround_ms,"
       "t_segment_ms,t_lidar_ms,t_features_ms,t_match_ms,t_scan_ms,t_ransac_ms,t_solve_ms,t_ba_ms,"
       "t_total_ms\n";
   char line[512];
   for (const PipelineFrame& p : run.frames) {
     const FrameDiagnostics& d = p.tracker;
     std::snprintf(line, sizeof line,
-                  "%zu,%.6f,%d,%d,%d,%d,%d,%d,%s,%d,%d,%d,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
+                  "%zu,%.6f,%d,%d,%d,%d,%d,%d,%s,%d,%d,%d,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
                   "%.3f,%.3f,%.3f\n",
                   d.frame, d.timestamp, d.features, d.feature_matches, d.feature_inliers,
                   d.scan_points, d.scan_correspondences, d.scan_inliers, fallbackName(d.fallback),
                   d.keyframe ? 1 : 0, d.local_ba ? 1 : 0, p.missing_images, p.segmentation_iou,
-                  p.t_surround_ms, p.t_segment_ms, p.t_lidar_ms, p.t_features_ms, d.t_match_ms,
+                  p.t_read_ms, p.t_surround_ms, p.t_segment_ms, p.t_lidar_ms, p.t_features_ms, d.t_match_ms,
                   d.t_scan_ms, d.t_ransac_ms, d.t_solve_ms, d.t_ba_ms, p.t_total_ms);
     csv += line;
   }

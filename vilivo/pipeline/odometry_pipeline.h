@@ -38,6 +38,10 @@ struct PipelineFrame {
   double segmentation_iou = -1;  // against the exact free space, where the dataset has it
   double segmentation_iou_labels = -1;  // against the labels carried into the view (the
                                         // segmenter's own error), where the dataset has labels
+  // t_read_ms: getting the frame's images from the source (PNG decoding, or rendering), which a
+  // car's cameras would hand over for free; t_total_ms: the odometry itself (front end and this
+  // tracker), reading excluded.
+  double t_read_ms = 0.0;
   double t_surround_ms = 0.0, t_segment_ms = 0.0, t_lidar_ms = 0.0, t_features_ms = 0.0;
   double t_total_ms = 0.0;
 };

@@ -1,0 +1,141 @@
+#include "vilivo/frontend/banded_distance.h"
+
+#include <emmintrin.h>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "vilivo/core/error.h"
+
+namespace vilivo {
+
+namespace {
+
+// Squared distances in 16-bit lanes: (band + 1)^2 + band^2 must stay below 2^15.
+constexpr int kMaxSimdBand = 127;
+
+cv::Mat distanceThroughOpenCV(const cv::Mat& binary, int band_px) {
+  const cv::Mat non_zero = binary != 0;
+  cv::Mat zero, d_non_zero, d_zero;
+  cv::bitwise_not(non_zero, zero);
+  cv::distanceTransform(non_zero, d_non_zero, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::distanceTransform(zero, d_zero, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const float band = static_cast<float>(band_px);
+  const float far = std::sqrt(static_cast<float>(band_px * band_px + 1));
+  cv::Mat out(binary.size(), CV_32FC1);
+  for (int v = 0; v < binary.rows; ++v) {
+    const uint8_t* b = non_zero.ptr<uint8_t>(v);
+    const float* dn = d_non_zero.ptr<float>(v);
+    const float* dz = d_zero.ptr<float>(v);
+    float* o = out.ptr<float>(v);
+    for (int u = 0; u < binary.cols; ++u) {
+      const float d = b[u] ? dn[u] : dz[u];
+      o[u] = d > band ? far : d;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px) {
+  VILIVO_CHECK(binary.type() == CV_8UC1);
+  VILIVO_CHECK(band_px >= 1);
+  if (binary.empty()) return cv::Mat(binary.size(), CV_32FC1);
+  if (band_px > kMaxSimdBand) return distanceThroughOpenCV(binary, band_px);
+
+  const int rows = binary.rows, cols = binary.cols, R = band_px;
+  const int stride = (cols + 15) / 16 * 16;
+  // Per column, the distance to the nearest non-zero (g_nz) and zero (g_z) pixel, capped at R + 1.
+  std::vector<uint8_t> g_nz(static_cast<size_t>(rows) * stride), g_z(g_nz.size());
+  std::vector<uint8_t> row_in(stride, 0);
+  const __m128i cap = _mm_set1_epi8(static_cast<char>(R + 1)), one = _mm_set1_epi8(1),
+                zero8 = _mm_setzero_si128();
+  {
+    __m128i* pnz = nullptr;
+    __m128i* pz = nullptr;
+    for (int v = 0; v < rows; ++v) {
+      std::memcpy(row_in.data(), binary.ptr<uint8_t>(v), cols);
+      auto* nz = reinterpret_cast<__m128i*>(&g_nz[static_cast<size_t>(v) * stride]);
+      auto* z = reinterpret_cast<__m128i*>(&g_z[static_cast<size_t>(v) * stride]);
+      for (int k = 0; k < stride / 16; ++k) {
+        const __m128i is_zero =
+            _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(&row_in[16 * k])), zero8);
+        const __m128i up_nz = v ? _mm_min_epu8(_mm_adds_epu8(_mm_loadu_si128(pnz + k), one), cap) : cap;
+        const __m128i up_z = v ? _mm_min_epu8(_mm_adds_epu8(_mm_loadu_si128(pz + k), one), cap) : cap;
+        _mm_storeu_si128(nz + k, _mm_and_si128(is_zero, up_nz));
+        _mm_storeu_si128(z + k, _mm_andnot_si128(is_zero, up_z));
+      }
+      pnz = nz;
+      pz = z;
+    }
+    for (int v = rows - 2; v >= 0; --v) {
+      auto* nz = reinterpret_cast<__m128i*>(&g_nz[static_cast<size_t>(v) * stride]);
+      auto* z = reinterpret_cast<__m128i*>(&g_z[static_cast<size_t>(v) * stride]);
+      const __m128i* nz1 = nz + stride / 16;
+      const __m128i* z1 = z + stride / 16;
+      for (int k = 0; k < stride / 16; ++k) {
+        _mm_storeu_si128(nz + k, _mm_min_epu8(_mm_loadu_si128(nz + k),
+                                              _mm_adds_epu8(_mm_loadu_si128(nz1 + k), one)));
+        _mm_storeu_si128(z + k, _mm_min_epu8(_mm_loadu_si128(z + k),
+                                             _mm_adds_epu8(_mm_loadu_si128(z1 + k), one)));
+      }
+    }
+  }
+
+  // Per row, the minimum of dx^2 + column^2 over the window, in padded rows of squares whose
+  // pads (outside the image) are (R + 1)^2: never nearer than the band.
+  const int cols8 = (cols + 7) / 8 * 8;
+  const int16_t far_sq = static_cast<int16_t>((R + 1) * (R + 1));
+  std::vector<int16_t> sq_nz(R + cols8 + R + 8, far_sq), sq_z(sq_nz.size(), far_sq);
+  std::vector<float> row_out(cols8);
+  const __m128i limit = _mm_set1_epi16(static_cast<int16_t>(R * R + 1));
+  cv::Mat out(rows, cols, CV_32FC1);
+  for (int v = 0; v < rows; ++v) {
+    const uint8_t* nz = &g_nz[static_cast<size_t>(v) * stride];
+    const uint8_t* z = &g_z[static_cast<size_t>(v) * stride];
+    for (int u = 0; u < cols; ++u) {
+      sq_nz[R + u] = static_cast<int16_t>(nz[u] * nz[u]);
+      sq_z[R + u] = static_cast<int16_t>(z[u] * z[u]);
+    }
+    std::memcpy(row_in.data(), binary.ptr<uint8_t>(v), cols);
+    for (int x = 0; x < cols8; x += 8) {
+      // A non-zero pixel looks for zero ones (its own column of g_z is 0 only if it is zero).
+      const __m128i kind_nz = _mm_xor_si128(
+          _mm_cmpeq_epi16(_mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(&row_in[x])),
+                                            zero8),
+                          zero8),
+          _mm_set1_epi16(-1));
+      const int m = _mm_movemask_epi8(kind_nz);
+      auto window = [&](const int16_t* sq) {
+        const int16_t* c = sq + R + x;
+        __m128i acc = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c));
+        for (int dx = 1; dx <= R; ++dx) {
+          const __m128i dd = _mm_set1_epi16(static_cast<int16_t>(dx * dx));
+          acc = _mm_min_epi16(acc, _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c - dx)), dd));
+          acc = _mm_min_epi16(acc, _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + dx)), dd));
+        }
+        return acc;
+      };
+      __m128i d2;
+      if (m == 0xFFFF) {
+        d2 = window(sq_z.data());
+      } else if (m == 0) {
+        d2 = window(sq_nz.data());
+      } else {
+        const __m128i a = window(sq_z.data()), b = window(sq_nz.data());
+        d2 = _mm_or_si128(_mm_and_si128(kind_nz, a), _mm_andnot_si128(kind_nz, b));
+      }
+      d2 = _mm_min_epi16(d2, limit);
+      _mm_storeu_ps(&row_out[x], _mm_sqrt_ps(_mm_cvtepi32_ps(_mm_unpacklo_epi16(d2, zero8))));
+      _mm_storeu_ps(&row_out[x + 4], _mm_sqrt_ps(_mm_cvtepi32_ps(_mm_unpackhi_epi16(d2, zero8))));
+    }
+    std::memcpy(out.ptr<float>(v), row_out.data(), sizeof(float) * cols);
+  }
+  return out;
+}
+
+}  // namespace vilivo
