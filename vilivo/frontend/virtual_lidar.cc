@@ -12,16 +12,23 @@ namespace vilivo {
 
 namespace {
 
-// Sets to `fill` the 8-connected components of `fg` (non-zero) smaller than min_area.
+// Sets to `fill` the 8-connected components of the pixels equal to fg_value smaller than
+// min_area. (The areas are counted here: cv::connectedComponentsWithStats would also sum
+// centroids and boxes, six times the labelling's cost.)
 void removeSmallComponents(cv::Mat* img, uint8_t fg_value, int min_area, uint8_t fill) {
   if (min_area <= 1) return;
-  cv::Mat fg = *img == fg_value;
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(fg, labels, stats, centroids, 8, CV_32S);
+  const cv::Mat fg = *img == fg_value;
+  cv::Mat labels;
+  const int n = cv::connectedComponents(fg, labels, 8, CV_32S);
+  std::vector<int> area(n, 0);
+  for (int r = 0; r < img->rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    for (int c = 0; c < img->cols; ++c) ++area[l[c]];
+  }
   std::vector<uint8_t> small(n, 0);
   bool any = false;
   for (int i = 1; i < n; ++i)
-    if (stats.at<int>(i, cv::CC_STAT_AREA) < min_area) small[i] = any = 1;
+    if (area[i] < min_area) small[i] = any = 1;
   if (!any) return;
   for (int r = 0; r < img->rows; ++r) {
     const int* l = labels.ptr<int>(r);
