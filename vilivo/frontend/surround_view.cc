@@ -1,7 +1,11 @@
 #include "vilivo/frontend/surround_view.h"
 
+#include <emmintrin.h>
+#include <xmmintrin.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "vilivo/core/error.h"
 
@@ -11,6 +15,8 @@ namespace {
 
 constexpr int kQ = 14;  // fixed-point bits of the bilinear-blend weights
 constexpr uint8_t kFootprint = 0xFF;  // tap_count_ marker
+// Taps ahead whose source pixels render() asks the cache for.
+constexpr ptrdiff_t kPrefetchTaps = 64;
 
 double smoothstep01(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -196,10 +202,19 @@ void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) cons
     out->create(N, N, CV_8UC3);
   uint8_t* dst = out->data;
   const PackedTap* t = packed_.data();
+  const PackedTap* const t_end = t + packed_.size();
   const uint8_t* count = tap_count_.data();
   const cv::Vec3b fp = options_.footprint_colour, un = options_.unobserved_colour;
-  constexpr uint32_t kHalf = 1u << (kQ - 1);
   const size_t n_px = static_cast<size_t>(N) * N;
+  const __m128i zero = _mm_setzero_si128(), half = _mm_set1_epi32(1 << (kQ - 1));
+  // The six bytes of two neighbouring BGR pixels as 16-bit lanes (no byte read past them).
+  auto pixelPair = [zero](const uint8_t* s) {
+    uint32_t lo;
+    uint16_t hi;
+    std::memcpy(&lo, s, 4);
+    std::memcpy(&hi, s + 4, 2);
+    return _mm_unpacklo_epi8(_mm_insert_epi16(_mm_cvtsi32_si128(static_cast<int>(lo)), hi, 2), zero);
+  };
   for (size_t p = 0; p < n_px; ++p, dst += 3) {
     const uint8_t n = count[p];
     if (n == 0 || n == kFootprint) {
@@ -209,19 +224,32 @@ void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) cons
       dst[2] = c[2];
       continue;
     }
-    uint32_t a0 = kHalf, a1 = kHalf, a2 = kHalf;
+    // Per tap, the bilinear sum of each channel in 32-bit lanes: the top and bottom rows
+    // interleaved, [B0 B0' G0 G0' R0 R0' B1 B1'] and [G1 G1' R1 R1' 0...], times the weights
+    // [w0 w2 w0 w2 w0 w2 w1 w3] and [w1 w3 w1 w3 0...] in pairs (pmaddwd), then the right
+    // pixel's B moved to lane 0 and its G, R to lanes 1, 2.
+    __m128i acc = half;
     for (uint8_t k = 0; k < n; ++k, ++t) {
       const uint32_t cam = t->code >> kOffsetBits;
       const uint8_t* s = base[cam] + (t->code & ((1u << kOffsetBits) - 1));
-      const uint8_t* s2 = s + stride[cam];
-      const uint32_t w0 = t->w[0], w1 = t->w[1], w2 = t->w[2], w3 = t->w[3];
-      a0 += s[0] * w0 + s[3] * w1 + s2[0] * w2 + s2[3] * w3;
-      a1 += s[1] * w0 + s[4] * w1 + s2[1] * w2 + s2[4] * w3;
-      a2 += s[2] * w0 + s[5] * w1 + s2[2] * w2 + s2[5] * w3;
+      if (t + kPrefetchTaps < t_end) {
+        const PackedTap* f = t + kPrefetchTaps;
+        const uint8_t* fs = base[f->code >> kOffsetBits] + (f->code & ((1u << kOffsetBits) - 1));
+        _mm_prefetch(reinterpret_cast<const char*>(fs), _MM_HINT_T0);
+        _mm_prefetch(reinterpret_cast<const char*>(fs + stride[f->code >> kOffsetBits]), _MM_HINT_T0);
+      }
+      const __m128i top = pixelPair(s), bottom = pixelPair(s + stride[cam]);
+      const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t->w));
+      const __m128i w_lo = _mm_unpacklo_epi64(_mm_shufflelo_epi16(w, _MM_SHUFFLE(2, 0, 2, 0)),
+                                              _mm_shufflelo_epi16(w, _MM_SHUFFLE(3, 1, 2, 0)));
+      const __m128i w_hi = _mm_move_epi64(_mm_shufflelo_epi16(w, _MM_SHUFFLE(3, 1, 3, 1)));
+      const __m128i a = _mm_madd_epi16(_mm_unpacklo_epi16(top, bottom), w_lo);  // b0 g0 r0 b1
+      const __m128i b = _mm_madd_epi16(_mm_unpackhi_epi16(top, bottom), w_hi);  // g1 r1 0 0
+      acc = _mm_add_epi32(acc, _mm_add_epi32(a, _mm_or_si128(_mm_srli_si128(a, 12), _mm_slli_si128(b, 4))));
     }
-    dst[0] = static_cast<uint8_t>(a0 >> kQ);
-    dst[1] = static_cast<uint8_t>(a1 >> kQ);
-    dst[2] = static_cast<uint8_t>(a2 >> kQ);
+    const __m128i v = _mm_srli_epi32(acc, kQ);
+    const uint32_t bgr = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(v, zero), zero)));
+    std::memcpy(dst, &bgr, 3);
   }
 }
 
