@@ -17,6 +17,7 @@ constexpr int kQ = 14;  // fixed-point bits of the bilinear-blend weights
 constexpr uint8_t kFootprint = 0xFF;  // tap_count_ marker
 // Taps ahead whose source pixels render() asks the cache for.
 constexpr ptrdiff_t kPrefetchTaps = 64;
+static_assert(kMaskFree == 255 && kMaskObstacle == 0);
 
 double smoothstep01(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -275,7 +276,11 @@ cv::Mat SurroundView::labelsToMask(const std::vector<cv::Mat>& labels,
   const int N = size();
   cv::Mat out(N, N, CV_8UC1);
   uint8_t* dst = out.data;
+  // All ones for a free class: the verdicts are summed without a branch.
+  std::array<uint32_t, 256> free_bits;
+  for (int c = 0; c < 256; ++c) free_bits[c] = free_class[c] ? ~0u : 0u;
   const LabelTap* t = label_taps_.data();
+  const LabelTap* const t_end = t + label_taps_.size();
   const size_t n_px = static_cast<size_t>(N) * N;
   for (size_t p = 0; p < n_px; ++p) {
     const uint8_t n = tap_count_[p];
@@ -285,10 +290,13 @@ cv::Mat SurroundView::labelsToMask(const std::vector<cv::Mat>& labels,
     }
     uint32_t free_w = 0, all_w = 0;
     for (uint8_t k = 0; k < n; ++k, ++t) {
+      if (t + kPrefetchTaps < t_end)
+        _mm_prefetch(reinterpret_cast<const char*>(base[t[kPrefetchTaps].camera] + t[kPrefetchTaps].offset),
+                     _MM_HINT_T0);
       all_w += t->weight;
-      free_w += free_class[base[t->camera][t->offset]] ? t->weight : 0u;
+      free_w += t->weight & free_bits[base[t->camera][t->offset]];
     }
-    dst[p] = 2 * free_w > all_w ? kMaskFree : kMaskObstacle;
+    dst[p] = static_cast<uint8_t>(-static_cast<int>(2 * free_w > all_w));  // kMaskFree or kMaskObstacle
   }
   return out;
 }
