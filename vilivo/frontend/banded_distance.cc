@@ -93,11 +93,21 @@ cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px) {
   std::vector<int16_t> sq_nz(R + cols8 + R + 8, far_sq), sq_z(sq_nz.size(), far_sq);
   std::vector<float> row_out(cols8);
   const __m128i limit = _mm_set1_epi16(static_cast<int16_t>(R * R + 1));
+  __m128i dx_sq[kMaxSimdBand + 1];
+  for (int dx = 0; dx <= R; ++dx) dx_sq[dx] = _mm_set1_epi16(static_cast<int16_t>(dx * dx));
   cv::Mat out(rows, cols, CV_32FC1);
   for (int v = 0; v < rows; ++v) {
     const uint8_t* nz = &g_nz[static_cast<size_t>(v) * stride];
     const uint8_t* z = &g_z[static_cast<size_t>(v) * stride];
-    for (int u = 0; u < cols; ++u) {
+    // g_nz and g_z have `stride` >= cols8 entries a row; only the first cols are squared in.
+    int u = 0;
+    for (; u + 8 <= cols; u += 8) {
+      const __m128i a = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(nz + u)), zero8);
+      const __m128i b = _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(z + u)), zero8);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&sq_nz[R + u]), _mm_mullo_epi16(a, a));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(&sq_z[R + u]), _mm_mullo_epi16(b, b));
+    }
+    for (; u < cols; ++u) {
       sq_nz[R + u] = static_cast<int16_t>(nz[u] * nz[u]);
       sq_z[R + u] = static_cast<int16_t>(z[u] * z[u]);
     }
@@ -114,7 +124,7 @@ cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px) {
         const int16_t* c = sq + R + x;
         __m128i acc = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c));
         for (int dx = 1; dx <= R; ++dx) {
-          const __m128i dd = _mm_set1_epi16(static_cast<int16_t>(dx * dx));
+          const __m128i dd = dx_sq[dx];
           acc = _mm_min_epi16(acc, _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c - dx)), dd));
           acc = _mm_min_epi16(acc, _mm_add_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(c + dx)), dd));
         }

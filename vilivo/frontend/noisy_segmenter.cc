@@ -1,5 +1,6 @@
 #include "vilivo/frontend/noisy_segmenter.h"
 
+#include <emmintrin.h>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -29,27 +30,59 @@ void addSmoothField(cv::Mat& acc, double spacing, uint64_t seed, uint64_t key, u
   for (size_t i = 0; i < z.size(); ++i)
     z[i] = CounterRng(seed, RandomStream::kSegmentationNoise, key, substream, i).normal();
   std::vector<int> i0(n);
-  std::vector<double> w1(n), inv_norm(n);
+  std::vector<double> w0(n), w1(n), inv_norm(n);
   for (int u = 0; u < n; ++u) {
     const double x = u / spacing;
     i0[u] = std::min(static_cast<int>(std::floor(x)), g - 2);
     w1[u] = smoothstep(x - i0[u]);
-    const double w0 = 1.0 - w1[u];
-    inv_norm[u] = 1.0 / std::sqrt(w0 * w0 + w1[u] * w1[u]);
+    w0[u] = 1.0 - w1[u];
+    inv_norm[u] = 1.0 / std::sqrt(w0[u] * w0[u] + w1[u] * w1[u]);
   }
+  // The columns between two nodes: [span[i], span[i + 1]) have i0 == i (i0 never decreases).
+  std::vector<int> span(g, n);
+  for (int u = n - 1; u >= 0; --u) span[i0[u]] = u;
+  for (int i = g - 2; i >= 0; --i) span[i] = std::min(span[i], span[i + 1]);
   std::vector<double> blend(g);
   for (int v = 0; v < n; ++v) {
     const int j = i0[v];
-    const double b1 = w1[v], b0 = 1.0 - b1, row_scale = scale * inv_norm[v];
+    const double b1 = w1[v], b0 = w0[v], row_scale = scale * inv_norm[v];
     const double* z0 = &z[static_cast<size_t>(j) * g];
     const double* z1 = z0 + g;
     for (int i = 0; i < g; ++i) blend[i] = row_scale * (b0 * z0[i] + b1 * z1[i]);
     float* row = acc.ptr<float>(v);
-    for (int u = 0; u < n; ++u) {
-      const int i = i0[u];
-      const double a1 = w1[u];
-      row[u] += static_cast<float>(((1.0 - a1) * blend[i] + a1 * blend[i + 1]) * inv_norm[u]);
+    for (int i = 0; i + 1 < g; ++i) {
+      const double lo = blend[i], hi = blend[i + 1];
+      for (int u = span[i]; u < span[i + 1]; ++u)
+        row[u] += static_cast<float>((w0[u] * lo + w1[u] * hi) * inv_norm[u]);
     }
+  }
+}
+
+// One row of the boundary displacement: a pixel is free where its signed distance to the
+// boundary (positive in free space), distance - 1/2, exceeds the field. 16 pixels at a time in
+// SSE2: the sign flipped on obstacles, the comparisons' masks packed to bytes.
+void displaceRow(const uint8_t* obstacle, const float* dist, const float* field, int n, uint8_t* out) {
+  static_assert(kMaskFree == 255 && kMaskObstacle == 0);
+  const __m128 half = _mm_set1_ps(0.5f), sign = _mm_set1_ps(-0.0f);
+  int u = 0;
+  for (; u + 16 <= n; u += 16) {
+    const __m128i o = _mm_loadu_si128(reinterpret_cast<const __m128i*>(obstacle + u));
+    const __m128i o16[2] = {_mm_unpacklo_epi8(o, o), _mm_unpackhi_epi8(o, o)};
+    __m128i free4[4];
+    for (int k = 0; k < 4; ++k) {
+      const __m128i o32 = k % 2 ? _mm_unpackhi_epi16(o16[k / 2], o16[k / 2])
+                                : _mm_unpacklo_epi16(o16[k / 2], o16[k / 2]);
+      const __m128 sd = _mm_xor_ps(_mm_sub_ps(_mm_loadu_ps(dist + u + 4 * k), half),
+                                   _mm_and_ps(_mm_castsi128_ps(o32), sign));
+      free4[k] = _mm_castps_si128(_mm_cmpgt_ps(sd, _mm_loadu_ps(field + u + 4 * k)));
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u),
+                     _mm_packs_epi16(_mm_packs_epi32(free4[0], free4[1]),
+                                     _mm_packs_epi32(free4[2], free4[3])));
+  }
+  for (; u < n; ++u) {
+    const float sd = obstacle[u] ? -(dist[u] - 0.5f) : dist[u] - 0.5f;
+    out[u] = sd > field[u] ? kMaskFree : kMaskObstacle;
   }
 }
 
@@ -129,10 +162,16 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
     for (int v = 0; v < n; ++v) {
       const int* l = labels.ptr<int>(v);
       const float* d = dist.ptr<float>(v);
-      for (int u = 0; u < n; ++u) {
-        if (!l[u]) continue;
-        max_dist[l[u]] = std::max(max_dist[l[u]], d[u]);
-        if (first[l[u]] < 0) first[l[u]] = static_cast<int64_t>(v) * n + u;
+      for (int u = 0; u < n;) {
+        const int c = l[u];
+        if (!c) {
+          ++u;
+          continue;
+        }
+        if (first[c] < 0) first[c] = static_cast<int64_t>(v) * n + u;
+        float m = max_dist[c];  // over the run of this component in the row, kept in a register
+        for (; u < n && l[u] == c; ++u) m = std::max(m, d[u]);
+        max_dist[c] = m;
       }
     }
     std::vector<uint8_t> missed(count, 0);
@@ -158,16 +197,9 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
   cv::Mat out(n, n, CV_8UC1);
   if (displace) {
     if (!dist_current) dist = distanceToOtherKind(obstacle, band);
-    for (int v = 0; v < n; ++v) {
-      const uint8_t* o = obstacle.ptr<uint8_t>(v);
-      const float* d = dist.ptr<float>(v);
-      const float* dfield = d_field.ptr<float>(v);
-      uint8_t* dst = out.ptr<uint8_t>(v);
-      for (int u = 0; u < n; ++u) {
-        const float sd = o[u] ? -(d[u] - 0.5f) : d[u] - 0.5f;
-        dst[u] = sd > dfield[u] ? kMaskFree : kMaskObstacle;
-      }
-    }
+    for (int v = 0; v < n; ++v)
+      displaceRow(obstacle.ptr<uint8_t>(v), dist.ptr<float>(v), d_field.ptr<float>(v), n,
+                  out.ptr<uint8_t>(v));
   } else {
     for (int v = 0; v < n; ++v) {
       const uint8_t* o = obstacle.ptr<uint8_t>(v);
