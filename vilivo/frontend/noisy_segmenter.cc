@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "vilivo/core/counter_rng.h"
 #include "vilivo/core/error.h"
 #include "vilivo/frontend/banded_distance.h"
+#include "vilivo/frontend/label_runs.h"
 
 namespace vilivo {
 
@@ -159,21 +161,14 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
     const int count = cv::connectedComponents(obstacle, labels, 8, CV_32S);
     std::vector<float> max_dist(count, 0.0f);
     std::vector<int64_t> first(count, -1);
-    for (int v = 0; v < n; ++v) {
-      const int* l = labels.ptr<int>(v);
+    forEachLabelRun(labels, [&](int v, int begin, int end, int c) {
+      if (!c) return;
+      if (first[c] < 0) first[c] = static_cast<int64_t>(v) * n + begin;
       const float* d = dist.ptr<float>(v);
-      for (int u = 0; u < n;) {
-        const int c = l[u];
-        if (!c) {
-          ++u;
-          continue;
-        }
-        if (first[c] < 0) first[c] = static_cast<int64_t>(v) * n + u;
-        float m = max_dist[c];  // over the run of this component in the row, kept in a register
-        for (; u < n && l[u] == c; ++u) m = std::max(m, d[u]);
-        max_dist[c] = m;
-      }
-    }
+      float m = max_dist[c];
+      for (int u = begin; u < end; ++u) m = std::max(m, d[u]);
+      max_dist[c] = m;
+    });
     std::vector<uint8_t> missed(count, 0);
     bool any = false;
     for (int c = 1; c < count; ++c) {
@@ -185,12 +180,9 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
     }
     dist_current = !any;
     if (any)
-      for (int v = 0; v < n; ++v) {
-        const int* l = labels.ptr<int>(v);
-        uint8_t* o = obstacle.ptr<uint8_t>(v);
-        for (int u = 0; u < n; ++u)
-          if (missed[l[u]]) o[u] = 0;
-      }
+      forEachLabelRun(labels, [&](int v, int begin, int end, int c) {
+        if (missed[c]) std::memset(obstacle.ptr<uint8_t>(v) + begin, 0, end - begin);
+      });
   }
 
   // 2. Boundary displacement on the signed distance.

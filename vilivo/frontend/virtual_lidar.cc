@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "vilivo/core/error.h"
+#include "vilivo/frontend/label_runs.h"
 
 namespace vilivo {
 
@@ -21,21 +23,15 @@ void removeSmallComponents(cv::Mat* img, uint8_t fg_value, int min_area, uint8_t
   cv::Mat labels;
   const int n = cv::connectedComponents(fg, labels, 8, CV_32S);
   std::vector<int> area(n, 0);
-  for (int r = 0; r < img->rows; ++r) {
-    const int* l = labels.ptr<int>(r);
-    for (int c = 0; c < img->cols; ++c) ++area[l[c]];
-  }
+  forEachLabelRun(labels, [&](int, int begin, int end, int label) { area[label] += end - begin; });
   std::vector<uint8_t> small(n, 0);
   bool any = false;
   for (int i = 1; i < n; ++i)
     if (area[i] < min_area) small[i] = any = 1;
   if (!any) return;
-  for (int r = 0; r < img->rows; ++r) {
-    const int* l = labels.ptr<int>(r);
-    uint8_t* p = img->ptr<uint8_t>(r);
-    for (int c = 0; c < img->cols; ++c)
-      if (small[l[c]]) p[c] = fill;
-  }
+  forEachLabelRun(labels, [&](int r, int begin, int end, int label) {
+    if (small[label]) std::memset(img->ptr<uint8_t>(r) + begin, fill, end - begin);
+  });
 }
 
 }  // namespace

@@ -1,0 +1,24 @@
+// Walking a label image (cv::connectedComponents' CV_32S output) in runs of one label along each
+// row: what per-component sums and fills do, without a store per pixel that the next pixel's
+// update would wait on.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+namespace vilivo {
+
+// f(row, begin, end, label) for every maximal run [begin, end) of one label in a row.
+template <class F>
+void forEachLabelRun(const cv::Mat& labels, F&& f) {
+  CV_DbgAssert(labels.type() == CV_32SC1);
+  for (int r = 0; r < labels.rows; ++r) {
+    const int* l = labels.ptr<int>(r);
+    for (int c = 0; c < labels.cols;) {
+      const int begin = c, label = l[c];
+      while (c < labels.cols && l[c] == label) ++c;
+      f(r, begin, c, label);
+    }
+  }
+}
+
+}  // namespace vilivo
