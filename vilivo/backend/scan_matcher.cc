@@ -67,8 +67,8 @@ bool solvePointToLine(const std::vector<Eigen::Vector2d>& p, const std::vector<E
 
 namespace {
 
-// The reference scan's valid points, bucketed on a flat grid (cells in CSR order) for
-// nearest-neighbour queries.
+// The reference scan's valid points, bucketed on a flat grid (cells in CSR order, their
+// coordinates stored in that order too) for nearest-neighbour queries.
 class ReferenceIndex {
  public:
   ReferenceIndex(const LaserScan& ref, double cell) : cell_(cell) {
@@ -91,9 +91,16 @@ class ReferenceIndex {
       if (valid_[i]) ++start_[cellIndex(point_[i]) + 1];
     for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     ids_.resize(start_.back());
+    xs_.resize(start_.back());
+    ys_.resize(start_.back());
     std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (size_t i = 0; i < point_.size(); ++i)
-      if (valid_[i]) ids_[fill[cellIndex(point_[i])]++] = static_cast<int>(i);
+    for (size_t i = 0; i < point_.size(); ++i) {
+      if (!valid_[i]) continue;
+      const int k = fill[cellIndex(point_[i])]++;
+      ids_[k] = static_cast<int>(i);
+      xs_[k] = point_[i].x();
+      ys_[k] = point_[i].y();
+    }
   }
 
   bool valid(int i) const { return i >= 0 && i < static_cast<int>(valid_.size()) && valid_[i]; }
@@ -120,11 +127,11 @@ class ReferenceIndex {
           if (x < 0 || x >= nx_) continue;
           const size_t c = static_cast<size_t>(y) * nx_ + x;
           for (int k = start_[c]; k < start_[c + 1]; ++k) {
-            const int i = ids_[k];
-            const double d2 = (point_[i] - p).squaredNorm();
-            if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
+            const double dx = xs_[k] - p.x(), dy = ys_[k] - p.y();
+            const double d2 = dx * dx + dy * dy;
+            if (d2 < best_d2 || (d2 == best_d2 && ids_[k] < best)) {
               best_d2 = d2;
-              best = i;
+              best = ids_[k];
             }
           }
         }
@@ -146,6 +153,7 @@ class ReferenceIndex {
   std::vector<Eigen::Vector2d> point_;
   std::vector<uint8_t> valid_;
   std::vector<int> start_, ids_;
+  std::vector<double> xs_, ys_;  // the points of ids_, in the same (cell) order
 };
 
 double pointToSegment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -170,8 +178,10 @@ Iteration correspond(const ReferenceIndex& ref, const std::vector<int>& sens_ids
   std::vector<int> cand_k;
   cand.reserve(sens_pts.size());
   cand_k.reserve(sens_pts.size());
+  const Eigen::Matrix2d R = T.rotation();  // T * p, without a sine and cosine per point
+  const Eigen::Vector2d t = T.translation();
   for (size_t k = 0; k < sens_pts.size(); ++k) {
-    const Eigen::Vector2d p = T * sens_pts[k];
+    const Eigen::Vector2d p = R * sens_pts[k] + t;
     const int j1 = ref.nearest(p, prm.max_correspondence_dist);
     if (j1 < 0) continue;
     // The second point: the nearer of j1's valid neighbours in ray order.
@@ -294,7 +304,7 @@ ScanMatchResult ScanMatcher::match(const LaserScan& ref_scan, const LaserScan& s
   const ScanMatcherParams& prm = params_;
   ScanMatchResult result;
   result.T_ref_sens = guess;
-  const ReferenceIndex ref(ref_scan, 0.25);
+  const ReferenceIndex ref(ref_scan, 0.5);
   std::vector<int> sens_ids;
   std::vector<Eigen::Vector2d> sens_pts;
   for (size_t i = 0; i < sens.size(); ++i) {
