@@ -4,19 +4,18 @@
 
 #include <array>
 
+#include "vilivo/backend/robust_losses.h"
+
 namespace vilivo {
 
 LocalBaSummary solveLocalBundleAdjustment(LocalBaProblem* problem, const PoseSolverParams& params) {
   LocalBaSummary summary;
   if (problem->frames.empty()) return summary;
-  ceres::Problem cp;
+  RobustLosses losses(params);
+  ceres::Problem cp(RobustLosses::problemOptions());
   std::vector<std::array<double, 3>> poses(problem->frames.size());
   std::vector<std::array<double, 2>> points(problem->points.size());
   for (size_t i = 0; i < points.size(); ++i) points[i] = {problem->points[i].x(), problem->points[i].y()};
-  const auto featureLoss = [&] {
-    return new ceres::ScaledLoss(new ceres::CauchyLoss(params.cauchy_feature), params.w_feature,
-                                 ceres::TAKE_OWNERSHIP);
-  };
   // The keyframe's own observations anchor its points.
   std::vector<uint8_t> used(points.size(), 0);
   for (size_t k = 0; k < problem->frames.size(); ++k) {
@@ -25,15 +24,13 @@ LocalBaSummary solveLocalBundleAdjustment(LocalBaProblem* problem, const PoseSol
     for (const BaObservation& o : f.features) {
       cp.AddResidualBlock(new ceres::AutoDiffCostFunction<FeaturePointResidual, 2, 3, 2>(
                               new FeaturePointResidual(o.p_frame)),
-                          featureLoss(), poses[k].data(), points[o.point].data());
+                          losses.feature(), poses[k].data(), points[o.point].data());
       used[o.point] = 1;
       ++summary.residuals;
     }
     for (const ScanLineMatch& m : f.scan) {
       cp.AddResidualBlock(new ceres::AutoDiffCostFunction<ScanResidual, 1, 3>(new ScanResidual(m)),
-                          new ceres::ScaledLoss(new ceres::CauchyLoss(params.cauchy_scan),
-                                                params.w_scan, ceres::TAKE_OWNERSHIP),
-                          poses[k].data());
+                          losses.scan(), poses[k].data());
       ++summary.residuals;
     }
   }
@@ -41,7 +38,7 @@ LocalBaSummary solveLocalBundleAdjustment(LocalBaProblem* problem, const PoseSol
     if (!used[i]) continue;
     cp.AddResidualBlock(new ceres::AutoDiffCostFunction<AnchorResidual, 2, 2>(
                             new AnchorResidual(problem->points[i])),
-                        featureLoss(), points[i].data());
+                        losses.feature(), points[i].data());
   }
   if (summary.residuals == 0) return summary;
   ceres::Solver::Options options;

@@ -2,6 +2,8 @@
 
 #include <ceres/ceres.h>
 
+#include "vilivo/backend/robust_losses.h"
+
 namespace vilivo {
 
 bool solveRelativePose(const std::vector<FeatureMatch>& features,
@@ -10,19 +12,15 @@ bool solveRelativePose(const std::vector<FeatureMatch>& features,
   // At least three scalar equations for three unknowns.
   if (2 * features.size() + scan.size() < 3) return false;
   double x[3] = {T_kf_cur->x(), T_kf_cur->y(), T_kf_cur->theta()};
-  ceres::Problem problem;
+  RobustLosses losses(params);
+  ceres::Problem problem(RobustLosses::problemOptions());
   for (const FeatureMatch& m : features)
     problem.AddResidualBlock(
         new ceres::AutoDiffCostFunction<FeatureResidual, 2, 3>(new FeatureResidual(m)),
-        new ceres::ScaledLoss(new ceres::CauchyLoss(params.cauchy_feature), params.w_feature,
-                              ceres::TAKE_OWNERSHIP),
-        x);
+        losses.feature(), x);
   for (const ScanLineMatch& m : scan)
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<ScanResidual, 1, 3>(new ScanResidual(m)),
-        new ceres::ScaledLoss(new ceres::CauchyLoss(params.cauchy_scan), params.w_scan,
-                              ceres::TAKE_OWNERSHIP),
-        x);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScanResidual, 1, 3>(new ScanResidual(m)),
+                             losses.scan(), x);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = params.max_iterations;

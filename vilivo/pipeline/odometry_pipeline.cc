@@ -123,7 +123,6 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
       in.labels = frame.label;
       mask = segmenter.segment(in);
       pf.t_segment_ms = msSince(t0);
-      if (!frame.free_space.empty()) pf.segmentation_iou = freeSpaceIoU(mask, frame.free_space);
       t0 = std::chrono::steady_clock::now();
       m.scan = lidar.scan(mask, m.timestamp);
       m.has_scan = m.scan.validCount() > 0;
@@ -134,8 +133,9 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
       pf.t_features_ms = msSince(t0);
     }
     const double t_front_ms = msSince(t_frame);
-    // Scoring, outside the timings: the mask against the labels carried into the view (what a
-    // perfect segmenter would output), where the dataset has labels.
+    // Scoring, outside the timings: the mask against the exact free space, and against the labels
+    // carried into the view (what a perfect segmenter would output), where the dataset has them.
+    if (!mask.empty() && !frame.free_space.empty()) pf.segmentation_iou = freeSpaceIoU(mask, frame.free_space);
     if (!mask.empty() && labels_ok)
       pf.segmentation_iou_labels = freeSpaceIoU(mask, view.labelsToMask(frame.label, defaultFreeClasses()));
     for (size_t i = 0; i < modes.size(); ++i) {
