@@ -3,6 +3,7 @@
 // update would wait on.
 #pragma once
 
+#include <emmintrin.h>
 #include <opencv2/core.hpp>
 
 namespace vilivo {
@@ -15,6 +16,11 @@ void forEachLabelRun(const cv::Mat& labels, F&& f) {
     const int* l = labels.ptr<int>(r);
     for (int c = 0; c < labels.cols;) {
       const int begin = c, label = l[c];
+      // Four labels a compare while the run goes on (runs are mostly long), then one by one.
+      const __m128i run = _mm_set1_epi32(label);
+      while (c + 4 <= labels.cols &&
+             _mm_movemask_epi8(_mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(l + c)), run)) == 0xFFFF)
+        c += 4;
       while (c < labels.cols && l[c] == label) ++c;
       f(r, begin, c, label);
     }
