@@ -72,21 +72,10 @@ cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px) {
       pnz = nz;
       pz = z;
     }
-    for (int v = rows - 2; v >= 0; --v) {
-      auto* nz = reinterpret_cast<__m128i*>(&g_nz[static_cast<size_t>(v) * stride]);
-      auto* z = reinterpret_cast<__m128i*>(&g_z[static_cast<size_t>(v) * stride]);
-      const __m128i* nz1 = nz + stride / 16;
-      const __m128i* z1 = z + stride / 16;
-      for (int k = 0; k < stride / 16; ++k) {
-        _mm_storeu_si128(nz + k, _mm_min_epu8(_mm_loadu_si128(nz + k),
-                                              _mm_adds_epu8(_mm_loadu_si128(nz1 + k), one)));
-        _mm_storeu_si128(z + k, _mm_min_epu8(_mm_loadu_si128(z + k),
-                                             _mm_adds_epu8(_mm_loadu_si128(z1 + k), one)));
-      }
-    }
   }
 
-  // Per row, the minimum of dx^2 + column^2 over the window, in padded rows of squares whose
+  // Bottom to top: the upward sweep finishes a row of the columns, then (while that row is in
+  // the cache) the minimum of dx^2 + column^2 over the window, in padded rows of squares whose
   // pads (outside the image) are (R + 1)^2: never nearer than the band.
   const int cols8 = (cols + 7) / 8 * 8;
   const int16_t far_sq = static_cast<int16_t>((R + 1) * (R + 1));
@@ -96,9 +85,16 @@ cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px) {
   __m128i dx_sq[kMaxSimdBand + 1];
   for (int dx = 0; dx <= R; ++dx) dx_sq[dx] = _mm_set1_epi16(static_cast<int16_t>(dx * dx));
   cv::Mat out(rows, cols, CV_32FC1);
-  for (int v = 0; v < rows; ++v) {
-    const uint8_t* nz = &g_nz[static_cast<size_t>(v) * stride];
-    const uint8_t* z = &g_z[static_cast<size_t>(v) * stride];
+  for (int v = rows - 1; v >= 0; --v) {
+    uint8_t* nz = &g_nz[static_cast<size_t>(v) * stride];
+    uint8_t* z = &g_z[static_cast<size_t>(v) * stride];
+    if (v + 1 < rows)
+      for (int k = 0; k < stride; k += 16) {
+        auto* a = reinterpret_cast<__m128i*>(nz + k);
+        auto* b = reinterpret_cast<__m128i*>(z + k);
+        _mm_storeu_si128(a, _mm_min_epu8(_mm_loadu_si128(a), _mm_adds_epu8(_mm_loadu_si128(a + stride / 16), one)));
+        _mm_storeu_si128(b, _mm_min_epu8(_mm_loadu_si128(b), _mm_adds_epu8(_mm_loadu_si128(b + stride / 16), one)));
+      }
     // g_nz and g_z have `stride` >= cols8 entries a row; only the first cols are squared in.
     int u = 0;
     for (; u + 8 <= cols; u += 8) {
