@@ -24,6 +24,8 @@ echo "== scan matcher (PL-ICP, 360-ray scans)"
 ./build/vilivo/backend/vilivo_backend_bench "${gb[@]}"
 echo "== front end pieces"
 ./build/vilivo/frontend/vilivo_frontend_bench "${gb[@]}"
+echo "== the odometry per frame on one core, frames in memory (e2e garage at 640x400; the counters are over all frames)"
+taskset -c 0 ./build/eval/vilivo_odometry_bench --benchmark_counters_tabular=true
 
 echo "== the odometry per frame, by stage (e2e garage sequence at 640x400, all modes, one pass)"
 ./build/bin/vilivo experiment tests/data/e2e/garage-10s.yaml -o "$out/results" --run bench >/dev/null
@@ -34,8 +36,8 @@ import csv, sys, pathlib
 root = pathlib.Path(sys.argv[1])
 def pct(v, q):
     v = sorted(v); i = min(len(v) - 1, max(0, round(q * (len(v) - 1)))); return v[i]
-for scen, what in (("e2e-garage", "streamed (render time counted in t_surround_ms)"),
-                   ("e2e-garage-dataset", "from the dataset on disk (PNG decoding in t_surround_ms)")):
+for scen, what in (("e2e-garage", "streamed (rendering in t_read_ms)"),
+                   ("e2e-garage-dataset", "from the dataset on disk (PNG decoding in t_read_ms)")):
     print(f"-- {scen}: {what}")
     for mode in ("scan-only", "feature-only", "scan+feature"):
         rows = list(csv.DictReader(open(root / scen / mode / "bench" / "diagnostics.csv")))
