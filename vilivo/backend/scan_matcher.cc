@@ -113,12 +113,15 @@ class ReferenceIndex {
     const int cx = static_cast<int>(std::floor((p.x() - lo_.x()) / cell_));
     const int cy = static_cast<int>(std::floor((p.y() - lo_.y()) / cell_));
     const int rings = static_cast<int>(std::ceil(max_dist / cell_)) + 1;
+    // Every cell of ring r >= 1 lies beyond r - 1 whole cells and the gap from p to the nearest
+    // edge of its own cell (less a nanometre for the rounding of the cell indices).
+    const double fx = p.x() - lo_.x() - cx * cell_, fy = p.y() - lo_.y() - cy * cell_;
+    const double edge = std::max(0.0, std::min({fx, cell_ - fx, fy, cell_ - fy}) - 1e-9);
     int best = -1;
     double best_d2 = max_dist * max_dist;
     for (int ring = 0; ring <= rings; ++ring) {
-      // Every cell of this ring is at least (ring - 1) cells from p.
-      const double ring_min = (ring - 1) * cell_;
-      if (ring > 1 && ring_min * ring_min > best_d2) break;
+      const double ring_min = (ring - 1) * cell_ + edge;
+      if (ring > 0 && ring_min * ring_min > best_d2) break;
       const int y0 = std::max(cy - ring, 0), y1 = std::min(cy + ring, ny_ - 1);
       for (int y = y0; y <= y1; ++y) {
         const bool edge_row = y == cy - ring || y == cy + ring;
