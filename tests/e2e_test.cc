@@ -7,11 +7,13 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "eval/evaluation.h"
 #include "eval/experiment.h"
@@ -155,6 +157,42 @@ TEST(Determinism, DatasetsAndTrajectoriesAreByteIdenticalWhateverTheThreadCount)
     EXPECT_EQ(formatTum(from_disk[i].keyframes), formatTum(streamed[i].keyframes)) << kModes[i];
   }
   fs::remove_all(root);
+}
+
+// A sequence whose frames take at least 200 ms to read: the diagnostics must put that time in
+// t_read_ms and keep it out of the odometry's own t_total_ms.
+class SlowSource final : public FrameSource {
+ public:
+  explicit SlowSource(const FrameSource& inner) : inner_(inner) {}
+  const std::string& where() const override { return inner_.where(); }
+  const Rig& rig() const override { return inner_.rig(); }
+  size_t frameCount() const override { return inner_.frameCount(); }
+  double timestamp(size_t f) const override { return inner_.timestamp(f); }
+  const std::vector<CanSample>& odometry() const override { return inner_.odometry(); }
+  const Trajectory& groundTruth() const override { return inner_.groundTruth(); }
+  SequenceFrame frame(size_t f) const override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    return inner_.frame(f);
+  }
+
+ private:
+  const FrameSource& inner_;
+};
+
+TEST(Diagnostics, ReadingIsTimedApartFromTheOdometry) {
+  const sim::Scenario s = sim::loadScenario("tests/data/e2e/garage-10s.yaml");
+  const sim::RenderedSequence rendered(s, 320, 200);
+  OdometryOptions o = optionsFor(s);
+  o.first_frame = 10;
+  o.end_frame = 13;
+  const OdometryRun run = runOdometry(SlowSource(rendered), o);
+  ASSERT_EQ(run.frames.size(), 3u);
+  for (const PipelineFrame& f : run.frames) {
+    EXPECT_GE(f.t_read_ms, 200.0);
+    EXPECT_LT(f.t_total_ms, f.t_read_ms);
+    EXPECT_GT(f.t_total_ms, 0.0);
+    EXPECT_GE(f.t_total_ms, f.t_surround_ms + f.t_segment_ms + f.t_lidar_ms + f.t_features_ms);
+  }
 }
 
 }  // namespace
