@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "vilivo/frontend/segmenters.h"
 #include "eval/scenario_noise.h"
+#include "eval/statistics.h"
 #include "vilivo/backend/scan_matcher.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
@@ -62,6 +63,15 @@ void addRunCommands(CLI::App& app, Action* action) {
       std::printf("%s: %zu poses, %zu keyframes, %zu odometry fallbacks (mode %s, segmenter %s)\n",
                   a->output.c_str(), r.trajectory.size(), r.keyframes.size(), fallbacks,
                   a->mode.c_str(), a->segmenter.c_str());
+      if (!r.frames.empty()) {
+        std::vector<double> total, read;
+        for (const PipelineFrame& f : r.frames) {
+          total.push_back(f.t_total_ms);
+          read.push_back(f.t_read_ms);
+        }
+        std::printf("odometry %.2f ms a frame (median; p99 %.2f), reading the images %.2f ms (diagnostics.csv has each stage)\n",
+                    eval::percentile(total, 0.5), eval::percentile(total, 0.99), eval::percentile(read, 0.5));
+      }
       return 0;
     };
   });

@@ -9,12 +9,12 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
-#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "eval/scenario_noise.h"
+#include "eval/statistics.h"
 #include "sim/rendered_sequence.h"
 #include "vilivo/pipeline/odometry_pipeline.h"
 
@@ -48,11 +48,6 @@ const FramesInMemory& garage() {
   return *frames;
 }
 
-double percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
-}
-
 void BM_OdometryPerFrame(benchmark::State& state, const std::string& mode) {
   const FramesInMemory& source = garage();
   cv::setNumThreads(1);
@@ -73,13 +68,13 @@ void BM_OdometryPerFrame(benchmark::State& state, const std::string& mode) {
       tracker.push_back(f.t_total_ms - f.t_surround_ms - f.t_segment_ms - f.t_lidar_ms - f.t_features_ms);
     }
   }
-  state.counters["median_ms"] = percentile(total, 0.5);
-  state.counters["p99_ms"] = percentile(total, 0.99);
-  state.counters["surround_ms"] = percentile(surround, 0.5);
-  state.counters["segment_ms"] = percentile(segment, 0.5);
-  state.counters["lidar_ms"] = percentile(lidar, 0.5);
-  state.counters["features_ms"] = percentile(features, 0.5);
-  state.counters["tracker_ms"] = percentile(tracker, 0.5);
+  state.counters["median_ms"] = eval::percentile(total, 0.5);
+  state.counters["p99_ms"] = eval::percentile(total, 0.99);
+  state.counters["surround_ms"] = eval::percentile(surround, 0.5);
+  state.counters["segment_ms"] = eval::percentile(segment, 0.5);
+  state.counters["lidar_ms"] = eval::percentile(lidar, 0.5);
+  state.counters["features_ms"] = eval::percentile(features, 0.5);
+  state.counters["tracker_ms"] = eval::percentile(tracker, 0.5);
 }
 BENCHMARK_CAPTURE(BM_OdometryPerFrame, fused, std::string("fused"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_OdometryPerFrame, scan, std::string("scan"))->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vilivo/core/error.h"
+
 namespace vilivo::eval {
 
 ErrorStatistics computeStatistics(std::vector<double> samples) {
@@ -25,6 +27,14 @@ ErrorStatistics computeStatistics(std::vector<double> samples) {
   s.max = samples.back();
   s.median = n % 2 == 1 ? samples[n / 2] : 0.5 * (samples[n / 2 - 1] + samples[n / 2]);
   return s;
+}
+
+double percentile(std::vector<double> samples, double q) {
+  VILIVO_CHECK(!samples.empty() && q >= 0.0 && q <= 1.0);
+  const double rank = std::ceil(q * static_cast<double>(samples.size()));
+  const size_t k = rank < 1.0 ? 0 : static_cast<size_t>(rank) - 1;
+  std::nth_element(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(k), samples.end());
+  return samples[k];
 }
 
 }  // namespace vilivo::eval

@@ -22,4 +22,9 @@ struct ErrorStatistics {
 // that case as a warning rather than reporting zeros as a result.
 ErrorStatistics computeStatistics(std::vector<double> samples);
 
+// The q-quantile of `samples` by nearest rank: the smallest sample that at least a share q of the
+// samples do not exceed (q = 0.5 the lower median, 0.99 the p99, 1 the maximum, 0 the minimum).
+// Needs samples and 0 <= q <= 1 (VILIVO_CHECK).
+double percentile(std::vector<double> samples, double q);
+
 }  // namespace vilivo::eval

@@ -25,6 +25,19 @@ TEST(Statistics, OddCountMedianIsTheMiddleSample) {
   EXPECT_DOUBLE_EQ(s.max, 10.0);
 }
 
+TEST(Statistics, PercentileIsTheNearestRank) {
+  std::vector<double> v;
+  for (int i = 100; i >= 1; --i) v.push_back(i);  // 1..100, unsorted
+  EXPECT_EQ(percentile(v, 0.5), 50.0);
+  EXPECT_EQ(percentile(v, 0.99), 99.0);
+  EXPECT_EQ(percentile(v, 0.991), 100.0);
+  EXPECT_EQ(percentile(v, 1.0), 100.0);
+  EXPECT_EQ(percentile(v, 0.0), 1.0);
+  EXPECT_EQ(percentile({7.0}, 0.99), 7.0);
+  EXPECT_THROW(percentile({}, 0.5), std::exception);
+  EXPECT_THROW(percentile(v, 1.5), std::exception);
+}
+
 TEST(Statistics, EmptyHasNoSamples) {
   const ErrorStatistics s = computeStatistics({});
   EXPECT_EQ(s.num_samples, 0u);
