@@ -303,7 +303,7 @@ struct Renderer::Impl {
       _mm_storeu_si128(reinterpret_cast<__m128i*>(P->y + i), _mm_set1_epi32(by + i / 4));
       const __m128 valid = mask4(B.valid + i);
       _mm_store_si128(reinterpret_cast<__m128i*>(P->valid + i), _mm_castps_si128(valid));
-      active += __builtin_popcount(static_cast<unsigned>(_mm_movemask_ps(valid)));
+      active += laneCount(valid);
       _mm_store_ps(rh.ray.tfar + i, select(valid, _mm_set1_ps(kInf), _mm_set1_ps(-kInf)));  // inactive lanes
       _mm_store_si128(reinterpret_cast<__m128i*>(rh.hit.geomID + i), none);
       _mm_store_si128(reinterpret_cast<__m128i*>(rh.hit.instID[0] + i), none);
@@ -597,7 +597,7 @@ struct Renderer::Impl {
         const __m128i lights = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P->lights + i));
         const __m128 on = _mm_and_ps(mask4(P->lit + i), _mm_castsi128_ps(_mm_cmpgt_epi32(lights, _mm_set1_epi32(k))));
         _mm_store_si128(reinterpret_cast<__m128i*>(svalid + i), _mm_castps_si128(on));
-        any += __builtin_popcount(static_cast<unsigned>(_mm_movemask_ps(on)));
+        any += laneCount(on);
         const __m128 d = _mm_load_ps(P->light_dist[k] + i), inf = _mm_set1_ps(kInf);
         const __m128 unbounded = _mm_cmpeq_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), d), inf);  // std::isinf
         _mm_store_ps(sr.tfar + i, select(on, select(unbounded, inf, _mm_sub_ps(d, _mm_set1_ps(1e-3f))), _mm_set1_ps(-kInf)));

@@ -22,6 +22,13 @@ inline __m128 dot3(__m128 a0, __m128 a1, __m128 a2, __m128 b0, __m128 b1, __m128
   return _mm_add_ps(_mm_mul_ps(a0, b0), _mm_add_ps(_mm_mul_ps(a1, b1), _mm_mul_ps(a2, b2)));
 }
 
+// The number of set lanes of a four-lane mask (a table: without -mpopcnt, __builtin_popcount is
+// a library call).
+inline int laneCount(__m128 mask) {
+  static constexpr int8_t kBits[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  return kBits[_mm_movemask_ps(mask)];
+}
+
 // Four bools (b[0..3]) as a mask.
 inline __m128 mask4(const bool* b) {
   int32_t bytes;
