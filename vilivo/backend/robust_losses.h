@@ -1,7 +1,7 @@
 // The robust losses of equations (1) and (4): w1 * Cauchy for features, w2 * Cauchy for scan
 // points. One object of each kind serves every residual block of a problem, which is built with
-// loss_function_ownership = DO_NOT_TAKE_OWNERSHIP (problemOptions()): no two allocations a
-// residual, the same numbers.
+// loss_function_ownership = DO_NOT_TAKE_OWNERSHIP (problemOptions()), instead of two loss objects
+// allocated for every residual: the same numbers, less set-up.
 #pragma once
 
 #include <ceres/ceres.h>

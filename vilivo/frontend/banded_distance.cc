@@ -49,7 +49,8 @@ cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px) {
 
   const int rows = binary.rows, cols = binary.cols, R = band_px;
   const int stride = (cols + 15) / 16 * 16;
-  // Per column, the distance to the nearest non-zero (g_nz) and zero (g_z) pixel, capped at R + 1.
+  // Per column, the distance to the nearest non-zero (g_nz) and zero (g_z) pixel, capped at R + 1:
+  // here the downward sweep (the nearest above or on the row), the upward one below.
   std::vector<uint8_t> g_nz(static_cast<size_t>(rows) * stride), g_z(g_nz.size());
   std::vector<uint8_t> row_in(stride, 0);
   const __m128i cap = _mm_set1_epi8(static_cast<char>(R + 1)), one = _mm_set1_epi8(1),
@@ -109,7 +110,8 @@ cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px) {
     }
     std::memcpy(row_in.data(), binary.ptr<uint8_t>(v), cols);
     for (int x = 0; x < cols8; x += 8) {
-      // A non-zero pixel looks for zero ones (its own column of g_z is 0 only if it is zero).
+      // The lanes of non-zero pixels, which look for the nearest zero one (g_z); the others look
+      // for the nearest non-zero one (g_nz). Chunks of one kind need one window.
       const __m128i kind_nz = _mm_xor_si128(
           _mm_cmpeq_epi16(_mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(&row_in[x])),
                                             zero8),
