@@ -146,4 +146,17 @@ cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px) {
   return out;
 }
 
+void refreshDistanceToOtherKind(const cv::Mat& binary, int band_px, const cv::Rect& changed, cv::Mat* dist) {
+  VILIVO_CHECK(dist && dist->type() == CV_32FC1 && dist->size() == binary.size());
+  const cv::Rect image(0, 0, binary.cols, binary.rows);
+  const auto grow = [&](const cv::Rect& r) {
+    return cv::Rect(r.x - band_px, r.y - band_px, r.width + 2 * band_px, r.height + 2 * band_px) & image;
+  };
+  if ((changed & image).empty()) return;
+  const cv::Rect affected = grow(changed & image);
+  const cv::Rect crop = grow(affected);
+  const cv::Mat fresh = distanceToOtherKind(binary(crop), band_px);
+  fresh(affected - crop.tl()).copyTo((*dist)(affected));
+}
+
 }  // namespace vilivo

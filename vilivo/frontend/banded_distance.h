@@ -25,4 +25,10 @@ namespace vilivo {
 // binary: CV_8UC1, any size. band_px >= 1. Returns CV_32FC1 of the same size.
 cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px);
 
+// After the pixels of `binary` inside `changed` were changed: brings `dist`, which was
+// distanceToOtherKind(binary before the change, band_px), up to date, as if computed afresh. A
+// value depends only on the pixels within band_px rows and columns of it, so only `changed`
+// grown by band_px is computed again (from a crop grown by band_px more).
+void refreshDistanceToOtherKind(const cv::Mat& binary, int band_px, const cv::Rect& changed, cv::Mat* dist);
+
 }  // namespace vilivo

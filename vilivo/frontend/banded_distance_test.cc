@@ -100,5 +100,27 @@ TEST(BandedDistanceTest, OnePixelGivesEuclideanDistances) {
     }
 }
 
+// A refresh after a change in a rectangle gives what a fresh transform gives, to the bit: inside,
+// near the border, for a rectangle reaching past the image, and on the wide-band path.
+TEST(BandedDistanceTest, RefreshAfterAChangeEqualsAFreshTransform) {
+  const std::vector<cv::Rect> changes = {cv::Rect(60, 70, 12, 30), cv::Rect(0, 0, 9, 5),
+                                         cv::Rect(150, 120, 40, 40), cv::Rect(-5, 100, 20, 3)};
+  int k = 0;
+  for (int band : {3, 9, 130}) {
+    for (const cv::Rect& r : changes) {
+      cv::Mat m = randomBlobs(140, 170, 10 + k, 25);
+      cv::Mat dist = distanceToOtherKind(m, band);
+      const cv::Rect inside = r & cv::Rect(0, 0, m.cols, m.rows);
+      for (int v = inside.y; v < inside.y + inside.height; ++v)  // flip every other pixel there
+        for (int u = inside.x; u < inside.x + inside.width; ++u)
+          if ((u + v + k) % 3 != 0) m.at<uint8_t>(v, u) = m.at<uint8_t>(v, u) ? 0 : 255;
+      refreshDistanceToOtherKind(m, band, r, &dist);
+      const cv::Mat want = distanceToOtherKind(m, band);
+      EXPECT_EQ(cv::countNonZero(dist != want), 0) << "band " << band << " rect " << r;
+      ++k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vilivo

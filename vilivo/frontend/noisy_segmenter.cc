@@ -161,9 +161,16 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
     const int count = cv::connectedComponents(obstacle, labels, 8, CV_32S);
     std::vector<float> max_dist(count, 0.0f);
     std::vector<int64_t> first(count, -1);
+    std::vector<cv::Rect> box(count);  // each component's bounding box
     forEachLabelRun(labels, [&](int v, int begin, int end, int c) {
       if (!c) return;
-      if (first[c] < 0) first[c] = static_cast<int64_t>(v) * n + begin;
+      const cv::Rect run(begin, v, end - begin, 1);
+      if (first[c] < 0) {
+        first[c] = static_cast<int64_t>(v) * n + begin;
+        box[c] = run;
+      } else {
+        box[c] |= run;
+      }
       const float* d = dist.ptr<float>(v);
       float m = max_dist[c];
       for (int u = begin; u < end; ++u) m = std::max(m, d[u]);
@@ -178,11 +185,16 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
                      static_cast<uint64_t>(first[c]));
       if (rng.uniform() < P.miss_probability) missed[c] = any = 1;
     }
-    dist_current = !any;
-    if (any)
+    if (any) {
       forEachLabelRun(labels, [&](int v, int begin, int end, int c) {
         if (missed[c]) std::memset(obstacle.ptr<uint8_t>(v) + begin, 0, end - begin);
       });
+      // The distances change only near the missed components (and only step 2 needs them).
+      if (displace)
+        for (int c = 1; c < count; ++c)
+          if (missed[c]) refreshDistanceToOtherKind(obstacle, band, box[c], &dist);
+    }
+    dist_current = !any || displace;
   }
 
   // 2. Boundary displacement on the signed distance.
