@@ -20,6 +20,7 @@ PACKAGES=(
   libtbb-dev               # parallel loops in the renderer
   libssl-dev               # SHA-256 of dataset files (OpenSSL EVP)
   libpng-dev zlib1g-dev    # the dataset writer's PNG encoder
+  libdeflate-dev           # the dataset reader's PNG decoder
   clang-14 libclang-rt-14-dev   # libFuzzer for the scene loader fuzz target
   python3 python3-matplotlib python3-numpy   # eval plots
   # --- added for issue 7 (eval dashboard) ---

@@ -74,6 +74,15 @@ std::string readFile(const std::string& path) {
   if (fs::is_directory(path, ec)) throw InputError(path, "", "a file", "a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "a readable file", std::strerror(errno));
+  // A regular file in one read of its size; anything else (a pipe) through the stream buffer.
+  const auto size = fs::is_regular_file(path, ec) ? fs::file_size(path, ec) : static_cast<uintmax_t>(-1);
+  if (!ec && size != static_cast<uintmax_t>(-1)) {
+    std::string bytes(static_cast<size_t>(size), '\0');
+    if (in.read(bytes.data(), static_cast<std::streamsize>(size)) && in.peek() == std::char_traits<char>::eof())
+      return bytes;
+    in.clear();
+    in.seekg(0);
+  }
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();

@@ -3,18 +3,21 @@
 find_package(OpenSSL REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # the fast PNG decoder
 add_library(vilivo_dataset
   dataset_files.cc
   dataset_reader.cc
   euroc_export.cc
+  png_decoder.cc
   png_encoder.cc
   run_deflate.cc
 )
 target_include_directories(vilivo_dataset PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_dataset
   PUBLIC vilivo_core opencv_core
-  PRIVATE yaml-cpp opencv_imgcodecs nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ZLIB::ZLIB)
+  PRIVATE yaml-cpp opencv_imgcodecs nlohmann_json::nlohmann_json OpenSSL::Crypto PNG::PNG ZLIB::ZLIB PkgConfig::LIBDEFLATE)
 
 vilivo_add_test(vilivo_dataset_test
-  SOURCES png_encoder_test.cc run_deflate_test.cc
+  SOURCES png_decoder_test.cc png_encoder_test.cc run_deflate_test.cc
   LIBS vilivo_dataset opencv_core opencv_imgcodecs ZLIB::ZLIB)

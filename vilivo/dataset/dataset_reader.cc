@@ -4,6 +4,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/dataset/dataset_files.h"
+#include "vilivo/dataset/png_decoder.h"
 
 namespace vilivo {
 
@@ -70,9 +72,22 @@ std::string DatasetReader::rgbPath(const std::string& camera, size_t frame) cons
 
 namespace {
 
+// The file's pixels as cv::imread(path, flags) gives them; the dataset's own PNGs through the
+// fast decoder (png_decoder.h), anything else through OpenCV.
+cv::Mat decodeImage(const std::string& path, int flags) {
+  const std::string bytes = readFile(path);
+  const auto* data = reinterpret_cast<const uint8_t*>(bytes.data());
+  cv::Mat m;
+  if ((flags == cv::IMREAD_COLOR || flags == cv::IMREAD_UNCHANGED) &&
+      decodeSimplePng(data, bytes.size(), flags == cv::IMREAD_COLOR, &m))
+    return m;
+  if (bytes.empty() || bytes.size() > static_cast<size_t>(INT32_MAX)) return m;  // unreadable
+  return cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<uint8_t*>(data)), flags);
+}
+
 cv::Mat readImage(const std::string& path, int flags, int type, int width, int height) {
   if (!fs::exists(path)) throw InputError(path, "", "an image file", "missing");
-  cv::Mat m = cv::imread(path, flags);
+  cv::Mat m = decodeImage(path, flags);
   if (m.empty()) throw InputError(path, "", "a readable image", "corrupt or unreadable");
   if (m.type() != type) throw InputError(path, "", "an image of the dataset's pixel type", "another type");
   if (m.cols != width || m.rows != height)
