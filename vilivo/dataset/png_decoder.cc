@@ -1,6 +1,9 @@
 #include "vilivo/dataset/png_decoder.h"
 
+#include <emmintrin.h>
 #include <libdeflate.h>
+
+#include <algorithm>
 
 #include <cstdlib>
 #include <cstring>
@@ -22,13 +25,40 @@ int paeth(int a, int b, int c) {  // left, up, up-left
   return pb <= pc ? b : c;
 }
 
+// The Sub filter of an RGB row undone four pixels at a time (SSE2): a prefix sum over the group
+// (the row shifted by one and two pixels, added), plus the previous group's last pixel in every
+// slot. Loads read up to 4 bytes past the group, which the caller's buffer holds; stores write
+// only the group's 12 bytes.
+void subRgb(uint8_t* row, size_t n) {
+  const __m128i low_pixel = _mm_setr_epi32(0x00FFFFFF, 0, 0, 0);
+  __m128i carry = _mm_setzero_si128();  // the previous pixel in all four slots
+  size_t i = 0;
+  for (; i + 12 <= n; i += 12) {
+    __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + i));
+    x = _mm_add_epi8(x, _mm_slli_si128(x, 3));
+    x = _mm_add_epi8(x, _mm_slli_si128(x, 6));
+    x = _mm_add_epi8(x, carry);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(row + i), x);
+    const uint32_t tail = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_srli_si128(x, 8)));
+    std::memcpy(row + i + 8, &tail, 4);
+    const __m128i last = _mm_and_si128(_mm_srli_si128(x, 9), low_pixel);
+    carry = _mm_or_si128(_mm_or_si128(last, _mm_slli_si128(last, 3)),
+                         _mm_or_si128(_mm_slli_si128(last, 6), _mm_slli_si128(last, 9)));
+  }
+  for (i = std::max<size_t>(i, 3); i < n; ++i) row[i] = static_cast<uint8_t>(row[i] + row[i - 3]);
+}
+
 // Undoes one row's filter in place; prior is the previous row, unfiltered (zeros for the first).
 bool unfilter(uint8_t filter, uint8_t* row, const uint8_t* prior, size_t n, size_t bpp) {
   switch (filter) {
     case 0:
       return true;
     case 1:
-      for (size_t i = bpp; i < n; ++i) row[i] = static_cast<uint8_t>(row[i] + row[i - bpp]);
+      if (bpp == 3) {
+        subRgb(row, n);
+      } else {
+        for (size_t i = bpp; i < n; ++i) row[i] = static_cast<uint8_t>(row[i] + row[i - bpp]);
+      }
       return true;
     case 2:
       for (size_t i = 0; i < n; ++i) row[i] = static_cast<uint8_t>(row[i] + prior[i]);
@@ -107,8 +137,13 @@ bool decodeSimplePng(const uint8_t* data, size_t size, bool colour, cv::Mat* out
   thread_local std::unique_ptr<libdeflate_decompressor, DecompressorFree> inflater(
       libdeflate_alloc_decompressor());
   if (!inflater) return false;
-  std::vector<uint8_t> raw(stride * height);
-  if (libdeflate_zlib_decompress(inflater.get(), stream, idat_bytes, raw.data(), raw.size(), nullptr) !=
+  // The inflated rows, in a buffer kept by the thread (its pages stay mapped from one image to the
+  // next), 16 bytes longer than the data for the filters' vector loads.
+  const size_t raw_size = stride * height;
+  thread_local std::vector<uint8_t> buffer;
+  if (buffer.size() < raw_size + 16) buffer.resize(raw_size + 16);
+  uint8_t* const raw = buffer.data();
+  if (libdeflate_zlib_decompress(inflater.get(), stream, idat_bytes, raw, raw_size, nullptr) !=
       LIBDEFLATE_SUCCESS)
     return false;  // damaged, or not exactly the image's size
 
@@ -116,7 +151,7 @@ bool decodeSimplePng(const uint8_t* data, size_t size, bool colour, cv::Mat* out
   std::vector<uint8_t> zeros(row_bytes, 0);
   const uint8_t* prior = zeros.data();
   for (uint32_t y = 0; y < height; ++y) {
-    uint8_t* row = raw.data() + y * stride + 1;
+    uint8_t* row = raw + y * stride + 1;
     if (!unfilter(row[-1], row, prior, row_bytes, bpp)) return false;
     prior = row;
     uint8_t* dst = image.ptr<uint8_t>(static_cast<int>(y));
