@@ -4,7 +4,6 @@
 #include <libdeflate.h>
 
 #include <algorithm>
-
 #include <cstdlib>
 #include <cstring>
 #include <memory>
