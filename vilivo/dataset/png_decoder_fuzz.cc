@@ -16,20 +16,9 @@
 #include <vector>
 
 #include "vilivo/dataset/png_decoder.h"
+#include "vilivo/dataset/png_encoder.h"
 
 namespace {
-
-void putBigEndian(std::vector<uint8_t>* out, uint32_t v) {
-  for (int s = 24; s >= 0; s -= 8) out->push_back(static_cast<uint8_t>(v >> s));
-}
-
-void chunk(std::vector<uint8_t>* png, const char* type, const uint8_t* body, size_t n) {
-  putBigEndian(png, static_cast<uint32_t>(n));
-  const size_t start = png->size();
-  png->insert(png->end(), type, type + 4);
-  png->insert(png->end(), body, body + n);
-  putBigEndian(png, static_cast<uint32_t>(crc32(0, png->data() + start, static_cast<uInt>(png->size() - start))));
-}
 
 // Every chunk's CRC recomputed, as far as the chunk structure holds.
 void fixCrcs(std::vector<uint8_t>* png) {
@@ -49,23 +38,18 @@ void fixCrcs(std::vector<uint8_t>* png) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 2) return 0;
   const bool colour = data[0] & 1, raw_mode = data[0] & 2;
+  // Raw mode's image: the width from the second byte, as many whole rows as the rest holds.
+  const uint32_t width = 1 + data[1] % 64, stride = 1 + width * (colour ? 3 : 1);
+  const uint32_t height = static_cast<uint32_t>((size - 2) / stride);
   std::vector<uint8_t> png;
   if (raw_mode) {
-    const uint32_t width = 1 + data[1] % 64, stride = 1 + width * (colour ? 3 : 1);
-    const uint32_t height = static_cast<uint32_t>((size - 2) / stride);
     if (height == 0) return 0;
-    static const uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-    png.assign(kSignature, kSignature + 8);
-    std::vector<uint8_t> ihdr;
-    putBigEndian(&ihdr, width);
-    putBigEndian(&ihdr, height);
-    ihdr.insert(ihdr.end(), {8, static_cast<uint8_t>(colour ? 2 : 0), 0, 0, 0});
-    chunk(&png, "IHDR", ihdr.data(), ihdr.size());
+    png = vilivo::pngSignatureAndHeader(width, height, colour);
     uLongf z_size = compressBound(stride * height);
     std::vector<uint8_t> z(z_size);
     if (compress2(z.data(), &z_size, data + 2, stride * height, 1) != Z_OK) return 0;
-    chunk(&png, "IDAT", z.data(), z_size);
-    chunk(&png, "IEND", nullptr, 0);
+    vilivo::appendPngChunk("IDAT", z.data(), z_size, &png);
+    vilivo::appendPngChunk("IEND", nullptr, 0, &png);
   } else {
     png.assign(data + 1, data + size);
     fixCrcs(&png);
@@ -74,9 +58,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!vilivo::decodeSimplePng(png.data(), png.size(), colour, &fast)) {
     // A file raw mode framed may be declined only for a filter byte above 4.
     if (raw_mode) {
-      const uint32_t width = 1 + data[1] % 64, stride = 1 + width * (colour ? 3 : 1);
       bool bad_filter = false;
-      for (size_t row = 0; (row + 1) * stride <= size - 2; ++row) bad_filter |= data[2 + row * stride] > 4;
+      for (uint32_t row = 0; row < height; ++row) bad_filter |= data[2 + size_t{row} * stride] > 4;
       if (!bad_filter) std::abort();
     }
     return 0;

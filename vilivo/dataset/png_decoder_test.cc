@@ -75,23 +75,10 @@ std::vector<uint8_t> handMadePng(const cv::Mat& image_rgb_or_grey, int filter) {
   std::vector<uint8_t> z(z_size);
   compress2(z.data(), &z_size, raw.data(), raw.size(), 6);
   z.resize(z_size);
-  std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
-  auto chunk = [&](const char* type, const std::vector<uint8_t>& body) {
-    const uint32_t len = static_cast<uint32_t>(body.size());
-    for (int s = 24; s >= 0; s -= 8) png.push_back(static_cast<uint8_t>(len >> s));
-    const size_t start = png.size();
-    png.insert(png.end(), type, type + 4);
-    png.insert(png.end(), body.begin(), body.end());
-    const uint32_t crc = static_cast<uint32_t>(crc32(0, png.data() + start, static_cast<uInt>(png.size() - start)));
-    for (int s = 24; s >= 0; s -= 8) png.push_back(static_cast<uint8_t>(crc >> s));
-  };
-  std::vector<uint8_t> ihdr;
-  for (uint32_t v : {static_cast<uint32_t>(image_rgb_or_grey.cols), static_cast<uint32_t>(image_rgb_or_grey.rows)})
-    for (int s = 24; s >= 0; s -= 8) ihdr.push_back(static_cast<uint8_t>(v >> s));
-  ihdr.insert(ihdr.end(), {8, static_cast<uint8_t>(bpp == 3 ? 2 : 0), 0, 0, 0});
-  chunk("IHDR", ihdr);
-  chunk("IDAT", z);
-  chunk("IEND", {});
+  std::vector<uint8_t> png = pngSignatureAndHeader(static_cast<uint32_t>(image_rgb_or_grey.cols),
+                                                    static_cast<uint32_t>(image_rgb_or_grey.rows), bpp == 3);
+  appendPngChunk("IDAT", z.data(), z.size(), &png);
+  appendPngChunk("IEND", nullptr, 0, &png);
   return png;
 }
 

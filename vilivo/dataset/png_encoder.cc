@@ -113,20 +113,31 @@ std::vector<uint8_t> encodeRunLength(const cv::Mat& image) {
       }
     }
   }
-  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  std::vector<uint8_t> out = pngSignatureAndHeader(static_cast<uint32_t>(W), static_cast<uint32_t>(H), channels == 3);
   out.reserve(size + size / 8 + 1024);
-  appendChunk("IHDR", &out, [&] {
-    appendBigEndian(static_cast<uint32_t>(W), &out);
-    appendBigEndian(static_cast<uint32_t>(H), &out);
-    const uint8_t rest[5] = {8, static_cast<uint8_t>(channels == 3 ? 2 : 0), 0, 0, 0};  // depth, colour type, deflate, filters, no interlace
-    out.insert(out.end(), rest, rest + 5);
-  });
   appendChunk("IDAT", &out, [&] { appendRunDeflate(rows.get(), size, &out); });
-  appendChunk("IEND", &out, [] {});
+  appendPngChunk("IEND", nullptr, 0, &out);
   return out;
 }
 
 }  // namespace
+
+std::vector<uint8_t> pngSignatureAndHeader(uint32_t width, uint32_t height, bool rgb) {
+  std::vector<uint8_t> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  appendChunk("IHDR", &out, [&] {
+    appendBigEndian(width, &out);
+    appendBigEndian(height, &out);
+    const uint8_t rest[5] = {8, static_cast<uint8_t>(rgb ? 2 : 0), 0, 0, 0};  // depth, colour type, deflate, filters, no interlace
+    out.insert(out.end(), rest, rest + 5);
+  });
+  return out;
+}
+
+void appendPngChunk(const char* type, const uint8_t* data, size_t size, std::vector<uint8_t>* out) {
+  appendChunk(type, out, [&] {
+    if (size) out->insert(out->end(), data, data + size);
+  });
+}
 
 std::vector<uint8_t> encodePng(const cv::Mat& image, int compression_level) {
   VILIVO_CHECK(image.type() == CV_8UC3 || image.type() == CV_8UC1 || image.type() == CV_16UC1);

@@ -26,4 +26,11 @@ namespace vilivo {
 // Deterministic: the same image gives the same bytes.
 std::vector<uint8_t> encodePng(const cv::Mat& image, int compression_level = 1);
 
+// The framing of an 8-bit PNG around rows filtered and deflated elsewhere (the fast level above;
+// the decoder's tests and fuzz target): the signature and the IHDR chunk (8-bit, colour type 2 for
+// RGB or 0 for grey, deflate, no interlace), then appendPngChunk for the IDAT and IEND chunks.
+std::vector<uint8_t> pngSignatureAndHeader(uint32_t width, uint32_t height, bool rgb);
+// Appends one chunk: its length, type, data[0, size) and the CRC-32 of type and data.
+void appendPngChunk(const char* type, const uint8_t* data, size_t size, std::vector<uint8_t>* out);
+
 }  // namespace vilivo
