@@ -70,7 +70,8 @@ void addRunCommands(CLI::App& app, Action* action) {
           read.push_back(f.t_read_ms);
         }
         std::printf("odometry %.2f ms a frame (median; p99 %.2f), reading the images %.2f ms (diagnostics.csv has each stage)\n",
-                    eval::percentile(total, 0.5), eval::percentile(total, 0.99), eval::percentile(read, 0.5));
+                    eval::computeStatistics(total).median, eval::percentile(total, 0.99),
+                    eval::computeStatistics(read).median);
       }
       return 0;
     };

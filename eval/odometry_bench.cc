@@ -68,13 +68,13 @@ void BM_OdometryPerFrame(benchmark::State& state, const std::string& mode) {
       tracker.push_back(f.t_total_ms - f.t_surround_ms - f.t_segment_ms - f.t_lidar_ms - f.t_features_ms);
     }
   }
-  state.counters["median_ms"] = eval::percentile(total, 0.5);
+  state.counters["median_ms"] = eval::computeStatistics(total).median;
   state.counters["p99_ms"] = eval::percentile(total, 0.99);
-  state.counters["surround_ms"] = eval::percentile(surround, 0.5);
-  state.counters["segment_ms"] = eval::percentile(segment, 0.5);
-  state.counters["lidar_ms"] = eval::percentile(lidar, 0.5);
-  state.counters["features_ms"] = eval::percentile(features, 0.5);
-  state.counters["tracker_ms"] = eval::percentile(tracker, 0.5);
+  state.counters["surround_ms"] = eval::computeStatistics(surround).median;
+  state.counters["segment_ms"] = eval::computeStatistics(segment).median;
+  state.counters["lidar_ms"] = eval::computeStatistics(lidar).median;
+  state.counters["features_ms"] = eval::computeStatistics(features).median;
+  state.counters["tracker_ms"] = eval::computeStatistics(tracker).median;
 }
 BENCHMARK_CAPTURE(BM_OdometryPerFrame, fused, std::string("fused"))->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK_CAPTURE(BM_OdometryPerFrame, scan, std::string("scan"))->Unit(benchmark::kMillisecond)->Iterations(3);
