@@ -2,10 +2,12 @@
 # It takes images, calibration and odometry as from a real car: no dependency on sim/.
 add_library(vilivo_frontend
   banded_distance.cc
+  exact_resize.cc
   free_space_segmenter.cc
   ground_features.cc
   ground_homography.cc
   inspection.cc
+  masked_orb.cc
   laser_scan.cc
   noisy_segmenter.cc
   onnx_segmenter.cc
@@ -15,15 +17,15 @@ add_library(vilivo_frontend
 )
 target_include_directories(vilivo_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_frontend
-  PUBLIC vilivo_core Eigen3::Eigen opencv_core
-  PRIVATE opencv_imgproc opencv_features2d opencv_dnn nlohmann_json::nlohmann_json yaml-cpp)
+  PUBLIC vilivo_core Eigen3::Eigen opencv_core opencv_features2d
+  PRIVATE opencv_imgproc opencv_dnn nlohmann_json::nlohmann_json yaml-cpp)
 # The shipped model's location (defaultOnnxModel()).
 set_source_files_properties(onnx_segmenter.cc PROPERTIES COMPILE_DEFINITIONS VILIVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 vilivo_add_test(vilivo_frontend_test
-  SOURCES banded_distance_test.cc ground_features_test.cc ground_homography_test.cc laser_scan_test.cc noisy_segmenter_test.cc surround_view_test.cc
+  SOURCES banded_distance_test.cc exact_resize_test.cc ground_features_test.cc ground_homography_test.cc laser_scan_test.cc masked_orb_test.cc noisy_segmenter_test.cc surround_view_test.cc
           virtual_lidar_test.cc
-  LIBS vilivo_frontend opencv_imgproc opencv_calib3d nlohmann_json::nlohmann_json)
+  LIBS vilivo_frontend opencv_imgproc opencv_calib3d opencv_features2d nlohmann_json::nlohmann_json)
 
 # The ONNX segmenter: bad models, the shipped model's conventions (IoU on rendered frames: tests/).
 vilivo_add_test(vilivo_frontend_onnx_test

@@ -1,11 +1,28 @@
 #include "vilivo/frontend/ground_features.h"
 
-#include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "vilivo/core/error.h"
 
 namespace vilivo {
+
+namespace {
+
+OrbParams orbParams(const GroundFeatureParams& p) {
+  OrbParams o;
+  o.max_features = p.max_features;
+  o.scale_factor = p.scale_factor;
+  o.levels = p.levels;
+  o.edge_threshold = p.edge_threshold;
+  o.patch_size = p.patch_size;
+  o.fast_threshold = p.fast_threshold;
+  return o;
+}
+
+}  // namespace
+
+GroundFeatureExtractor::GroundFeatureExtractor(const BevGrid& grid, const GroundFeatureParams& params)
+    : grid_(grid), params_(params), orb_(orbParams(params), cv::Size(grid.size(), grid.size())) {}
 
 GroundFeatures GroundFeatureExtractor::extract(const cv::Mat& surround_view,
                                                const cv::Mat& free_space) const {
@@ -21,12 +38,8 @@ GroundFeatures GroundFeatureExtractor::extract(const cv::Mat& surround_view,
   cv::Mat grey;
   if (surround_view.channels() == 3) cv::cvtColor(surround_view, grey, cv::COLOR_BGR2GRAY);
   else grey = surround_view;
-  cv::Ptr<cv::ORB> orb = cv::ORB::create(params_.max_features, params_.scale_factor,
-                                         params_.levels, params_.edge_threshold, 0, 2,
-                                         cv::ORB::HARRIS_SCORE, params_.patch_size,
-                                         params_.fast_threshold);
   std::vector<cv::KeyPoint> kps;
-  orb->detectAndCompute(grey, out.roi, kps, out.descriptors);
+  orb_.detectAndCompute(grey, out.roi, kps, out.descriptors);
   out.features.reserve(kps.size());
   for (const cv::KeyPoint& kp : kps)
     out.features.push_back({kp, grid_.pixelToBase(Eigen::Vector2d(kp.pt.x, kp.pt.y))});

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vilivo/core/bev_grid.h"
+#include "vilivo/frontend/masked_orb.h"
 
 namespace vilivo {
 
@@ -37,8 +38,7 @@ struct GroundFeatureParams {
 
 class GroundFeatureExtractor final {
  public:
-  explicit GroundFeatureExtractor(const BevGrid& grid, const GroundFeatureParams& params = {})
-      : grid_(grid), params_(params) {}
+  explicit GroundFeatureExtractor(const BevGrid& grid, const GroundFeatureParams& params = {});
   // surround_view: CV_8UC3 (or CV_8UC1); free_space: CV_8UC1 of the same size, free where 255
   // (a segmenter's mask; kMaskUnobserved and kMaskObstacle are both excluded).
   GroundFeatures extract(const cv::Mat& surround_view, const cv::Mat& free_space) const;
@@ -47,6 +47,7 @@ class GroundFeatureExtractor final {
  private:
   BevGrid grid_;
   GroundFeatureParams params_;
+  MaskedOrb orb_;  // cv::ORB's features to the bit, HARRIS_SCORE, WTA_K 2
 };
 
 }  // namespace vilivo
