@@ -8,6 +8,10 @@
 
 #include "vilivo/core/error.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace vilivo {
 namespace {
 
@@ -115,9 +119,14 @@ MaskedOrb::MaskedOrb(const OrbParams& params, cv::Size image_size) : params_(par
 
   cv::RNG rng(0x34985739);
   pattern_.resize(512);
-  for (cv::Point& p : pattern_) {
+  pattern_x_.resize(512);
+  pattern_y_.resize(512);
+  for (size_t i = 0; i < pattern_.size(); ++i) {
+    cv::Point& p = pattern_[i];
     p.x = rng.uniform(-params.patch_size / 2, params.patch_size / 2 + 1);
     p.y = rng.uniform(-params.patch_size / 2, params.patch_size / 2 + 1);
+    pattern_x_[i] = static_cast<float>(p.x);
+    pattern_y_[i] = static_cast<float>(p.y);
   }
   plan_ = makePlan(image_size);
 }
@@ -271,24 +280,57 @@ void MaskedOrb::detect(const Plan& plan, const cv::Mat& grey, const cv::Mat& mas
   for (size_t j = 0; j < out.size(); ++j) {
     const cv::KeyPoint& k = out[j];
     const cv::Mat& img = level[k.octave];
-    const int step = static_cast<int>(img.step);
     const float scale = 1.f / plan.level_scale[k.octave];
     const float angle = k.angle * static_cast<float>(CV_PI / 180.f);
-    const float a = static_cast<float>(std::cos(angle)), bs = static_cast<float>(std::sin(angle));
+    const float a = static_cast<float>(std::cos(angle)), b = static_cast<float>(std::sin(angle));
     const uint8_t* center = img.ptr<uint8_t>(cvRound(k.pt.y * scale)) + cvRound(k.pt.x * scale);
-    auto sample = [&](const cv::Point& p) {
-      const float x = p.x * a - p.y * bs, y = p.x * bs + p.y * a;
-      return center[cvRound(y) * step + cvRound(x)];
-    };
-    uint8_t* desc = descriptors.ptr<uint8_t>(static_cast<int>(j));
-    const cv::Point* pattern = pattern_.data();
-    for (int i = 0; i < kDescriptorBytes; ++i, pattern += 16) {
-      int value = 0;
-      for (int bit = 0; bit < 8; ++bit)
-        value |= (sample(pattern[2 * bit]) < sample(pattern[2 * bit + 1])) << bit;
-      desc[i] = static_cast<uint8_t>(value);
+    describe(center, static_cast<int>(img.step), a, b, descriptors.ptr<uint8_t>(static_cast<int>(j)));
+  }
+}
+
+// rBRIEF as cv::ORB computes it: each pattern point rotated by the keypoint's angle in float
+// (x a - y b, x b + y a), rounded to the nearest pixel, 256 comparisons of pairs, one bit each.
+void MaskedOrb::describe(const uint8_t* center, int step, float a, float b, uint8_t* desc) const {
+  alignas(16) int offset[512];
+  alignas(16) uint8_t value[512];
+  int i = 0;
+#if defined(__SSE2__)
+  // Four points at a time: the same float products and sums (no FMA), cvtps2dq rounds to nearest
+  // even as cvRound does; offsets y * step + x through pmaddwd on 16-bit pairs.
+  if (step < 32768) {
+    const __m128 va = _mm_set1_ps(a), vb = _mm_set1_ps(b);
+    const __m128i one_step = _mm_set1_epi32(1 | (step << 16));
+    for (; i < 512; i += 4) {
+      const __m128 px = _mm_load_ps(pattern_x_.data() + i), py = _mm_load_ps(pattern_y_.data() + i);
+      const __m128i ix = _mm_cvtps_epi32(_mm_sub_ps(_mm_mul_ps(px, va), _mm_mul_ps(py, vb)));
+      const __m128i iy = _mm_cvtps_epi32(_mm_add_ps(_mm_mul_ps(px, vb), _mm_mul_ps(py, va)));
+      const __m128i xy = _mm_packs_epi32(ix, iy);
+      const __m128i pairs = _mm_unpacklo_epi16(xy, _mm_srli_si128(xy, 8));
+      _mm_store_si128(reinterpret_cast<__m128i*>(offset + i), _mm_madd_epi16(pairs, one_step));
     }
   }
+#endif
+  for (; i < 512; ++i) {
+    const float x = pattern_x_[i] * a - pattern_y_[i] * b, y = pattern_x_[i] * b + pattern_y_[i] * a;
+    offset[i] = cvRound(y) * step + cvRound(x);
+  }
+  for (int k = 0; k < 512; ++k) value[k] = center[offset[k]];
+#if defined(__SSE2__)
+  // 8 pairs a descriptor byte: the first of each pair in the low byte of a 16-bit lane.
+  const __m128i low = _mm_set1_epi16(0x00FF);
+  for (int byte = 0; byte < kDescriptorBytes; ++byte) {
+    const __m128i t = _mm_load_si128(reinterpret_cast<const __m128i*>(value + 16 * byte));
+    const __m128i less = _mm_cmplt_epi16(_mm_and_si128(t, low), _mm_srli_epi16(t, 8));
+    desc[byte] = static_cast<uint8_t>(_mm_movemask_epi8(_mm_packs_epi16(less, less)) & 0xFF);
+  }
+#else
+  for (int byte = 0; byte < kDescriptorBytes; ++byte) {
+    int bits = 0;
+    for (int bit = 0; bit < 8; ++bit)
+      bits |= (value[16 * byte + 2 * bit] < value[16 * byte + 2 * bit + 1]) << bit;
+    desc[byte] = static_cast<uint8_t>(bits);
+  }
+#endif
 }
 
 }  // namespace vilivo

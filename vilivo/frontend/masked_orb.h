@@ -20,6 +20,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -61,11 +62,14 @@ class MaskedOrb final {
   Plan makePlan(cv::Size image_size) const;
   void detect(const Plan& plan, const cv::Mat& grey, const cv::Mat& mask,
               std::vector<cv::KeyPoint>& keypoints, cv::Mat& descriptors) const;
+  void describe(const uint8_t* center, int step, float cos_angle, float sin_angle,
+                uint8_t* descriptor) const;
 
   OrbParams params_;
   int border_;                    // each level's border, as cv::ORB pads its pyramid
   std::vector<int> umax_;         // half-widths of the circular patch's rows (the angle)
   std::vector<cv::Point> pattern_;  // 512 points: 256 pairs of sample offsets
+  std::vector<float> pattern_x_, pattern_y_;  // the same, as floats (16-byte aligned by new)
   Plan plan_;
   cv::Ptr<cv::ORB> fallback_;     // patch size 31
 };
