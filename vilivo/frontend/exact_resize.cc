@@ -9,9 +9,8 @@
 
 #include "vilivo/core/error.h"
 
-#if defined(__SSE2__)
 #include <emmintrin.h>
-#endif
+#include <tmmintrin.h>  // SSSE3, used behind a runtime check
 
 namespace vilivo {
 namespace {
@@ -57,41 +56,79 @@ inline int pairAt(const uint8_t* p) {
   return v;
 }
 
-// A source row in 8.8 fixed point at the destination columns. `pairs` holds w0[i], w1[i]
-// interleaved (for pmaddwd).
-void horizontalPass(const uint8_t* src, int src_n, const AxisTaps& x, const int16_t* pairs,
-                    int dst_n, uint16_t* out) {
-  int i = 0;
-  for (; i < x.first; ++i) out[i] = static_cast<uint16_t>(src[0] << 8);
-#if defined(__SSE2__)
-  // Eight columns at a time: their source pairs gathered as 16-bit words, widened to (p0, p1)
-  // lanes and weighted with pmaddwd; the sums (<= 65280) packed through the signed range.
-  const __m128i zero = _mm_setzero_si128();
+// The weighted sums of eight columns (<= 65280 each, in two int32 vectors) stored as uint16:
+// packed through the signed range.
+__attribute__((always_inline)) inline void storeEight(__m128i lo, __m128i hi, uint16_t* out) {
   const __m128i bias32 = _mm_set1_epi32(32768);
-  const __m128i bias16 = _mm_set1_epi16(static_cast<int16_t>(0x8000));
-  for (; i + 8 <= x.last; i += 8) {
-    const int* o = x.offset.data() + i;
-    __m128i p = _mm_cvtsi32_si128(pairAt(src + o[0]));
-    p = _mm_insert_epi16(p, pairAt(src + o[1]), 1);
-    p = _mm_insert_epi16(p, pairAt(src + o[2]), 2);
-    p = _mm_insert_epi16(p, pairAt(src + o[3]), 3);
-    p = _mm_insert_epi16(p, pairAt(src + o[4]), 4);
-    p = _mm_insert_epi16(p, pairAt(src + o[5]), 5);
-    p = _mm_insert_epi16(p, pairAt(src + o[6]), 6);
-    p = _mm_insert_epi16(p, pairAt(src + o[7]), 7);
-    const __m128i lo = _mm_madd_epi16(_mm_unpacklo_epi8(p, zero),
-                                      _mm_loadu_si128(reinterpret_cast<const __m128i*>(pairs + 2 * i)));
-    const __m128i hi = _mm_madd_epi16(_mm_unpackhi_epi8(p, zero),
-                                      _mm_loadu_si128(reinterpret_cast<const __m128i*>(pairs + 2 * i + 8)));
-    const __m128i packed = _mm_packs_epi32(_mm_sub_epi32(lo, bias32), _mm_sub_epi32(hi, bias32));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), _mm_xor_si128(packed, bias16));
-  }
-#endif
+  const __m128i packed = _mm_packs_epi32(_mm_sub_epi32(lo, bias32), _mm_sub_epi32(hi, bias32));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
+                   _mm_xor_si128(packed, _mm_set1_epi16(static_cast<int16_t>(0x8000))));
+}
+
+// Eight columns: their source pairs gathered as 16-bit words, widened to (p0, p1) lanes and
+// weighted with pmaddwd (`pairs`: w0, w1 interleaved).
+__attribute__((always_inline)) inline void gatherEight(const uint8_t* src, const int* o,
+                                                       const int16_t* pairs, uint16_t* out) {
+  __m128i p = _mm_cvtsi32_si128(pairAt(src + o[0]));
+  p = _mm_insert_epi16(p, pairAt(src + o[1]), 1);
+  p = _mm_insert_epi16(p, pairAt(src + o[2]), 2);
+  p = _mm_insert_epi16(p, pairAt(src + o[3]), 3);
+  p = _mm_insert_epi16(p, pairAt(src + o[4]), 4);
+  p = _mm_insert_epi16(p, pairAt(src + o[5]), 5);
+  p = _mm_insert_epi16(p, pairAt(src + o[6]), 6);
+  p = _mm_insert_epi16(p, pairAt(src + o[7]), 7);
+  const __m128i zero = _mm_setzero_si128();
+  storeEight(_mm_madd_epi16(_mm_unpacklo_epi8(p, zero), _mm_loadu_si128(reinterpret_cast<const __m128i*>(pairs))),
+             _mm_madd_epi16(_mm_unpackhi_epi8(p, zero), _mm_loadu_si128(reinterpret_cast<const __m128i*>(pairs + 8))),
+             out);
+}
+
+// The columns before x.first, from `i` to x.last one by one, and from x.last on.
+__attribute__((always_inline)) inline void clampedColumns(const uint8_t* src, int src_n, const AxisTaps& x,
+                                                          int dst_n, uint16_t* out) {
+  for (int i = 0; i < x.first; ++i) out[i] = static_cast<uint16_t>(src[0] << 8);
+  for (int i = x.last; i < dst_n; ++i) out[i] = static_cast<uint16_t>(src[src_n - 1] << 8);
+}
+__attribute__((always_inline)) inline void remainingColumns(const uint8_t* src, const AxisTaps& x, int i,
+                                                            uint16_t* out) {
   for (; i < x.last; ++i) {
     const uint8_t* p = src + x.offset[i];
     out[i] = static_cast<uint16_t>(x.w0[i] * p[0] + x.w1[i] * p[1]);
   }
-  for (; i < dst_n; ++i) out[i] = static_cast<uint16_t>(src[src_n - 1] << 8);
+}
+
+// A source row in 8.8 fixed point at the destination columns.
+void horizontalPass(const uint8_t* src, int src_n, const AxisTaps& x, const int16_t* pairs,
+                    int dst_n, uint16_t* out) {
+  clampedColumns(src, src_n, x, dst_n, out);
+  int i = x.first;
+  for (; i + 8 <= x.last; i += 8) gatherEight(src, x.offset.data() + i, pairs + 2 * i, out + i);
+  remainingColumns(src, x, i, out);
+}
+
+// The same with SSSE3 where the CPU has it: eight columns whose source pairs lie within 16 bytes
+// are one load and two byte shuffles into (p0, p1) lanes (`shuffle`: 32 bytes per group, `base`:
+// the group's first source byte, -1 where the pairs spread wider or the load would pass the row).
+__attribute__((target("ssse3"))) void horizontalPassSsse3(const uint8_t* src, int src_n,
+                                                          const AxisTaps& x, const int16_t* pairs,
+                                                          const int* base, const uint8_t* shuffle,
+                                                          int dst_n, uint16_t* out) {
+  clampedColumns(src, src_n, x, dst_n, out);
+  int i = x.first;
+  for (int g = 0; i + 8 <= x.last; i += 8, ++g) {
+    if (base[g] < 0) {
+      gatherEight(src, x.offset.data() + i, pairs + 2 * i, out + i);
+      continue;
+    }
+    const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + base[g]));
+    const __m128i* m = reinterpret_cast<const __m128i*>(shuffle + 32 * g);
+    storeEight(_mm_madd_epi16(_mm_shuffle_epi8(s, _mm_loadu_si128(m)),
+                              _mm_loadu_si128(reinterpret_cast<const __m128i*>(pairs + 2 * i))),
+               _mm_madd_epi16(_mm_shuffle_epi8(s, _mm_loadu_si128(m + 1)),
+                              _mm_loadu_si128(reinterpret_cast<const __m128i*>(pairs + 2 * i + 8))),
+               out + i);
+  }
+  remainingColumns(src, x, i, out);
 }
 
 // (a * wa + b * wb + 2^15) >> 16 per column, the weights summing to 256.
@@ -128,7 +165,8 @@ void roundRow(const uint16_t* a, int n, uint8_t* out) {
 
 }  // namespace
 
-LinearExactResizer::LinearExactResizer(cv::Size src, cv::Size dst) : src_(src), dst_(dst) {
+LinearExactResizer::LinearExactResizer(cv::Size src, cv::Size dst, bool allow_ssse3)
+    : src_(src), dst_(dst) {
   VILIVO_CHECK_MSG(src.width > 0 && src.height > 0 && dst.width > 0 && dst.height > 0,
                    "LinearExactResizer: empty size");
   x_ = axisTaps(src.width, dst.width);
@@ -137,6 +175,17 @@ LinearExactResizer::LinearExactResizer(cv::Size src, cv::Size dst) : src_(src), 
   for (int i = 0; i < dst.width; ++i) {
     x_pairs_[2 * i] = static_cast<int16_t>(x_.w0[i]);
     x_pairs_[2 * i + 1] = static_cast<int16_t>(x_.w1[i]);
+  }
+  ssse3_ = allow_ssse3 && __builtin_cpu_supports("ssse3");
+  for (int i = x_.first; i + 8 <= x_.last; i += 8) {
+    const int first = x_.offset[i];
+    const bool fits = x_.offset[i + 7] + 1 - first < 16 && first + 16 <= src.width;
+    x_group_base_.push_back(fits ? first : -1);
+    for (int k = 0; k < 8; ++k) {
+      const int rel = fits ? x_.offset[i + k] - first : 0;
+      const uint8_t lane[4] = {static_cast<uint8_t>(rel), 0x80, static_cast<uint8_t>(rel + 1), 0x80};
+      x_shuffle_.insert(x_shuffle_.end(), lane, lane + 4);
+    }
   }
 }
 
@@ -164,7 +213,11 @@ void LinearExactResizer::resize(const cv::Mat& src, cv::Mat& dst) const {
       if (held[k] == r) return rows[k];
     // Replace the buffer that does not hold r - 1 (rows are asked in increasing pairs).
     const int k = held[0] == r - 1 ? 1 : 0;
-    horizontalPass(src.ptr<uint8_t>(r), src.cols, x, x_pairs_.data(), w, rows[k]);
+    if (ssse3_)
+      horizontalPassSsse3(src.ptr<uint8_t>(r), src.cols, x, x_pairs_.data(), x_group_base_.data(),
+                          x_shuffle_.data(), w, rows[k]);
+    else
+      horizontalPass(src.ptr<uint8_t>(r), src.cols, x, x_pairs_.data(), w, rows[k]);
     held[k] = r;
     return rows[k];
   };

@@ -18,12 +18,17 @@ cv::Mat noise(cv::RNG& rng, cv::Size size, bool binary) {
 void expectLikeOpenCv(const cv::Mat& src, cv::Size to) {
   cv::Mat want, got(to, CV_8UC1);
   cv::resize(src, want, to, 0, 0, cv::INTER_LINEAR_EXACT);
-  resizeLinearExact(src, got);
-  ASSERT_EQ(cv::norm(want, got, cv::NORM_INF), 0)
-      << src.cols << "x" << src.rows << " -> " << to.width << "x" << to.height;
+  for (bool ssse3 : {true, false}) {
+    got.setTo(0);
+    LinearExactResizer(src.size(), to, ssse3).resize(src, got);
+    ASSERT_EQ(cv::norm(want, got, cv::NORM_INF), 0)
+        << src.cols << "x" << src.rows << " -> " << to.width << "x" << to.height
+        << (ssse3 ? " (SSSE3 where the CPU has it)" : " (SSE2)");
+  }
 }
 
-// Down and up, odd and tiny sizes (1 px clamps everything), grey noise and binary masks.
+// Down and up, odd and tiny sizes (1 px clamps everything), grey noise and binary masks; the
+// shuffling and the gathering code.
 TEST(ExactResizeTest, EqualsOpenCvInterLinearExact) {
   cv::RNG rng(11);
   for (int i = 0; i < 1500; ++i) {
@@ -40,6 +45,7 @@ TEST(ExactResizeTest, ChainsAPyramidLikeOpenCv) {
     cv::Mat ours = noise(rng, cv::Size(384, 384), binary), theirs = ours.clone();
     for (int level = 1; level < 8; ++level) {
       const int n = cvRound(384 * (1.0f / static_cast<float>(std::pow(1.2, level))));
+      expectLikeOpenCv(ours, cv::Size(n, n));
       const LinearExactResizer resizer(ours.size(), cv::Size(n, n));
       cv::Mat next(n, n, CV_8UC1);
       resizer.resize(ours, next);
