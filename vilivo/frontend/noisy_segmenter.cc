@@ -24,6 +24,19 @@ double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
 // pixel: normal values on a grid of nodes `spacing` px apart, blended with smoothstep weights
 // and renormalised by the weights' norm. The blend is separable: each row first blends the two
 // node rows it lies between, then each pixel the two nodes of that blend it lies between.
+// One row of a field: between nodes i and i + 1 (columns span[i] to span[i + 1]) the blend of
+// their values, normalised. Compiled for AVX2 too (GCC picks the clone at load time): the same
+// IEEE double operations four columns at a time instead of two, so the same bytes.
+__attribute__((target_clones("avx2", "default"))) void addBlendedRow(
+    const double* blend, int g, const int* span, const double* w0, const double* w1,
+    const double* inv_norm, float* row) {
+  for (int i = 0; i + 1 < g; ++i) {
+    const double lo = blend[i], hi = blend[i + 1];
+    for (int u = span[i]; u < span[i + 1]; ++u)
+      row[u] += static_cast<float>((w0[u] * lo + w1[u] * hi) * inv_norm[u]);
+  }
+}
+
 void addSmoothField(cv::Mat& acc, double spacing, uint64_t seed, uint64_t key, uint64_t substream,
                     double scale) {
   const int n = acc.rows;
@@ -51,12 +64,8 @@ void addSmoothField(cv::Mat& acc, double spacing, uint64_t seed, uint64_t key, u
     const double* z0 = &z[static_cast<size_t>(j) * g];
     const double* z1 = z0 + g;
     for (int i = 0; i < g; ++i) blend[i] = row_scale * (b0 * z0[i] + b1 * z1[i]);
-    float* row = acc.ptr<float>(v);
-    for (int i = 0; i + 1 < g; ++i) {
-      const double lo = blend[i], hi = blend[i + 1];
-      for (int u = span[i]; u < span[i + 1]; ++u)
-        row[u] += static_cast<float>((w0[u] * lo + w1[u] * hi) * inv_norm[u]);
-    }
+    addBlendedRow(blend.data(), g, span.data(), w0.data(), w1.data(), inv_norm.data(),
+                  acc.ptr<float>(v));
   }
 }
 
