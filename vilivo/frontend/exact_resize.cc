@@ -1,6 +1,8 @@
 #include "vilivo/frontend/exact_resize.h"
 
+#include <emmintrin.h>
 #include <opencv2/core/softfloat.hpp>
+#include <tmmintrin.h>  // SSSE3, used behind a runtime check
 
 #include <algorithm>
 #include <cstdint>
@@ -8,9 +10,6 @@
 #include <vector>
 
 #include "vilivo/core/error.h"
-
-#include <emmintrin.h>
-#include <tmmintrin.h>  // SSSE3, used behind a runtime check
 
 namespace vilivo {
 namespace {

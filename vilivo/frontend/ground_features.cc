@@ -6,23 +6,19 @@
 
 namespace vilivo {
 
-namespace {
-
-OrbParams orbParams(const GroundFeatureParams& p) {
+OrbParams GroundFeatureParams::orb() const {
   OrbParams o;
-  o.max_features = p.max_features;
-  o.scale_factor = p.scale_factor;
-  o.levels = p.levels;
-  o.edge_threshold = p.edge_threshold;
-  o.patch_size = p.patch_size;
-  o.fast_threshold = p.fast_threshold;
+  o.max_features = max_features;
+  o.scale_factor = scale_factor;
+  o.levels = levels;
+  o.edge_threshold = edge_threshold;
+  o.patch_size = patch_size;
+  o.fast_threshold = fast_threshold;
   return o;
 }
 
-}  // namespace
-
 GroundFeatureExtractor::GroundFeatureExtractor(const BevGrid& grid, const GroundFeatureParams& params)
-    : grid_(grid), params_(params), orb_(orbParams(params), cv::Size(grid.size(), grid.size())) {}
+    : grid_(grid), params_(params), orb_(params.orb(), cv::Size(grid.size(), grid.size())) {}
 
 GroundFeatures GroundFeatureExtractor::extract(const cv::Mat& surround_view,
                                                const cv::Mat& free_space) const {

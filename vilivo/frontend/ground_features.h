@@ -34,6 +34,8 @@ struct GroundFeatureParams {
   int fast_threshold = 12;    // ground texture is low-contrast
   int edge_threshold = 19;    // px from the image border; also the ORB patch radius
   int patch_size = 19;
+
+  OrbParams orb() const;  // the detector's share of these
 };
 
 class GroundFeatureExtractor final {

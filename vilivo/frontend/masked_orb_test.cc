@@ -5,6 +5,8 @@
 
 #include <cstring>
 
+#include "vilivo/frontend/ground_features.h"
+
 namespace vilivo {
 namespace {
 
@@ -61,15 +63,7 @@ void expectLikeCvOrb(const OrbParams& p, const cv::Mat& grey, const cv::Mat& mas
   }
 }
 
-OrbParams groundParams() {  // GroundFeatureParams' values
-  OrbParams p;
-  p.max_features = 500;
-  p.levels = 4;
-  p.fast_threshold = 12;
-  p.edge_threshold = 19;
-  p.patch_size = 19;
-  return p;
-}
+OrbParams groundParams() { return GroundFeatureParams{}.orb(); }
 
 TEST(MaskedOrbTest, SameFeaturesAsCvOrbOnTheSurroundView) {
   const cv::Size size(384, 384);
