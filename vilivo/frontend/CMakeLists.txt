@@ -34,5 +34,5 @@ vilivo_add_test(vilivo_frontend_onnx_test
 
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_frontend_bench surround_view_bench.cc)
-  target_link_libraries(vilivo_frontend_bench PRIVATE vilivo_frontend benchmark::benchmark)
+  target_link_libraries(vilivo_frontend_bench PRIVATE vilivo_frontend opencv_imgproc benchmark::benchmark)
 endif()

@@ -2,10 +2,12 @@
 // view (target: <= 2 ms a frame), and the other per-frame steps of the front end for scale.
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "vilivo/core/counter_rng.h"
 #include "vilivo/frontend/free_space_segmenter.h"
 #include "vilivo/frontend/ground_features.h"
+#include "vilivo/frontend/masked_orb.h"
 #include "vilivo/frontend/noisy_segmenter.h"
 #include "vilivo/frontend/onnx_segmenter.h"
 #include "vilivo/frontend/surround_view.h"
@@ -109,6 +111,46 @@ void BM_GroundFeatures(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fx.extract(bev, m).features.data());
 }
 BENCHMARK(BM_GroundFeatures)->Unit(benchmark::kMillisecond);
+
+// The detector alone on ground-like grain (blurred noise: corners everywhere, as on asphalt) under
+// the parking mask: MaskedOrb against the cv::ORB it reproduces, same parameters and inputs.
+cv::Mat groundGrain() {
+  cv::Mat g(384, 384, CV_8UC1);
+  cv::randu(g, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::GaussianBlur(g, g, cv::Size(5, 5), 1.3);
+  return g;
+}
+
+void BM_MaskedOrb(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const cv::Mat grey = groundGrain(), m = parkingMask() == kMaskFree;
+  const MaskedOrb orb(GroundFeatureParams{}.orb(), grey.size());
+  std::vector<cv::KeyPoint> k;
+  cv::Mat d;
+  for (auto _ : state) {
+    orb.detectAndCompute(grey, m, k, d);
+    benchmark::DoNotOptimize(d.data);
+  }
+  state.counters["keypoints"] = static_cast<double>(k.size());
+}
+BENCHMARK(BM_MaskedOrb)->Unit(benchmark::kMillisecond);
+
+void BM_CvOrb(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const cv::Mat grey = groundGrain(), m = parkingMask() == kMaskFree;
+  const OrbParams p = GroundFeatureParams{}.orb();
+  const cv::Ptr<cv::ORB> orb = cv::ORB::create(p.max_features, p.scale_factor, p.levels,
+                                               p.edge_threshold, 0, 2, cv::ORB::HARRIS_SCORE,
+                                               p.patch_size, p.fast_threshold);
+  std::vector<cv::KeyPoint> k;
+  cv::Mat d;
+  for (auto _ : state) {
+    orb->detectAndCompute(grey, m, k, d);
+    benchmark::DoNotOptimize(d.data);
+  }
+  state.counters["keypoints"] = static_cast<double>(k.size());
+}
+BENCHMARK(BM_CvOrb)->Unit(benchmark::kMillisecond);
 
 // The shipped ONNX model on one core (the paper: ICNet at 7 frames/s on a Drive PX2), 384 x 384.
 void BM_OnnxSegmenter384(benchmark::State& state) {
