@@ -188,10 +188,6 @@ LinearExactResizer::LinearExactResizer(cv::Size src, cv::Size dst, bool allow_ss
   }
 }
 
-void resizeLinearExact(const cv::Mat& src, cv::Mat& dst) {
-  LinearExactResizer(src.size(), dst.size()).resize(src, dst);
-}
-
 void LinearExactResizer::resize(const cv::Mat& src, cv::Mat& dst) const {
   VILIVO_CHECK_MSG(src.type() == CV_8UC1 && dst.type() == CV_8UC1 && src.size() == src_ &&
                        dst.size() == dst_,

@@ -40,7 +40,4 @@ class LinearExactResizer final {
   std::vector<uint8_t> x_shuffle_; // per 8 columns: two pshufb masks to (p0, p1) lanes
 };
 
-// The same, once (weights computed for this call).
-void resizeLinearExact(const cv::Mat& src, cv::Mat& dst);
-
 }  // namespace vilivo

@@ -61,7 +61,7 @@ TEST(ExactResizeTest, WritesIntoASubmatrix) {
   const cv::Mat src = noise(rng, cv::Size(50, 40), false);
   cv::Mat canvas(60, 70, CV_8UC1, cv::Scalar(7));
   cv::Mat inside = canvas(cv::Rect(5, 6, 41, 33));
-  resizeLinearExact(src, inside);
+  LinearExactResizer(src.size(), inside.size()).resize(src, inside);
   cv::Mat want;
   cv::resize(src, want, inside.size(), 0, 0, cv::INTER_LINEAR_EXACT);
   EXPECT_EQ(cv::norm(inside, want, cv::NORM_INF), 0);

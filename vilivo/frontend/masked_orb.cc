@@ -8,9 +8,7 @@
 
 #include "vilivo/core/error.h"
 
-#if defined(__SSE2__)
 #include <emmintrin.h>
-#endif
 
 namespace vilivo {
 namespace {
@@ -118,15 +116,15 @@ MaskedOrb::MaskedOrb(const OrbParams& params, cv::Size image_size) : params_(par
   }
 
   cv::RNG rng(0x34985739);
-  pattern_.resize(512);
   pattern_x_.resize(512);
   pattern_y_.resize(512);
-  for (size_t i = 0; i < pattern_.size(); ++i) {
-    cv::Point& p = pattern_[i];
-    p.x = rng.uniform(-params.patch_size / 2, params.patch_size / 2 + 1);
-    p.y = rng.uniform(-params.patch_size / 2, params.patch_size / 2 + 1);
-    pattern_x_[i] = static_cast<float>(p.x);
-    pattern_y_[i] = static_cast<float>(p.y);
+  pattern_reach_ = 0;
+  for (size_t i = 0; i < pattern_x_.size(); ++i) {
+    const int x = rng.uniform(-params.patch_size / 2, params.patch_size / 2 + 1);
+    const int y = rng.uniform(-params.patch_size / 2, params.patch_size / 2 + 1);
+    pattern_x_[i] = static_cast<float>(x);
+    pattern_y_[i] = static_cast<float>(y);
+    pattern_reach_ = std::max(pattern_reach_, cvCeil(std::sqrt(double(x) * x + double(y) * y)) + 1);
   }
   plan_ = makePlan(image_size);
 }
@@ -266,13 +264,10 @@ void MaskedOrb::detect(const Plan& plan, const cv::Mat& grey, const cv::Mat& mas
     row_min[k.octave] = std::min(row_min[k.octave], y);
     row_max[k.octave] = std::max(row_max[k.octave], y);
   }
-  int reach = 0;  // the farthest row a rotated, rounded pattern point can be from its centre
-  for (const cv::Point& p : pattern_)
-    reach = std::max(reach, cvCeil(std::sqrt(double(p.x) * p.x + double(p.y) * p.y)) + 1);
   for (int l = 0; l < levels; ++l) {
     if (row_min[l] > row_max[l]) continue;
-    const int top = std::max(0, row_min[l] - reach);
-    const int bottom = std::min(plan.level_size[l].height, row_max[l] + reach + 1);
+    const int top = std::max(0, row_min[l] - pattern_reach_);
+    const int bottom = std::min(plan.level_size[l].height, row_max[l] + pattern_reach_ + 1);
     cv::Mat band = level[l](cv::Rect(0, top, plan.level_size[l].width, bottom - top));
     cv::GaussianBlur(band, band, cv::Size(7, 7), 2, 2, cv::BORDER_REFLECT_101);
   }
@@ -294,7 +289,6 @@ void MaskedOrb::describe(const uint8_t* center, int step, float a, float b, uint
   alignas(16) int offset[512];
   alignas(16) uint8_t value[512];
   int i = 0;
-#if defined(__SSE2__)
   // Four points at a time: the same float products and sums (no FMA), cvtps2dq rounds to nearest
   // even as cvRound does; offsets y * step + x through pmaddwd on 16-bit pairs.
   if (step < 32768) {
@@ -309,13 +303,11 @@ void MaskedOrb::describe(const uint8_t* center, int step, float a, float b, uint
       _mm_store_si128(reinterpret_cast<__m128i*>(offset + i), _mm_madd_epi16(pairs, one_step));
     }
   }
-#endif
-  for (; i < 512; ++i) {
+  for (; i < 512; ++i) {  // rows of 32768 bytes and more
     const float x = pattern_x_[i] * a - pattern_y_[i] * b, y = pattern_x_[i] * b + pattern_y_[i] * a;
     offset[i] = cvRound(y) * step + cvRound(x);
   }
   for (int k = 0; k < 512; ++k) value[k] = center[offset[k]];
-#if defined(__SSE2__)
   // 8 pairs a descriptor byte: the first of each pair in the low byte of a 16-bit lane.
   const __m128i low = _mm_set1_epi16(0x00FF);
   for (int byte = 0; byte < kDescriptorBytes; ++byte) {
@@ -323,14 +315,6 @@ void MaskedOrb::describe(const uint8_t* center, int step, float a, float b, uint
     const __m128i less = _mm_cmplt_epi16(_mm_and_si128(t, low), _mm_srli_epi16(t, 8));
     desc[byte] = static_cast<uint8_t>(_mm_movemask_epi8(_mm_packs_epi16(less, less)) & 0xFF);
   }
-#else
-  for (int byte = 0; byte < kDescriptorBytes; ++byte) {
-    int bits = 0;
-    for (int bit = 0; bit < 8; ++bit)
-      bits |= (value[16 * byte + 2 * bit] < value[16 * byte + 2 * bit + 1]) << bit;
-    desc[byte] = static_cast<uint8_t>(bits);
-  }
-#endif
 }
 
 }  // namespace vilivo

@@ -68,8 +68,10 @@ class MaskedOrb final {
   OrbParams params_;
   int border_;                    // each level's border, as cv::ORB pads its pyramid
   std::vector<int> umax_;         // half-widths of the circular patch's rows (the angle)
-  std::vector<cv::Point> pattern_;  // 512 points: 256 pairs of sample offsets
-  std::vector<float> pattern_x_, pattern_y_;  // the same, as floats (16-byte aligned by new)
+  // 512 points, 256 pairs of sample offsets (floats of integers; 16-byte aligned by new), and
+  // the farthest row a rotated, rounded point can lie from its centre.
+  std::vector<float> pattern_x_, pattern_y_;
+  int pattern_reach_ = 0;
   Plan plan_;
   cv::Ptr<cv::ORB> fallback_;     // patch size 31
 };
