@@ -82,12 +82,13 @@ __attribute__((always_inline)) inline void gatherEight(const uint8_t* src, const
              out);
 }
 
-// The columns before x.first, from `i` to x.last one by one, and from x.last on.
+// The columns before x.first (source sample 0) and from x.last on (the last source sample).
 __attribute__((always_inline)) inline void clampedColumns(const uint8_t* src, int src_n, const AxisTaps& x,
                                                           int dst_n, uint16_t* out) {
   for (int i = 0; i < x.first; ++i) out[i] = static_cast<uint16_t>(src[0] << 8);
   for (int i = x.last; i < dst_n; ++i) out[i] = static_cast<uint16_t>(src[src_n - 1] << 8);
 }
+// The columns from `i` to x.last, one by one.
 __attribute__((always_inline)) inline void remainingColumns(const uint8_t* src, const AxisTaps& x, int i,
                                                             uint16_t* out) {
   for (; i < x.last; ++i) {
@@ -134,7 +135,6 @@ __attribute__((target("ssse3"))) void horizontalPassSsse3(const uint8_t* src, in
 void verticalPass(const uint16_t* a, const uint16_t* b, uint16_t wa, uint16_t wb, int n,
                   uint8_t* out) {
   int i = 0;
-#if defined(__SSE2__)
   const __m128i va = _mm_set1_epi16(static_cast<int16_t>(wa));
   const __m128i vb = _mm_set1_epi16(static_cast<int16_t>(wb));
   const __m128i round = _mm_set1_epi32(1 << 15);
@@ -151,7 +151,6 @@ void verticalPass(const uint16_t* a, const uint16_t* b, uint16_t wa, uint16_t wb
   };
   for (; i + 16 <= n; i += 16)
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), _mm_packus_epi16(eight(i), eight(i + 8)));
-#endif
   for (; i < n; ++i)
     out[i] = static_cast<uint8_t>(
         (static_cast<uint32_t>(a[i]) * wa + static_cast<uint32_t>(b[i]) * wb + (1u << 15)) >> 16);
