@@ -214,11 +214,11 @@ struct Packet {
   alignas(16) float light_dir[kMaxLights][3][kPacket];  // unit, towards the light
   alignas(16) float light_dist[kMaxLights][kPacket];
   bool visible[kMaxLights][kPacket];
-  // Lanes that sample one texture (with one wrap mode), four at a time, the last repeated to
-  // fill a four: addressed by surface(), which prefetches their texels, summed by albedo().
+  // The lanes that sample one texture with one wrap mode: addressed by surface(), which
+  // prefetches their texels, summed by albedo().
   struct TextureBatch {
-    int texture, lanes, lane[4];
-    MipTexture::Footprint4 footprint;
+    int texture, lanes, lane[kPacket];
+    MipTexture::Footprint16 footprint;
   };
   TextureBatch batches[kPacket];
   int n_batches = 0;
@@ -235,9 +235,10 @@ struct Renderer::Impl {
   std::vector<CameraRays> rays;
   std::vector<size_t> camera_rays;  // of each camera, an index into rays
   LampGrid lamps;
+  bool allow_avx512;  // RenderOptions::allow_avx512
 
-  Impl(const Scene& s, const Rig& rig, float lamp_radius)
-      : scene(s), bvh(s), lamps(s.lamps, lamp_radius) {
+  Impl(const Scene& s, const Rig& rig, float lamp_radius, bool allow_avx512)
+      : scene(s), bvh(s), lamps(s.lamps, lamp_radius), allow_avx512(allow_avx512) {
     textures.reserve(s.textures.size());
     for (const TextureImage& t : s.textures) textures.emplace_back(t);
     const auto same_lens = [](const CameraModel& a, const CameraModel& b) {
@@ -478,20 +479,18 @@ struct Renderer::Impl {
         done[i] = true;
         lane[n++] = i;
       }
-      for (int k0 = 0; k0 < n; k0 += 4) {
-        Packet::TextureBatch& b = P->batches[P->n_batches++];
-        b.texture = tex;
-        b.lanes = std::min(4, n - k0);
-        alignas(16) float in[6][4];
-        for (int k = 0; k < 4; ++k) {
-          const int i = lane[std::min(k0 + k, n - 1)];
-          b.lane[k] = i;
-          in[0][k] = uv[0][i];
-          in[1][k] = uv[1][i];
-          for (int c = 0; c < 4; ++c) in[2 + c][k] = duv[c][i];
-        }
-        textures[tex].footprint4(in[0], in[1], in[2], in[3], in[4], in[5], wrap_s, wrap_t, &b.footprint);
+      Packet::TextureBatch& b = P->batches[P->n_batches++];
+      b.texture = tex;
+      b.lanes = n;
+      alignas(64) float in[6][kPacket];
+      for (int k = 0; k < n; ++k) {
+        const int i = lane[k];
+        b.lane[k] = i;
+        in[0][k] = uv[0][i];
+        in[1][k] = uv[1][i];
+        for (int c = 0; c < 4; ++c) in[2 + c][k] = duv[c][i];
       }
+      textures[tex].footprint16(n, in, wrap_s, wrap_t, allow_avx512, &b.footprint);
     }
   }
 
@@ -499,8 +498,8 @@ struct Renderer::Impl {
   void albedo(Packet* P) const {
     for (int j = 0; j < P->n_batches; ++j) {
       const Packet::TextureBatch& b = P->batches[j];
-      alignas(16) float texel[3][4];
-      textures[b.texture].resolve4(b.footprint, texel);
+      alignas(64) float texel[3][kPacket];
+      textures[b.texture].resolve16(b.footprint, texel);
       for (int k = 0; k < b.lanes; ++k)
         for (int c = 0; c < 3; ++c) P->albedo[c][b.lane[k]] *= texel[c][k];
     }
@@ -643,7 +642,7 @@ Renderer::Renderer(const Scene& scene, const Rig& rig, const RenderOptions& opti
     : rig_(rig), options_(options) {
   VILIVO_CHECK(options.shadowed_lamps >= 0 && options.shadowed_lamps <= 8);
   FlushDenormals ftz;
-  impl_ = std::make_unique<Impl>(scene, rig, options.lamp_radius);
+  impl_ = std::make_unique<Impl>(scene, rig, options.lamp_radius, options.allow_avx512);
 }
 
 Renderer::~Renderer() = default;

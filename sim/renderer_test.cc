@@ -419,6 +419,47 @@ TEST_P(BackendTest, BitwiseIdenticalWhateverTheThreadCount) {
   EXPECT_TRUE(same(one.cameras[0].label, other.cameras[0].label));
 }
 
+// The AVX-512 shading gives the SSE2 code's bytes: the test lot with a second ground texture
+// (96 texels a side, not a power of two, mirrored, so that packets hold two texture batches and
+// the wraps' slow path runs), lamps and the sun, seen from a pose where the lot's edge and the
+// patch cross many packets.
+TEST(RendererTest, Avx512AndSse2GiveTheSameBytes) {
+  if (!MipTexture::hasAvx512()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  Scene scene = test_scenes::parkingLot(30);
+  scene.textures.push_back(test_scenes::checkerTexture(96, 12));
+  Material patch;
+  patch.base_colour_texture = static_cast<int>(scene.textures.size()) - 1;
+  patch.wrap_s = patch.wrap_t = WrapMode::kMirroredRepeat;
+  scene.materials.push_back(patch);
+  addGround(&scene, -6.0f, -4.0f, 2.0f, 3.0f, 0.01f, 8, 1.7f, SemanticClass::kLaneMarking,
+            static_cast<int>(scene.materials.size()) - 1, "patch");
+  for (int k = 0; k < 3; ++k) {
+    PointLight lamp;
+    lamp.position = Eigen::Vector3f(-4.0f + 3.0f * k, 1.0f, 3.0f);
+    lamp.intensity = Eigen::Vector3f(40.0f, 38.0f, 30.0f);
+    scene.lamps.push_back(lamp);
+  }
+  RenderOptions o;
+  o.seed = 5;
+  o.depth = true;
+  const Rig& rig = smallRig();
+  const Eigen::Isometry3d T_W_B = pose(-2.0, 0.5, 0.4);
+  RenderOptions sse2 = o;
+  sse2.allow_avx512 = false;
+  const RenderedFrame wide = Renderer(scene, rig, o).render(T_W_B, 3);
+  const RenderedFrame narrow = Renderer(scene, rig, sse2).render(T_W_B, 3);
+  ASSERT_EQ(wide.cameras.size(), narrow.cameras.size());
+  const auto same = [](const cv::Mat& a, const cv::Mat& b) {
+    return a.size() == b.size() && a.type() == b.type() && std::equal(a.datastart, a.dataend, b.datastart);
+  };
+  for (size_t i = 0; i < wide.cameras.size(); ++i) {
+    EXPECT_TRUE(same(wide.cameras[i].rgb, narrow.cameras[i].rgb)) << wide.cameras[i].camera;
+    EXPECT_TRUE(same(wide.cameras[i].label, narrow.cameras[i].label));
+    EXPECT_TRUE(same(wide.cameras[i].range_mm, narrow.cameras[i].range_mm));
+  }
+  EXPECT_TRUE(same(wide.free_space, narrow.free_space));
+}
+
 // Also at a size that is no multiple of the renderer's 16 x 4 tiles and 4 x 4 packets.
 TEST_P(BackendTest, PixelsOutsideTheLensAreBlackAndInvalid) {
   for (const Rig& rig : {smallRig(), rigAtResolution(smallRig(), 168, 105, "test")}) {

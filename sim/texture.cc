@@ -72,25 +72,6 @@ MipTexture::MipTexture(const TextureImage& image) {
 
 namespace {
 
-// The texel that index i stands for under the wrap mode, for any i.
-inline int wrapIndex(int i, int n, WrapMode mode) {
-  if (static_cast<unsigned>(i) < static_cast<unsigned>(n)) return i;
-  switch (mode) {
-    case WrapMode::kClampToEdge:
-      return i < 0 ? 0 : n - 1;
-    case WrapMode::kMirroredRepeat: {
-      int m = i % (2 * n);
-      if (m < 0) m += 2 * n;
-      return m < n ? m : 2 * n - 1 - m;
-    }
-    case WrapMode::kRepeat:
-    default: {
-      const int m = i % n;
-      return m < 0 ? m + n : m;
-    }
-  }
-}
-
 inline __m128i loadTexel(const std::array<uint16_t, 4>& t) {
   return _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t.data()));
 }
@@ -99,7 +80,7 @@ inline __m128i loadTexel(const std::array<uint16_t, 4>& t) {
 // (pmaddwd: t0 * (1 - ax) + t1 * ax with 15-bit weights, exact in 32 bits), the same for row
 // y + 1, then the two rows blended along y in float with the lane's weight folded in.
 template <int k>
-inline __m128 lookupLane(const std::array<uint16_t, 4>* texels, const int index[4][4], __m128i x_weights,
+inline __m128 lookupLane(const std::array<uint16_t, 4>* texels, const int* const index[4], __m128i x_weights,
                          __m128 top, __m128 bottom) {
   const __m128i w = _mm_shuffle_epi32(x_weights, _MM_SHUFFLE(k, k, k, k));
   const __m128i t = _mm_madd_epi16(_mm_unpacklo_epi16(loadTexel(texels[index[0][k]]), loadTexel(texels[index[1][k]])), w);
@@ -141,8 +122,8 @@ inline void wrapPair(__m128i i, __m128i n, WrapMode mode, __m128i* a, __m128i* b
   _mm_store_si128(reinterpret_cast<__m128i*>(ia), i);
   _mm_store_si128(reinterpret_cast<__m128i*>(size), n);
   for (int k = 0; k < 4; ++k) {
-    ib[k] = wrapIndex(ia[k] + 1, size[k], mode);
-    ia[k] = wrapIndex(ia[k], size[k], mode);
+    ib[k] = wrapTexelIndex(ia[k] + 1, size[k], mode);
+    ia[k] = wrapTexelIndex(ia[k], size[k], mode);
   }
   *a = _mm_load_si128(reinterpret_cast<const __m128i*>(ia));
   *b = _mm_load_si128(reinterpret_cast<const __m128i*>(ib));
@@ -192,7 +173,7 @@ inline int horizontalMax(__m128i v) {
 // in registers), its texel indices and weights are computed four lanes at a time, and its four
 // texels are then loaded, weighted and added one lane after the other.
 void MipTexture::address4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s,
-                          WrapMode wrap_t, Lookup4* out) const {
+                          WrapMode wrap_t, int g, Lookup16* out) const {
   const __m128 one = _mm_set1_ps(1.0f);
   // 2^-level, exactly, from the exponent bits.
   const __m128 scale = _mm_castsi128_ps(_mm_slli_epi32(_mm_sub_epi32(_mm_set1_epi32(127), level), 23));
@@ -229,40 +210,45 @@ void MipTexture::address4(__m128i level, __m128 u, __m128 v, __m128 weight, Wrap
                          _mm_slli_epi32(_mm_and_si128(r, three), 2));
   };
   const __m128i ca = column(xa), cb = column(xb), ra = row(ya), rb = row(yb);
-  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[0]), _mm_add_epi32(ra, ca));
-  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[1]), _mm_add_epi32(ra, cb));
-  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[2]), _mm_add_epi32(rb, ca));
-  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[3]), _mm_add_epi32(rb, cb));
+  const int l = 4 * g;
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[0] + l), _mm_add_epi32(ra, ca));
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[1] + l), _mm_add_epi32(ra, cb));
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[2] + l), _mm_add_epi32(rb, ca));
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->index[3] + l), _mm_add_epi32(rb, cb));
   // Weights along x as 15-bit integers, (1 - ax, ax) in the two 16-bit halves of each lane;
   // along y in float, with the lane's weight and the scale of the x weights folded in.
   const __m128i wx1 = _mm_cvtps_epi32(_mm_mul_ps(ax, _mm_set1_ps(kTexelOne)));
   const __m128i wx0 = _mm_sub_epi32(_mm_set1_epi32(kTexelOne), wx1);
-  out->x_weights = _mm_or_si128(wx0, _mm_slli_epi32(wx1, 16));
+  _mm_store_si128(reinterpret_cast<__m128i*>(out->x_weights + l), _mm_or_si128(wx0, _mm_slli_epi32(wx1, 16)));
   const __m128 scaled = _mm_mul_ps(weight, _mm_set1_ps(1.0f / kTexelOne));
-  out->top = _mm_mul_ps(scaled, _mm_sub_ps(one, ay));
-  out->bottom = _mm_mul_ps(scaled, ay);
+  _mm_store_ps(out->top + l, _mm_mul_ps(scaled, _mm_sub_ps(one, ay)));
+  _mm_store_ps(out->bottom + l, _mm_mul_ps(scaled, ay));
   const char* texels = reinterpret_cast<const char*>(texels_.data());
-  for (int k = 0; k < 4; ++k) {
+  for (int k = l; k < l + 4; ++k) {
     _mm_prefetch(texels + sizeof(texels_[0]) * static_cast<unsigned>(out->index[0][k]), _MM_HINT_T0);
     _mm_prefetch(texels + sizeof(texels_[0]) * static_cast<unsigned>(out->index[3][k]), _MM_HINT_T0);
   }
 }
 
-void MipTexture::accumulate4(const Lookup4& q, __m128 sum[4]) const {
+void MipTexture::accumulate4(const Lookup16& q, int g, __m128 sum[4]) const {
   const auto* texels = texels_.data();
-  sum[0] = _mm_add_ps(sum[0], lookupLane<0>(texels, q.index, q.x_weights, q.top, q.bottom));
-  sum[1] = _mm_add_ps(sum[1], lookupLane<1>(texels, q.index, q.x_weights, q.top, q.bottom));
-  sum[2] = _mm_add_ps(sum[2], lookupLane<2>(texels, q.index, q.x_weights, q.top, q.bottom));
-  sum[3] = _mm_add_ps(sum[3], lookupLane<3>(texels, q.index, q.x_weights, q.top, q.bottom));
+  const int l = 4 * g;
+  const int* index[4] = {q.index[0] + l, q.index[1] + l, q.index[2] + l, q.index[3] + l};
+  const __m128i x_weights = _mm_load_si128(reinterpret_cast<const __m128i*>(q.x_weights + l));
+  const __m128 top = _mm_load_ps(q.top + l), bottom = _mm_load_ps(q.bottom + l);
+  sum[0] = _mm_add_ps(sum[0], lookupLane<0>(texels, index, x_weights, top, bottom));
+  sum[1] = _mm_add_ps(sum[1], lookupLane<1>(texels, index, x_weights, top, bottom));
+  sum[2] = _mm_add_ps(sum[2], lookupLane<2>(texels, index, x_weights, top, bottom));
+  sum[3] = _mm_add_ps(sum[3], lookupLane<3>(texels, index, x_weights, top, bottom));
 }
 
 Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                                      WrapMode wrap_t) const {
   __m128 sum[4] = {_mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps(), _mm_setzero_ps()};
-  Lookup4 q;
+  Lookup16 q;
   address4(_mm_set1_epi32(level), reduceCoordinate4(_mm_set1_ps(uv.x()), wrap_s),
-           reduceCoordinate4(_mm_set1_ps(uv.y()), wrap_t), _mm_set1_ps(1.0f), wrap_s, wrap_t, &q);
-  accumulate4(q, sum);
+           reduceCoordinate4(_mm_set1_ps(uv.y()), wrap_t), _mm_set1_ps(1.0f), wrap_s, wrap_t, 0, &q);
+  accumulate4(q, 0, sum);
   alignas(16) float rgba[4];
   _mm_store_ps(rgba, _mm_mul_ps(sum[0], _mm_set1_ps(1.0f / kTexelOne)));
   return {rgba[0], rgba[1], rgba[2]};
@@ -271,32 +257,58 @@ Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapM
 Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv, const Eigen::Vector2f& duv_dx,
                                    const Eigen::Vector2f& duv_dy, WrapMode wrap_s,
                                    WrapMode wrap_t) const {
-  const float u[4] = {uv.x(), uv.x(), uv.x(), uv.x()}, v[4] = {uv.y(), uv.y(), uv.y(), uv.y()};
-  const float a[4] = {duv_dx.x(), duv_dx.x(), duv_dx.x(), duv_dx.x()};
-  const float b[4] = {duv_dx.y(), duv_dx.y(), duv_dx.y(), duv_dx.y()};
-  const float c[4] = {duv_dy.x(), duv_dy.x(), duv_dy.x(), duv_dy.x()};
-  const float d[4] = {duv_dy.y(), duv_dy.y(), duv_dy.y(), duv_dy.y()};
-  alignas(16) float out[3][4];
-  sample4(u, v, a, b, c, d, wrap_s, wrap_t, out);
+  alignas(64) float in[6][16];
+  const float lane[6] = {uv.x(), uv.y(), duv_dx.x(), duv_dx.y(), duv_dy.x(), duv_dy.y()};
+  for (int c = 0; c < 6; ++c) in[c][0] = lane[c];
+  Footprint16 f;
+  footprint16(1, in, wrap_s, wrap_t, false, &f);
+  alignas(64) float out[3][16];
+  resolve16(f, out);
   return {out[0][0], out[1][0], out[2][0]};
 }
 
-void MipTexture::sample4(const float u_in[4], const float v_in[4], const float du_dx[4],
-                         const float dv_dx[4], const float du_dy[4], const float dv_dy[4],
-                         WrapMode wrap_s, WrapMode wrap_t, float out[3][4]) const {
-  Footprint4 f;
-  footprint4(u_in, v_in, du_dx, dv_dx, du_dy, dv_dy, wrap_s, wrap_t, &f);
-  resolve4(f, out);
+bool MipTexture::hasAvx512() {
+  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+  return has;
 }
 
-void MipTexture::footprint4(const float u_in[4], const float v_in[4], const float du_dx[4],
-                            const float dv_dx[4], const float du_dy[4], const float dv_dy[4],
-                            WrapMode wrap_s, WrapMode wrap_t, Footprint4* footprint) const {
+void MipTexture::footprint16(int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+                             bool allow_avx512, Footprint16* out) const {
+  out->lanes = n;
+  out->avx512 = allow_avx512 && hasAvx512();
+  if (out->avx512) {
+    footprint16Avx512(n, in, wrap_s, wrap_t, out);
+    return;
+  }
+  for (int g = 0; 4 * g < n; ++g) footprintGroup(g, n, in, wrap_s, wrap_t, out);
+}
+
+void MipTexture::resolve16(const Footprint16& footprint, float out[3][16]) const {
+  if (footprint.avx512) {
+    resolve16Avx512(footprint, out);
+    return;
+  }
+  for (int g = 0; 4 * g < footprint.lanes; ++g) resolveGroup(g, footprint, out);
+}
+
+void MipTexture::footprintGroup(int g, int n, const float in[6][16], WrapMode wrap_s,
+                                WrapMode wrap_t, Footprint16* footprint) const {
   const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
-  const __m128 u = reduceCoordinate4(_mm_loadu_ps(u_in), wrap_s);
-  const __m128 v = reduceCoordinate4(_mm_loadu_ps(v_in), wrap_t);
-  const __m128 xu = _mm_loadu_ps(du_dx), xv = _mm_loadu_ps(dv_dx);
-  const __m128 yu = _mm_loadu_ps(du_dy), yv = _mm_loadu_ps(dv_dy);
+  __m128 lanes[6];
+  for (int c = 0; c < 6; ++c) {
+    if (4 * g + 4 <= n) {
+      lanes[c] = _mm_loadu_ps(in[c] + 4 * g);
+    } else {
+      alignas(16) float padded[4];
+      for (int k = 0; k < 4; ++k) padded[k] = in[c][std::min(4 * g + k, n - 1)];
+      lanes[c] = _mm_load_ps(padded);
+    }
+  }
+  const __m128 u = reduceCoordinate4(lanes[0], wrap_s);
+  const __m128 v = reduceCoordinate4(lanes[1], wrap_t);
+  const __m128 xu = lanes[2], xv = lanes[3];
+  const __m128 yu = lanes[4], yv = lanes[5];
   // The footprint's axes in texels of level 0, by their squared lengths.
   const __m128 W = _mm_set1_ps(static_cast<float>(width())), H = _mm_set1_ps(static_cast<float>(height()));
   const __m128 ax_u = _mm_mul_ps(xu, W), ax_v = _mm_mul_ps(xv, H);
@@ -348,33 +360,33 @@ void MipTexture::footprint4(const float u_in[4], const float v_in[4], const floa
   mv = _mm_mul_ps(mv, inv_n);
   const int max_taps = horizontalMax(taps);
   const bool any_second = _mm_movemask_ps(two_levels) != 0;
-  Lookup4* lookups = footprint->lookups;
-  int& count = footprint->count;
+  Lookup16* lookups = footprint->lookups;
+  int& count = footprint->count[g];
   count = 0;
   for (int j = 0; j < max_taps; ++j) {
     // Tap j at (j + 0.5) / taps - 0.5 of the major axis: spread evenly over its length.
     const __m128 s = _mm_sub_ps(_mm_mul_ps(_mm_set1_ps(j + 0.5f), inv_taps), _mm_set1_ps(0.5f));
     const __m128 tu = _mm_add_ps(u, _mm_mul_ps(s, mu)), tv = _mm_add_ps(v, _mm_mul_ps(s, mv));
     const __m128 w = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(taps, _mm_set1_epi32(j))), inv_taps);
-    address4(l0, tu, tv, _mm_mul_ps(w, w0), wrap_s, wrap_t, &lookups[count++]);
-    if (any_second) address4(l1, tu, tv, _mm_mul_ps(w, w1), wrap_s, wrap_t, &lookups[count++]);
+    address4(l0, tu, tv, _mm_mul_ps(w, w0), wrap_s, wrap_t, g, &lookups[count++]);
+    if (any_second) address4(l1, tu, tv, _mm_mul_ps(w, w1), wrap_s, wrap_t, g, &lookups[count++]);
   }
 }
 
 // After all the addresses (their texels prefetched) the sums: the loads of one lookup do not wait
 // for the arithmetic of the previous one.
-void MipTexture::resolve4(const Footprint4& footprint, float out[3][4]) const {
+void MipTexture::resolveGroup(int g, const Footprint16& footprint, float out[3][16]) const {
   const __m128 zero = _mm_setzero_ps();
   __m128 sum[4] = {zero, zero, zero, zero};
-  for (int k = 0; k < footprint.count; ++k) accumulate4(footprint.lookups[k], sum);
+  for (int k = 0; k < footprint.count[g]; ++k) accumulate4(footprint.lookups[k], g, sum);
   // Back to channels by lanes, in linear RGB.
   const __m128 scale = _mm_set1_ps(1.0f / kTexelOne);
-  __m128 r = _mm_mul_ps(sum[0], scale), g = _mm_mul_ps(sum[1], scale);
+  __m128 r = _mm_mul_ps(sum[0], scale), gr = _mm_mul_ps(sum[1], scale);
   __m128 b = _mm_mul_ps(sum[2], scale), a = _mm_mul_ps(sum[3], scale);
-  _MM_TRANSPOSE4_PS(r, g, b, a);
-  _mm_storeu_ps(out[0], r);
-  _mm_storeu_ps(out[1], g);
-  _mm_storeu_ps(out[2], b);
+  _MM_TRANSPOSE4_PS(r, gr, b, a);
+  _mm_storeu_ps(out[0] + 4 * g, r);
+  _mm_storeu_ps(out[1] + 4 * g, gr);
+  _mm_storeu_ps(out[2] + 4 * g, b);
 }
 
 }  // namespace vilivo::sim

@@ -29,20 +29,19 @@ class MipTexture final {
   Eigen::Vector3f sample(const Eigen::Vector2f& uv, const Eigen::Vector2f& duv_dx,
                          const Eigen::Vector2f& duv_dy, WrapMode wrap_s, WrapMode wrap_t) const;
 
-  // sample() at four points at once, lane k of each array the k-th point, out[c][k] channel c of
-  // its colour: the footprint arithmetic and the texel addressing run four points at a time.
-  void sample4(const float u[4], const float v[4], const float du_dx[4], const float dv_dx[4],
-               const float du_dy[4], const float dv_dy[4], WrapMode wrap_s, WrapMode wrap_t,
-               float out[3][4]) const;
-
-  // sample4() in two steps, so that a caller can address several batches' texels (which
-  // prefetches them) before it sums any: footprint4 finds the lookups, resolve4 sums them.
-  // sample4 is the two in a row; the same bytes either way.
-  struct Footprint4;
-  void footprint4(const float u[4], const float v[4], const float du_dx[4], const float dv_dx[4],
-                  const float du_dy[4], const float dv_dy[4], WrapMode wrap_s, WrapMode wrap_t,
-                  Footprint4* out) const;
-  void resolve4(const Footprint4& footprint, float out[3][4]) const;
+  // The filter of up to 16 points of one texture at once, in two steps, so that a caller can
+  // address several batches' texels (which prefetches them) before it sums any: footprint16
+  // finds the lookups of lanes 0 .. n - 1 (1 <= n <= 16; in[0..5][k] are lane k's u, v, du_dx,
+  // dv_dx, du_dy, dv_dy), resolve16 sums them into out[c][k], channel c of lane k's colour.
+  // Every lane gets what sample() gives it alone, bit for bit, whatever its neighbours and
+  // whichever the code: 16 lanes at a time in AVX-512 where the CPU has it (hasAvx512()) and
+  // `allow_avx512` says so, four at a time in SSE2 otherwise. The lanes beyond n are unread.
+  struct Footprint16;
+  void footprint16(int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+                   bool allow_avx512, Footprint16* out) const;
+  void resolve16(const Footprint16& footprint, float out[3][16]) const;
+  // The CPU has AVX-512 F, BW, DQ and VL (checked once).
+  static bool hasAvx512();
   // Bilinear lookup in one level, linear RGB.
   Eigen::Vector3f bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                            WrapMode wrap_t) const;
@@ -68,30 +67,63 @@ class MipTexture final {
       return offset + (y >> 2) * row_stride + ((x >> 2) << 4) + ((y & 3) << 2) + (x & 3);
     }
   };
-  // The bilinear lookups of four lanes, each at (u, v) (within a few periods of [0, 1)) on its
-  // level with its weight: the indices of each lane's four texels and their weights.
-  struct Lookup4 {
-    alignas(16) int index[4][4];  // texel (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) of each lane
-    __m128i x_weights;             // (1 - ax, ax) as 15-bit integers in each lane's 16-bit halves
-    __m128 top, bottom;            // the rows' weights, the lane's weight and 1/kTexelOne folded in
+  // The bilinear lookups of 16 lanes, each at (u, v) (within a few periods of [0, 1)) on its
+  // level with its weight: the indices of each lane's four texels and their weights. The SSE2
+  // code fills and reads it in groups of four lanes.
+  struct Lookup16 {
+    alignas(64) int index[4][16];  // texel (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) of each lane
+    alignas(64) uint32_t x_weights[16];  // (1 - ax, ax) as 15-bit integers in each lane's 16-bit halves
+    alignas(64) float top[16];     // the rows' weights, the lane's weight and 1/kTexelOne folded in
+    alignas(64) float bottom[16];
   };
 
  public:
-  struct Footprint4 {
-    Lookup4 lookups[2 * kMaxAnisotropy];  // a level or two for each tap
-    int count = 0;
+  struct Footprint16 {
+    int lanes;
+    bool avx512;    // filled by the AVX-512 code: count[0] lookups of all lanes
+    int count[4];   // otherwise: lookups of each group of four lanes
+    Lookup16 lookups[2 * kMaxAnisotropy];  // a level or two for each tap
   };
 
  private:
-  // The lanes' Lookup4, their texels prefetched.
+  // One group of four lanes (lanes 4 g .. 4 g + 3) of footprint16 and resolve16, in SSE2; the
+  // group's lanes beyond n repeat lane n - 1.
+  void footprintGroup(int g, int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+                      Footprint16* out) const;
+  void resolveGroup(int g, const Footprint16& footprint, float out[3][16]) const;
+  // Lanes 4 g .. 4 g + 3 of *out, their texels prefetched.
   void address4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s, WrapMode wrap_t,
-                Lookup4* out) const;
-  // Adds to sum[k] lane k's weighted texels; in units of 1/kTexelOne.
-  void accumulate4(const Lookup4& q, __m128 sum[4]) const;
+                int g, Lookup16* out) const;
+  // Adds to sum[k] lane 4 g + k's weighted texels; in units of 1/kTexelOne.
+  void accumulate4(const Lookup16& q, int g, __m128 sum[4]) const;
+  // footprint16 and resolve16 in AVX-512 (texture_avx512.cc), for CPUs with hasAvx512().
+  void footprint16Avx512(int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+                         Footprint16* out) const;
+  void resolve16Avx512(const Footprint16& footprint, float out[3][16]) const;
+  struct Avx512;
 
   std::vector<Level> levels_;
   std::vector<std::array<uint16_t, 4>> texels_;
 };
+
+// The texel that index i stands for along an axis of n texels under the wrap mode, for any i.
+inline int wrapTexelIndex(int i, int n, WrapMode mode) {
+  if (static_cast<unsigned>(i) < static_cast<unsigned>(n)) return i;
+  switch (mode) {
+    case WrapMode::kClampToEdge:
+      return i < 0 ? 0 : n - 1;
+    case WrapMode::kMirroredRepeat: {
+      int m = i % (2 * n);
+      if (m < 0) m += 2 * n;
+      return m < n ? m : 2 * n - 1 - m;
+    }
+    case WrapMode::kRepeat:
+    default: {
+      const int m = i % n;
+      return m < 0 ? m + n : m;
+    }
+  }
+}
 
 // sRGB transfer functions on [0, 1].
 float srgbToLinear(float v);

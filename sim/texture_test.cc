@@ -53,40 +53,49 @@ TEST(TextureTest, LargeFootprintGivesTheMean) {
   EXPECT_NEAR(d.x(), 1.0f, 1e-3f);
 }
 
-// The renderer samples four footprints at a time; each lane must be what sample() gives for it
-// alone, bit for bit, whatever its neighbours are: footprints of one to four taps, on one or two
+// The renderer filters up to 16 footprints of a texture at once; each lane must be what sample()
+// gives for it alone, bit for bit, whatever its neighbours and however many lanes there are, in
+// SSE2 and in AVX-512 (where the CPU has it): footprints of one to four taps, on one or two
 // levels, point-like, infinite and NaN ones, in every wrap mode, on a texture whose size is not a
 // power of two (the wraps' slow path) and one whose is.
-TEST(TextureTest, Sample4IsSampleLaneByLane) {
+TEST(TextureTest, Footprint16IsSampleLaneByLane) {
   CounterRng rng(3, RandomStream::kSceneGeneration);
   const auto r = [&](double lo, double hi) { return static_cast<float>(lo + (hi - lo) * rng.uniform()); };
   const float kInf = std::numeric_limits<float>::infinity();
+  std::vector<bool> paths = {false};
+  if (MipTexture::hasAvx512()) paths.push_back(true);
   for (const int size : {96, 128}) {
     const MipTexture t(test_scenes::checkerTexture(size, 8));
     for (const WrapMode mode : {WrapMode::kRepeat, WrapMode::kMirroredRepeat, WrapMode::kClampToEdge}) {
-      int differing = 0;
-      for (int round = 0; round < 500; ++round) {
-        alignas(16) float in[6][4], out[3][4];
-        for (int k = 0; k < 4; ++k) {
-          in[0][k] = r(-3, 4);
-          in[1][k] = r(-3, 4);
-          const float scale = std::pow(10.0f, r(-5, 0.5));
-          for (int c = 2; c < 6; ++c) in[c][k] = scale * r(-1, 1);
-          if (round % 7 == k) in[2][k] = kInf;                       // grazing: the coarsest level
-          if (round % 11 == k) in[2][k] = in[3][k] = in[4][k] = in[5][k] = 0;  // a point
-          if (round % 13 == k) in[1][k] = std::numeric_limits<float>::quiet_NaN();
-        }
-        t.sample4(in[0], in[1], in[2], in[3], in[4], in[5], mode, mode, out);
-        for (int k = 0; k < 4; ++k) {
-          const Eigen::Vector3f one = t.sample({in[0][k], in[1][k]}, {in[2][k], in[3][k]},
-                                               {in[4][k], in[5][k]}, mode, mode);
-          for (int c = 0; c < 3; ++c) {
-            differing += !(one[c] == out[c][k]);
-            EXPECT_TRUE(one[c] >= 0.0f && one[c] <= 1.0f + 1e-6f) << one[c];  // weights sum to 1, rounded
+      for (const bool avx512 : paths) {
+        int differing = 0;
+        for (int round = 0; round < 300; ++round) {
+          const int n = 1 + round % 16;
+          alignas(64) float in[6][16], out[3][16];
+          for (int k = 0; k < n; ++k) {
+            in[0][k] = r(-3, 4);
+            in[1][k] = r(-3, 4);
+            const float scale = std::pow(10.0f, r(-5, 0.5));
+            for (int c = 2; c < 6; ++c) in[c][k] = scale * r(-1, 1);
+            if (round % 7 == k) in[2][k] = kInf;                       // grazing: the coarsest level
+            if (round % 11 == k) in[2][k] = in[3][k] = in[4][k] = in[5][k] = 0;  // a point
+            if (round % 13 == k) in[1][k] = std::numeric_limits<float>::quiet_NaN();
+          }
+          MipTexture::Footprint16 f;
+          t.footprint16(n, in, mode, mode, avx512, &f);
+          t.resolve16(f, out);
+          for (int k = 0; k < n; ++k) {
+            const Eigen::Vector3f one = t.sample({in[0][k], in[1][k]}, {in[2][k], in[3][k]},
+                                                 {in[4][k], in[5][k]}, mode, mode);
+            for (int c = 0; c < 3; ++c) {
+              differing += !(one[c] == out[c][k]);
+              EXPECT_TRUE(one[c] >= 0.0f && one[c] <= 1.0f + 1e-6f) << one[c];  // weights sum to 1, rounded
+            }
           }
         }
+        EXPECT_EQ(differing, 0) << "size " << size << ", wrap mode " << static_cast<int>(mode)
+                                << (avx512 ? ", AVX-512" : ", SSE2");
       }
-      EXPECT_EQ(differing, 0) << "size " << size << ", wrap mode " << static_cast<int>(mode);
     }
   }
 }
