@@ -29,16 +29,17 @@ add_library(vilivo_sim
   test_scenes.cc
   texture.cc
   texture_avx512.cc
+  sensor_model_avx512.cc
 )
 target_include_directories(vilivo_sim PUBLIC ${PROJECT_SOURCE_DIR})
 # Renderer::Impl and OsMesaRenderer::Impl hold types of the file's anonymous namespace: compiled on its own, not in a
 # unity file (where GCC would warn -Wsubobject-linkage).
 set_source_files_properties(renderer.cc osmesa_renderer.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
-# Its target pragma (AVX-512) must not reach the files a unity build would put after it.
-# GCC 12's avx512fintrin.h trips -Wuninitialized on its own _mm512_undefined_* (GCC bug 105593,
-# fixed in GCC 13): silenced for this file only. No contraction into FMA (which the AVX-512 target
+# The AVX-512 code: their target pragma must not reach the files a unity build would put after
+# them. GCC 12's avx512fintrin.h trips -Wuninitialized on its own _mm512_undefined_* (GCC bug 105593,
+# fixed in GCC 13): silenced for these files only. No contraction into FMA (which the AVX-512 target
 # allows): the SSE2 code it must match rounds every product.
-set_source_files_properties(texture_avx512.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+set_source_files_properties(texture_avx512.cc sensor_model_avx512.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
                             COMPILE_OPTIONS "-ffp-contract=off;-Wno-uninitialized;-Wno-maybe-uninitialized")
 target_link_libraries(vilivo_sim
   PUBLIC vilivo_core vilivo_dataset Eigen3::Eigen opencv_core

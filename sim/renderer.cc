@@ -726,7 +726,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
                                               ? 0
                                               : static_cast<uint16_t>(std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
     }
-    opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
+    opt.sensor.exposePixels(theta_max, noise_prefix, &pixels, impl.allow_avx512);
   };
   for (int j = 4 * first; j != 4 * last; ++j) {
     const int tile = j / 4, sub = j % 4;

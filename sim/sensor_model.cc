@@ -110,7 +110,16 @@ void SensorModel::noiseDraws(uint64_t noise_prefix, uint64_t pixel, uint64_t dra
   for (int c = 0; c < 3; ++c) draws[c] = splitmix64(noise_prefix ^ pixel ^ kChannel[c]);
 }
 
-void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p) const {
+const uint8_t* SensorModel::srgbTable() {
+  static_assert(SrgbEncoder::kSteps == kSrgbSteps);
+  return kSrgb.table;
+}
+
+void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p, bool allow_avx512) const {
+  if (allow_avx512 && MipTexture::hasAvx512()) {
+    exposePixelsAvx512(theta_max, noise_prefix, p);
+    return;
+  }
   const int n = p->count;
   alignas(16) float s[3][Pixels::kMax];
   alignas(16) uint64_t draws[3][Pixels::kMax];

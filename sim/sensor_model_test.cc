@@ -103,31 +103,40 @@ TEST(SensorModelTest, ExposePixelMatchesExposeBitForBit) {
 }
 
 // The Embree renderer exposes a packet of pixels at once: each must get exposePixel()'s bytes,
-// at its own place, with its own noise key, however many the packet holds.
+// at its own place, with its own noise key, however many the packet holds, in SSE2 and in
+// AVX-512 (where the CPU has it), with and without noise.
 TEST(SensorModelTest, ExposePixelsIsExposePixelPixelByPixel) {
-  SensorModel s;
-  s.exposure = 1.3f;
-  const uint64_t prefix = SensorModel::noisePrefix(11, 7, 2);
-  CounterRng values(6, RandomStream::kSensorNoise);
-  int differing = 0;
-  for (int count = 1; count <= SensorModel::Pixels::kMax; ++count) {
-    SensorModel::Pixels p;
-    uint8_t packet[SensorModel::Pixels::kMax][3] = {}, single[3];
-    for (int k = 0; k < count; ++k) {
-      for (int c = 0; c < 3; ++c) p.radiance[c][k] = static_cast<float>(values.uniform());
-      p.theta[k] = static_cast<float>(values.uniform() * 1.66);
-      p.index[k] = static_cast<uint64_t>(values.uniform() * 1e6);
-      p.bgr[k] = packet[k];
-    }
-    p.count = count;
-    s.exposePixels(1.66f, prefix, &p);
-    for (int k = 0; k < count; ++k) {
-      s.exposePixel({p.radiance[0][k], p.radiance[1][k], p.radiance[2][k]}, p.theta[k], 1.66f, prefix,
-                    p.index[k], single);
-      differing += single[0] != packet[k][0] || single[1] != packet[k][1] || single[2] != packet[k][2];
+  std::vector<bool> paths = {false};
+  if (MipTexture::hasAvx512()) paths.push_back(true);
+  for (const bool avx512 : paths) {
+    for (const bool noise : {true, false}) {
+      SensorModel s;
+      s.exposure = 1.3f;
+      s.noise = noise;
+      const uint64_t prefix = SensorModel::noisePrefix(11, 7, 2);
+      CounterRng values(6, RandomStream::kSensorNoise);
+      int differing = 0;
+      for (int round = 0; round < 64; ++round) {
+        const int count = 1 + round % SensorModel::Pixels::kMax;
+        SensorModel::Pixels p;
+        uint8_t packet[SensorModel::Pixels::kMax][3] = {}, single[3];
+        for (int k = 0; k < count; ++k) {
+          for (int c = 0; c < 3; ++c) p.radiance[c][k] = static_cast<float>(1.2 * values.uniform() - 0.1);
+          p.theta[k] = static_cast<float>(values.uniform() * 1.66);
+          p.index[k] = static_cast<uint64_t>(values.uniform() * 1e6);
+          p.bgr[k] = packet[k];
+        }
+        p.count = count;
+        s.exposePixels(1.66f, prefix, &p, avx512);
+        for (int k = 0; k < count; ++k) {
+          s.exposePixel({p.radiance[0][k], p.radiance[1][k], p.radiance[2][k]}, p.theta[k], 1.66f, prefix,
+                        p.index[k], single);
+          differing += single[0] != packet[k][0] || single[1] != packet[k][1] || single[2] != packet[k][2];
+        }
+      }
+      EXPECT_EQ(differing, 0) << (avx512 ? "AVX-512" : "SSE2") << ", noise " << noise;
     }
   }
-  EXPECT_EQ(differing, 0);
 }
 
 }  // namespace
