@@ -329,13 +329,14 @@ struct Renderer::Impl {
     const RTCRayHit16& rh = P->rh;
     const float* d[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     bool has_normals[kPacket];
-    int texture[kPacket];
+    // A textured lane's texture and wrap modes (texture << 4 | wrap_s << 2 | wrap_t), else -1.
+    int sampler[kPacket];
     alignas(16) float uv[2][kPacket], duv_dp[6][kPacket];
     // What a miss leaves, whole arrays at a time; then the hits, gathered lane by lane.
     std::fill_n(P->lit, kPacket, false);
     std::fill_n(P->label, kPacket, static_cast<uint8_t>(SemanticClass::kSky));
     std::fill_n(has_normals, kPacket, false);
-    std::fill_n(texture, kPacket, -1);
+    std::fill_n(sampler, kPacket, -1);
     for (int c = 0; c < 3; ++c)
       for (float* a : {P->n[c], P->ng[c], P->albedo[c], P->radiance[c]}) std::fill_n(a, kPacket, 0.0f);
     for (int c = 0; c < 6; ++c) std::fill_n(duv_dp[c], kPacket, 0.0f);
@@ -391,7 +392,7 @@ struct Renderer::Impl {
         P->radiance[c][i] = mat ? mat->emissive[c] : 0.0f;
       }
       if (textured) {
-        texture[i] = mat->base_colour_texture;
+        sampler[i] = mat->base_colour_texture << 4 | static_cast<int>(mat->wrap_s) << 2 | static_cast<int>(mat->wrap_t);
         const Eigen::Vector2f t = bw * *tex_uv[0] + bu * *tex_uv[1] + bv * *tex_uv[2];
         uv[0][i] = t.x();
         uv[1][i] = t.y();
@@ -462,35 +463,33 @@ struct Renderer::Impl {
       _mm_store_ps(duv[2] + i, select(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
       _mm_store_ps(duv[3] + i, select(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
     }
-    // The texture batches: usually one for the whole packet.
+    // The texture batches, lanes of one texture and wrap mode in lane order, in the order of
+    // their first lanes: usually one for the whole packet, whose lanes are then the arrays'.
     P->n_batches = 0;
-    bool done[kPacket];
-    for (int i = 0; i < kPacket; ++i) done[i] = texture[i] < 0;
-    for (int first = 0; first < kPacket; ++first) {
-      if (done[first]) continue;
-      const Material& mat = scene.materials[scene.meshes[rh.hit.geomID[first]].material];
-      const int tex = texture[first];
-      const WrapMode wrap_s = mat.wrap_s, wrap_t = mat.wrap_t;
-      int lane[kPacket], n = 0;
-      for (int i = first; i < kPacket; ++i) {
-        if (done[i] || texture[i] != tex) continue;
-        const Material& m = scene.materials[scene.meshes[rh.hit.geomID[i]].material];
-        if (m.wrap_s != wrap_s || m.wrap_t != wrap_t) continue;
-        done[i] = true;
-        lane[n++] = i;
-      }
+    uint32_t pending = 0;
+    for (int i = 0; i < kPacket; ++i) pending |= static_cast<uint32_t>(sampler[i] >= 0) << i;
+    while (pending) {
+      const int first = __builtin_ctz(pending);
+      const int key = sampler[first];
       Packet::TextureBatch& b = P->batches[P->n_batches++];
-      b.texture = tex;
+      int n = 0;
+      for (int i = first; i < kPacket; ++i)
+        if (sampler[i] == key) {
+          b.lane[n++] = i;
+          pending &= ~(1u << i);
+        }
+      b.texture = key >> 4;
       b.lanes = n;
-      alignas(64) float in[6][kPacket];
-      for (int k = 0; k < n; ++k) {
-        const int i = lane[k];
-        b.lane[k] = i;
-        in[0][k] = uv[0][i];
-        in[1][k] = uv[1][i];
-        for (int c = 0; c < 4; ++c) in[2 + c][k] = duv[c][i];
+      const float* in[6] = {uv[0], uv[1], duv[0], duv[1], duv[2], duv[3]};
+      alignas(64) float gathered[6][kPacket];
+      if (b.lane[n - 1] != n - 1) {  // not lanes 0 .. n - 1
+        for (int c = 0; c < 6; ++c) {
+          for (int k = 0; k < n; ++k) gathered[c][k] = in[c][b.lane[k]];
+          in[c] = gathered[c];
+        }
       }
-      textures[tex].footprint16(n, in, wrap_s, wrap_t, allow_avx512, &b.footprint);
+      textures[b.texture].footprint16(n, in, static_cast<WrapMode>((key >> 2) & 3), static_cast<WrapMode>(key & 3),
+                                      allow_avx512, &b.footprint);
     }
   }
 

@@ -261,7 +261,8 @@ Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv, const Eigen::Vecto
   const float lane[6] = {uv.x(), uv.y(), duv_dx.x(), duv_dx.y(), duv_dy.x(), duv_dy.y()};
   for (int c = 0; c < 6; ++c) in[c][0] = lane[c];
   Footprint16 f;
-  footprint16(1, in, wrap_s, wrap_t, false, &f);
+  const float* const lanes[6] = {in[0], in[1], in[2], in[3], in[4], in[5]};
+  footprint16(1, lanes, wrap_s, wrap_t, false, &f);
   alignas(64) float out[3][16];
   resolve16(f, out);
   return {out[0][0], out[1][0], out[2][0]};
@@ -273,7 +274,7 @@ bool MipTexture::hasAvx512() {
   return has;
 }
 
-void MipTexture::footprint16(int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+void MipTexture::footprint16(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
                              bool allow_avx512, Footprint16* out) const {
   out->lanes = n;
   out->avx512 = allow_avx512 && hasAvx512();
@@ -292,7 +293,7 @@ void MipTexture::resolve16(const Footprint16& footprint, float out[3][16]) const
   for (int g = 0; 4 * g < footprint.lanes; ++g) resolveGroup(g, footprint, out);
 }
 
-void MipTexture::footprintGroup(int g, int n, const float in[6][16], WrapMode wrap_s,
+void MipTexture::footprintGroup(int g, int n, const float* const in[6], WrapMode wrap_s,
                                 WrapMode wrap_t, Footprint16* footprint) const {
   const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
   __m128 lanes[6];

@@ -37,7 +37,7 @@ class MipTexture final {
   // whichever the code: 16 lanes at a time in AVX-512 where the CPU has it (hasAvx512()) and
   // `allow_avx512` says so, four at a time in SSE2 otherwise. The lanes beyond n are unread.
   struct Footprint16;
-  void footprint16(int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+  void footprint16(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
                    bool allow_avx512, Footprint16* out) const;
   void resolve16(const Footprint16& footprint, float out[3][16]) const;
   // The CPU has AVX-512 F, BW, DQ and VL (checked once).
@@ -88,7 +88,7 @@ class MipTexture final {
  private:
   // One group of four lanes (lanes 4 g .. 4 g + 3) of footprint16 and resolve16, in SSE2; the
   // group's lanes beyond n repeat lane n - 1.
-  void footprintGroup(int g, int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+  void footprintGroup(int g, int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
                       Footprint16* out) const;
   void resolveGroup(int g, const Footprint16& footprint, float out[3][16]) const;
   // Lanes 4 g .. 4 g + 3 of *out, their texels prefetched.
@@ -97,7 +97,7 @@ class MipTexture final {
   // Adds to sum[k] lane 4 g + k's weighted texels; in units of 1/kTexelOne.
   void accumulate4(const Lookup16& q, int g, __m128 sum[4]) const;
   // footprint16 and resolve16 in AVX-512 (texture_avx512.cc), for CPUs with hasAvx512().
-  void footprint16Avx512(int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+  void footprint16Avx512(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
                          Footprint16* out) const;
   void resolve16Avx512(const Footprint16& footprint, float out[3][16]) const;
   struct Avx512;

@@ -146,7 +146,7 @@ void MipTexture::Avx512::address16(const MipTexture& texture, __m512i level, __m
 }
 
 // footprintGroup in texture.cc, for all sixteen lanes; lanes n .. 15 repeat lane n - 1.
-void MipTexture::footprint16Avx512(int n, const float in[6][16], WrapMode wrap_s, WrapMode wrap_t,
+void MipTexture::footprint16Avx512(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
                                    Footprint16* footprint) const {
   const __m512 zero = _mm512_setzero_ps(), one = set1(1.0f);
   const __mmask16 live = static_cast<__mmask16>((1u << n) - 1);

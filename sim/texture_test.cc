@@ -82,7 +82,8 @@ TEST(TextureTest, Footprint16IsSampleLaneByLane) {
             if (round % 13 == k) in[1][k] = std::numeric_limits<float>::quiet_NaN();
           }
           MipTexture::Footprint16 f;
-          t.footprint16(n, in, mode, mode, avx512, &f);
+          const float* const lanes[6] = {in[0], in[1], in[2], in[3], in[4], in[5]};
+          t.footprint16(n, lanes, mode, mode, avx512, &f);
           t.resolve16(f, out);
           for (int k = 0; k < n; ++k) {
             const Eigen::Vector3f one = t.sample({in[0][k], in[1][k]}, {in[2][k], in[3][k]},
