@@ -40,7 +40,7 @@ set_source_files_properties(renderer.cc osmesa_renderer.cc PROPERTIES SKIP_UNITY
 # fixed in GCC 13): silenced for these files only. No contraction into FMA (which the AVX-512 target
 # allows): the SSE2 code it must match rounds every product.
 set_source_files_properties(texture_avx512.cc sensor_model_avx512.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
-                            COMPILE_OPTIONS "-ffp-contract=off;-Wno-uninitialized;-Wno-maybe-uninitialized")
+                            COMPILE_OPTIONS "-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
 target_link_libraries(vilivo_sim
   PUBLIC vilivo_core vilivo_dataset Eigen3::Eigen opencv_core
   PRIVATE yaml-cpp embree PkgConfig::OSMESA TinyGLTF::TinyGLTF TBB::tbb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)

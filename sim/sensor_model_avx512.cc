@@ -3,15 +3,19 @@
 // 64-bit hashes in 64-bit multiplies, the Irwin-Hall sums through psadbw, IEEE arithmetic,
 // compiled with -ffp-contract=off as texture_avx512.cc is).
 //
-// Compiled on its own (not in a unity file): the pragma below must not reach other files.
+// Compiled on its own (not in a unity file): the target pragma below must not reach other files.
 #include <immintrin.h>
 
 #include <cstdint>
 
 #include "sim/sensor_model.h"
 
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx512f,avx512bw,avx512dq,avx512vl")
+#endif
 
 namespace vilivo::sim {
 
@@ -78,4 +82,8 @@ void SensorModel::exposePixelsAvx512(float theta_max, uint64_t noise_prefix, Pix
 
 }  // namespace vilivo::sim
 
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
