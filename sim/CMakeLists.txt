@@ -35,6 +35,8 @@ target_include_directories(vilivo_sim PUBLIC ${PROJECT_SOURCE_DIR})
 # Renderer::Impl and OsMesaRenderer::Impl hold types of the file's anonymous namespace: compiled on its own, not in a
 # unity file (where GCC would warn -Wsubobject-linkage).
 set_source_files_properties(renderer.cc osmesa_renderer.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# renderer.cc has AVX-512 twins of some steps (function target attributes): no FMA contraction.
+set_source_files_properties(renderer.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 # The AVX-512 code: their target pragma must not reach the files a unity build would put after
 # them. GCC 12's avx512fintrin.h trips -Wuninitialized on its own _mm512_undefined_* (GCC bug 105593,
 # fixed in GCC 13): silenced for these files only. No contraction into FMA (which the AVX-512 target

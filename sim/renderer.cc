@@ -1,6 +1,7 @@
 #include "sim/renderer.h"
 
 #include <embree3/rtcore.h>
+#include <immintrin.h>
 #include <pmmintrin.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -30,6 +31,11 @@ static_assert(kPacket <= SensorModel::Pixels::kMax, "a packet is one sensor batc
 constexpr float kInvPi = 0.318309886f;
 constexpr float kPi = 3.14159265f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// Steps with an AVX-512 twin (sixteen lanes at a time) are compiled for it with this attribute
+// and called only where MipTexture::hasAvx512(); the file is built with -ffp-contract=off, so
+// that GCC fuses no product and sum there (the SSE2 code rounds each).
+#define VILIVO_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl")))
 
 // Denormals make traversal slow; Embree wants them flushed in every tracing thread.
 struct FlushDenormals {
@@ -507,6 +513,17 @@ struct Renderer::Impl {
   // The light at each lit point: ambient, sky and the unshadowed lamps summed in `irradiance`,
   // the sun and the strongest `shadowed_lamps` lamps as lights for shadow rays.
   void light(int shadowed_lamps, Packet* P) const {
+    if (allow_avx512 && MipTexture::hasAvx512()) {
+      skyAndSunsAvx512(P);
+    } else {
+      skyAndSuns(P);
+    }
+    if (scene.lamps.empty()) return;
+    lampLights(shadowed_lamps, P);
+  }
+
+  // light()'s sky, ambient and suns, four lanes at a time.
+  void skyAndSuns(Packet* P) const {
     for (int i = 0; i < kPacket; ++i) {
       // The sky hemisphere, by how much the surface faces up, and the ambient term.
       const float up = 0.5f * (1.0f + P->n[2][i]);
@@ -538,7 +555,47 @@ struct Renderer::Impl {
                          _mm_castps_si128(select(lit, _mm_castsi128_ps(_mm_set1_epi32(1)), _mm_castsi128_ps(lights))));
       }
     }
-    if (scene.lamps.empty()) return;
+  }
+
+  // skyAndSuns() sixteen lanes at a time (the same operations lane for lane, so the same bytes).
+  VILIVO_AVX512 void skyAndSunsAvx512(Packet* P) const {
+    const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps();
+    const __m512 up = _mm512_mul_ps(half, _mm512_add_ps(one, _mm512_loadu_ps(P->n[2])));
+    const __m512 down_half = _mm512_mul_ps(_mm512_sub_ps(one, up), half);
+    for (int c = 0; c < 3; ++c)
+      _mm512_storeu_ps(P->irradiance[c], _mm512_add_ps(_mm512_set1_ps(scene.ambient[c]),
+          _mm512_mul_ps(_mm512_set1_ps(kPi), _mm512_add_ps(_mm512_mul_ps(up, _mm512_set1_ps(scene.sky_zenith[c])),
+                                                           _mm512_mul_ps(down_half, _mm512_set1_ps(scene.sky_horizon[c]))))));
+    __m512i lights = _mm512_setzero_si512();
+    __m512 e[3] = {zero, zero, zero}, dir[3] = {zero, zero, zero}, dist = zero;
+    const __m128i lit_bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P->lit));
+    const __mmask16 surface = _mm_test_epi8_mask(lit_bytes, lit_bytes);
+    const __m512 n[3] = {_mm512_loadu_ps(P->n[0]), _mm512_loadu_ps(P->n[1]), _mm512_loadu_ps(P->n[2])};
+    const __m512 ng[3] = {_mm512_loadu_ps(P->ng[0]), _mm512_loadu_ps(P->ng[1]), _mm512_loadu_ps(P->ng[2])};
+    for (const DirectionalLight& sun : scene.suns) {
+      const __m512 l[3] = {_mm512_set1_ps(sun.direction_to_light.x()), _mm512_set1_ps(sun.direction_to_light.y()),
+                           _mm512_set1_ps(sun.direction_to_light.z())};
+      const __m512 c = _mm512_add_ps(_mm512_mul_ps(n[0], l[0]), _mm512_add_ps(_mm512_mul_ps(n[1], l[1]), _mm512_mul_ps(n[2], l[2])));
+      const __m512 cg = _mm512_add_ps(_mm512_mul_ps(ng[0], l[0]), _mm512_add_ps(_mm512_mul_ps(ng[1], l[1]), _mm512_mul_ps(ng[2], l[2])));
+      const __mmask16 lit = surface & _mm512_cmpeq_epi32_mask(lights, _mm512_setzero_si512()) &
+                            _mm512_cmp_ps_mask(c, zero, _CMP_GT_OS) & _mm512_cmp_ps_mask(cg, zero, _CMP_GT_OS);
+      for (int k = 0; k < 3; ++k) {
+        e[k] = _mm512_mask_mov_ps(e[k], lit, _mm512_mul_ps(c, _mm512_set1_ps(sun.irradiance[k])));
+        dir[k] = _mm512_mask_mov_ps(dir[k], lit, l[k]);
+      }
+      dist = _mm512_mask_mov_ps(dist, lit, _mm512_set1_ps(kInf));
+      lights = _mm512_mask_mov_epi32(lights, lit, _mm512_set1_epi32(1));
+    }
+    for (int k = 0; k < 3; ++k) {
+      _mm512_storeu_ps(P->light_e[0][k], e[k]);
+      _mm512_storeu_ps(P->light_dir[0][k], dir[k]);
+    }
+    _mm512_storeu_ps(P->light_dist[0], dist);
+    _mm512_storeu_si512(P->lights, lights);
+  }
+
+  // light()'s lamps: the strongest `shadowed_lamps` as lights for shadow rays, the others summed.
+  void lampLights(int shadowed_lamps, Packet* P) const {
     for (int i = 0; i < kPacket; ++i) {
       if (!P->lit[i]) continue;
       const Eigen::Vector3f n(P->n[0][i], P->n[1][i], P->n[2][i]);
@@ -612,8 +669,26 @@ struct Renderer::Impl {
     return traced;
   }
 
+  // integrate()'s lit case sixteen lanes at a time (the same operations lane for lane).
+  VILIVO_AVX512 static void integrateAvx512(const Packet& P, int max_lights, float L[3][kPacket]) {
+    const __m128i lit_bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P.lit));
+    const __mmask16 lit = _mm_test_epi8_mask(lit_bytes, lit_bytes);
+    const __m512i lights = _mm512_loadu_si512(P.lights);
+    __mmask16 on[Packet::kMaxLights];
+    for (int k = 0; k < max_lights; ++k) {
+      const __m128i visible = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P.visible[k]));
+      on[k] = _mm512_cmpgt_epi32_mask(lights, _mm512_set1_epi32(k)) & _mm_test_epi8_mask(visible, visible);
+    }
+    for (int c = 0; c < 3; ++c) {
+      __m512 E = _mm512_loadu_ps(P.irradiance[c]);
+      for (int k = 0; k < max_lights; ++k) E = _mm512_add_ps(E, _mm512_maskz_mov_ps(on[k], _mm512_loadu_ps(P.light_e[k][c])));
+      const __m512 reflected = _mm512_mul_ps(_mm512_set1_ps(kInvPi), _mm512_mul_ps(_mm512_loadu_ps(P.albedo[c]), E));
+      _mm512_storeu_ps(L[c], _mm512_add_ps(_mm512_loadu_ps(P.radiance[c]), _mm512_maskz_mov_ps(lit, reflected)));
+    }
+  }
+
   // Radiance towards the camera: emission (or the sky) plus Lambertian reflection of the light.
-  static void integrate(const Packet& P, bool lighting, float L[3][kPacket]) {
+  static void integrate(const Packet& P, bool lighting, bool avx512, float L[3][kPacket]) {
     if (!lighting) {
       for (int c = 0; c < 3; ++c)
         for (int i = 0; i < kPacket; ++i) L[c][i] = P.radiance[c][i] + (P.lit[i] ? P.albedo[c][i] : 0.0f);
@@ -623,6 +698,10 @@ struct Renderer::Impl {
     // (never -0) as it is.
     int max_lights = 0;
     for (int i = 0; i < kPacket; ++i) max_lights = std::max(max_lights, P.lights[i]);
+    if (avx512) {
+      integrateAvx512(P, max_lights, L);
+      return;
+    }
     for (int c = 0; c < 3; ++c)
       for (int i = 0; i < kPacket; i += 4) {
         __m128 E = _mm_load_ps(P.irradiance[c] + i);
@@ -709,7 +788,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
     }
     // The sensor, on the live lanes: their radiance moved down over the dead ones, in place.
     SensorModel::Pixels pixels;
-    Impl::integrate(P, opt.lighting, pixels.radiance);
+    Impl::integrate(P, opt.lighting, impl.allow_avx512 && MipTexture::hasAvx512(), pixels.radiance);
     const CameraRays::Block& block = rays.block(P.x[0] / 4, P.y[0] / 4);
     for (int i = 0; i < kPacket; ++i) {
       if (!P.valid[i]) continue;
