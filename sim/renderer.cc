@@ -37,6 +37,18 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // that GCC fuses no product and sum there (the SSE2 code rounds each).
 #define VILIVO_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl")))
 
+// sse.h's helpers, sixteen lanes wide. (GCC 12 warns on _mm512_sqrt_ps, bug 105593: the masked
+// square root with every lane set is the same instruction.)
+VILIVO_AVX512 inline __m512 dot3(__m512 a0, __m512 a1, __m512 a2, __m512 b0, __m512 b1, __m512 b2) {
+  return _mm512_add_ps(_mm512_mul_ps(a0, b0), _mm512_add_ps(_mm512_mul_ps(a1, b1), _mm512_mul_ps(a2, b2)));
+}
+VILIVO_AVX512 inline __m512 select(__mmask16 mask, __m512 a, __m512 b) { return _mm512_mask_blend_ps(mask, b, a); }
+VILIVO_AVX512 inline __mmask16 mask16(const bool* b) {
+  const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b));
+  return _mm_test_epi8_mask(bytes, bytes);
+}
+VILIVO_AVX512 inline __m512 sqrt16(__m512 x) { return _mm512_maskz_sqrt_ps(0xFFFF, x); }
+
 // Denormals make traversal slow; Embree wants them flushed in every tracing thread.
 struct FlushDenormals {
   FlushDenormals() {
@@ -333,7 +345,6 @@ struct Renderer::Impl {
   // emission; the sky where the ray escapes.
   void surface(Packet* P) const {
     const RTCRayHit16& rh = P->rh;
-    const float* d[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
     bool has_normals[kPacket];
     // A textured lane's texture and wrap modes (texture << 4 | wrap_s << 2 | wrap_t), else -1.
     int sampler[kPacket];
@@ -406,68 +417,11 @@ struct Renderer::Impl {
           for (int c = 0; c < 3; ++c) duv_dp[3 * r + c][i] = (*M)(r, c);
       }
     }
-    // Four lanes at a time in SSE (the same IEEE operations as one lane at a time; a sign flip
-    // is a multiplication by -1, exact).
-    const __m128 zero = _mm_setzero_ps(), minus = _mm_set1_ps(-1.0f), plus = _mm_set1_ps(1.0f);
-    const auto load = [](const float* p) { return _mm_load_ps(p); };
-    alignas(16) float duv[4][kPacket];  // du/dx, dv/dx, du/dy, dv/dy
-    for (int i = 0; i < kPacket; i += 4) {
-      const __m128 dx = load(d[0] + i), dy = load(d[1] + i), dz = load(d[2] + i);
-      const __m128 lit = mask4(P->lit + i);
-      // The sky, for lanes that see it.
-      const __m128 s = _mm_sqrt_ps(_mm_max_ps(dz, zero));
-      const __m128 below_horizon = _mm_cmplt_ps(dz, zero);
-      for (int c = 0; c < 3; ++c) {
-        const __m128 h = _mm_set1_ps(scene.sky_horizon[c]), z = _mm_set1_ps(scene.sky_zenith[c]);
-        const __m128 sky = select(below_horizon, _mm_mul_ps(_mm_set1_ps(0.6f), h),
-                                  _mm_add_ps(h, _mm_mul_ps(s, _mm_sub_ps(z, h))));
-        _mm_store_ps(P->radiance[c] + i, select(lit, load(P->radiance[c] + i), sky));
-      }
-      __m128 gx = load(P->ng[0] + i), gy = load(P->ng[1] + i), gz = load(P->ng[2] + i);
-      const __m128 g_sign = select(_mm_cmpgt_ps(dot3(gx, gy, gz, dx, dy, dz), zero), minus, plus);
-      gx = _mm_mul_ps(g_sign, gx);
-      gy = _mm_mul_ps(g_sign, gy);
-      gz = _mm_mul_ps(g_sign, gz);
-      const __m128 mx = load(P->n[0] + i), my = load(P->n[1] + i), mz = load(P->n[2] + i);
-      const __m128 len = _mm_sqrt_ps(dot3(mx, my, mz, mx, my, mz));
-      const __m128 normalised = _mm_and_ps(mask4(has_normals + i), _mm_cmpgt_ps(len, zero));
-      __m128 nx = select(normalised, _mm_div_ps(mx, len), gx);
-      __m128 ny = select(normalised, _mm_div_ps(my, len), gy);
-      __m128 nz = select(normalised, _mm_div_ps(mz, len), gz);
-      const __m128 n_sign = select(_mm_cmplt_ps(dot3(nx, ny, nz, gx, gy, gz), zero), minus, plus);
-      nx = _mm_mul_ps(n_sign, nx);
-      ny = _mm_mul_ps(n_sign, ny);
-      nz = _mm_mul_ps(n_sign, nz);
-      _mm_store_ps(P->n[0] + i, nx);
-      _mm_store_ps(P->n[1] + i, ny);
-      _mm_store_ps(P->n[2] + i, nz);
-      _mm_store_ps(P->ng[0] + i, gx);
-      _mm_store_ps(P->ng[1] + i, gy);
-      _mm_store_ps(P->ng[2] + i, gz);
-      const __m128 t = load(rh.ray.tfar + i);
-      _mm_store_ps(P->p[0] + i, _mm_add_ps(load(rh.ray.org_x + i), _mm_mul_ps(t, dx)));
-      _mm_store_ps(P->p[1] + i, _mm_add_ps(load(rh.ray.org_y + i), _mm_mul_ps(t, dy)));
-      _mm_store_ps(P->p[2] + i, _mm_add_ps(load(rh.ray.org_z + i), _mm_mul_ps(t, dz)));
-      // The footprint's texture-space axes.
-      const __m128 dn = dot3(dx, dy, dz, gx, gy, gz);
-      const __m128 grazing = _mm_cmpngt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), dn), _mm_set1_ps(1e-6f));
-      const __m128 ax = load(P->ddx[0] + i), ay = load(P->ddx[1] + i), az = load(P->ddx[2] + i);
-      const __m128 bx = load(P->ddy[0] + i), by = load(P->ddy[1] + i), bz = load(P->ddy[2] + i);
-      const __m128 kx = _mm_div_ps(dot3(ax, ay, az, gx, gy, gz), dn);
-      const __m128 ky = _mm_div_ps(dot3(bx, by, bz, gx, gy, gz), dn);
-      const __m128 px = _mm_mul_ps(t, _mm_sub_ps(ax, _mm_mul_ps(kx, dx)));
-      const __m128 py = _mm_mul_ps(t, _mm_sub_ps(ay, _mm_mul_ps(kx, dy)));
-      const __m128 pz = _mm_mul_ps(t, _mm_sub_ps(az, _mm_mul_ps(kx, dz)));
-      const __m128 qx = _mm_mul_ps(t, _mm_sub_ps(bx, _mm_mul_ps(ky, dx)));
-      const __m128 qy = _mm_mul_ps(t, _mm_sub_ps(by, _mm_mul_ps(ky, dy)));
-      const __m128 qz = _mm_mul_ps(t, _mm_sub_ps(bz, _mm_mul_ps(ky, dz)));
-      const __m128 inf = _mm_set1_ps(kInf);
-      const __m128 m0 = load(duv_dp[0] + i), m1 = load(duv_dp[1] + i), m2 = load(duv_dp[2] + i);
-      const __m128 m3 = load(duv_dp[3] + i), m4 = load(duv_dp[4] + i), m5 = load(duv_dp[5] + i);
-      _mm_store_ps(duv[0] + i, select(grazing, inf, dot3(m0, m1, m2, px, py, pz)));
-      _mm_store_ps(duv[1] + i, select(grazing, inf, dot3(m3, m4, m5, px, py, pz)));
-      _mm_store_ps(duv[2] + i, select(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
-      _mm_store_ps(duv[3] + i, select(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
+    alignas(64) float duv[4][kPacket];  // du/dx, dv/dx, du/dy, dv/dy
+    if (allow_avx512 && MipTexture::hasAvx512()) {
+      surfaceLanesAvx512(has_normals, duv_dp, P, duv);
+    } else {
+      surfaceLanes(has_normals, duv_dp, P, duv);
     }
     // The texture batches, lanes of one texture and wrap mode in lane order, in the order of
     // their first lanes: usually one for the whole packet, whose lanes are then the arrays'.
@@ -497,6 +451,140 @@ struct Renderer::Impl {
       textures[b.texture].footprint16(n, in, static_cast<WrapMode>((key >> 2) & 3), static_cast<WrapMode>(key & 3),
                                       allow_avx512, &b.footprint);
     }
+  }
+
+  // surface()'s lane arithmetic: the sky where the ray escapes, the normals facing the camera, the
+  // hit points and the footprints' texture-space axes (du/dx, dv/dx, du/dy, dv/dy).
+  void surfaceLanes(const bool has_normals[kPacket], const float duv_dp[6][kPacket], Packet* P,
+                    float duv[4][kPacket]) const {
+    const RTCRayHit16& rh = P->rh;
+    const float* d[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
+  // Four lanes at a time in SSE (the same IEEE operations as one lane at a time; a sign flip
+  // is a multiplication by -1, exact).
+  const __m128 zero = _mm_setzero_ps(), minus = _mm_set1_ps(-1.0f), plus = _mm_set1_ps(1.0f);
+  const auto load = [](const float* p) { return _mm_load_ps(p); };
+  for (int i = 0; i < kPacket; i += 4) {
+    const __m128 dx = load(d[0] + i), dy = load(d[1] + i), dz = load(d[2] + i);
+    const __m128 lit = mask4(P->lit + i);
+    // The sky, for lanes that see it.
+    const __m128 s = _mm_sqrt_ps(_mm_max_ps(dz, zero));
+    const __m128 below_horizon = _mm_cmplt_ps(dz, zero);
+    for (int c = 0; c < 3; ++c) {
+      const __m128 h = _mm_set1_ps(scene.sky_horizon[c]), z = _mm_set1_ps(scene.sky_zenith[c]);
+      const __m128 sky = select(below_horizon, _mm_mul_ps(_mm_set1_ps(0.6f), h),
+                                _mm_add_ps(h, _mm_mul_ps(s, _mm_sub_ps(z, h))));
+      _mm_store_ps(P->radiance[c] + i, select(lit, load(P->radiance[c] + i), sky));
+    }
+    __m128 gx = load(P->ng[0] + i), gy = load(P->ng[1] + i), gz = load(P->ng[2] + i);
+    const __m128 g_sign = select(_mm_cmpgt_ps(dot3(gx, gy, gz, dx, dy, dz), zero), minus, plus);
+    gx = _mm_mul_ps(g_sign, gx);
+    gy = _mm_mul_ps(g_sign, gy);
+    gz = _mm_mul_ps(g_sign, gz);
+    const __m128 mx = load(P->n[0] + i), my = load(P->n[1] + i), mz = load(P->n[2] + i);
+    const __m128 len = _mm_sqrt_ps(dot3(mx, my, mz, mx, my, mz));
+    const __m128 normalised = _mm_and_ps(mask4(has_normals + i), _mm_cmpgt_ps(len, zero));
+    __m128 nx = select(normalised, _mm_div_ps(mx, len), gx);
+    __m128 ny = select(normalised, _mm_div_ps(my, len), gy);
+    __m128 nz = select(normalised, _mm_div_ps(mz, len), gz);
+    const __m128 n_sign = select(_mm_cmplt_ps(dot3(nx, ny, nz, gx, gy, gz), zero), minus, plus);
+    nx = _mm_mul_ps(n_sign, nx);
+    ny = _mm_mul_ps(n_sign, ny);
+    nz = _mm_mul_ps(n_sign, nz);
+    _mm_store_ps(P->n[0] + i, nx);
+    _mm_store_ps(P->n[1] + i, ny);
+    _mm_store_ps(P->n[2] + i, nz);
+    _mm_store_ps(P->ng[0] + i, gx);
+    _mm_store_ps(P->ng[1] + i, gy);
+    _mm_store_ps(P->ng[2] + i, gz);
+    const __m128 t = load(rh.ray.tfar + i);
+    _mm_store_ps(P->p[0] + i, _mm_add_ps(load(rh.ray.org_x + i), _mm_mul_ps(t, dx)));
+    _mm_store_ps(P->p[1] + i, _mm_add_ps(load(rh.ray.org_y + i), _mm_mul_ps(t, dy)));
+    _mm_store_ps(P->p[2] + i, _mm_add_ps(load(rh.ray.org_z + i), _mm_mul_ps(t, dz)));
+    // The footprint's texture-space axes.
+    const __m128 dn = dot3(dx, dy, dz, gx, gy, gz);
+    const __m128 grazing = _mm_cmpngt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), dn), _mm_set1_ps(1e-6f));
+    const __m128 ax = load(P->ddx[0] + i), ay = load(P->ddx[1] + i), az = load(P->ddx[2] + i);
+    const __m128 bx = load(P->ddy[0] + i), by = load(P->ddy[1] + i), bz = load(P->ddy[2] + i);
+    const __m128 kx = _mm_div_ps(dot3(ax, ay, az, gx, gy, gz), dn);
+    const __m128 ky = _mm_div_ps(dot3(bx, by, bz, gx, gy, gz), dn);
+    const __m128 px = _mm_mul_ps(t, _mm_sub_ps(ax, _mm_mul_ps(kx, dx)));
+    const __m128 py = _mm_mul_ps(t, _mm_sub_ps(ay, _mm_mul_ps(kx, dy)));
+    const __m128 pz = _mm_mul_ps(t, _mm_sub_ps(az, _mm_mul_ps(kx, dz)));
+    const __m128 qx = _mm_mul_ps(t, _mm_sub_ps(bx, _mm_mul_ps(ky, dx)));
+    const __m128 qy = _mm_mul_ps(t, _mm_sub_ps(by, _mm_mul_ps(ky, dy)));
+    const __m128 qz = _mm_mul_ps(t, _mm_sub_ps(bz, _mm_mul_ps(ky, dz)));
+    const __m128 inf = _mm_set1_ps(kInf);
+    const __m128 m0 = load(duv_dp[0] + i), m1 = load(duv_dp[1] + i), m2 = load(duv_dp[2] + i);
+    const __m128 m3 = load(duv_dp[3] + i), m4 = load(duv_dp[4] + i), m5 = load(duv_dp[5] + i);
+    _mm_store_ps(duv[0] + i, select(grazing, inf, dot3(m0, m1, m2, px, py, pz)));
+    _mm_store_ps(duv[1] + i, select(grazing, inf, dot3(m3, m4, m5, px, py, pz)));
+    _mm_store_ps(duv[2] + i, select(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
+    _mm_store_ps(duv[3] + i, select(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
+  }
+  }
+
+  // surfaceLanes() sixteen lanes at a time (the same operations lane for lane).
+  VILIVO_AVX512 void surfaceLanesAvx512(const bool has_normals[kPacket], const float duv_dp[6][kPacket],
+                                        Packet* P, float duv[4][kPacket]) const {
+    const RTCRayHit16& rh = P->rh;
+    const __m512 zero = _mm512_setzero_ps(), minus = _mm512_set1_ps(-1.0f), plus = _mm512_set1_ps(1.0f);
+    const __m512 dx = _mm512_loadu_ps(rh.ray.dir_x), dy = _mm512_loadu_ps(rh.ray.dir_y), dz = _mm512_loadu_ps(rh.ray.dir_z);
+    const __mmask16 lit = mask16(P->lit);
+    // The sky, for lanes that see it.
+    const __m512 s = sqrt16(_mm512_mask_blend_ps(_mm512_cmp_ps_mask(dz, zero, _CMP_GT_OQ), zero, dz));  // max(dz, 0)
+    const __mmask16 below_horizon = _mm512_cmp_ps_mask(dz, zero, _CMP_LT_OS);
+    for (int c = 0; c < 3; ++c) {
+      const __m512 h = _mm512_set1_ps(scene.sky_horizon[c]), z = _mm512_set1_ps(scene.sky_zenith[c]);
+      const __m512 sky = select(below_horizon, _mm512_mul_ps(_mm512_set1_ps(0.6f), h),
+                                _mm512_add_ps(h, _mm512_mul_ps(s, _mm512_sub_ps(z, h))));
+      _mm512_storeu_ps(P->radiance[c], select(lit, _mm512_loadu_ps(P->radiance[c]), sky));
+    }
+    __m512 gx = _mm512_loadu_ps(P->ng[0]), gy = _mm512_loadu_ps(P->ng[1]), gz = _mm512_loadu_ps(P->ng[2]);
+    const __m512 g_sign = select(_mm512_cmp_ps_mask(dot3(gx, gy, gz, dx, dy, dz), zero, _CMP_GT_OS), minus, plus);
+    gx = _mm512_mul_ps(g_sign, gx);
+    gy = _mm512_mul_ps(g_sign, gy);
+    gz = _mm512_mul_ps(g_sign, gz);
+    const __m512 mx = _mm512_loadu_ps(P->n[0]), my = _mm512_loadu_ps(P->n[1]), mz = _mm512_loadu_ps(P->n[2]);
+    const __m512 len = sqrt16(dot3(mx, my, mz, mx, my, mz));
+    const __mmask16 normalised = mask16(has_normals) & _mm512_cmp_ps_mask(len, zero, _CMP_GT_OS);
+    __m512 nx = select(normalised, _mm512_div_ps(mx, len), gx);
+    __m512 ny = select(normalised, _mm512_div_ps(my, len), gy);
+    __m512 nz = select(normalised, _mm512_div_ps(mz, len), gz);
+    const __m512 n_sign = select(_mm512_cmp_ps_mask(dot3(nx, ny, nz, gx, gy, gz), zero, _CMP_LT_OS), minus, plus);
+    nx = _mm512_mul_ps(n_sign, nx);
+    ny = _mm512_mul_ps(n_sign, ny);
+    nz = _mm512_mul_ps(n_sign, nz);
+    _mm512_storeu_ps(P->n[0], nx);
+    _mm512_storeu_ps(P->n[1], ny);
+    _mm512_storeu_ps(P->n[2], nz);
+    _mm512_storeu_ps(P->ng[0], gx);
+    _mm512_storeu_ps(P->ng[1], gy);
+    _mm512_storeu_ps(P->ng[2], gz);
+    const __m512 t = _mm512_loadu_ps(rh.ray.tfar);
+    _mm512_storeu_ps(P->p[0], _mm512_add_ps(_mm512_loadu_ps(rh.ray.org_x), _mm512_mul_ps(t, dx)));
+    _mm512_storeu_ps(P->p[1], _mm512_add_ps(_mm512_loadu_ps(rh.ray.org_y), _mm512_mul_ps(t, dy)));
+    _mm512_storeu_ps(P->p[2], _mm512_add_ps(_mm512_loadu_ps(rh.ray.org_z), _mm512_mul_ps(t, dz)));
+    // The footprint's texture-space axes.
+    const __m512 dn = dot3(dx, dy, dz, gx, gy, gz);
+    const __m512 abs_dn = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(dn), _mm512_set1_epi32(0x7fffffff)));
+    const __mmask16 grazing = _mm512_cmp_ps_mask(abs_dn, _mm512_set1_ps(1e-6f), _CMP_NGT_US);
+    const __m512 ax = _mm512_loadu_ps(P->ddx[0]), ay = _mm512_loadu_ps(P->ddx[1]), az = _mm512_loadu_ps(P->ddx[2]);
+    const __m512 bx = _mm512_loadu_ps(P->ddy[0]), by = _mm512_loadu_ps(P->ddy[1]), bz = _mm512_loadu_ps(P->ddy[2]);
+    const __m512 kx = _mm512_div_ps(dot3(ax, ay, az, gx, gy, gz), dn);
+    const __m512 ky = _mm512_div_ps(dot3(bx, by, bz, gx, gy, gz), dn);
+    const __m512 px = _mm512_mul_ps(t, _mm512_sub_ps(ax, _mm512_mul_ps(kx, dx)));
+    const __m512 py = _mm512_mul_ps(t, _mm512_sub_ps(ay, _mm512_mul_ps(kx, dy)));
+    const __m512 pz = _mm512_mul_ps(t, _mm512_sub_ps(az, _mm512_mul_ps(kx, dz)));
+    const __m512 qx = _mm512_mul_ps(t, _mm512_sub_ps(bx, _mm512_mul_ps(ky, dx)));
+    const __m512 qy = _mm512_mul_ps(t, _mm512_sub_ps(by, _mm512_mul_ps(ky, dy)));
+    const __m512 qz = _mm512_mul_ps(t, _mm512_sub_ps(bz, _mm512_mul_ps(ky, dz)));
+    const __m512 inf = _mm512_set1_ps(kInf);
+    const __m512 m0 = _mm512_loadu_ps(duv_dp[0]), m1 = _mm512_loadu_ps(duv_dp[1]), m2 = _mm512_loadu_ps(duv_dp[2]);
+    const __m512 m3 = _mm512_loadu_ps(duv_dp[3]), m4 = _mm512_loadu_ps(duv_dp[4]), m5 = _mm512_loadu_ps(duv_dp[5]);
+    _mm512_storeu_ps(duv[0], select(grazing, inf, dot3(m0, m1, m2, px, py, pz)));
+    _mm512_storeu_ps(duv[1], select(grazing, inf, dot3(m3, m4, m5, px, py, pz)));
+    _mm512_storeu_ps(duv[2], select(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
+    _mm512_storeu_ps(duv[3], select(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
   }
 
   // The albedo of textured lanes times their filtered texels (surface() addressed them).
@@ -568,15 +656,14 @@ struct Renderer::Impl {
                                                            _mm512_mul_ps(down_half, _mm512_set1_ps(scene.sky_horizon[c]))))));
     __m512i lights = _mm512_setzero_si512();
     __m512 e[3] = {zero, zero, zero}, dir[3] = {zero, zero, zero}, dist = zero;
-    const __m128i lit_bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P->lit));
-    const __mmask16 surface = _mm_test_epi8_mask(lit_bytes, lit_bytes);
+    const __mmask16 surface = mask16(P->lit);
     const __m512 n[3] = {_mm512_loadu_ps(P->n[0]), _mm512_loadu_ps(P->n[1]), _mm512_loadu_ps(P->n[2])};
     const __m512 ng[3] = {_mm512_loadu_ps(P->ng[0]), _mm512_loadu_ps(P->ng[1]), _mm512_loadu_ps(P->ng[2])};
     for (const DirectionalLight& sun : scene.suns) {
       const __m512 l[3] = {_mm512_set1_ps(sun.direction_to_light.x()), _mm512_set1_ps(sun.direction_to_light.y()),
                            _mm512_set1_ps(sun.direction_to_light.z())};
-      const __m512 c = _mm512_add_ps(_mm512_mul_ps(n[0], l[0]), _mm512_add_ps(_mm512_mul_ps(n[1], l[1]), _mm512_mul_ps(n[2], l[2])));
-      const __m512 cg = _mm512_add_ps(_mm512_mul_ps(ng[0], l[0]), _mm512_add_ps(_mm512_mul_ps(ng[1], l[1]), _mm512_mul_ps(ng[2], l[2])));
+      const __m512 c = dot3(n[0], n[1], n[2], l[0], l[1], l[2]);
+      const __m512 cg = dot3(ng[0], ng[1], ng[2], l[0], l[1], l[2]);
       const __mmask16 lit = surface & _mm512_cmpeq_epi32_mask(lights, _mm512_setzero_si512()) &
                             _mm512_cmp_ps_mask(c, zero, _CMP_GT_OS) & _mm512_cmp_ps_mask(cg, zero, _CMP_GT_OS);
       for (int k = 0; k < 3; ++k) {
@@ -671,13 +758,11 @@ struct Renderer::Impl {
 
   // integrate()'s lit case sixteen lanes at a time (the same operations lane for lane).
   VILIVO_AVX512 static void integrateAvx512(const Packet& P, int max_lights, float L[3][kPacket]) {
-    const __m128i lit_bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P.lit));
-    const __mmask16 lit = _mm_test_epi8_mask(lit_bytes, lit_bytes);
+    const __mmask16 lit = mask16(P.lit);
     const __m512i lights = _mm512_loadu_si512(P.lights);
     __mmask16 on[Packet::kMaxLights];
     for (int k = 0; k < max_lights; ++k) {
-      const __m128i visible = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P.visible[k]));
-      on[k] = _mm512_cmpgt_epi32_mask(lights, _mm512_set1_epi32(k)) & _mm_test_epi8_mask(visible, visible);
+      on[k] = _mm512_cmpgt_epi32_mask(lights, _mm512_set1_epi32(k)) & mask16(P.visible[k]);
     }
     for (int c = 0; c < 3; ++c) {
       __m512 E = _mm512_loadu_ps(P.irradiance[c]);
