@@ -304,7 +304,14 @@ struct Renderer::Impl {
 
   // The primary rays of the block at (bx, by), their differentials; returns how many are live.
   // The packet holds initPacket()'s fields for this camera.
-  static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, int bx, int by, Packet* P) {
+  // rotate() sixteen lanes at a time (the same operations lane for lane).
+  VILIVO_AVX512 static void rotateAvx512(const float r[3][3], const float v[3][kPacket], float* const out[3]) {
+    const __m512 v0 = _mm512_loadu_ps(v[0]), v1 = _mm512_loadu_ps(v[1]), v2 = _mm512_loadu_ps(v[2]);
+    for (int c = 0; c < 3; ++c)
+      _mm512_storeu_ps(out[c], dot3(_mm512_set1_ps(r[c][0]), _mm512_set1_ps(r[c][1]), _mm512_set1_ps(r[c][2]), v0, v1, v2));
+  }
+
+  static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, int bx, int by, bool avx512, Packet* P) {
     if (bx >= rays.width() || by >= rays.height()) return 0;  // a tile's part beyond the image
     const CameraRays::Block& B = rays.block(bx / 4, by / 4);
     // The blocks of a row lie one after the other; the table is far larger than the caches, so
@@ -331,11 +338,17 @@ struct Renderer::Impl {
     float r[3][3];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) r[a][b] = R(a, b);
-    rotate(r, B.bearing, dir);
     float* ddx[3] = {P->ddx[0], P->ddx[1], P->ddx[2]};
     float* ddy[3] = {P->ddy[0], P->ddy[1], P->ddy[2]};
-    rotate(r, B.d_dx, ddx);
-    rotate(r, B.d_dy, ddy);
+    if (avx512) {
+      rotateAvx512(r, B.bearing, dir);
+      rotateAvx512(r, B.d_dx, ddx);
+      rotateAvx512(r, B.d_dy, ddy);
+    } else {
+      rotate(r, B.bearing, dir);
+      rotate(r, B.d_dx, ddx);
+      rotate(r, B.d_dy, ddy);
+    }
     return active;
   }
 
@@ -859,6 +872,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
   CameraImages& out = *job.out;
   const int tiles_x = job.tiles_x;
   uint64_t n_primary = 0, n_shadow = 0;
+  const bool avx512 = impl.allow_avx512 && MipTexture::hasAvx512();
   // Two packets in flight: packet j is traced and its texels addressed (prefetched) before the
   // shading of packet j - 1 finishes, so that the texels arrive while the CPU traces rays.
   Packet packets[2];
@@ -873,7 +887,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
     }
     // The sensor, on the live lanes: their radiance moved down over the dead ones, in place.
     SensorModel::Pixels pixels;
-    Impl::integrate(P, opt.lighting, impl.allow_avx512 && MipTexture::hasAvx512(), pixels.radiance);
+    Impl::integrate(P, opt.lighting, avx512, pixels.radiance);
     const CameraRays::Block& block = rays.block(P.x[0] / 4, P.y[0] / 4);
     for (int i = 0; i < kPacket; ++i) {
       if (!P.valid[i]) continue;
@@ -895,7 +909,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
     const int tile = j / 4, sub = j % 4;
     const int tx = (tile % tiles_x) * kTileWidth, ty = (tile / tiles_x) * 4;
     Packet& P = packets[j & 1];
-    const int active = Impl::generate(rays, R, tx + 4 * sub, ty, &P);
+    const int active = Impl::generate(rays, R, tx + 4 * sub, ty, avx512, &P);
     if (active < kPacket && tx + 4 * sub < W && ty < rays.height()) {
       // The block's pixels outside the lens: black, invalid, no range.
       for (int i = 0; i < kPacket; ++i) {
