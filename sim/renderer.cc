@@ -718,8 +718,34 @@ struct Renderer::Impl {
     }
   }
 
+  // shadows()' ray origins sixteen lanes at a time (the same operations lane for lane; max(a, b)
+  // as SSE's maxps takes it: a where a > b, else b).
+  VILIVO_AVX512 static void shadowOriginsAvx512(const Packet& P, float* const origin[3]) {
+    const __m512 t = _mm512_mul_ps(_mm512_loadu_ps(P.rh.ray.tfar), _mm512_set1_ps(1e-3f)), one = _mm512_set1_ps(1.0f);
+    const __m512 scale = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(t, one, _CMP_GT_OQ), one, t);
+    const __m512 offset = _mm512_mul_ps(_mm512_set1_ps(2e-3f), scale);
+    for (int c = 0; c < 3; ++c)
+      _mm512_storeu_ps(origin[c], _mm512_add_ps(_mm512_loadu_ps(P.p[c]), _mm512_mul_ps(offset, _mm512_loadu_ps(P.ng[c]))));
+  }
+
+  // shadows()' rays towards light slot k sixteen lanes at a time; returns how many are live.
+  VILIVO_AVX512 static int shadowRaysAvx512(const Packet& P, int k, int svalid[kPacket], RTCRay16* sr) {
+    const __mmask16 on = mask16(P.lit) & _mm512_cmpgt_epi32_mask(_mm512_loadu_si512(P.lights), _mm512_set1_epi32(k));
+    _mm512_storeu_si512(svalid, _mm512_maskz_mov_epi32(on, _mm512_set1_epi32(-1)));
+    const __m512 d = _mm512_loadu_ps(P.light_dist[k]), inf = _mm512_set1_ps(kInf);
+    const __m512 abs_d = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(d), _mm512_set1_epi32(0x7fffffff)));
+    const __mmask16 unbounded = _mm512_cmp_ps_mask(abs_d, inf, _CMP_EQ_OQ);  // std::isinf
+    _mm512_storeu_ps(sr->tfar, select(on, select(unbounded, inf, _mm512_sub_ps(d, _mm512_set1_ps(1e-3f))), _mm512_set1_ps(-kInf)));
+    _mm512_storeu_ps(sr->dir_x, _mm512_loadu_ps(P.light_dir[k][0]));
+    _mm512_storeu_ps(sr->dir_y, _mm512_loadu_ps(P.light_dir[k][1]));
+    _mm512_storeu_ps(sr->dir_z, _mm512_loadu_ps(P.light_dir[k][2]));
+    int live = 0;
+    for (unsigned m = on; m; m &= m - 1) ++live;
+    return live;
+  }
+
   // One packet of shadow rays per light slot; returns how many rays were traced.
-  uint64_t shadows(Packet* P) const {
+  uint64_t shadows(bool avx512, Packet* P) const {
     int max_lights = 0;
     for (int i = 0; i < kPacket; ++i) max_lights = std::max(max_lights, P->lit[i] ? P->lights[i] : 0);
     uint64_t traced = 0;
@@ -735,7 +761,8 @@ struct Renderer::Impl {
     }
     // Off the surface by a margin that grows with the distance (float precision of the hit).
     float* origin[3] = {sr.org_x, sr.org_y, sr.org_z};
-    for (int i = 0; i < kPacket; i += 4) {
+    if (avx512) shadowOriginsAvx512(*P, origin);
+    else for (int i = 0; i < kPacket; i += 4) {
       // max(t / 1000, 1) as std::max(1, t / 1000) takes it, 1 where t is undefined
       const __m128 scale = _mm_max_ps(_mm_mul_ps(_mm_load_ps(P->rh.ray.tfar + i), _mm_set1_ps(1e-3f)), _mm_set1_ps(1.0f));
       const __m128 offset = _mm_mul_ps(_mm_set1_ps(2e-3f), scale);
@@ -748,7 +775,8 @@ struct Renderer::Impl {
       alignas(64) int svalid[kPacket];
       int any = 0;
       std::fill(P->visible[k], P->visible[k] + kPacket, false);
-      for (int i = 0; i < kPacket; i += 4) {
+      if (avx512) any = shadowRaysAvx512(*P, k, svalid, &sr);
+      else for (int i = 0; i < kPacket; i += 4) {
         const __m128i lights = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P->lights + i));
         const __m128 on = _mm_and_ps(mask4(P->lit + i), _mm_castsi128_ps(_mm_cmpgt_epi32(lights, _mm_set1_epi32(k))));
         _mm_store_si128(reinterpret_cast<__m128i*>(svalid + i), _mm_castps_si128(on));
@@ -883,7 +911,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
     impl.albedo(&P);
     if (opt.lighting) {
       impl.light(opt.shadowed_lamps, &P);
-      n_shadow += impl.shadows(&P);
+      n_shadow += impl.shadows(avx512, &P);
     }
     // The sensor, on the live lanes: their radiance moved down over the dead ones, in place.
     SensorModel::Pixels pixels;
