@@ -357,81 +357,18 @@ struct Renderer::Impl {
   // hit's tangent plane at p + dp, and their texture coordinates differ by duv_dp * dp),
   // emission; the sky where the ray escapes.
   void surface(Packet* P) const {
-    const RTCRayHit16& rh = P->rh;
     bool has_normals[kPacket];
     // A textured lane's texture and wrap modes (texture << 4 | wrap_s << 2 | wrap_t), else -1.
     int sampler[kPacket];
     alignas(16) float uv[2][kPacket], duv_dp[6][kPacket];
-    // What a miss leaves, whole arrays at a time; then the hits, gathered lane by lane.
-    std::fill_n(P->lit, kPacket, false);
-    std::fill_n(P->label, kPacket, static_cast<uint8_t>(SemanticClass::kSky));
-    std::fill_n(has_normals, kPacket, false);
-    std::fill_n(sampler, kPacket, -1);
-    for (int c = 0; c < 3; ++c)
-      for (float* a : {P->n[c], P->ng[c], P->albedo[c], P->radiance[c]}) std::fill_n(a, kPacket, 0.0f);
-    for (int c = 0; c < 6; ++c) std::fill_n(duv_dp[c], kPacket, 0.0f);
-    std::fill_n(uv[0], kPacket, 0.0f);
-    std::fill_n(uv[1], kPacket, 0.0f);
-    // Neighbouring lanes mostly hit one triangle: its mesh, material and vertices are looked up
-    // again only where the triangle changes.
-    unsigned last_geom = RTC_INVALID_GEOMETRY_ID, last_prim = 0;
-    const Mesh* mesh = nullptr;
-    const Material* mat = nullptr;
-    const Eigen::Vector3f* ng = nullptr;
-    const Eigen::Vector3f* normal[3] = {nullptr, nullptr, nullptr};
-    const Eigen::Vector2f* tex_uv[3] = {nullptr, nullptr, nullptr};
-    const Eigen::Matrix<float, 2, 3>* M = nullptr;
-    bool textured = false;
-    for (int i = 0; i < kPacket; ++i) {
-      const unsigned geom = rh.hit.geomID[i];
-      if (!P->valid[i] || geom == RTC_INVALID_GEOMETRY_ID) continue;
-      const unsigned prim = rh.hit.primID[i];
-      if (geom != last_geom) {
-        mesh = &scene.meshes[geom];
-        mat = mesh->material >= 0 ? &scene.materials[mesh->material] : nullptr;
-        textured = mat && mat->base_colour_texture >= 0 && !mesh->uvs.empty();
-      }
-      P->label[i] = static_cast<uint8_t>(mesh->semantic_class);
-      if (mesh->semantic_class == SemanticClass::kSky) {  // no shading, no shadows
-        last_geom = geom;
-        last_prim = ~0u;  // no triangle looked up
-        continue;
-      }
-      if (geom != last_geom || prim != last_prim) {
-        ng = &bvh.geometricNormal(geom, prim);
-        const uint32_t* v = &mesh->indices[3 * prim];
-        for (int k = 0; k < 3; ++k) {
-          if (!mesh->normals.empty()) normal[k] = &mesh->normals[v[k]];
-          if (textured) tex_uv[k] = &mesh->uvs[v[k]];
-        }
-        if (textured) M = &bvh.dUvDp(geom, prim);
-        last_geom = geom;
-        last_prim = prim;
-      }
-      P->lit[i] = true;
-      const float bu = rh.hit.u[i], bv = rh.hit.v[i], bw = 1.0f - bu - bv;
-      if (!mesh->normals.empty()) {
-        has_normals[i] = true;
-        const Eigen::Vector3f n = bw * *normal[0] + bu * *normal[1] + bv * *normal[2];
-        for (int c = 0; c < 3; ++c) P->n[c][i] = n[c];
-      }
-      for (int c = 0; c < 3; ++c) P->ng[c][i] = (*ng)[c];
-      const Eigen::Vector3f albedo = mat ? mat->base_colour : Eigen::Vector3f::Ones();
-      for (int c = 0; c < 3; ++c) {
-        P->albedo[c][i] = albedo[c];
-        P->radiance[c][i] = mat ? mat->emissive[c] : 0.0f;
-      }
-      if (textured) {
-        sampler[i] = mat->base_colour_texture << 4 | static_cast<int>(mat->wrap_s) << 2 | static_cast<int>(mat->wrap_t);
-        const Eigen::Vector2f t = bw * *tex_uv[0] + bu * *tex_uv[1] + bv * *tex_uv[2];
-        uv[0][i] = t.x();
-        uv[1][i] = t.y();
-        for (int r = 0; r < 2; ++r)
-          for (int c = 0; c < 3; ++c) duv_dp[3 * r + c][i] = (*M)(r, c);
-      }
+    const bool avx512 = allow_avx512 && MipTexture::hasAvx512();
+    if (avx512) {
+      gatherHitsAvx512(P, has_normals, sampler, uv, duv_dp);
+    } else {
+      gatherHits(P, has_normals, sampler, uv, duv_dp);
     }
     alignas(64) float duv[4][kPacket];  // du/dx, dv/dx, du/dy, dv/dy
-    if (allow_avx512 && MipTexture::hasAvx512()) {
+    if (avx512) {
       surfaceLanesAvx512(has_normals, duv_dp, P, duv);
     } else {
       surfaceLanes(has_normals, duv_dp, P, duv);
@@ -464,6 +401,162 @@ struct Renderer::Impl {
       textures[b.texture].footprint16(n, in, static_cast<WrapMode>((key >> 2) & 3), static_cast<WrapMode>(key & 3),
                                       allow_avx512, &b.footprint);
     }
+  }
+
+  // surface()'s gather of the hits' mesh data: label, lit, the interpolated normal (where the
+  // mesh has normals), the geometric normal, albedo and emission, and for textured lanes the
+  // sampler key, the interpolated texture coordinates and d(u, v)/dp; what a miss leaves
+  // elsewhere.
+  void gatherHits(Packet* P, bool has_normals[kPacket], int sampler[kPacket], float uv[2][kPacket],
+                  float duv_dp[6][kPacket]) const {
+    const RTCRayHit16& rh = P->rh;
+  // What a miss leaves, whole arrays at a time; then the hits, gathered lane by lane.
+  std::fill_n(P->lit, kPacket, false);
+  std::fill_n(P->label, kPacket, static_cast<uint8_t>(SemanticClass::kSky));
+  std::fill_n(has_normals, kPacket, false);
+  std::fill_n(sampler, kPacket, -1);
+  for (int c = 0; c < 3; ++c)
+    for (float* a : {P->n[c], P->ng[c], P->albedo[c], P->radiance[c]}) std::fill_n(a, kPacket, 0.0f);
+  for (int c = 0; c < 6; ++c) std::fill_n(duv_dp[c], kPacket, 0.0f);
+  std::fill_n(uv[0], kPacket, 0.0f);
+  std::fill_n(uv[1], kPacket, 0.0f);
+  // Neighbouring lanes mostly hit one triangle: its mesh, material and vertices are looked up
+  // again only where the triangle changes.
+  unsigned last_geom = RTC_INVALID_GEOMETRY_ID, last_prim = 0;
+  const Mesh* mesh = nullptr;
+  const Material* mat = nullptr;
+  const Eigen::Vector3f* ng = nullptr;
+  const Eigen::Vector3f* normal[3] = {nullptr, nullptr, nullptr};
+  const Eigen::Vector2f* tex_uv[3] = {nullptr, nullptr, nullptr};
+  const Eigen::Matrix<float, 2, 3>* M = nullptr;
+  bool textured = false;
+  for (int i = 0; i < kPacket; ++i) {
+    const unsigned geom = rh.hit.geomID[i];
+    if (!P->valid[i] || geom == RTC_INVALID_GEOMETRY_ID) continue;
+    const unsigned prim = rh.hit.primID[i];
+    if (geom != last_geom) {
+      mesh = &scene.meshes[geom];
+      mat = mesh->material >= 0 ? &scene.materials[mesh->material] : nullptr;
+      textured = mat && mat->base_colour_texture >= 0 && !mesh->uvs.empty();
+    }
+    P->label[i] = static_cast<uint8_t>(mesh->semantic_class);
+    if (mesh->semantic_class == SemanticClass::kSky) {  // no shading, no shadows
+      last_geom = geom;
+      last_prim = ~0u;  // no triangle looked up
+      continue;
+    }
+    if (geom != last_geom || prim != last_prim) {
+      ng = &bvh.geometricNormal(geom, prim);
+      const uint32_t* v = &mesh->indices[3 * prim];
+      for (int k = 0; k < 3; ++k) {
+        if (!mesh->normals.empty()) normal[k] = &mesh->normals[v[k]];
+        if (textured) tex_uv[k] = &mesh->uvs[v[k]];
+      }
+      if (textured) M = &bvh.dUvDp(geom, prim);
+      last_geom = geom;
+      last_prim = prim;
+    }
+    P->lit[i] = true;
+    const float bu = rh.hit.u[i], bv = rh.hit.v[i], bw = 1.0f - bu - bv;
+    if (!mesh->normals.empty()) {
+      has_normals[i] = true;
+      const Eigen::Vector3f n = bw * *normal[0] + bu * *normal[1] + bv * *normal[2];
+      for (int c = 0; c < 3; ++c) P->n[c][i] = n[c];
+    }
+    for (int c = 0; c < 3; ++c) P->ng[c][i] = (*ng)[c];
+    const Eigen::Vector3f albedo = mat ? mat->base_colour : Eigen::Vector3f::Ones();
+    for (int c = 0; c < 3; ++c) {
+      P->albedo[c][i] = albedo[c];
+      P->radiance[c][i] = mat ? mat->emissive[c] : 0.0f;
+    }
+    if (textured) {
+      sampler[i] = mat->base_colour_texture << 4 | static_cast<int>(mat->wrap_s) << 2 | static_cast<int>(mat->wrap_t);
+      const Eigen::Vector2f t = bw * *tex_uv[0] + bu * *tex_uv[1] + bv * *tex_uv[2];
+      uv[0][i] = t.x();
+      uv[1][i] = t.y();
+      for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 3; ++c) duv_dp[3 * r + c][i] = (*M)(r, c);
+    }
+  }
+  }
+
+  // gatherHits() sixteen lanes at a time: each triangle the packet hits is looked up once and
+  // its data broadcast to its lanes (the same operations lane for lane).
+  VILIVO_AVX512 void gatherHitsAvx512(Packet* P, bool has_normals[kPacket], int sampler[kPacket],
+                                      float uv[2][kPacket], float duv_dp[6][kPacket]) const {
+    const RTCRayHit16& rh = P->rh;
+    const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
+    const __m512i geom = _mm512_loadu_si512(rh.hit.geomID), prim = _mm512_loadu_si512(rh.hit.primID);
+    const __m512i valid = _mm512_loadu_si512(P->valid);
+    __mmask16 left = _mm512_test_epi32_mask(valid, valid) &
+                     _mm512_cmpneq_epi32_mask(geom, _mm512_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID)));
+    const __m512 bu = _mm512_loadu_ps(rh.hit.u), bv = _mm512_loadu_ps(rh.hit.v);
+    const __m512 bw = _mm512_sub_ps(_mm512_sub_ps(one, bu), bv);
+    __m512 n[3] = {zero, zero, zero}, ng[3] = {zero, zero, zero}, albedo[3] = {zero, zero, zero};
+    __m512 radiance[3] = {zero, zero, zero}, t_uv[2] = {zero, zero}, M[6] = {zero, zero, zero, zero, zero, zero};
+    __m512i label = _mm512_set1_epi32(static_cast<int>(SemanticClass::kSky)), key = _mm512_set1_epi32(-1);
+    __mmask16 lit = 0, normals = 0;
+    while (left) {
+      const unsigned g = rh.hit.geomID[__builtin_ctz(left)];
+      const __mmask16 in_mesh = left & _mm512_cmpeq_epi32_mask(geom, _mm512_set1_epi32(static_cast<int>(g)));
+      left &= static_cast<__mmask16>(~in_mesh);
+      const Mesh& mesh = scene.meshes[g];
+      label = _mm512_mask_mov_epi32(label, in_mesh, _mm512_set1_epi32(static_cast<int>(mesh.semantic_class)));
+      if (mesh.semantic_class == SemanticClass::kSky) continue;  // no shading, no shadows
+      lit |= in_mesh;
+      const Material* mat = mesh.material >= 0 ? &scene.materials[mesh.material] : nullptr;
+      const bool textured = mat && mat->base_colour_texture >= 0 && !mesh.uvs.empty();
+      const Eigen::Vector3f a = mat ? mat->base_colour : Eigen::Vector3f::Ones();
+      for (int c = 0; c < 3; ++c) {
+        albedo[c] = _mm512_mask_mov_ps(albedo[c], in_mesh, _mm512_set1_ps(a[c]));
+        radiance[c] = _mm512_mask_mov_ps(radiance[c], in_mesh, _mm512_set1_ps(mat ? mat->emissive[c] : 0.0f));
+      }
+      if (!mesh.normals.empty()) normals |= in_mesh;
+      if (textured)
+        key = _mm512_mask_mov_epi32(key, in_mesh, _mm512_set1_epi32(mat->base_colour_texture << 4 |
+                                                                    static_cast<int>(mat->wrap_s) << 2 |
+                                                                    static_cast<int>(mat->wrap_t)));
+      for (__mmask16 tri_left = in_mesh; tri_left;) {
+        const unsigned t = rh.hit.primID[__builtin_ctz(tri_left)];
+        const __mmask16 tri = tri_left & _mm512_cmpeq_epi32_mask(prim, _mm512_set1_epi32(static_cast<int>(t)));
+        tri_left &= static_cast<__mmask16>(~tri);
+        const Eigen::Vector3f& g_n = bvh.geometricNormal(g, t);
+        for (int c = 0; c < 3; ++c) ng[c] = _mm512_mask_mov_ps(ng[c], tri, _mm512_set1_ps(g_n[c]));
+        const uint32_t* v = &mesh.indices[3 * t];
+        if (!mesh.normals.empty()) {
+          const Eigen::Vector3f &n0 = mesh.normals[v[0]], &n1 = mesh.normals[v[1]], &n2 = mesh.normals[v[2]];
+          for (int c = 0; c < 3; ++c)
+            n[c] = _mm512_mask_mov_ps(n[c], tri,
+                                      _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(bw, _mm512_set1_ps(n0[c])),
+                                                                  _mm512_mul_ps(bu, _mm512_set1_ps(n1[c]))),
+                                                    _mm512_mul_ps(bv, _mm512_set1_ps(n2[c]))));
+        }
+        if (textured) {
+          const Eigen::Vector2f &t0 = mesh.uvs[v[0]], &t1 = mesh.uvs[v[1]], &t2 = mesh.uvs[v[2]];
+          for (int c = 0; c < 2; ++c)
+            t_uv[c] = _mm512_mask_mov_ps(t_uv[c], tri,
+                                         _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(bw, _mm512_set1_ps(t0[c])),
+                                                                     _mm512_mul_ps(bu, _mm512_set1_ps(t1[c]))),
+                                                       _mm512_mul_ps(bv, _mm512_set1_ps(t2[c]))));
+          const Eigen::Matrix<float, 2, 3>& d = bvh.dUvDp(g, t);
+          for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 3; ++c) M[3 * r + c] = _mm512_mask_mov_ps(M[3 * r + c], tri, _mm512_set1_ps(d(r, c)));
+        }
+      }
+    }
+    const __m128i one_byte = _mm_set1_epi8(1);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(P->lit), _mm_maskz_mov_epi8(lit, one_byte));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(has_normals), _mm_maskz_mov_epi8(normals, one_byte));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(P->label), _mm512_maskz_cvtepi32_epi8(0xFFFF, label));  // GCC bug 105593 again
+    _mm512_storeu_si512(sampler, key);
+    for (int c = 0; c < 3; ++c) {
+      _mm512_storeu_ps(P->n[c], n[c]);
+      _mm512_storeu_ps(P->ng[c], ng[c]);
+      _mm512_storeu_ps(P->albedo[c], albedo[c]);
+      _mm512_storeu_ps(P->radiance[c], radiance[c]);
+    }
+    for (int c = 0; c < 2; ++c) _mm512_storeu_ps(uv[c], t_uv[c]);
+    for (int c = 0; c < 6; ++c) _mm512_storeu_ps(duv_dp[c], M[c]);
   }
 
   // surface()'s lane arithmetic: the sky where the ray escapes, the normals facing the camera, the
