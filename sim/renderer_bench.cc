@@ -23,10 +23,12 @@ Eigen::Isometry3d benchPose(uint64_t frame) {
                       {-10.0 + 0.04 * frame, 0.0, 0.0});
 }
 
-void renderFrames(benchmark::State& state, const char* rig_path, const sim::Scene& scene) {
+void renderFrames(benchmark::State& state, const char* rig_path, const sim::Scene& scene,
+                  bool allow_avx512 = true) {
   const Rig rig = loadRig(rig_path);
   sim::RenderOptions opt;
   opt.sensor.exposure = 1.6f;
+  opt.allow_avx512 = allow_avx512;
   const sim::Renderer renderer(scene, rig, opt);
   uint64_t frame = 0;
   sim::RenderStats stats;
@@ -49,6 +51,10 @@ void BM_Render640x400(benchmark::State& state) {
 void BM_Render1280x800(benchmark::State& state) {
   renderFrames(state, "scenes/rigs/default.yaml", sim::test_scenes::parkingLot());
 }
+// The shading four lanes at a time in SSE2 only, as on a CPU without AVX-512 (the same bytes).
+void BM_Render640x400Sse2(benchmark::State& state) {
+  renderFrames(state, "scenes/rigs/default-640x400.yaml", sim::test_scenes::parkingLot(), false);
+}
 // The committed indoor garage (35 ceiling lamps, two shadow rays a pixel), along its middle aisle.
 void BM_RenderGarage640x400(benchmark::State& state) {
   renderFrames(state, "scenes/rigs/default-640x400.yaml", sim::loadGltfScene("scenes/indoor-garage.glb"));
@@ -58,6 +64,7 @@ void BM_RenderGarage640x400(benchmark::State& state) {
 double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 BENCHMARK(BM_Render640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 BENCHMARK(BM_Render1280x800)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+BENCHMARK(BM_Render640x400Sse2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 BENCHMARK(BM_RenderGarage640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 
 // The OSMesa backend (frame_renderer.h) on the same scene and path: frames/s of render().
