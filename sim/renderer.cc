@@ -13,6 +13,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/avx512.h"
 #include "sim/embree_scene.h"
 #include "sim/fisheye_rays.h"
 #include "sim/sse.h"
@@ -32,10 +33,8 @@ constexpr float kInvPi = 0.318309886f;
 constexpr float kPi = 3.14159265f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Steps with an AVX-512 twin (sixteen lanes at a time) are compiled for it with this attribute
-// and called only where MipTexture::hasAvx512(); the file is built with -ffp-contract=off, so
-// that GCC fuses no product and sum there (the SSE2 code rounds each).
-#define VILIVO_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl")))
+// Steps with an AVX-512 twin (sixteen lanes at a time) are members marked VILIVO_AVX512 (sim/avx512.h),
+// called only where cpuHasAvx512().
 
 // sse.h's helpers, sixteen lanes wide. (GCC 12 warns on _mm512_sqrt_ps, bug 105593: the masked
 // square root with every lane set is the same instruction.)
@@ -361,7 +360,7 @@ struct Renderer::Impl {
     // A textured lane's texture and wrap modes (texture << 4 | wrap_s << 2 | wrap_t), else -1.
     int sampler[kPacket];
     alignas(16) float uv[2][kPacket], duv_dp[6][kPacket];
-    const bool avx512 = allow_avx512 && MipTexture::hasAvx512();
+    const bool avx512 = allow_avx512 && cpuHasAvx512();
     if (avx512) {
       gatherHitsAvx512(P, has_normals, sampler, uv, duv_dp);
     } else {
@@ -707,7 +706,7 @@ struct Renderer::Impl {
   // The light at each lit point: ambient, sky and the unshadowed lamps summed in `irradiance`,
   // the sun and the strongest `shadowed_lamps` lamps as lights for shadow rays.
   void light(int shadowed_lamps, Packet* P) const {
-    if (allow_avx512 && MipTexture::hasAvx512()) {
+    if (allow_avx512 && cpuHasAvx512()) {
       skyAndSunsAvx512(P);
     } else {
       skyAndSuns(P);
@@ -993,7 +992,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
   CameraImages& out = *job.out;
   const int tiles_x = job.tiles_x;
   uint64_t n_primary = 0, n_shadow = 0;
-  const bool avx512 = impl.allow_avx512 && MipTexture::hasAvx512();
+  const bool avx512 = impl.allow_avx512 && cpuHasAvx512();
   // Two packets in flight: packet j is traced and its texels addressed (prefetched) before the
   // shading of packet j - 1 finishes, so that the texels arrive while the CPU traces rays.
   Packet packets[2];

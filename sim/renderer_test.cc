@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "sim/avx512.h"
 #include "sim/dataset_writer.h"
 #include "sim/test_scenes.h"
 #include "sim/texture.h"
@@ -424,7 +425,7 @@ TEST_P(BackendTest, BitwiseIdenticalWhateverTheThreadCount) {
 // the wraps' slow path runs), lamps and the sun, seen from a pose where the lot's edge and the
 // patch cross many packets.
 TEST(RendererTest, Avx512AndSse2GiveTheSameBytes) {
-  if (!MipTexture::hasAvx512()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  if (!cpuHasAvx512()) GTEST_SKIP() << "no AVX-512 on this CPU";
   Scene scene = test_scenes::parkingLot(30);
   scene.textures.push_back(test_scenes::checkerTexture(96, 12));
   Material patch;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <emmintrin.h>
 
+#include "sim/avx512.h"
 #include "sim/texture.h"
 #include "vilivo/core/counter_rng.h"
 
@@ -116,7 +117,7 @@ const uint8_t* SensorModel::srgbTable() {
 }
 
 void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p, bool allow_avx512) const {
-  if (allow_avx512 && MipTexture::hasAvx512()) {
+  if (allow_avx512 && cpuHasAvx512()) {
     exposePixelsAvx512(theta_max, noise_prefix, p);
     return;
   }

@@ -3,19 +3,15 @@
 // 64-bit hashes in 64-bit multiplies, the Irwin-Hall sums through psadbw, IEEE arithmetic,
 // compiled with -ffp-contract=off as texture_avx512.cc is).
 //
-// Compiled on its own (not in a unity file): the target pragma below must not reach other files.
+// Compiled on its own (not in a unity file): VILIVO_AVX512_BEGIN must not reach other files.
 #include <immintrin.h>
 
 #include <cstdint>
 
+#include "sim/avx512.h"
 #include "sim/sensor_model.h"
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx512f,avx512bw,avx512dq,avx512vl")
-#endif
+VILIVO_AVX512_BEGIN
 
 namespace vilivo::sim {
 
@@ -82,8 +78,4 @@ void SensorModel::exposePixelsAvx512(float theta_max, uint64_t noise_prefix, Pix
 
 }  // namespace vilivo::sim
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+VILIVO_AVX512_END

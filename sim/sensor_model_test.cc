@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim/texture.h"
+#include "sim/avx512.h"
 #include "vilivo/core/counter_rng.h"
 
 namespace vilivo::sim {
@@ -107,7 +107,7 @@ TEST(SensorModelTest, ExposePixelMatchesExposeBitForBit) {
 // AVX-512 (where the CPU has it), with and without noise.
 TEST(SensorModelTest, ExposePixelsIsExposePixelPixelByPixel) {
   std::vector<bool> paths = {false};
-  if (MipTexture::hasAvx512()) paths.push_back(true);
+  if (cpuHasAvx512()) paths.push_back(true);
   for (const bool avx512 : paths) {
     for (const bool noise : {true, false}) {
       SensorModel s;

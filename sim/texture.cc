@@ -6,6 +6,7 @@
 #include <limits>
 #include <emmintrin.h>
 
+#include "sim/avx512.h"
 #include "sim/sse.h"
 #include "vilivo/core/error.h"
 
@@ -268,16 +269,10 @@ Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv, const Eigen::Vecto
   return {out[0][0], out[1][0], out[2][0]};
 }
 
-bool MipTexture::hasAvx512() {
-  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
-  return has;
-}
-
 void MipTexture::footprint16(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
                              bool allow_avx512, Footprint16* out) const {
   out->lanes = n;
-  out->avx512 = allow_avx512 && hasAvx512();
+  out->avx512 = allow_avx512 && cpuHasAvx512();
   if (out->avx512) {
     footprint16Avx512(n, in, wrap_s, wrap_t, out);
     return;

@@ -34,14 +34,12 @@ class MipTexture final {
   // finds the lookups of lanes 0 .. n - 1 (1 <= n <= 16; in[0..5][k] are lane k's u, v, du_dx,
   // dv_dx, du_dy, dv_dy), resolve16 sums them into out[c][k], channel c of lane k's colour.
   // Every lane gets what sample() gives it alone, bit for bit, whatever its neighbours and
-  // whichever the code: 16 lanes at a time in AVX-512 where the CPU has it (hasAvx512()) and
+  // whichever the code: 16 lanes at a time in AVX-512 where the CPU has it (cpuHasAvx512()) and
   // `allow_avx512` says so, four at a time in SSE2 otherwise. The lanes beyond n are unread.
   struct Footprint16;
   void footprint16(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
                    bool allow_avx512, Footprint16* out) const;
   void resolve16(const Footprint16& footprint, float out[3][16]) const;
-  // The CPU has AVX-512 F, BW, DQ and VL (checked once).
-  static bool hasAvx512();
   // Bilinear lookup in one level, linear RGB.
   Eigen::Vector3f bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
                            WrapMode wrap_t) const;
@@ -96,7 +94,7 @@ class MipTexture final {
                 int g, Lookup16* out) const;
   // Adds to sum[k] lane 4 g + k's weighted texels; in units of 1/kTexelOne.
   void accumulate4(const Lookup16& q, int g, __m128 sum[4]) const;
-  // footprint16 and resolve16 in AVX-512 (texture_avx512.cc), for CPUs with hasAvx512().
+  // footprint16 and resolve16 in AVX-512 (texture_avx512.cc), for CPUs with cpuHasAvx512().
   void footprint16Avx512(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
                          Footprint16* out) const;
   void resolve16Avx512(const Footprint16& footprint, float out[3][16]) const;

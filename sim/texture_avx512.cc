@@ -7,21 +7,17 @@
 // Lanes the SSE2 code would not look up again (fewer taps, one level) add weight-0 lookups here,
 // which add +0 to a lane's sum and change nothing.
 //
-// Compiled on its own (not in a unity file): the target pragma below must not reach other files.
+// Compiled on its own (not in a unity file): VILIVO_AVX512_BEGIN must not reach other files.
 #include <immintrin.h>
 
 #include <algorithm>
 #include <cstddef>
 #include <limits>
 
+#include "sim/avx512.h"
 #include "sim/texture.h"
 
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx512f,avx512bw,avx512dq,avx512vl"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx512f,avx512bw,avx512dq,avx512vl")
-#endif
+VILIVO_AVX512_BEGIN
 
 namespace vilivo::sim {
 
@@ -266,8 +262,4 @@ void MipTexture::resolve16Avx512(const Footprint16& footprint, float out[3][16])
 
 }  // namespace vilivo::sim
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+VILIVO_AVX512_END

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/avx512.h"
 #include "sim/test_scenes.h"
 #include "vilivo/core/counter_rng.h"
 
@@ -63,7 +64,7 @@ TEST(TextureTest, Footprint16IsSampleLaneByLane) {
   const auto r = [&](double lo, double hi) { return static_cast<float>(lo + (hi - lo) * rng.uniform()); };
   const float kInf = std::numeric_limits<float>::infinity();
   std::vector<bool> paths = {false};
-  if (MipTexture::hasAvx512()) paths.push_back(true);
+  if (cpuHasAvx512()) paths.push_back(true);
   for (const int size : {96, 128}) {
     const MipTexture t(test_scenes::checkerTexture(size, 8));
     for (const WrapMode mode : {WrapMode::kRepeat, WrapMode::kMirroredRepeat, WrapMode::kClampToEdge}) {
