@@ -33,8 +33,8 @@ constexpr float kInvPi = 0.318309886f;
 constexpr float kPi = 3.14159265f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Steps with an AVX-512 twin (sixteen lanes at a time) are members marked VILIVO_AVX512 (sim/avx512.h),
-// called only where cpuHasAvx512().
+// Steps with an AVX-512 twin (sixteen lanes at a time) are members marked VILIVO_AVX512
+// (sim/avx512.h), called only where Impl::avx512.
 
 // sse.h's helpers, sixteen lanes wide. (GCC 12 warns on _mm512_sqrt_ps, bug 105593: the masked
 // square root with every lane set is the same instruction.)
@@ -252,10 +252,10 @@ struct Renderer::Impl {
   std::vector<CameraRays> rays;
   std::vector<size_t> camera_rays;  // of each camera, an index into rays
   LampGrid lamps;
-  bool allow_avx512;  // RenderOptions::allow_avx512
+  bool avx512;  // shade with the AVX-512 code: RenderOptions::allow_avx512 and the CPU has it
 
   Impl(const Scene& s, const Rig& rig, float lamp_radius, bool allow_avx512)
-      : scene(s), bvh(s), lamps(s.lamps, lamp_radius), allow_avx512(allow_avx512) {
+      : scene(s), bvh(s), lamps(s.lamps, lamp_radius), avx512(allow_avx512 && cpuHasAvx512()) {
     textures.reserve(s.textures.size());
     for (const TextureImage& t : s.textures) textures.emplace_back(t);
     const auto same_lens = [](const CameraModel& a, const CameraModel& b) {
@@ -301,8 +301,6 @@ struct Renderer::Impl {
     }
   }
 
-  // The primary rays of the block at (bx, by), their differentials; returns how many are live.
-  // The packet holds initPacket()'s fields for this camera.
   // rotate() sixteen lanes at a time (the same operations lane for lane).
   VILIVO_AVX512 static void rotateAvx512(const float r[3][3], const float v[3][kPacket], float* const out[3]) {
     const __m512 v0 = _mm512_loadu_ps(v[0]), v1 = _mm512_loadu_ps(v[1]), v2 = _mm512_loadu_ps(v[2]);
@@ -310,6 +308,8 @@ struct Renderer::Impl {
       _mm512_storeu_ps(out[c], dot3(_mm512_set1_ps(r[c][0]), _mm512_set1_ps(r[c][1]), _mm512_set1_ps(r[c][2]), v0, v1, v2));
   }
 
+  // The primary rays of the block at (bx, by), their differentials; returns how many are live.
+  // The packet holds initPacket()'s fields for this camera.
   static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, int bx, int by, bool avx512, Packet* P) {
     if (bx >= rays.width() || by >= rays.height()) return 0;  // a tile's part beyond the image
     const CameraRays::Block& B = rays.block(bx / 4, by / 4);
@@ -360,7 +360,6 @@ struct Renderer::Impl {
     // A textured lane's texture and wrap modes (texture << 4 | wrap_s << 2 | wrap_t), else -1.
     int sampler[kPacket];
     alignas(16) float uv[2][kPacket], duv_dp[6][kPacket];
-    const bool avx512 = allow_avx512 && cpuHasAvx512();
     if (avx512) {
       gatherHitsAvx512(P, has_normals, sampler, uv, duv_dp);
     } else {
@@ -398,7 +397,7 @@ struct Renderer::Impl {
         }
       }
       textures[b.texture].footprint16(n, in, static_cast<WrapMode>((key >> 2) & 3), static_cast<WrapMode>(key & 3),
-                                      allow_avx512, &b.footprint);
+                                      avx512, &b.footprint);
     }
   }
 
@@ -706,7 +705,7 @@ struct Renderer::Impl {
   // The light at each lit point: ambient, sky and the unshadowed lamps summed in `irradiance`,
   // the sun and the strongest `shadowed_lamps` lamps as lights for shadow rays.
   void light(int shadowed_lamps, Packet* P) const {
-    if (allow_avx512 && cpuHasAvx512()) {
+    if (avx512) {
       skyAndSunsAvx512(P);
     } else {
       skyAndSuns(P);
@@ -992,7 +991,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
   CameraImages& out = *job.out;
   const int tiles_x = job.tiles_x;
   uint64_t n_primary = 0, n_shadow = 0;
-  const bool avx512 = impl.allow_avx512 && cpuHasAvx512();
+  const bool avx512 = impl.avx512;
   // Two packets in flight: packet j is traced and its texels addressed (prefetched) before the
   // shading of packet j - 1 finishes, so that the texels arrive while the CPU traces rays.
   Packet packets[2];
@@ -1023,7 +1022,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
                                               ? 0
                                               : static_cast<uint16_t>(std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
     }
-    opt.sensor.exposePixels(theta_max, noise_prefix, &pixels, impl.allow_avx512);
+    opt.sensor.exposePixels(theta_max, noise_prefix, &pixels, avx512);
   };
   for (int j = 4 * first; j != 4 * last; ++j) {
     const int tile = j / 4, sub = j % 4;
