@@ -48,6 +48,15 @@ VILIVO_AVX512 inline __mmask16 mask16(const bool* b) {
 }
 VILIVO_AVX512 inline __m512 sqrt16(__m512 x) { return _mm512_maskz_sqrt_ps(0xFFFF, x); }
 
+// A textured lane's sampler key, by which texture batches group lanes: texture << 4 | wrap_s << 2
+// | wrap_t.
+int samplerKey(const Material& m) {
+  return m.base_colour_texture << 4 | static_cast<int>(m.wrap_s) << 2 | static_cast<int>(m.wrap_t);
+}
+int samplerTexture(int key) { return key >> 4; }
+WrapMode samplerWrapS(int key) { return static_cast<WrapMode>((key >> 2) & 3); }
+WrapMode samplerWrapT(int key) { return static_cast<WrapMode>(key & 3); }
+
 // Denormals make traversal slow; Embree wants them flushed in every tracing thread.
 struct FlushDenormals {
   FlushDenormals() {
@@ -357,8 +366,7 @@ struct Renderer::Impl {
   // emission; the sky where the ray escapes.
   void surface(Packet* P) const {
     bool has_normals[kPacket];
-    // A textured lane's texture and wrap modes (texture << 4 | wrap_s << 2 | wrap_t), else -1.
-    int sampler[kPacket];
+    int sampler[kPacket];  // a textured lane's samplerKey(), else -1
     alignas(16) float uv[2][kPacket], duv_dp[6][kPacket];
     if (avx512) {
       gatherHitsAvx512(P, has_normals, sampler, uv, duv_dp);
@@ -386,7 +394,7 @@ struct Renderer::Impl {
           b.lane[n++] = i;
           pending &= ~(1u << i);
         }
-      b.texture = key >> 4;
+      b.texture = samplerTexture(key);
       b.lanes = n;
       const float* in[6] = {uv[0], uv[1], duv[0], duv[1], duv[2], duv[3]};
       alignas(64) float gathered[6][kPacket];
@@ -396,8 +404,7 @@ struct Renderer::Impl {
           in[c] = gathered[c];
         }
       }
-      textures[b.texture].footprint16(n, in, static_cast<WrapMode>((key >> 2) & 3), static_cast<WrapMode>(key & 3),
-                                      avx512, &b.footprint);
+      textures[b.texture].footprint16(n, in, samplerWrapS(key), samplerWrapT(key), avx512, &b.footprint);
     }
   }
 
@@ -468,7 +475,7 @@ struct Renderer::Impl {
       P->radiance[c][i] = mat ? mat->emissive[c] : 0.0f;
     }
     if (textured) {
-      sampler[i] = mat->base_colour_texture << 4 | static_cast<int>(mat->wrap_s) << 2 | static_cast<int>(mat->wrap_t);
+      sampler[i] = samplerKey(*mat);
       const Eigen::Vector2f t = bw * *tex_uv[0] + bu * *tex_uv[1] + bv * *tex_uv[2];
       uv[0][i] = t.x();
       uv[1][i] = t.y();
@@ -511,9 +518,7 @@ struct Renderer::Impl {
       }
       if (!mesh.normals.empty()) normals |= in_mesh;
       if (textured)
-        key = _mm512_mask_mov_epi32(key, in_mesh, _mm512_set1_epi32(mat->base_colour_texture << 4 |
-                                                                    static_cast<int>(mat->wrap_s) << 2 |
-                                                                    static_cast<int>(mat->wrap_t)));
+        key = _mm512_mask_mov_epi32(key, in_mesh, _mm512_set1_epi32(samplerKey(*mat)));
       for (__mmask16 tri_left = in_mesh; tri_left;) {
         const unsigned t = rh.hit.primID[__builtin_ctz(tri_left)];
         const __mmask16 tri = tri_left & _mm512_cmpeq_epi32_mask(prim, _mm512_set1_epi32(static_cast<int>(t)));

@@ -258,12 +258,10 @@ Eigen::Vector3f MipTexture::bilinear(int level, const Eigen::Vector2f& uv, WrapM
 Eigen::Vector3f MipTexture::sample(const Eigen::Vector2f& uv, const Eigen::Vector2f& duv_dx,
                                    const Eigen::Vector2f& duv_dy, WrapMode wrap_s,
                                    WrapMode wrap_t) const {
-  alignas(64) float in[6][16];
   const float lane[6] = {uv.x(), uv.y(), duv_dx.x(), duv_dx.y(), duv_dy.x(), duv_dy.y()};
-  for (int c = 0; c < 6; ++c) in[c][0] = lane[c];
+  const float* const in[6] = {&lane[0], &lane[1], &lane[2], &lane[3], &lane[4], &lane[5]};  // one lane each
   Footprint16 f;
-  const float* const lanes[6] = {in[0], in[1], in[2], in[3], in[4], in[5]};
-  footprint16(1, lanes, wrap_s, wrap_t, false, &f);
+  footprint16(1, in, wrap_s, wrap_t, false, &f);
   alignas(64) float out[3][16];
   resolve16(f, out);
   return {out[0][0], out[1][0], out[2][0]};
