@@ -10,7 +10,7 @@
 #include "vilivo/core/counter_rng.h"
 #include "vilivo/core/error.h"
 #include "vilivo/frontend/banded_distance.h"
-#include "vilivo/frontend/label_runs.h"
+#include "vilivo/frontend/run_components.h"
 
 namespace vilivo {
 
@@ -166,41 +166,35 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
   // 1. Missed thin obstacles.
   if (P.miss_probability > 0.0) {
     dist = distanceToOtherKind(obstacle, band);
-    cv::Mat labels;
-    const int count = cv::connectedComponents(obstacle, labels, 8, CV_32S);
+    const RunComponents components(obstacle, 255);
+    const int count = components.count();
     std::vector<float> max_dist(count, 0.0f);
-    std::vector<int64_t> first(count, -1);
     std::vector<cv::Rect> box(count);  // each component's bounding box
-    forEachLabelRun(labels, [&](int v, int begin, int end, int c) {
-      if (!c) return;
-      const cv::Rect run(begin, v, end - begin, 1);
-      if (first[c] < 0) {
-        first[c] = static_cast<int64_t>(v) * n + begin;
-        box[c] = run;
-      } else {
-        box[c] |= run;
-      }
-      const float* d = dist.ptr<float>(v);
+    std::vector<uint8_t> boxed(count, 0);
+    for (const RunComponents::Run& run : components.runs()) {
+      const int c = run.component;
+      const cv::Rect r(run.begin, run.row, run.end - run.begin, 1);
+      box[c] = boxed[c] ? box[c] | r : r;
+      boxed[c] = 1;
+      const float* d = dist.ptr<float>(run.row);
       float m = max_dist[c];
-      for (int u = begin; u < end; ++u) m = std::max(m, d[u]);
+      for (int u = run.begin; u < run.end; ++u) m = std::max(m, d[u]);
       max_dist[c] = m;
-    });
+    }
     std::vector<uint8_t> missed(count, 0);
     bool any = false;
-    for (int c = 1; c < count; ++c) {
+    for (int c = 0; c < count; ++c) {
       // A one-pixel line has max distance 1: thickness = 2 * max_dist - 1.
       if (2.0 * max_dist[c] - 1.0 > P.thin_obstacle_px) continue;
       CounterRng rng(P.seed, RandomStream::kSegmentationNoise, frame, kMisses,
-                     static_cast<uint64_t>(first[c]));
+                     static_cast<uint64_t>(components.firstPixel(c)));
       if (rng.uniform() < P.miss_probability) missed[c] = any = 1;
     }
     if (any) {
-      forEachLabelRun(labels, [&](int v, int begin, int end, int c) {
-        if (missed[c]) std::memset(obstacle.ptr<uint8_t>(v) + begin, 0, end - begin);
-      });
+      components.fill(missed, 0, &obstacle);
       // The distances change only near the missed components (and only step 2 needs them).
       if (displace)
-        for (int c = 1; c < count; ++c)
+        for (int c = 0; c < count; ++c)
           if (missed[c]) refreshDistanceToOtherKind(obstacle, band, box[c], &dist);
     }
     dist_current = !any || displace;

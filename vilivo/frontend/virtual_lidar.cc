@@ -8,30 +8,24 @@
 #include <limits>
 
 #include "vilivo/core/error.h"
-#include "vilivo/frontend/label_runs.h"
+#include "vilivo/frontend/run_components.h"
 
 namespace vilivo {
 
 namespace {
 
 // Sets to `fill` the 8-connected components of the pixels equal to fg_value smaller than
-// min_area. (The areas are counted here: cv::connectedComponentsWithStats would also sum
-// centroids and boxes, six times the labelling's cost.)
+// min_area.
 void removeSmallComponents(cv::Mat* img, uint8_t fg_value, int min_area, uint8_t fill) {
   if (min_area <= 1) return;
-  const cv::Mat fg = *img == fg_value;
-  cv::Mat labels;
-  const int n = cv::connectedComponents(fg, labels, 8, CV_32S);
-  std::vector<int> area(n, 0);
-  forEachLabelRun(labels, [&](int, int begin, int end, int label) { area[label] += end - begin; });
-  std::vector<uint8_t> small(n, 0);
+  const RunComponents components(*img, fg_value);
+  std::vector<int> area(components.count(), 0);
+  for (const RunComponents::Run& run : components.runs()) area[run.component] += run.end - run.begin;
+  std::vector<uint8_t> small(components.count(), 0);
   bool any = false;
-  for (int i = 1; i < n; ++i)
+  for (int i = 0; i < components.count(); ++i)
     if (area[i] < min_area) small[i] = any = 1;
-  if (!any) return;
-  forEachLabelRun(labels, [&](int r, int begin, int end, int label) {
-    if (small[label]) std::memset(img->ptr<uint8_t>(r) + begin, fill, end - begin);
-  });
+  if (any) components.fill(small, fill, img);
 }
 
 }  // namespace
