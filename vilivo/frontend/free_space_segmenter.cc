@@ -12,6 +12,11 @@ std::array<bool, 256> defaultFreeClasses() {
 }
 
 cv::Mat GroundTruthSegmenter::segment(const SegmentationInput& input) const {
+  if (!input.labels_in_view.empty() && input.labels_in_view_classes == free_classes_) {
+    VILIVO_CHECK(input.labels_in_view.type() == CV_8UC1 && input.labels_in_view.rows == view_.size() &&
+                 input.labels_in_view.cols == view_.size());
+    return input.labels_in_view.clone();
+  }
   VILIVO_CHECK_MSG(input.labels.size() == view_.cameraCount(),
                    "the ground-truth segmenter needs one label image per camera");
   return view_.labelsToMask(input.labels, free_classes_);

@@ -23,6 +23,11 @@ struct SegmentationInput {
   uint64_t frame = 0;               // frame index (keys the noise of seeded segmenters)
   cv::Mat surround_view;            // CV_8UC3 bird's-eye image
   std::vector<cv::Mat> labels;      // per rig camera CV_8UC1 semantic labels; empty on real data
+  // Optional: `labels` already carried into the view for the free classes labels_in_view_classes
+  // (SurroundView::render with labels does it in the surround view's own pass). A segmenter that
+  // would carry the labels itself with those classes takes this mask instead.
+  cv::Mat labels_in_view;
+  std::array<bool, 256> labels_in_view_classes{};
 };
 
 class FreeSpaceSegmenter {
@@ -47,7 +52,7 @@ class GroundTruthSegmenter final : public FreeSpaceSegmenter {
                                 const std::array<bool, 256>& free_classes = defaultFreeClasses())
       : view_(view), free_classes_(free_classes) {}
   std::string name() const override { return "ground-truth"; }
-  // Needs input.labels (VILIVO_CHECK).
+  // Needs input.labels (VILIVO_CHECK), or input.labels_in_view for its free classes.
   cv::Mat segment(const SegmentationInput& input) const override;
 
  private:

@@ -43,8 +43,7 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
   VILIVO_CHECK(rig.cameras.size() <= (1u << kCameraBits));
   for (const RigCamera& c : rig.cameras) {
     cameras_.push_back({c.name, c.model->width(), c.model->height()});
-    VILIVO_CHECK(static_cast<uint64_t>(c.model->width()) * c.model->height() * 3 <
-                 (1ULL << kOffsetBits));
+    VILIVO_CHECK(static_cast<uint64_t>(c.model->width()) * c.model->height() < (1ULL << kOffsetBits));
   }
 
   const int N = grid_.size();
@@ -137,16 +136,14 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         wd.push_back(bw * fx * (1 - fy));
         wd.push_back(bw * (1 - fx) * fy);
         wd.push_back(bw * fx * fy);
-        pt[k].code = static_cast<uint32_t>((static_cast<size_t>(y0) * cam.width + x0) * 3) |
+        pt[k].code = static_cast<uint32_t>(static_cast<size_t>(y0) * cam.width + x0) |
                      (static_cast<uint32_t>(c.camera) << kOffsetBits);
-
-        LabelTap lt;
+        // The nearest pixel is one of the four: x0 <= px < x0 + 1 (px = x0 + 1 at the last column).
         const int xn = std::clamp(static_cast<int>(std::lround(c.px.x())), 0, cam.width - 1);
         const int yn = std::clamp(static_cast<int>(std::lround(c.px.y())), 0, cam.height - 1);
-        lt.offset = static_cast<uint32_t>(static_cast<size_t>(yn) * cam.width + xn);
-        lt.weight = static_cast<uint16_t>(std::lround(bw * 32768.0));
-        lt.camera = static_cast<uint8_t>(c.camera);
-        label_taps_.push_back(lt);
+        VILIVO_CHECK(xn - x0 >= 0 && xn - x0 <= 1 && yn - y0 >= 0 && yn - y0 <= 1);
+        pt[k].label_delta = static_cast<uint16_t>((yn - y0) * cam.width + (xn - x0));
+        pt[k].label_weight = static_cast<uint16_t>(std::lround(bw * 32768.0));
         taps_.push_back({c.camera, c.px, bw});
       }
       std::vector<int> wi(wd.size());
@@ -179,34 +176,44 @@ std::vector<SurroundView::Tap> SurroundView::taps(int u, int v) const {
   return std::vector<Tap>(taps_.begin() + first_tap_[p], taps_.begin() + first_tap_[p + 1]);
 }
 
-void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) const {
-  VILIVO_CHECK(images.size() == cameras_.size());
-  std::vector<cv::Mat> continuous;  // only for images that are not continuous
-  const uint8_t* base[1 << kCameraBits];
-  size_t stride[1 << kCameraBits];
-  for (size_t i = 0; i < images.size(); ++i) {
-    const cv::Mat& im = images[i];
-    VILIVO_CHECK_MSG(im.type() == CV_8UC3 && im.cols == cameras_[i].width &&
-                         im.rows == cameras_[i].height,
-                     "camera " << cameras_[i].name << ": expected a " << cameras_[i].width << "x"
-                               << cameras_[i].height << " CV_8UC3 image");
-    if (im.isContinuous()) {
-      base[i] = im.data;
+struct SurroundView::Sources {
+  const uint8_t* image[1 << kCameraBits] = {};
+  size_t stride[1 << kCameraBits] = {};  // bytes a row of a camera image
+  const uint8_t* label[1 << kCameraBits] = {};
+  uint32_t free_bits[256] = {};          // all ones for a free class: verdicts summed without a branch
+  std::vector<cv::Mat> copies;           // of inputs that are not continuous
+};
+
+namespace {
+
+// Checks one frame's per-camera inputs and makes each continuous (a copy only where it is not).
+template <class Check>
+void continuousInputs(const std::vector<cv::Mat>& in, size_t cameras, std::vector<cv::Mat>* copies,
+                      const uint8_t** data, Check&& check) {
+  VILIVO_CHECK(in.size() == cameras);
+  for (size_t i = 0; i < in.size(); ++i) {
+    check(i, in[i]);
+    if (in[i].isContinuous()) {
+      data[i] = in[i].data;
     } else {
-      continuous.push_back(im.clone());
-      base[i] = continuous.back().data;
+      copies->push_back(in[i].clone());
+      data[i] = copies->back().data;
     }
-    stride[i] = static_cast<size_t>(cameras_[i].width) * 3;
   }
-  const int N = size();
-  if (out->rows != N || out->cols != N || out->type() != CV_8UC3 || !out->isContinuous())
-    out->create(N, N, CV_8UC3);
-  uint8_t* dst = out->data;
+}
+
+}  // namespace
+
+// The one walk over the table behind render() and labelsToMask(): per bird's-eye pixel its taps,
+// the bilinear blend of the images (kImages) and the blended verdict of the labels (kLabels).
+template <bool kImages, bool kLabels>
+void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
   const PackedTap* t = packed_.data();
   const PackedTap* const t_end = t + packed_.size();
   const uint8_t* count = tap_count_.data();
   const cv::Vec3b fp = options_.footprint_colour, un = options_.unobserved_colour;
-  const size_t n_px = static_cast<size_t>(N) * N;
+  const size_t n_px = static_cast<size_t>(size()) * size();
+  constexpr uint32_t kOffsetMask = (1u << kOffsetBits) - 1;
   const __m128i zero = _mm_setzero_si128(), half = _mm_set1_epi32(1 << (kQ - 1));
   // The six bytes of two neighbouring BGR pixels as 16-bit lanes (no byte read past them).
   auto pixelPair = [zero](const uint8_t* s) {
@@ -216,13 +223,16 @@ void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) cons
     std::memcpy(&hi, s + 4, 2);
     return _mm_unpacklo_epi8(_mm_insert_epi16(_mm_cvtsi32_si128(static_cast<int>(lo)), hi, 2), zero);
   };
-  for (size_t p = 0; p < n_px; ++p, dst += 3) {
+  for (size_t p = 0; p < n_px; ++p) {
     const uint8_t n = count[p];
     if (n == 0 || n == kFootprint) {
-      const cv::Vec3b& c = n == 0 ? un : fp;
-      dst[0] = c[0];
-      dst[1] = c[1];
-      dst[2] = c[2];
+      if constexpr (kImages) {
+        const cv::Vec3b& c = n == 0 ? un : fp;
+        bgr[3 * p] = c[0];
+        bgr[3 * p + 1] = c[1];
+        bgr[3 * p + 2] = c[2];
+      }
+      if constexpr (kLabels) mask[p] = kMaskUnobserved;
       continue;
     }
     // Per tap, the bilinear sum of each channel in 32-bit lanes: the top and bottom rows
@@ -230,28 +240,85 @@ void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) cons
     // [w0 w2 w0 w2 w0 w2 w1 w3] and [w1 w3 w1 w3 0...] in pairs (pmaddwd), then the right
     // pixel's B moved to lane 0 and its G, R to lanes 1, 2.
     __m128i acc = half;
+    uint32_t free_w = 0, all_w = 0;
     for (uint8_t k = 0; k < n; ++k, ++t) {
-      const uint32_t cam = t->code >> kOffsetBits;
-      const uint8_t* s = base[cam] + (t->code & ((1u << kOffsetBits) - 1));
+      const uint32_t cam = t->code >> kOffsetBits, offset = t->code & kOffsetMask;
       if (t + kPrefetchTaps < t_end) {
         const PackedTap* f = t + kPrefetchTaps;
-        const uint8_t* fs = base[f->code >> kOffsetBits] + (f->code & ((1u << kOffsetBits) - 1));
-        _mm_prefetch(reinterpret_cast<const char*>(fs), _MM_HINT_T0);
-        _mm_prefetch(reinterpret_cast<const char*>(fs + stride[f->code >> kOffsetBits]), _MM_HINT_T0);
+        const uint32_t f_cam = f->code >> kOffsetBits, f_offset = f->code & kOffsetMask;
+        if constexpr (kImages) {
+          const uint8_t* fs = src.image[f_cam] + 3 * static_cast<size_t>(f_offset);
+          _mm_prefetch(reinterpret_cast<const char*>(fs), _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(fs + src.stride[f_cam]), _MM_HINT_T0);
+        }
+        if constexpr (kLabels)
+          _mm_prefetch(reinterpret_cast<const char*>(src.label[f_cam] + f_offset + f->label_delta), _MM_HINT_T0);
       }
-      const __m128i top = pixelPair(s), bottom = pixelPair(s + stride[cam]);
-      const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t->w));
-      const __m128i w_lo = _mm_unpacklo_epi64(_mm_shufflelo_epi16(w, _MM_SHUFFLE(2, 0, 2, 0)),
-                                              _mm_shufflelo_epi16(w, _MM_SHUFFLE(3, 1, 2, 0)));
-      const __m128i w_hi = _mm_move_epi64(_mm_shufflelo_epi16(w, _MM_SHUFFLE(3, 1, 3, 1)));
-      const __m128i a = _mm_madd_epi16(_mm_unpacklo_epi16(top, bottom), w_lo);  // b0 g0 r0 b1
-      const __m128i b = _mm_madd_epi16(_mm_unpackhi_epi16(top, bottom), w_hi);  // g1 r1 0 0
-      acc = _mm_add_epi32(acc, _mm_add_epi32(a, _mm_or_si128(_mm_srli_si128(a, 12), _mm_slli_si128(b, 4))));
+      if constexpr (kImages) {
+        const uint8_t* s = src.image[cam] + 3 * static_cast<size_t>(offset);
+        const __m128i top = pixelPair(s), bottom = pixelPair(s + src.stride[cam]);
+        const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t->w));
+        const __m128i w_lo = _mm_unpacklo_epi64(_mm_shufflelo_epi16(w, _MM_SHUFFLE(2, 0, 2, 0)),
+                                                _mm_shufflelo_epi16(w, _MM_SHUFFLE(3, 1, 2, 0)));
+        const __m128i w_hi = _mm_move_epi64(_mm_shufflelo_epi16(w, _MM_SHUFFLE(3, 1, 3, 1)));
+        const __m128i a = _mm_madd_epi16(_mm_unpacklo_epi16(top, bottom), w_lo);  // b0 g0 r0 b1
+        const __m128i b = _mm_madd_epi16(_mm_unpackhi_epi16(top, bottom), w_hi);  // g1 r1 0 0
+        acc = _mm_add_epi32(acc, _mm_add_epi32(a, _mm_or_si128(_mm_srli_si128(a, 12), _mm_slli_si128(b, 4))));
+      }
+      if constexpr (kLabels) {
+        all_w += t->label_weight;
+        free_w += t->label_weight & src.free_bits[src.label[cam][offset + t->label_delta]];
+      }
     }
-    const __m128i v = _mm_srli_epi32(acc, kQ);
-    const uint32_t bgr = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(v, zero), zero)));
-    std::memcpy(dst, &bgr, 3);
+    if constexpr (kImages) {
+      const __m128i v = _mm_srli_epi32(acc, kQ);
+      const uint32_t px = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(v, zero), zero)));
+      std::memcpy(bgr + 3 * p, &px, 3);
+    }
+    if constexpr (kLabels)
+      mask[p] = static_cast<uint8_t>(-static_cast<int>(2 * free_w > all_w));  // kMaskFree or kMaskObstacle
   }
+}
+
+namespace {
+
+cv::Mat* sized(cv::Mat* m, int n, int type) {
+  if (m->rows != n || m->cols != n || m->type() != type || !m->isContinuous()) m->create(n, n, type);
+  return m;
+}
+
+}  // namespace
+
+void SurroundView::render(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& labels,
+                          const std::array<bool, 256>& free_class, cv::Mat* out, cv::Mat* label_mask) const {
+  Sources src;
+  const bool with_images = out != nullptr, with_labels = label_mask != nullptr;
+  if (with_images) {
+    continuousInputs(images, cameras_.size(), &src.copies, src.image, [&](size_t i, const cv::Mat& im) {
+      VILIVO_CHECK_MSG(im.type() == CV_8UC3 && im.cols == cameras_[i].width && im.rows == cameras_[i].height,
+                       "camera " << cameras_[i].name << ": expected a " << cameras_[i].width << "x"
+                                 << cameras_[i].height << " CV_8UC3 image");
+    });
+    for (size_t i = 0; i < cameras_.size(); ++i) src.stride[i] = static_cast<size_t>(cameras_[i].width) * 3;
+    sized(out, size(), CV_8UC3);
+  }
+  if (with_labels) {
+    continuousInputs(labels, cameras_.size(), &src.copies, src.label, [&](size_t i, const cv::Mat& im) {
+      VILIVO_CHECK_MSG(im.type() == CV_8UC1 && im.cols == cameras_[i].width && im.rows == cameras_[i].height,
+                       "camera " << cameras_[i].name << ": expected a " << cameras_[i].width << "x"
+                                 << cameras_[i].height << " CV_8UC1 label image");
+    });
+    for (int c = 0; c < 256; ++c) src.free_bits[c] = free_class[c] ? ~0u : 0u;
+    sized(label_mask, size(), CV_8UC1);
+  }
+  if (with_images && with_labels) walk<true, true>(src, out->data, label_mask->data);
+  else if (with_images) walk<true, false>(src, out->data, nullptr);
+  else if (with_labels) walk<false, true>(src, nullptr, label_mask->data);
+}
+
+void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) const {
+  VILIVO_CHECK(out);
+  render(images, {}, {}, out, nullptr);
 }
 
 cv::Mat SurroundView::render(const std::vector<cv::Mat>& images) const {
@@ -262,42 +329,8 @@ cv::Mat SurroundView::render(const std::vector<cv::Mat>& images) const {
 
 cv::Mat SurroundView::labelsToMask(const std::vector<cv::Mat>& labels,
                                    const std::array<bool, 256>& free_class) const {
-  VILIVO_CHECK(labels.size() == cameras_.size());
-  std::vector<cv::Mat> cont(labels.size());
-  for (size_t i = 0; i < labels.size(); ++i) {
-    VILIVO_CHECK_MSG(labels[i].type() == CV_8UC1 && labels[i].cols == cameras_[i].width &&
-                         labels[i].rows == cameras_[i].height,
-                     "camera " << cameras_[i].name << ": expected a " << cameras_[i].width << "x"
-                               << cameras_[i].height << " CV_8UC1 label image");
-    cont[i] = labels[i].isContinuous() ? labels[i] : labels[i].clone();
-  }
-  std::array<const uint8_t*, 1 << kCameraBits> base{};
-  for (size_t i = 0; i < cont.size(); ++i) base[i] = cont[i].data;
-  const int N = size();
-  cv::Mat out(N, N, CV_8UC1);
-  uint8_t* dst = out.data;
-  // All ones for a free class: the verdicts are summed without a branch.
-  std::array<uint32_t, 256> free_bits;
-  for (int c = 0; c < 256; ++c) free_bits[c] = free_class[c] ? ~0u : 0u;
-  const LabelTap* t = label_taps_.data();
-  const LabelTap* const t_end = t + label_taps_.size();
-  const size_t n_px = static_cast<size_t>(N) * N;
-  for (size_t p = 0; p < n_px; ++p) {
-    const uint8_t n = tap_count_[p];
-    if (n == 0 || n == kFootprint) {
-      dst[p] = kMaskUnobserved;
-      continue;
-    }
-    uint32_t free_w = 0, all_w = 0;
-    for (uint8_t k = 0; k < n; ++k, ++t) {
-      if (t + kPrefetchTaps < t_end)
-        _mm_prefetch(reinterpret_cast<const char*>(base[t[kPrefetchTaps].camera] + t[kPrefetchTaps].offset),
-                     _MM_HINT_T0);
-      all_w += t->weight;
-      free_w += t->weight & free_bits[base[t->camera][t->offset]];
-    }
-    dst[p] = static_cast<uint8_t>(-static_cast<int>(2 * free_w > all_w));  // kMaskFree or kMaskObstacle
-  }
+  cv::Mat out;
+  render({}, labels, free_class, nullptr, &out);
   return out;
 }
 

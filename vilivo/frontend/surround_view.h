@@ -84,6 +84,12 @@ class SurroundView final {
   cv::Mat labelsToMask(const std::vector<cv::Mat>& labels,
                        const std::array<bool, 256>& free_class) const;
 
+  // render() and labelsToMask() in one walk over the table, the same bytes as the two calls (what
+  // the odometry does when its segmenter reads labels: the table and the tap walk are shared).
+  // Either output may be null; that half is then skipped.
+  void render(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& labels,
+              const std::array<bool, 256>& free_class, cv::Mat* out, cv::Mat* label_mask) const;
+
   // CV_8UC1: kMaskUnobserved on the footprint and on ground no camera sees, kMaskFree elsewhere.
   const cv::Mat& observedMask() const { return observed_; }
   // The taps of one bird's-eye pixel (u = column, v = row), as the table stores them (weights
@@ -96,21 +102,22 @@ class SurroundView final {
     std::string name;
     int width = 0, height = 0;
   };
-  // Fixed-point bilinear tap: the top-left source pixel and four weights (Q14, the blend folded
-  // in; the four weights of all taps of a pixel sum to exactly 1 << 14).
-  // 12 bytes: the camera in the top kCameraBits bits of `code`, the byte offset of the top-left
-  // pixel in a continuous CV_8UC3 image in the others.
+  // One camera's tap of a bird's-eye pixel, 16 bytes. Bilinear: the top-left source pixel and
+  // four weights (Q14, the blend folded in; the four weights of all taps of a pixel sum to exactly
+  // 1 << 14). `code` holds the camera in its top kCameraBits bits and the pixel offset of the
+  // top-left pixel in a continuous image in the others. Labels: the nearest fisheye pixel (one of
+  // the four, label_delta pixels after the top-left one) and the blend weight in Q15.
   static constexpr int kCameraBits = 4;
   static constexpr int kOffsetBits = 32 - kCameraBits;
   struct PackedTap {
     uint32_t code;
     uint16_t w[4];      // top-left, top-right, bottom-left, bottom-right
+    uint16_t label_weight;
+    uint16_t label_delta;
   };
-  struct LabelTap {
-    uint32_t offset;    // pixel offset of the nearest fisheye pixel in a continuous CV_8UC1 image
-    uint16_t weight;    // Q15 blend weight
-    uint8_t camera;
-  };
+  struct Sources;  // the images and label images of one frame, as the walk reads them
+  template <bool kImages, bool kLabels>
+  void walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const;
 
   BevGrid grid_;
   SurroundViewOptions options_;
@@ -118,7 +125,6 @@ class SurroundView final {
   std::vector<CameraInfo> cameras_;
   std::vector<uint8_t> tap_count_;   // per bird's-eye pixel, row-major
   std::vector<PackedTap> packed_;    // in pixel order
-  std::vector<LabelTap> label_taps_; // in pixel order, parallel to packed_
   std::vector<Tap> taps_;            // in pixel order, parallel to packed_
   std::vector<uint32_t> first_tap_;  // per pixel, index of its first tap; size + 1 entries
   cv::Mat observed_;

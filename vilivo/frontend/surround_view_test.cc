@@ -177,6 +177,65 @@ TEST(SurroundViewTest, LabelsToMaskUsesTheSameTable) {
   EXPECT_GT(checked, 100000u);
 }
 
+// Random labels: each tap reads the label of the fisheye pixel nearest to its point.
+std::vector<cv::Mat> randomLabels(const Rig& rig, uint64_t seed) {
+  cv::RNG rng(seed);
+  std::vector<cv::Mat> labels;
+  for (const RigCamera& c : rig.cameras) {
+    labels.emplace_back(c.model->height(), c.model->width(), CV_8UC1);
+    rng.fill(labels.back(), cv::RNG::UNIFORM, 0, 4);
+  }
+  return labels;
+}
+
+TEST(SurroundViewTest, LabelsToMaskReadsTheNearestPixel) {
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  std::array<bool, 256> free_class{};
+  free_class[1] = free_class[2] = true;
+  const std::vector<cv::Mat> labels = randomLabels(rig, 5);
+  const cv::Mat mask = sv.labelsToMask(labels, free_class);
+  size_t checked = 0;
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u) {
+      double w_free = 0.0;
+      const auto taps = sv.taps(u, v);
+      for (const auto& t : taps) {
+        const cv::Mat& l = labels[t.camera];
+        const int x = std::clamp(static_cast<int>(std::lround(t.px.x())), 0, l.cols - 1);
+        const int y = std::clamp(static_cast<int>(std::lround(t.px.y())), 0, l.rows - 1);
+        w_free += free_class[l.at<uint8_t>(y, x)] ? t.weight : 0.0;
+      }
+      if (taps.empty() || std::abs(w_free - 0.5) < 1e-3) continue;
+      ASSERT_EQ(mask.at<uint8_t>(v, u), w_free > 0.5 ? kMaskFree : kMaskObstacle) << u << "," << v;
+      ++checked;
+    }
+  EXPECT_GT(checked, 100000u);
+}
+
+// The one-pass render with labels gives the bytes of render() and labelsToMask(), also from
+// images that are not continuous and into a reused output.
+TEST(SurroundViewTest, RenderWithLabelsIsRenderAndLabelsToMask) {
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  std::array<bool, 256> free_class{};
+  free_class[1] = true;
+  std::vector<cv::Mat> images = syntheticImages(rig), labels = randomLabels(rig, 9);
+  for (cv::Mat* m : {&images[1], &labels[3]}) {
+    cv::Mat wide(m->rows, m->cols + 3, m->type(), cv::Scalar::all(77));
+    m->copyTo(wide.colRange(1, m->cols + 1));
+    *m = wide.colRange(1, m->cols + 1);
+    ASSERT_FALSE(m->isContinuous());
+  }
+  const cv::Mat bev = sv.render(images), mask = sv.labelsToMask(labels, free_class);
+  cv::Mat bev2(5, 5, CV_8UC3), mask2;
+  sv.render(images, labels, free_class, &bev2, &mask2);
+  EXPECT_EQ(cv::norm(bev, bev2, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(mask, mask2, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::countNonZero(mask == kMaskFree), 10000);
+  EXPECT_GT(cv::countNonZero(mask == kMaskObstacle), 10000);
+}
+
 TEST(SurroundViewTest, RequireSurroundCamerasNamesTheMissingCamera) {
   Rig rig = smallRig();
   EXPECT_NO_THROW(requireSurroundCameras(rig, "rig.yaml"));

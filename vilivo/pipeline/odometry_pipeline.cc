@@ -80,6 +80,7 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
   const VirtualLidar lidar(view.grid(), options.lidar);
   const GroundFeatureExtractor extractor(view.grid(), options.features);
 
+  const std::array<bool, 256> free_classes = defaultFreeClasses();
   std::vector<cv::Mat> images(rig.cameras.size());
   cv::Mat bev;
   for (size_t f = first; f < end; ++f) {
@@ -109,7 +110,12 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
       }
       labels_ok = labels_ok && !frame.label[c].empty();
     }
-    view.render(images, &bev);
+    // Where the segmenter reads labels, they are carried into the view in the same pass.
+    cv::Mat labels_in_view;
+    if (labels_ok && segmenter.needsLabels())
+      view.render(images, frame.label, free_classes, &bev, &labels_in_view);
+    else
+      view.render(images, &bev);
     pf.t_surround_ms = msSince(t0);
 
     FrameMeasurement m;
@@ -121,6 +127,8 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
       in.frame = f;
       in.surround_view = bev;
       in.labels = frame.label;
+      in.labels_in_view = labels_in_view;
+      in.labels_in_view_classes = free_classes;
       mask = segmenter.segment(in);
       pf.t_segment_ms = msSince(t0);
       t0 = std::chrono::steady_clock::now();
@@ -137,7 +145,8 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
     // carried into the view (what a perfect segmenter would output), where the dataset has them.
     if (!mask.empty() && !frame.free_space.empty()) pf.segmentation_iou = freeSpaceIoU(mask, frame.free_space);
     if (!mask.empty() && labels_ok)
-      pf.segmentation_iou_labels = freeSpaceIoU(mask, view.labelsToMask(frame.label, defaultFreeClasses()));
+      pf.segmentation_iou_labels = freeSpaceIoU(
+          mask, labels_in_view.empty() ? view.labelsToMask(frame.label, free_classes) : labels_in_view);
     for (size_t i = 0; i < modes.size(); ++i) {
       if (!trackers[i]) continue;
       const auto t_track = std::chrono::steady_clock::now();
