@@ -37,7 +37,7 @@ target_include_directories(vilivo_sim PUBLIC ${PROJECT_SOURCE_DIR})
 set_source_files_properties(renderer.cc osmesa_renderer.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 # renderer.cc has AVX-512 twins of some steps (function target attributes): no FMA contraction.
 set_source_files_properties(renderer.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
-# The AVX-512 files (sim/avx512.h): their VILIVO_AVX512_BEGIN region must not reach the files a
+# The AVX-512 files (vilivo/core/avx512.h): their VILIVO_AVX512_BEGIN region must not reach the files a
 # unity build would put after them. GCC 12's avx512fintrin.h trips -Wuninitialized on its own _mm512_undefined_* (GCC bug 105593,
 # fixed in GCC 13): silenced for these files only. No contraction into FMA (which the AVX-512 target
 # allows): the SSE2 code it must match rounds every product.

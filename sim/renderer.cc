@@ -13,7 +13,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/avx512.h"
+#include "vilivo/core/avx512.h"
 #include "sim/embree_scene.h"
 #include "sim/fisheye_rays.h"
 #include "sim/sse.h"
@@ -34,7 +34,7 @@ constexpr float kPi = 3.14159265f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
 // Steps with an AVX-512 twin (sixteen lanes at a time) are members marked VILIVO_AVX512
-// (sim/avx512.h), called only where Impl::avx512.
+// (vilivo/core/avx512.h), called only where Impl::avx512.
 
 // sse.h's helpers, sixteen lanes wide. (GCC 12 warns on _mm512_sqrt_ps, bug 105593: the masked
 // square root with every lane set is the same instruction.)

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "sim/avx512.h"
+#include "vilivo/core/avx512.h"
 #include "sim/dataset_writer.h"
 #include "sim/test_scenes.h"
 #include "sim/texture.h"

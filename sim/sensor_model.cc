@@ -4,7 +4,7 @@
 #include <cmath>
 #include <emmintrin.h>
 
-#include "sim/avx512.h"
+#include "vilivo/core/avx512.h"
 #include "sim/texture.h"
 #include "vilivo/core/counter_rng.h"
 

@@ -46,7 +46,7 @@ struct SensorModel {
     uint8_t* bgr[kMax];    // where its B, G, R go
   };
   // exposePixel() on each of `pixels`, the same bytes, the arithmetic four pixels at a time in
-  // SSE2, or all sixteen in AVX-512 where the CPU has it (cpuHasAvx512(), sim/avx512.h) and
+  // SSE2, or all sixteen in AVX-512 where the CPU has it (cpuHasAvx512(), vilivo/core/avx512.h) and
   // `allow_avx512` says so.
   void exposePixels(float theta_max, uint64_t noise_prefix, Pixels* pixels, bool allow_avx512 = false) const;
 

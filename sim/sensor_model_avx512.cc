@@ -8,7 +8,7 @@
 
 #include <cstdint>
 
-#include "sim/avx512.h"
+#include "vilivo/core/avx512.h"
 #include "sim/sensor_model.h"
 
 VILIVO_AVX512_BEGIN

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim/avx512.h"
+#include "vilivo/core/avx512.h"
 #include "vilivo/core/counter_rng.h"
 
 namespace vilivo::sim {

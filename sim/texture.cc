@@ -6,7 +6,7 @@
 #include <limits>
 #include <emmintrin.h>
 
-#include "sim/avx512.h"
+#include "vilivo/core/avx512.h"
 #include "sim/sse.h"
 #include "vilivo/core/error.h"
 

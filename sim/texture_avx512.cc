@@ -14,7 +14,7 @@
 #include <cstddef>
 #include <limits>
 
-#include "sim/avx512.h"
+#include "vilivo/core/avx512.h"
 #include "sim/texture.h"
 
 VILIVO_AVX512_BEGIN

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/avx512.h"
+#include "vilivo/core/avx512.h"
 #include "sim/test_scenes.h"
 #include "vilivo/core/counter_rng.h"
 

@@ -22,8 +22,10 @@
 
 namespace vilivo {
 
-// binary: CV_8UC1, any size. band_px >= 1. Returns CV_32FC1 of the same size.
-cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px);
+// binary: CV_8UC1, any size. band_px >= 1. Returns CV_32FC1 of the same size. The rows' windows
+// run 32 pixels at a time in AVX-512 where the CPU has it (vilivo/core/avx512.h), 8 in SSE2
+// elsewhere or with allow_avx512 = false: the same values.
+cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px, bool allow_avx512 = true);
 
 // After the pixels of `binary` inside `changed` were changed: brings `dist`, which was
 // distanceToOtherKind(binary before the change, band_px), up to date, as if computed afresh. A

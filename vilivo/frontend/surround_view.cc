@@ -156,7 +156,8 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
       }
       wi[largest] += (1 << kQ) - total;
       for (size_t k = 0; k < cand.size(); ++k) {
-        for (int j = 0; j < 4; ++j) pt[k].w[j] = static_cast<uint16_t>(wi[4 * k + j]);
+        // Stored by column: top-left, bottom-left, top-right, bottom-right.
+        for (int j = 0; j < 4; ++j) pt[k].w[j] = static_cast<uint16_t>(wi[4 * k + (j % 2) * 2 + j / 2]);
         packed_.push_back(pt[k]);
       }
     }
@@ -214,15 +215,8 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
   const cv::Vec3b fp = options_.footprint_colour, un = options_.unobserved_colour;
   const size_t n_px = static_cast<size_t>(size()) * size();
   constexpr uint32_t kOffsetMask = (1u << kOffsetBits) - 1;
-  const __m128i zero = _mm_setzero_si128(), half = _mm_set1_epi32(1 << (kQ - 1));
-  // The six bytes of two neighbouring BGR pixels as 16-bit lanes (no byte read past them).
-  auto pixelPair = [zero](const uint8_t* s) {
-    uint32_t lo;
-    uint16_t hi;
-    std::memcpy(&lo, s, 4);
-    std::memcpy(&hi, s + 4, 2);
-    return _mm_unpacklo_epi8(_mm_insert_epi16(_mm_cvtsi32_si128(static_cast<int>(lo)), hi, 2), zero);
-  };
+  // The rounding half once per channel: lane 3 of the left sums is added to lane 0 at the end.
+  const __m128i zero = _mm_setzero_si128(), half = _mm_setr_epi32(1 << (kQ - 1), 1 << (kQ - 1), 1 << (kQ - 1), 0);
   for (size_t p = 0; p < n_px; ++p) {
     const uint8_t n = count[p];
     if (n == 0 || n == kFootprint) {
@@ -235,11 +229,13 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
       if constexpr (kLabels) mask[p] = kMaskUnobserved;
       continue;
     }
-    // Per tap, the bilinear sum of each channel in 32-bit lanes: the top and bottom rows
-    // interleaved, [B0 B0' G0 G0' R0 R0' B1 B1'] and [G1 G1' R1 R1' 0...], times the weights
-    // [w0 w2 w0 w2 w0 w2 w1 w3] and [w1 w3 w1 w3 0...] in pairs (pmaddwd), then the right
-    // pixel's B moved to lane 0 and its G, R to lanes 1, 2.
-    __m128i acc = half;
+    // Per tap, the bilinear sums in 32-bit lanes. The two source rows' six bytes interleaved and
+    // widened, [B0 B0' G0 G0' R0 R0' B1 B1'] and [G1 G1' R1 R1' ...], times the column weights
+    // [l l l r] and [r r r r] (l = top-left, bottom-left; r = top-right, bottom-right) in pairs
+    // (pmaddwd); the sums of all taps of the pixel are added up before the right pixel's B is
+    // moved to lane 0 and its G and R to lanes 1 and 2. The top row is read as 8 bytes (there is
+    // a row below it); the bottom row as the 8 bytes that end with its six, shifted down.
+    __m128i acc_lo = half, acc_hi = zero;
     uint32_t free_w = 0, all_w = 0;
     for (uint8_t k = 0; k < n; ++k, ++t) {
       const uint32_t cam = t->code >> kOffsetBits, offset = t->code & kOffsetMask;
@@ -256,14 +252,15 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
       }
       if constexpr (kImages) {
         const uint8_t* s = src.image[cam] + 3 * static_cast<size_t>(offset);
-        const __m128i top = pixelPair(s), bottom = pixelPair(s + src.stride[cam]);
+        const __m128i top = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(s));
+        const __m128i bottom =
+            _mm_srli_si128(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(s + src.stride[cam] - 2)), 2);
+        const __m128i rows = _mm_unpacklo_epi8(top, bottom);
         const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t->w));
-        const __m128i w_lo = _mm_unpacklo_epi64(_mm_shufflelo_epi16(w, _MM_SHUFFLE(2, 0, 2, 0)),
-                                                _mm_shufflelo_epi16(w, _MM_SHUFFLE(3, 1, 2, 0)));
-        const __m128i w_hi = _mm_move_epi64(_mm_shufflelo_epi16(w, _MM_SHUFFLE(3, 1, 3, 1)));
-        const __m128i a = _mm_madd_epi16(_mm_unpacklo_epi16(top, bottom), w_lo);  // b0 g0 r0 b1
-        const __m128i b = _mm_madd_epi16(_mm_unpackhi_epi16(top, bottom), w_hi);  // g1 r1 0 0
-        acc = _mm_add_epi32(acc, _mm_add_epi32(a, _mm_or_si128(_mm_srli_si128(a, 12), _mm_slli_si128(b, 4))));
+        acc_lo = _mm_add_epi32(acc_lo, _mm_madd_epi16(_mm_unpacklo_epi8(rows, zero),
+                                                      _mm_shuffle_epi32(w, _MM_SHUFFLE(1, 0, 0, 0))));
+        acc_hi = _mm_add_epi32(acc_hi, _mm_madd_epi16(_mm_unpackhi_epi8(rows, zero),
+                                                      _mm_shuffle_epi32(w, _MM_SHUFFLE(1, 1, 1, 1))));
       }
       if constexpr (kLabels) {
         all_w += t->label_weight;
@@ -271,6 +268,8 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
       }
     }
     if constexpr (kImages) {
+      // Lanes 0-2: b0 + b1, g0 + g1, r0 + r1 (lane 3 takes the top row's two bytes past the pair).
+      const __m128i acc = _mm_add_epi32(acc_lo, _mm_or_si128(_mm_srli_si128(acc_lo, 12), _mm_slli_si128(acc_hi, 4)));
       const __m128i v = _mm_srli_epi32(acc, kQ);
       const uint32_t px = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(v, zero), zero)));
       std::memcpy(bgr + 3 * p, &px, 3);

@@ -111,7 +111,7 @@ class SurroundView final {
   static constexpr int kOffsetBits = 32 - kCameraBits;
   struct PackedTap {
     uint32_t code;
-    uint16_t w[4];      // top-left, top-right, bottom-left, bottom-right
+    uint16_t w[4];      // top-left, bottom-left, top-right, bottom-right
     uint16_t label_weight;
     uint16_t label_delta;
   };

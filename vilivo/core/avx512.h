@@ -1,10 +1,10 @@
-// The renderer's AVX-512 code paths: the CPU check and the target they are compiled for, as a
+// AVX-512 code paths (the renderer's, the banded distance's): the CPU check and the target they are compiled for, as a
 // function attribute (VILIVO_AVX512) or over a region of a file (VILIVO_AVX512_BEGIN / _END, put
 // after the includes so that no header's code is compiled for it), for GCC and clang alike.
 //
 // Each AVX-512 path has an SSE2 twin that gives the same bytes (docs/renderer.md, "Determinism"):
-// files with AVX-512 code are compiled with -ffp-contract=off (sim/CMakeLists.txt), since the
-// target would otherwise let the compiler fuse a product and a sum into one rounding.
+// files with floating-point AVX-512 code are compiled with -ffp-contract=off (sim/CMakeLists.txt),
+// since the target would otherwise let the compiler fuse a product and a sum into one rounding.
 #pragma once
 
 // The CPU has AVX-512 F, BW, DQ and VL (checked once).
