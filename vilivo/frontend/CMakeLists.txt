@@ -2,6 +2,7 @@
 # It takes images, calibration and odometry as from a real car: no dependency on sim/.
 add_library(vilivo_frontend
   banded_distance.cc
+  exact_grey.cc
   exact_resize.cc
   free_space_segmenter.cc
   ground_features.cc
@@ -24,7 +25,7 @@ target_link_libraries(vilivo_frontend
 set_source_files_properties(onnx_segmenter.cc PROPERTIES COMPILE_DEFINITIONS VILIVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 vilivo_add_test(vilivo_frontend_test
-  SOURCES banded_distance_test.cc exact_resize_test.cc ground_features_test.cc ground_homography_test.cc laser_scan_test.cc masked_orb_test.cc noisy_segmenter_test.cc run_components_test.cc surround_view_test.cc
+  SOURCES banded_distance_test.cc exact_grey_test.cc exact_resize_test.cc ground_features_test.cc ground_homography_test.cc laser_scan_test.cc masked_orb_test.cc noisy_segmenter_test.cc run_components_test.cc surround_view_test.cc
           virtual_lidar_test.cc
   LIBS vilivo_frontend opencv_imgproc opencv_calib3d opencv_features2d nlohmann_json::nlohmann_json)
 

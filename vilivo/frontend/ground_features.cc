@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vilivo/core/error.h"
+#include "vilivo/frontend/exact_grey.h"
 
 namespace vilivo {
 
@@ -32,7 +33,7 @@ GroundFeatures GroundFeatureExtractor::extract(const cv::Mat& surround_view,
               cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   }
   cv::Mat grey;
-  if (surround_view.channels() == 3) cv::cvtColor(surround_view, grey, cv::COLOR_BGR2GRAY);
+  if (surround_view.channels() == 3) bgrToGrey(surround_view, &grey);  // cv::cvtColor's values
   else grey = surround_view;
   std::vector<cv::KeyPoint> kps;
   orb_.detectAndCompute(grey, out.roi, kps, out.descriptors);
