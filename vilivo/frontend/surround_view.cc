@@ -40,10 +40,12 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
       vehicle_(rig.vehicle) {
   for (const char* name : kSurroundCameras)
     VILIVO_CHECK_MSG(rig.find(name), "the surround view needs a camera named " << name);
+  static_assert(sizeof(PackedTap) == 12 && kCameraShift + kCameraBits == 32);
   VILIVO_CHECK(rig.cameras.size() <= (1u << kCameraBits));
   for (const RigCamera& c : rig.cameras) {
     cameras_.push_back({c.name, c.model->width(), c.model->height()});
-    VILIVO_CHECK(static_cast<uint64_t>(c.model->width()) * c.model->height() < (1ULL << kOffsetBits));
+    VILIVO_CHECK_MSG(static_cast<uint64_t>(c.model->width()) * c.model->height() < (1ULL << kOffsetBits),
+                     "camera " << c.name << ": the surround view takes images of fewer than 2^24 pixels");
   }
 
   const int N = grid_.size();
@@ -123,6 +125,8 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
       // rounding residue given to the largest so that they sum to exactly 1 << kQ.
       std::vector<double> wd;
       std::vector<PackedTap> pt(cand.size());
+      std::vector<long> label_w(cand.size());  // Q15 blend weights
+      std::vector<int> corner(cand.size());    // the nearest of the four pixels: right + 2 * lower
       for (size_t k = 0; k < cand.size(); ++k) {
         const Candidate& c = cand[k];
         const CameraInfo& cam = cameras_[c.camera];
@@ -137,13 +141,13 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         wd.push_back(bw * (1 - fx) * fy);
         wd.push_back(bw * fx * fy);
         pt[k].code = static_cast<uint32_t>(static_cast<size_t>(y0) * cam.width + x0) |
-                     (static_cast<uint32_t>(c.camera) << kOffsetBits);
+                     (static_cast<uint32_t>(c.camera) << kCameraShift);
         // The nearest pixel is one of the four: x0 <= px < x0 + 1 (px = x0 + 1 at the last column).
         const int xn = std::clamp(static_cast<int>(std::lround(c.px.x())), 0, cam.width - 1);
         const int yn = std::clamp(static_cast<int>(std::lround(c.px.y())), 0, cam.height - 1);
         VILIVO_CHECK(xn - x0 >= 0 && xn - x0 <= 1 && yn - y0 >= 0 && yn - y0 <= 1);
-        pt[k].label_delta = static_cast<uint16_t>((yn - y0) * cam.width + (xn - x0));
-        pt[k].label_weight = static_cast<uint16_t>(std::lround(bw * 32768.0));
+        corner[k] = (xn - x0) | ((yn - y0) << 1);
+        label_w[k] = std::lround(bw * 32768.0);
         taps_.push_back({c.camera, c.px, bw});
       }
       std::vector<int> wi(wd.size());
@@ -155,7 +159,14 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         if (wd[i] > wd[largest]) largest = i;
       }
       wi[largest] += (1 << kQ) - total;
+      // The labels' verdict, 2 * (weight of the free taps) > (weight of all taps), only compares
+      // the two taps' Q15 weights: each tap's rank among them, 2 above the other, 1 level, 0
+      // below (2 for a single tap), decides it the same way.
+      static_assert(kMaxCamerasPerPixel == 2);
       for (size_t k = 0; k < cand.size(); ++k) {
+        const long other = cand.size() == 2 ? label_w[1 - k] : 0;
+        const uint32_t rank = label_w[k] > other ? 2 : label_w[k] == other ? 1 : 0;
+        pt[k].code |= (rank << kRankShift) | (static_cast<uint32_t>(corner[k]) << kCornerShift);
         // Stored by column: top-left, bottom-left, top-right, bottom-right.
         for (int j = 0; j < 4; ++j) pt[k].w[j] = static_cast<uint16_t>(wi[4 * k + (j % 2) * 2 + j / 2]);
         packed_.push_back(pt[k]);
@@ -182,6 +193,8 @@ struct SurroundView::Sources {
   size_t stride[1 << kCameraBits] = {};  // bytes a row of a camera image
   const uint8_t* label[1 << kCameraBits] = {};
   uint32_t free_bits[256] = {};          // all ones for a free class: verdicts summed without a branch
+  // Pixels from a tap's top-left to its nearest, by the code's camera and corner (code >> kCornerShift).
+  uint32_t corner_delta[4 << kCameraBits] = {};
   std::vector<cv::Mat> copies;           // of inputs that are not continuous
 };
 
@@ -238,17 +251,17 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
     __m128i acc_lo = half, acc_hi = zero;
     uint32_t free_w = 0, all_w = 0;
     for (uint8_t k = 0; k < n; ++k, ++t) {
-      const uint32_t cam = t->code >> kOffsetBits, offset = t->code & kOffsetMask;
+      const uint32_t cam = t->code >> kCameraShift, offset = t->code & kOffsetMask;
       if (t + kPrefetchTaps < t_end) {
         const PackedTap* f = t + kPrefetchTaps;
-        const uint32_t f_cam = f->code >> kOffsetBits, f_offset = f->code & kOffsetMask;
+        const uint32_t f_cam = f->code >> kCameraShift, f_offset = f->code & kOffsetMask;
         if constexpr (kImages) {
           const uint8_t* fs = src.image[f_cam] + 3 * static_cast<size_t>(f_offset);
           _mm_prefetch(reinterpret_cast<const char*>(fs), _MM_HINT_T0);
           _mm_prefetch(reinterpret_cast<const char*>(fs + src.stride[f_cam]), _MM_HINT_T0);
         }
         if constexpr (kLabels)
-          _mm_prefetch(reinterpret_cast<const char*>(src.label[f_cam] + f_offset + f->label_delta), _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(src.label[f_cam] + f_offset), _MM_HINT_T0);
       }
       if constexpr (kImages) {
         const uint8_t* s = src.image[cam] + 3 * static_cast<size_t>(offset);
@@ -263,8 +276,9 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
                                                       _mm_shuffle_epi32(w, _MM_SHUFFLE(1, 1, 1, 1))));
       }
       if constexpr (kLabels) {
-        all_w += t->label_weight;
-        free_w += t->label_weight & src.free_bits[src.label[cam][offset + t->label_delta]];
+        const uint32_t rank = (t->code >> kRankShift) & 3;
+        all_w += rank;
+        free_w += rank & src.free_bits[src.label[cam][offset + src.corner_delta[t->code >> kCornerShift]]];
       }
     }
     if constexpr (kImages) {
@@ -308,6 +322,8 @@ void SurroundView::render(const std::vector<cv::Mat>& images, const std::vector<
                                  << cameras_[i].height << " CV_8UC1 label image");
     });
     for (int c = 0; c < 256; ++c) src.free_bits[c] = free_class[c] ? ~0u : 0u;
+    for (size_t i = 0; i < cameras_.size(); ++i)
+      for (int c = 0; c < 4; ++c) src.corner_delta[4 * i + c] = (c & 1) + (c >> 1) * cameras_[i].width;
     sized(label_mask, size(), CV_8UC1);
   }
   if (with_images && with_labels) walk<true, true>(src, out->data, label_mask->data);

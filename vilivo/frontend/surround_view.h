@@ -102,18 +102,20 @@ class SurroundView final {
     std::string name;
     int width = 0, height = 0;
   };
-  // One camera's tap of a bird's-eye pixel, 16 bytes. Bilinear: the top-left source pixel and
+  // One camera's tap of a bird's-eye pixel, 12 bytes. Bilinear: the top-left source pixel and
   // four weights (Q14, the blend folded in; the four weights of all taps of a pixel sum to exactly
-  // 1 << 14). `code` holds the camera in its top kCameraBits bits and the pixel offset of the
-  // top-left pixel in a continuous image in the others. Labels: the nearest fisheye pixel (one of
-  // the four, label_delta pixels after the top-left one) and the blend weight in Q15.
+  // 1 << 14). `code`, from the top: the camera (4 bits); which of the four pixels is the nearest,
+  // for the labels (2 bits: right + 2 * lower); the tap's rank against the pixel's other tap by
+  // Q15 blend weight, which alone decides the labels' verdict (2 bits: 2 above, 1 level, 0
+  // below; 2 alone); the pixel offset of the top-left pixel in a continuous image (24 bits).
+  static constexpr int kOffsetBits = 24;
+  static constexpr int kRankShift = 24;
+  static constexpr int kCornerShift = 26;
+  static constexpr int kCameraShift = 28;
   static constexpr int kCameraBits = 4;
-  static constexpr int kOffsetBits = 32 - kCameraBits;
   struct PackedTap {
     uint32_t code;
     uint16_t w[4];      // top-left, bottom-left, top-right, bottom-right
-    uint16_t label_weight;
-    uint16_t label_delta;
   };
   struct Sources;  // the images and label images of one frame, as the walk reads them
   template <bool kImages, bool kLabels>
