@@ -1,6 +1,8 @@
 #include "vilivo/core/file_io.h"
 
 #include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -86,6 +88,31 @@ std::string readFile(const std::string& path) {
   std::ostringstream os;
   os << in.rdbuf();
   return os.str();
+}
+
+FileBytes::FileBytes(const std::string& path) {
+  // Only a regular file is opened here (a FIFO must be opened once, by readFile()).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+      void* m = ::mmap(nullptr, static_cast<size_t>(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+      if (m != MAP_FAILED) {
+        map_ = m;
+        data_ = static_cast<const uint8_t*>(m);
+        size_ = static_cast<size_t>(st.st_size);
+      }
+    }
+    if (fd >= 0) ::close(fd);
+  }
+  if (map_) return;
+  copy_ = readFile(path);  // errors name the path
+  data_ = reinterpret_cast<const uint8_t*>(copy_.data());
+  size_ = copy_.size();
+}
+
+FileBytes::~FileBytes() {
+  if (map_) ::munmap(map_, size_);
 }
 
 }  // namespace vilivo

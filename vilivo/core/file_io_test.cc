@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include "vilivo/core/error.h"
@@ -67,6 +69,42 @@ TEST(FileIoTest, ErrorsNameThePath) {
   EXPECT_THROW(writeFileAtomic("/proc/definitely/not/writable", "x"), InputError);
   const fs::path d = tempDir();
   EXPECT_THROW(writeFileAtomic(d.string(), "x"), InputError);  // a directory
+  fs::remove_all(d);
+}
+
+// Mapped or read, the same bytes; an empty file and a FIFO are read; errors name the path.
+TEST(FileIoTest, FileBytesMapsRegularFilesAndReadsTheRest) {
+  const fs::path d = tempDir();
+  std::string content(100000, '\0');
+  for (size_t i = 0; i < content.size(); ++i) content[i] = static_cast<char>(i * 7 + 3);
+  writeFileAtomic((d / "a.bin").string(), content);
+  {
+    const FileBytes bytes((d / "a.bin").string());
+    ASSERT_EQ(bytes.size(), content.size());
+    EXPECT_EQ(std::memcmp(bytes.data(), content.data(), content.size()), 0);
+  }
+  writeFileAtomic((d / "empty").string(), "");
+  EXPECT_EQ(FileBytes((d / "empty").string()).size(), 0u);
+  const fs::path fifo = d / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    FILE* f = std::fopen(fifo.c_str(), "w");
+    std::fputs("through a pipe", f);
+    std::fclose(f);
+    ::_exit(0);
+  }
+  {
+    const FileBytes piped(fifo.string());
+    EXPECT_EQ(std::string(reinterpret_cast<const char*>(piped.data()), piped.size()), "through a pipe");
+  }
+  ::waitpid(child, nullptr, 0);
+  try {
+    FileBytes missing((d / "missing").string());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), (d / "missing").string());
+  }
   fs::remove_all(d);
 }
 

@@ -75,13 +75,13 @@ namespace {
 // The file's pixels as cv::imread(path, flags) gives them; the dataset's own PNGs through the
 // fast decoder (png_decoder.h), anything else through OpenCV.
 cv::Mat decodeImage(const std::string& path, int flags) {
-  const std::string bytes = readFile(path);
-  const auto* data = reinterpret_cast<const uint8_t*>(bytes.data());
+  const FileBytes bytes(path);
+  const uint8_t* data = bytes.data();
   cv::Mat m;
   if ((flags == cv::IMREAD_COLOR || flags == cv::IMREAD_UNCHANGED) &&
       decodeSimplePng(data, bytes.size(), flags == cv::IMREAD_COLOR, &m))
     return m;
-  if (bytes.empty() || bytes.size() > static_cast<size_t>(INT32_MAX)) return m;  // unreadable
+  if (bytes.size() == 0 || bytes.size() > static_cast<size_t>(INT32_MAX)) return m;  // unreadable
   return cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<uint8_t*>(data)), flags);
 }
 
