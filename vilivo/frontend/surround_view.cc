@@ -7,16 +7,15 @@
 #include <cmath>
 #include <cstring>
 
+#include "vilivo/core/avx512.h"  // cpuHasAvx512()
 #include "vilivo/core/error.h"
 
 namespace vilivo {
 
 namespace {
 
-constexpr int kQ = 14;  // fixed-point bits of the bilinear-blend weights
-constexpr uint8_t kFootprint = 0xFF;  // tap_count_ marker
-// Taps ahead whose source pixels render() asks the cache for.
-constexpr ptrdiff_t kPrefetchTaps = 64;
+// Pixels ahead whose source pixels render() asks the cache for.
+constexpr size_t kPrefetchPixels = 32;
 static_assert(kMaskFree == 255 && kMaskObstacle == 0);
 
 double smoothstep01(double x) {
@@ -40,7 +39,7 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
       vehicle_(rig.vehicle) {
   for (const char* name : kSurroundCameras)
     VILIVO_CHECK_MSG(rig.find(name), "the surround view needs a camera named " << name);
-  static_assert(sizeof(PackedTap) == 12 && kCameraShift + kCameraBits == 32);
+  static_assert(kCameraShift + kCameraBits == 32 && kSlots == kMaxCamerasPerPixel);
   VILIVO_CHECK(rig.cameras.size() <= (1u << kCameraBits));
   for (const RigCamera& c : rig.cameras) {
     cameras_.push_back({c.name, c.model->width(), c.model->height()});
@@ -51,6 +50,9 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
   const int N = grid_.size();
   tap_count_.assign(static_cast<size_t>(N) * N, 0);
   first_tap_.assign(static_cast<size_t>(N) * N + 1, 0);
+  // Empty slots: zero weights and rank on camera 0's first pixel (a valid address to read).
+  slot_code_.assign(static_cast<size_t>(N) * N * kSlots, 0);
+  slot_weight_.assign(slot_code_.size() * 4, 0);
   observed_ = cv::Mat(N, N, CV_8UC1, cv::Scalar(kMaskFree));
 
   std::vector<Eigen::Isometry3d> T_C_B;
@@ -124,7 +126,8 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
       // Fixed-point weights: all 4 * n bilinear-blend weights of the pixel, rounded, with the
       // rounding residue given to the largest so that they sum to exactly 1 << kQ.
       std::vector<double> wd;
-      std::vector<PackedTap> pt(cand.size());
+      uint32_t* const code = &slot_code_[p * kSlots];
+      uint16_t* const weight = &slot_weight_[p * kSlots * 4];
       std::vector<long> label_w(cand.size());  // Q15 blend weights
       std::vector<int> corner(cand.size());    // the nearest of the four pixels: right + 2 * lower
       for (size_t k = 0; k < cand.size(); ++k) {
@@ -140,8 +143,8 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         wd.push_back(bw * fx * (1 - fy));
         wd.push_back(bw * (1 - fx) * fy);
         wd.push_back(bw * fx * fy);
-        pt[k].code = static_cast<uint32_t>(static_cast<size_t>(y0) * cam.width + x0) |
-                     (static_cast<uint32_t>(c.camera) << kCameraShift);
+        code[k] = static_cast<uint32_t>(static_cast<size_t>(y0) * cam.width + x0) |
+                  (static_cast<uint32_t>(c.camera) << kCameraShift);
         // The nearest pixel is one of the four: x0 <= px < x0 + 1 (px = x0 + 1 at the last column).
         const int xn = std::clamp(static_cast<int>(std::lround(c.px.x())), 0, cam.width - 1);
         const int yn = std::clamp(static_cast<int>(std::lround(c.px.y())), 0, cam.height - 1);
@@ -166,11 +169,12 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
       for (size_t k = 0; k < cand.size(); ++k) {
         const long other = cand.size() == 2 ? label_w[1 - k] : 0;
         const uint32_t rank = label_w[k] > other ? 2 : label_w[k] == other ? 1 : 0;
-        pt[k].code |= (rank << kRankShift) | (static_cast<uint32_t>(corner[k]) << kCornerShift);
+        code[k] |= (rank << kRankShift) | (static_cast<uint32_t>(corner[k]) << kCornerShift);
         // Stored by column: top-left, bottom-left, top-right, bottom-right.
-        for (int j = 0; j < 4; ++j) pt[k].w[j] = static_cast<uint16_t>(wi[4 * k + (j % 2) * 2 + j / 2]);
-        packed_.push_back(pt[k]);
+        for (int j = 0; j < 4; ++j) weight[4 * k + j] = static_cast<uint16_t>(wi[4 * k + (j % 2) * 2 + j / 2]);
       }
+      // A single tap's empty second slot reads the same pixels, with zero weights and rank.
+      for (size_t k = cand.size(); k < kSlots; ++k) code[k] = code[0] & ~(3u << kRankShift);
     }
   }
   first_tap_.back() = static_cast<uint32_t>(taps_.size());
@@ -187,16 +191,6 @@ std::vector<SurroundView::Tap> SurroundView::taps(int u, int v) const {
   const size_t p = static_cast<size_t>(v) * size() + u;
   return std::vector<Tap>(taps_.begin() + first_tap_[p], taps_.begin() + first_tap_[p + 1]);
 }
-
-struct SurroundView::Sources {
-  const uint8_t* image[1 << kCameraBits] = {};
-  size_t stride[1 << kCameraBits] = {};  // bytes a row of a camera image
-  const uint8_t* label[1 << kCameraBits] = {};
-  uint32_t free_bits[256] = {};          // all ones for a free class: verdicts summed without a branch
-  // Pixels from a tap's top-left to its nearest, by the code's camera and corner (code >> kCornerShift).
-  uint32_t corner_delta[4 << kCameraBits] = {};
-  std::vector<cv::Mat> copies;           // of inputs that are not continuous
-};
 
 namespace {
 
@@ -218,19 +212,18 @@ void continuousInputs(const std::vector<cv::Mat>& in, size_t cameras, std::vecto
 
 }  // namespace
 
-// The one walk over the table behind render() and labelsToMask(): per bird's-eye pixel its taps,
-// the bilinear blend of the images (kImages) and the blended verdict of the labels (kLabels).
+// The one walk over the table behind render() and labelsToMask(): per bird's-eye pixel in
+// [begin, end) its taps, the bilinear blend of the images (kImages) and the blended verdict of the
+// labels (kLabels).
 template <bool kImages, bool kLabels>
-void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
-  const PackedTap* t = packed_.data();
-  const PackedTap* const t_end = t + packed_.size();
+void SurroundView::walk(const Sources& src, size_t begin, size_t end, uint8_t* bgr, uint8_t* mask) const {
   const uint8_t* count = tap_count_.data();
   const cv::Vec3b fp = options_.footprint_colour, un = options_.unobserved_colour;
   const size_t n_px = static_cast<size_t>(size()) * size();
   constexpr uint32_t kOffsetMask = (1u << kOffsetBits) - 1;
   // The rounding half once per channel: lane 3 of the left sums is added to lane 0 at the end.
   const __m128i zero = _mm_setzero_si128(), half = _mm_setr_epi32(1 << (kQ - 1), 1 << (kQ - 1), 1 << (kQ - 1), 0);
-  for (size_t p = 0; p < n_px; ++p) {
+  for (size_t p = begin; p < end; ++p) {
     const uint8_t n = count[p];
     if (n == 0 || n == kFootprint) {
       if constexpr (kImages) {
@@ -242,6 +235,19 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
       if constexpr (kLabels) mask[p] = kMaskUnobserved;
       continue;
     }
+    // The source pixels of the pixel kPrefetchPixels ahead.
+    if (p + kPrefetchPixels < n_px) {
+      const size_t f = p + kPrefetchPixels;
+      for (int k = 0; k < count[f] && count[f] != kFootprint; ++k) {
+        const uint32_t fc = slot_code_[f * kSlots + k], f_cam = fc >> kCameraShift, f_offset = fc & kOffsetMask;
+        if constexpr (kImages) {
+          const uint8_t* fs = src.image[f_cam] + 3 * static_cast<size_t>(f_offset);
+          _mm_prefetch(reinterpret_cast<const char*>(fs), _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(fs + src.stride[f_cam]), _MM_HINT_T0);
+        }
+        if constexpr (kLabels) _mm_prefetch(reinterpret_cast<const char*>(src.label[f_cam] + f_offset), _MM_HINT_T0);
+      }
+    }
     // Per tap, the bilinear sums in 32-bit lanes. The two source rows' six bytes interleaved and
     // widened, [B0 B0' G0 G0' R0 R0' B1 B1'] and [G1 G1' R1 R1' ...], times the column weights
     // [l l l r] and [r r r r] (l = top-left, bottom-left; r = top-right, bottom-right) in pairs
@@ -250,35 +256,24 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
     // a row below it); the bottom row as the 8 bytes that end with its six, shifted down.
     __m128i acc_lo = half, acc_hi = zero;
     uint32_t free_w = 0, all_w = 0;
-    for (uint8_t k = 0; k < n; ++k, ++t) {
-      const uint32_t cam = t->code >> kCameraShift, offset = t->code & kOffsetMask;
-      if (t + kPrefetchTaps < t_end) {
-        const PackedTap* f = t + kPrefetchTaps;
-        const uint32_t f_cam = f->code >> kCameraShift, f_offset = f->code & kOffsetMask;
-        if constexpr (kImages) {
-          const uint8_t* fs = src.image[f_cam] + 3 * static_cast<size_t>(f_offset);
-          _mm_prefetch(reinterpret_cast<const char*>(fs), _MM_HINT_T0);
-          _mm_prefetch(reinterpret_cast<const char*>(fs + src.stride[f_cam]), _MM_HINT_T0);
-        }
-        if constexpr (kLabels)
-          _mm_prefetch(reinterpret_cast<const char*>(src.label[f_cam] + f_offset), _MM_HINT_T0);
-      }
+    for (uint8_t k = 0; k < n; ++k) {
+      const uint32_t code = slot_code_[p * kSlots + k], cam = code >> kCameraShift, offset = code & kOffsetMask;
       if constexpr (kImages) {
         const uint8_t* s = src.image[cam] + 3 * static_cast<size_t>(offset);
         const __m128i top = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(s));
         const __m128i bottom =
             _mm_srli_si128(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(s + src.stride[cam] - 2)), 2);
         const __m128i rows = _mm_unpacklo_epi8(top, bottom);
-        const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(t->w));
+        const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(&slot_weight_[(p * kSlots + k) * 4]));
         acc_lo = _mm_add_epi32(acc_lo, _mm_madd_epi16(_mm_unpacklo_epi8(rows, zero),
                                                       _mm_shuffle_epi32(w, _MM_SHUFFLE(1, 0, 0, 0))));
         acc_hi = _mm_add_epi32(acc_hi, _mm_madd_epi16(_mm_unpackhi_epi8(rows, zero),
                                                       _mm_shuffle_epi32(w, _MM_SHUFFLE(1, 1, 1, 1))));
       }
       if constexpr (kLabels) {
-        const uint32_t rank = (t->code >> kRankShift) & 3;
+        const uint32_t rank = (code >> kRankShift) & 3;
         all_w += rank;
-        free_w += rank & src.free_bits[src.label[cam][offset + src.corner_delta[t->code >> kCornerShift]]];
+        free_w += rank & src.free_bits[src.label[cam][offset + src.corner_delta[code >> kCornerShift]]];
       }
     }
     if constexpr (kImages) {
@@ -292,6 +287,10 @@ void SurroundView::walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
       mask[p] = static_cast<uint8_t>(-static_cast<int>(2 * free_w > all_w));  // kMaskFree or kMaskObstacle
   }
 }
+
+// walkAvx512 (surround_view_avx512.cc) hands groups with a pixel off the ground to walk().
+template void SurroundView::walk<true, true>(const Sources&, size_t, size_t, uint8_t*, uint8_t*) const;
+template void SurroundView::walk<true, false>(const Sources&, size_t, size_t, uint8_t*, uint8_t*) const;
 
 namespace {
 
@@ -326,9 +325,17 @@ void SurroundView::render(const std::vector<cv::Mat>& images, const std::vector<
       for (int c = 0; c < 4; ++c) src.corner_delta[4 * i + c] = (c & 1) + (c >> 1) * cameras_[i].width;
     sized(label_mask, size(), CV_8UC1);
   }
-  if (with_images && with_labels) walk<true, true>(src, out->data, label_mask->data);
-  else if (with_images) walk<true, false>(src, out->data, nullptr);
-  else if (with_labels) walk<false, true>(src, nullptr, label_mask->data);
+  const size_t n_px = static_cast<size_t>(size()) * size();
+  const bool avx512 = options_.allow_avx512 && cpuHasAvx512() && cameras_.size() <= 8;
+  if (with_images && with_labels) {
+    if (avx512) walkAvx512<true>(src, out->data, label_mask->data);
+    else walk<true, true>(src, 0, n_px, out->data, label_mask->data);
+  } else if (with_images) {
+    if (avx512) walkAvx512<false>(src, out->data, nullptr);
+    else walk<true, false>(src, 0, n_px, out->data, nullptr);
+  } else if (with_labels) {
+    walk<false, true>(src, 0, n_px, nullptr, label_mask->data);
+  }
 }
 
 void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) const {

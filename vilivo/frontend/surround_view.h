@@ -46,6 +46,9 @@ struct SurroundViewOptions {
   double min_weight = 0.02;
   cv::Vec3b footprint_colour{40, 40, 40};   // BGR
   cv::Vec3b unobserved_colour{0, 0, 0};     // BGR, ground that no camera sees
+  // The images' walk in AVX-512 where the CPU has it (vilivo/core/avx512.h); false keeps to the
+  // SSE2 code. The same bytes either way.
+  bool allow_avx512 = true;
 };
 
 class SurroundView final {
@@ -102,32 +105,46 @@ class SurroundView final {
     std::string name;
     int width = 0, height = 0;
   };
-  // One camera's tap of a bird's-eye pixel, 12 bytes. Bilinear: the top-left source pixel and
-  // four weights (Q14, the blend folded in; the four weights of all taps of a pixel sum to exactly
-  // 1 << 14). `code`, from the top: the camera (4 bits); which of the four pixels is the nearest,
+  // The table: two tap slots per bird's-eye pixel (a pixel with one tap has a second of zero
+  // weight on the same pixels; the footprint and unseen ground have two such), in two arrays.
+  // A slot's `code`, from the top: the camera (4 bits); which of the four pixels is the nearest,
   // for the labels (2 bits: right + 2 * lower); the tap's rank against the pixel's other tap by
   // Q15 blend weight, which alone decides the labels' verdict (2 bits: 2 above, 1 level, 0
-  // below; 2 alone); the pixel offset of the top-left pixel in a continuous image (24 bits).
+  // below; 2 alone, 0 for an empty slot); the pixel offset of the top-left source pixel in a
+  // continuous image (24 bits). Its four bilinear weights, Q14 with the blend folded in (the
+  // weights of a pixel's slots sum to exactly 1 << 14), in column order: top-left, bottom-left,
+  // top-right, bottom-right.
   static constexpr int kOffsetBits = 24;
   static constexpr int kRankShift = 24;
   static constexpr int kCornerShift = 26;
   static constexpr int kCameraShift = 28;
   static constexpr int kCameraBits = 4;
-  struct PackedTap {
-    uint32_t code;
-    uint16_t w[4];      // top-left, bottom-left, top-right, bottom-right
+  static constexpr int kSlots = 2;
+  static constexpr int kQ = 14;                // fixed-point bits of the bilinear-blend weights
+  static constexpr uint8_t kFootprint = 0xFF;  // tap_count_ marker
+  // The images and label images of one frame, as the walk reads them.
+  struct Sources {
+    const uint8_t* image[1 << kCameraBits] = {};
+    size_t stride[1 << kCameraBits] = {};  // bytes a row of a camera image
+    const uint8_t* label[1 << kCameraBits] = {};
+    uint32_t free_bits[256] = {};          // all ones for a free class: verdicts summed without a branch
+    // Pixels from a tap's top-left to its nearest, by the code's camera and corner (code >> kCornerShift).
+    uint32_t corner_delta[4 << kCameraBits] = {};
+    std::vector<cv::Mat> copies;           // of inputs that are not continuous
   };
-  struct Sources;  // the images and label images of one frame, as the walk reads them
   template <bool kImages, bool kLabels>
-  void walk(const Sources& src, uint8_t* bgr, uint8_t* mask) const;
+  void walk(const Sources& src, size_t begin, size_t end, uint8_t* bgr, uint8_t* mask) const;
+  template <bool kLabels>
+  void walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) const;
 
   BevGrid grid_;
   SurroundViewOptions options_;
   VehicleParams vehicle_;
   std::vector<CameraInfo> cameras_;
   std::vector<uint8_t> tap_count_;   // per bird's-eye pixel, row-major
-  std::vector<PackedTap> packed_;    // in pixel order
-  std::vector<Tap> taps_;            // in pixel order, parallel to packed_
+  std::vector<uint32_t> slot_code_;    // kSlots per pixel, row-major
+  std::vector<uint16_t> slot_weight_;  // 4 per slot
+  std::vector<Tap> taps_;              // in pixel order
   std::vector<uint32_t> first_tap_;  // per pixel, index of its first tap; size + 1 entries
   cv::Mat observed_;
 };

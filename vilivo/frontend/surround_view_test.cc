@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "vilivo/core/avx512.h"
 #include "vilivo/core/error.h"
 
 namespace vilivo {
@@ -234,6 +235,36 @@ TEST(SurroundViewTest, RenderWithLabelsIsRenderAndLabelsToMask) {
   EXPECT_EQ(cv::norm(mask, mask2, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::countNonZero(mask == kMaskFree), 10000);
   EXPECT_GT(cv::countNonZero(mask == kMaskObstacle), 10000);
+}
+
+// The AVX-512 walk and the SSE2 one give the same images and masks (a CPU without AVX-512 runs
+// the SSE2 one only).
+TEST(SurroundViewTest, Avx512AndSse2GiveTheSameBytes) {
+  if (!cpuHasAvx512()) GTEST_SKIP() << "no AVX-512 on this CPU";
+  const Rig& rig = smallRig();
+  SurroundViewOptions sse2;
+  sse2.allow_avx512 = false;
+  const SurroundView fast(rig), slow(rig, sse2);
+  std::array<bool, 256> free_class{};
+  free_class[1] = free_class[3] = true;
+  for (const uint64_t seed : {1, 2, 3}) {
+    std::vector<cv::Mat> images = syntheticImages(rig);
+    cv::RNG rng(seed);
+    for (cv::Mat& im : images) {
+      cv::Mat noise(im.size(), im.type());
+      rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+      cv::addWeighted(im, 0.5, noise, 0.5, 0.0, im);
+    }
+    const std::vector<cv::Mat> labels = randomLabels(rig, seed);
+    cv::Mat bev_fast, mask_fast, bev_slow, mask_slow;
+    fast.render(images, labels, free_class, &bev_fast, &mask_fast);
+    slow.render(images, labels, free_class, &bev_slow, &mask_slow);
+    EXPECT_EQ(cv::norm(bev_fast, bev_slow, cv::NORM_INF), 0.0) << seed;
+    EXPECT_EQ(cv::norm(mask_fast, mask_slow, cv::NORM_INF), 0.0) << seed;
+    EXPECT_EQ(cv::norm(fast.render(images), slow.render(images), cv::NORM_INF), 0.0) << seed;
+    EXPECT_GT(cv::countNonZero(mask_fast == kMaskFree), 10000);
+    EXPECT_GT(cv::countNonZero(mask_fast == kMaskUnobserved), 1000);  // the footprint's groups
+  }
 }
 
 TEST(SurroundViewTest, RequireSurroundCamerasNamesTheMissingCamera) {
