@@ -23,7 +23,7 @@ void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) c
   const uint8_t* const base0 = src.image[0];
   alignas(64) int64_t image_rel[8] = {}, bottom_rel[8] = {};
   for (size_t i = 0; i < cameras_.size(); ++i) {
-    image_rel[i] = src.image[i] - base0;
+    image_rel[i] = static_cast<int64_t>(reinterpret_cast<uintptr_t>(src.image[i]) - reinterpret_cast<uintptr_t>(base0));
     bottom_rel[i] = static_cast<int64_t>(src.stride[i]) - 2;
   }
   // The labels by absolute address (their 4-byte words are found by aligning it down).
