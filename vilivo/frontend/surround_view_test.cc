@@ -8,6 +8,7 @@
 
 #include "vilivo/core/avx512.h"
 #include "vilivo/core/error.h"
+#include "vilivo/frontend/free_space_segmenter.h"
 
 namespace vilivo {
 namespace {
@@ -265,6 +266,23 @@ TEST(SurroundViewTest, Avx512AndSse2GiveTheSameBytes) {
     EXPECT_GT(cv::countNonZero(mask_fast == kMaskFree), 10000);
     EXPECT_GT(cv::countNonZero(mask_fast == kMaskUnobserved), 1000);  // the footprint's groups
   }
+}
+
+// The ground-truth segmenter takes labels already carried into the view for its own free
+// classes, and carries the labels itself otherwise.
+TEST(SurroundViewTest, GroundTruthSegmenterTakesLabelsInViewForItsClasses) {
+  const Rig& rig = smallRig();
+  const SurroundView sv(rig);
+  const GroundTruthSegmenter truth(sv);
+  SegmentationInput in;
+  in.labels = randomLabels(rig, 4);
+  in.labels_in_view = cv::Mat(sv.size(), sv.size(), CV_8UC1, cv::Scalar(kMaskFree));
+  in.labels_in_view_classes = defaultFreeClasses();
+  EXPECT_EQ(cv::countNonZero(truth.segment(in) != kMaskFree), 0);
+  in.labels_in_view_classes[7] = true;  // another set of classes: not this segmenter's mask
+  const cv::Mat carried = truth.segment(in);
+  EXPECT_EQ(cv::norm(carried, sv.labelsToMask(in.labels, defaultFreeClasses()), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::countNonZero(carried == kMaskObstacle), 1000);
 }
 
 TEST(SurroundViewTest, RequireSurroundCamerasNamesTheMissingCamera) {
