@@ -291,6 +291,7 @@ void SurroundView::walk(const Sources& src, size_t begin, size_t end, uint8_t* b
 // walkAvx512 (surround_view_avx512.cc) hands groups with a pixel off the ground to walk().
 template void SurroundView::walk<true, true>(const Sources&, size_t, size_t, uint8_t*, uint8_t*) const;
 template void SurroundView::walk<true, false>(const Sources&, size_t, size_t, uint8_t*, uint8_t*) const;
+template void SurroundView::walk<false, true>(const Sources&, size_t, size_t, uint8_t*, uint8_t*) const;
 
 namespace {
 
@@ -328,13 +329,14 @@ void SurroundView::render(const std::vector<cv::Mat>& images, const std::vector<
   const size_t n_px = static_cast<size_t>(size()) * size();
   const bool avx512 = options_.allow_avx512 && cpuHasAvx512() && cameras_.size() <= 8;
   if (with_images && with_labels) {
-    if (avx512) walkAvx512<true>(src, out->data, label_mask->data);
+    if (avx512) walkAvx512<true, true>(src, out->data, label_mask->data);
     else walk<true, true>(src, 0, n_px, out->data, label_mask->data);
   } else if (with_images) {
-    if (avx512) walkAvx512<false>(src, out->data, nullptr);
+    if (avx512) walkAvx512<true, false>(src, out->data, nullptr);
     else walk<true, false>(src, 0, n_px, out->data, nullptr);
   } else if (with_labels) {
-    walk<false, true>(src, 0, n_px, nullptr, label_mask->data);
+    if (avx512) walkAvx512<false, true>(src, nullptr, label_mask->data);
+    else walk<false, true>(src, 0, n_px, nullptr, label_mask->data);
   }
 }
 

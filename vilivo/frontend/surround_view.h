@@ -134,7 +134,7 @@ class SurroundView final {
   };
   template <bool kImages, bool kLabels>
   void walk(const Sources& src, size_t begin, size_t end, uint8_t* bgr, uint8_t* mask) const;
-  template <bool kLabels>
+  template <bool kImages, bool kLabels>
   void walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) const;
 
   BevGrid grid_;

@@ -16,13 +16,14 @@ namespace vilivo {
 // source rows gathered as 8 bytes each, then per lane what walk() does per tap, both slots' sums
 // added before the right pixel is folded in: the same integer sums, so the same bytes. The labels'
 // verdicts and groups with a pixel on the footprint or on unseen ground go through walk().
-template <bool kLabels>
+template <bool kImages, bool kLabels>
 void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
+  static_assert(kImages || kLabels);
   const size_t n_px = static_cast<size_t>(size()) * size();
   constexpr uint32_t kOffsetMask = (1u << kOffsetBits) - 1;
-  const uint8_t* const base0 = src.image[0];
+  const uint8_t* const base0 = kImages ? src.image[0] : nullptr;
   alignas(64) int64_t image_rel[8] = {}, bottom_rel[8] = {};
-  for (size_t i = 0; i < cameras_.size(); ++i) {
+  for (size_t i = 0; kImages && i < cameras_.size(); ++i) {
     image_rel[i] = static_cast<int64_t>(reinterpret_cast<uintptr_t>(src.image[i]) - reinterpret_cast<uintptr_t>(base0));
     bottom_rel[i] = static_cast<int64_t>(src.stride[i]) - 2;
   }
@@ -48,28 +49,30 @@ void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) c
     // A zero byte (unseen) or an 0xFF byte (footprint) among the four counts.
     const auto has_zero = [](uint32_t x) { return ((x - 0x01010101u) & ~x & 0x80808080u) != 0; };
     if (has_zero(c4) || has_zero(~c4)) {
-      walk<true, kLabels>(src, p, p + 4, bgr, mask);
+      walk<kImages, kLabels>(src, p, p + 4, bgr, mask);
       continue;
     }
     const __m512i code = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&slot_code_[p * kSlots])));
     const __m512i cam = _mm512_srli_epi64(code, kCameraShift);
     const __m512i offset = _mm512_and_si512(code, offset_mask);
-    const __m512i at = _mm512_add_epi64(_mm512_permutexvar_epi64(cam, image_at),
-                                        _mm512_add_epi64(offset, _mm512_slli_epi64(offset, 1)));
-    const __m512i top = _mm512_i64gather_epi64(at, base0, 1);
-    const __m512i bottom = _mm512_srli_epi64(
-        _mm512_i64gather_epi64(_mm512_add_epi64(at, _mm512_permutexvar_epi64(cam, bottom_at)), base0, 1), 16);
-    const __m512i rows0 = _mm512_unpacklo_epi8(top, bottom), rows1 = _mm512_unpackhi_epi8(top, bottom);
-    const __m512i w = _mm512_loadu_si512(&slot_weight_[p * kSlots * 4]);
-    const __m512i acc_lo = _mm512_add_epi32(
-        half, _mm512_add_epi32(_mm512_madd_epi16(_mm512_unpacklo_epi8(rows0, zero), _mm512_shuffle_epi32(w, _MM_PERM_BAAA)),
-                               _mm512_madd_epi16(_mm512_unpacklo_epi8(rows1, zero), _mm512_shuffle_epi32(w, _MM_PERM_DCCC))));
-    const __m512i acc_hi =
-        _mm512_add_epi32(_mm512_madd_epi16(_mm512_unpackhi_epi8(rows0, zero), _mm512_shuffle_epi32(w, _MM_PERM_BBBB)),
-                         _mm512_madd_epi16(_mm512_unpackhi_epi8(rows1, zero), _mm512_shuffle_epi32(w, _MM_PERM_DDDD)));
-    const __m512i acc = _mm512_add_epi32(acc_lo, _mm512_or_si512(_mm512_bsrli_epi128(acc_lo, 12), _mm512_bslli_epi128(acc_hi, 4)));
-    const __m128i bytes = _mm512_maskz_cvtepi32_epi8(0xFFFF, _mm512_srli_epi32(acc, kQ));
-    _mm_mask_storeu_epi8(bgr + 3 * p, 0x0FFF, _mm_shuffle_epi8(bytes, pack12));
+    if constexpr (kImages) {
+      const __m512i at = _mm512_add_epi64(_mm512_permutexvar_epi64(cam, image_at),
+                                          _mm512_add_epi64(offset, _mm512_slli_epi64(offset, 1)));
+      const __m512i top = _mm512_i64gather_epi64(at, base0, 1);
+      const __m512i bottom = _mm512_srli_epi64(
+          _mm512_i64gather_epi64(_mm512_add_epi64(at, _mm512_permutexvar_epi64(cam, bottom_at)), base0, 1), 16);
+      const __m512i rows0 = _mm512_unpacklo_epi8(top, bottom), rows1 = _mm512_unpackhi_epi8(top, bottom);
+      const __m512i w = _mm512_loadu_si512(&slot_weight_[p * kSlots * 4]);
+      const __m512i acc_lo = _mm512_add_epi32(
+          half, _mm512_add_epi32(_mm512_madd_epi16(_mm512_unpacklo_epi8(rows0, zero), _mm512_shuffle_epi32(w, _MM_PERM_BAAA)),
+                                 _mm512_madd_epi16(_mm512_unpacklo_epi8(rows1, zero), _mm512_shuffle_epi32(w, _MM_PERM_DCCC))));
+      const __m512i acc_hi =
+          _mm512_add_epi32(_mm512_madd_epi16(_mm512_unpackhi_epi8(rows0, zero), _mm512_shuffle_epi32(w, _MM_PERM_BBBB)),
+                           _mm512_madd_epi16(_mm512_unpackhi_epi8(rows1, zero), _mm512_shuffle_epi32(w, _MM_PERM_DDDD)));
+      const __m512i acc = _mm512_add_epi32(acc_lo, _mm512_or_si512(_mm512_bsrli_epi128(acc_lo, 12), _mm512_bslli_epi128(acc_hi, 4)));
+      const __m128i bytes = _mm512_maskz_cvtepi32_epi8(0xFFFF, _mm512_srli_epi32(acc, kQ));
+      _mm_mask_storeu_epi8(bgr + 3 * p, 0x0FFF, _mm_shuffle_epi8(bytes, pack12));
+    }
     if constexpr (kLabels) {
       // Each slot's label: the aligned 4 bytes holding it (never across a page), shifted down;
       // its verdict from the free-class table; per pixel the sums of its two slots' ranks.
@@ -93,11 +96,12 @@ void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) c
       std::memcpy(mask + p, &four, 4);
     }
   }
-  walk<true, kLabels>(src, p, n_px, bgr, mask);
+  walk<kImages, kLabels>(src, p, n_px, bgr, mask);
 }
 
-template void SurroundView::walkAvx512<true>(const Sources&, uint8_t*, uint8_t*) const;
-template void SurroundView::walkAvx512<false>(const Sources&, uint8_t*, uint8_t*) const;
+template void SurroundView::walkAvx512<true, true>(const Sources&, uint8_t*, uint8_t*) const;
+template void SurroundView::walkAvx512<true, false>(const Sources&, uint8_t*, uint8_t*) const;
+template void SurroundView::walkAvx512<false, true>(const Sources&, uint8_t*, uint8_t*) const;
 
 }  // namespace vilivo
 

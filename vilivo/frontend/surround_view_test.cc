@@ -238,8 +238,8 @@ TEST(SurroundViewTest, RenderWithLabelsIsRenderAndLabelsToMask) {
   EXPECT_GT(cv::countNonZero(mask == kMaskObstacle), 10000);
 }
 
-// The AVX-512 walk and the SSE2 one give the same images and masks (a CPU without AVX-512 runs
-// the SSE2 one only).
+// The AVX-512 walk and the SSE2 one give the same images and masks, together and apart (a CPU
+// without AVX-512 runs the SSE2 one only).
 TEST(SurroundViewTest, Avx512AndSse2GiveTheSameBytes) {
   if (!cpuHasAvx512()) GTEST_SKIP() << "no AVX-512 on this CPU";
   const Rig& rig = smallRig();
@@ -263,6 +263,7 @@ TEST(SurroundViewTest, Avx512AndSse2GiveTheSameBytes) {
     EXPECT_EQ(cv::norm(bev_fast, bev_slow, cv::NORM_INF), 0.0) << seed;
     EXPECT_EQ(cv::norm(mask_fast, mask_slow, cv::NORM_INF), 0.0) << seed;
     EXPECT_EQ(cv::norm(fast.render(images), slow.render(images), cv::NORM_INF), 0.0) << seed;
+    EXPECT_EQ(cv::norm(fast.labelsToMask(labels, free_class), mask_slow, cv::NORM_INF), 0.0) << seed;
     EXPECT_GT(cv::countNonZero(mask_fast == kMaskFree), 10000);
     EXPECT_GT(cv::countNonZero(mask_fast == kMaskUnobserved), 1000);  // the footprint's groups
   }
