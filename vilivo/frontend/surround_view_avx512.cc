@@ -41,6 +41,7 @@ void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) c
   const __m512i offset_mask = _mm512_set1_epi64(kOffsetMask), zero = _mm512_setzero_si512();
   const __m512i half = _mm512_maskz_broadcast_i32x4(0xFFFF, _mm_setr_epi32(1 << (kQ - 1), 1 << (kQ - 1), 1 << (kQ - 1), 0));
   const __m128i pack12 = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
+  constexpr size_t kAhead = 32;
   const uint8_t* count = tap_count_.data();
   size_t p = 0;
   for (; p + 4 <= n_px; p += 4) {
@@ -51,6 +52,20 @@ void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) c
     if (has_zero(c4) || has_zero(~c4)) {
       walk<kImages, kLabels>(src, p, p + 4, bgr, mask);
       continue;
+    }
+    // The cache is asked for the source pixels of the pixel kAhead ahead (both slots): the four
+    // pixels of a group read neighbouring source pixels, and the hardware prefetcher does not
+    // follow the curves the taps walk along.
+    if (p + kAhead < n_px) {
+      for (int k = 0; k < kSlots; ++k) {
+        const uint32_t c = slot_code_[(p + kAhead) * kSlots + k], cm = c >> kCameraShift, off = c & kOffsetMask;
+        if constexpr (kImages) {
+          const uint8_t* s = src.image[cm] + 3 * static_cast<size_t>(off);
+          _mm_prefetch(reinterpret_cast<const char*>(s), _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(s + src.stride[cm]), _MM_HINT_T0);
+        }
+        if constexpr (kLabels) _mm_prefetch(reinterpret_cast<const char*>(src.label[cm] + off), _MM_HINT_T0);
+      }
     }
     const __m512i code = _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(&slot_code_[p * kSlots])));
     const __m512i cam = _mm512_srli_epi64(code, kCameraShift);
