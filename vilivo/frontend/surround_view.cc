@@ -14,8 +14,6 @@ namespace vilivo {
 
 namespace {
 
-// Pixels ahead whose source pixels render() asks the cache for.
-constexpr size_t kPrefetchPixels = 32;
 static_assert(kMaskFree == 255 && kMaskObstacle == 0);
 
 double smoothstep01(double x) {

@@ -120,6 +120,8 @@ class SurroundView final {
   static constexpr int kCameraShift = 28;
   static constexpr int kCameraBits = 4;
   static constexpr int kSlots = 2;
+  // Pixels ahead whose source pixels the walks ask the cache for.
+  static constexpr size_t kPrefetchPixels = 32;
   static constexpr int kQ = 14;                // fixed-point bits of the bilinear-blend weights
   static constexpr uint8_t kFootprint = 0xFF;  // tap_count_ marker
   // The images and label images of one frame, as the walk reads them.

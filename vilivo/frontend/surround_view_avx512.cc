@@ -14,8 +14,9 @@ namespace vilivo {
 // The same for the images (and the labels) four pixels at a time in AVX-512, where the CPU has it
 // and the rig has at most eight cameras: a pixel's two slots in one 128-bit lane, the eight slots'
 // source rows gathered as 8 bytes each, then per lane what walk() does per tap, both slots' sums
-// added before the right pixel is folded in: the same integer sums, so the same bytes. The labels'
-// verdicts and groups with a pixel on the footprint or on unseen ground go through walk().
+// added before the right pixel is folded in: the same integer sums, so the same bytes; the labels'
+// words and verdicts gathered the same way. Groups with a pixel on the footprint or on unseen
+// ground go through walk().
 template <bool kImages, bool kLabels>
 void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) const {
   static_assert(kImages || kLabels);
@@ -41,7 +42,6 @@ void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) c
   const __m512i offset_mask = _mm512_set1_epi64(kOffsetMask), zero = _mm512_setzero_si512();
   const __m512i half = _mm512_maskz_broadcast_i32x4(0xFFFF, _mm_setr_epi32(1 << (kQ - 1), 1 << (kQ - 1), 1 << (kQ - 1), 0));
   const __m128i pack12 = _mm_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
-  constexpr size_t kAhead = 32;
   const uint8_t* count = tap_count_.data();
   size_t p = 0;
   for (; p + 4 <= n_px; p += 4) {
@@ -53,12 +53,11 @@ void SurroundView::walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) c
       walk<kImages, kLabels>(src, p, p + 4, bgr, mask);
       continue;
     }
-    // The cache is asked for the source pixels of the pixel kAhead ahead (both slots): the four
-    // pixels of a group read neighbouring source pixels, and the hardware prefetcher does not
-    // follow the curves the taps walk along.
-    if (p + kAhead < n_px) {
+    // The cache is asked for the source pixels of the pixel kPrefetchPixels ahead (both slots), as
+    // walk() does: the four pixels of a group read neighbouring source pixels.
+    if (p + kPrefetchPixels < n_px) {
       for (int k = 0; k < kSlots; ++k) {
-        const uint32_t c = slot_code_[(p + kAhead) * kSlots + k], cm = c >> kCameraShift, off = c & kOffsetMask;
+        const uint32_t c = slot_code_[(p + kPrefetchPixels) * kSlots + k], cm = c >> kCameraShift, off = c & kOffsetMask;
         if constexpr (kImages) {
           const uint8_t* s = src.image[cm] + 3 * static_cast<size_t>(off);
           _mm_prefetch(reinterpret_cast<const char*>(s), _MM_HINT_T0);
