@@ -32,6 +32,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
     uint64_t seed = 0;
     int threads = 0;
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
+    std::string fusion = "information";
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand(
@@ -56,6 +57,10 @@ void addExperimentCommands(CLI::App& app, Action* action) {
   c->add_option("--resolution", a->resolution, "Image size WxH for a scenario (the rig scaled, same aspect)");
   c->add_option("--renderer", a->renderer, "Renderer backend for a scenario: embree (default) or osmesa");
   c->add_option("--threads", a->threads, "Worker threads of the renderer (default: all cores)")->check(CLI::Range(1, 1024));
+  c->add_option("--fusion", a->fusion,
+                 "How scans and features are weighed: information (default: measured weights, the "
+                 "consistency gate, the CAN-model odometry check) or paper (w1 = 1, w2 = 0.1, 0.2 m / 0.1 rad)")
+      ->check(CLI::IsMember({"information", "paper"}));
   c->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   c->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   c->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
@@ -73,6 +78,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       o.odometry.tracker.use_ransac = !a->no_ransac;
       o.odometry.tracker.use_local_ba = !a->no_ba;
       o.odometry.tracker.use_odometry_check = !a->no_odometry_check;
+      o.odometry.tracker.fusion.weighting = fusionWeightingFromName(a->fusion);
       if (!a->frames.empty()) parseFrames(a->frames, &o.odometry.first_frame, &o.odometry.end_frame);
       o.commit = a->commit;
       if (o.commit.empty()) {

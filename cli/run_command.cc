@@ -22,6 +22,7 @@ void addRunCommands(CLI::App& app, Action* action) {
   struct RunArgs {
     std::string dataset, output, mode = "fused", segmenter = "noisy", frames, model;
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
+    std::string fusion = "information";
     uint64_t seed = 0;
   };
   auto a = std::make_shared<RunArgs>();
@@ -36,6 +37,10 @@ void addRunCommands(CLI::App& app, Action* action) {
   CLI::Option* seed = run->add_option(
       "--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   run->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
+  run->add_option("--fusion", a->fusion,
+                 "How scans and features are weighed: information (default: measured weights, the "
+                 "consistency gate, the CAN-model odometry check) or paper (w1 = 1, w2 = 0.1, 0.2 m / 0.1 rad)")
+      ->check(CLI::IsMember({"information", "paper"}));
   run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   run->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   run->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
@@ -46,6 +51,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       o.tracker.use_ransac = !a->no_ransac;
       o.tracker.use_local_ba = !a->no_ba;
       o.tracker.use_odometry_check = !a->no_odometry_check;
+      o.tracker.fusion.weighting = fusionWeightingFromName(a->fusion);
       o.segmenter = a->segmenter;
       o.onnx_model = a->model;
       o.noise = eval::datasetNoise(a->dataset, o.noise);

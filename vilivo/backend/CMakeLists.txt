@@ -3,9 +3,11 @@
 find_package(Ceres REQUIRED)
 
 add_library(vilivo_backend
+  block_estimate.cc
   direct_matcher.cc
   local_bundle_adjustment.cc
   motion_prediction.cc
+  odometry_check.cc
   pose_solver.cc
   pose_tracker.cc
   ransac.cc
@@ -17,7 +19,7 @@ target_link_libraries(vilivo_backend
   PRIVATE Ceres::ceres)
 
 vilivo_add_test(vilivo_backend_test
-  SOURCES backend_solvers_test.cc motion_prediction_test.cc pose_tracker_test.cc ransac_test.cc
+  SOURCES backend_solvers_test.cc block_estimate_test.cc motion_prediction_test.cc pose_tracker_test.cc ransac_test.cc
           scan_matcher_test.cc
   LIBS vilivo_backend)
 

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <array>
+#include <memory>
 
 #include "vilivo/backend/robust_losses.h"
 
@@ -12,6 +13,8 @@ LocalBaSummary solveLocalBundleAdjustment(LocalBaProblem* problem, const PoseSol
   LocalBaSummary summary;
   if (problem->frames.empty()) return summary;
   RobustLosses losses(params);
+  // Frames with a scan weight of their own; they outlive the problem (declared before it).
+  std::vector<std::unique_ptr<ceres::LossFunction>> frame_losses;
   ceres::Problem cp(RobustLosses::problemOptions());
   std::vector<std::array<double, 3>> poses(problem->frames.size());
   std::vector<std::array<double, 2>> points(problem->points.size());
@@ -28,9 +31,15 @@ LocalBaSummary solveLocalBundleAdjustment(LocalBaProblem* problem, const PoseSol
       used[o.point] = 1;
       ++summary.residuals;
     }
+    ceres::LossFunction* scan_loss = losses.scan();
+    if (f.scan_weight >= 0.0 && !f.scan.empty()) {
+      frame_losses.push_back(std::make_unique<ceres::ScaledLoss>(
+          new ceres::CauchyLoss(params.cauchy_scan), f.scan_weight, ceres::TAKE_OWNERSHIP));
+      scan_loss = frame_losses.back().get();
+    }
     for (const ScanLineMatch& m : f.scan) {
       cp.AddResidualBlock(new ceres::AutoDiffCostFunction<ScanResidual, 1, 3>(new ScanResidual(m)),
-                          losses.scan(), poses[k].data());
+                          scan_loss, poses[k].data());
       ++summary.residuals;
     }
   }

@@ -24,6 +24,8 @@ struct BaFrame {
   SE2 T_kf_frame;  // variable, initialised with the tracking estimate
   std::vector<BaObservation> features;
   std::vector<ScanLineMatch> scan;  // against the keyframe's scan
+  // The weight of each scan residual; negative: the solver's w_scan (the paper's w2).
+  double scan_weight = -1.0;
 };
 
 struct LocalBaProblem {

@@ -24,6 +24,7 @@ class MotionPrediction final {
   SE2 poseAt(double t) const;
 
   bool empty() const { return can_.empty(); }
+  double wheelbase() const { return wheelbase_; }
 
  private:
   SE2 integrate(size_t i, double dt) const;

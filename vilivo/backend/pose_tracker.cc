@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "vilivo/backend/block_estimate.h"
 #include "vilivo/backend/local_bundle_adjustment.h"
 #include "vilivo/core/error.h"
 
@@ -32,6 +33,28 @@ const char* trackerModeName(TrackerMode mode) {
     case TrackerMode::kFused:
     default:
       return "fused";
+  }
+}
+
+FusionWeighting fusionWeightingFromName(const std::string& name) {
+  if (name == "paper") return FusionWeighting::kPaper;
+  if (name == "information") return FusionWeighting::kInformation;
+  throw InputError("", "--fusion", "paper or information", "'" + name + "'");
+}
+
+const char* fusionWeightingName(FusionWeighting w) {
+  return w == FusionWeighting::kPaper ? "paper" : "information";
+}
+
+const char* gateName(Gate g) {
+  switch (g) {
+    case Gate::kScanDropped:
+      return "scan_dropped";
+    case Gate::kFeaturesDropped:
+      return "features_dropped";
+    case Gate::kNone:
+    default:
+      return "none";
   }
 }
 
@@ -149,17 +172,68 @@ SE2 PoseTracker::process(const FrameMeasurement& m, FrameDiagnostics* diag) {
   }
   const bool scan_ok = d.scan_inliers >= P.min_scan_inliers;
 
-  // The relative pose, equation (1), over what is good enough in this mode.
-  const bool use_f = features_ok && P.mode != TrackerMode::kScan;
-  const bool use_s = scan_ok && P.mode != TrackerMode::kFeature;
+  // Each block on its own: its pose and covariance.
+  const FusionParams& F = P.fusion;
+  const bool information = F.weighting == FusionWeighting::kInformation;
+  bool use_f = features_ok && P.mode != TrackerMode::kScan;
+  bool use_s = scan_ok && P.mode != TrackerMode::kFeature;
+  BlockEstimate fb, sb;
+  if (use_f) fb = featureBlock(features, F.feature_sigma_floor, F.feature_inflation);
+  if (use_s) sb = scanBlock(scan, scan_estimate, F.scan_sigma_floor, F.scan_inflation);
+  d.kf_frame = kf_frame_;
+  d.T_kf_odometry = odometry_kf;
+  d.has_feature_block = fb.valid;
+  d.has_scan_block = sb.valid;
+  if (fb.valid) {
+    d.T_kf_features = fb.T_kf_frame;
+    d.feature_sigma = fb.point_sigma;
+  }
+  if (sb.valid) {
+    d.T_kf_scan = sb.T_kf_frame;
+    d.scan_sigma = sb.point_sigma;
+  }
+  Eigen::Matrix3d odometry_cov = Eigen::Matrix3d::Zero();
+  if (information) {
+    // A block whose geometry fixes no pose does not count.
+    use_f = use_f && fb.valid;
+    use_s = use_s && sb.valid;
+    odometry_cov = odometryCovariance(odometry_kf, odometry_.wheelbase(), F.odometry_noise);
+    // The consistency gate: the two blocks disagree beyond their covariances, so one is wrong for
+    // this frame; the one farther from the odometry goes.
+    if (F.consistency_gate && use_f && use_s) {
+      d.gate_chi2 = mahalanobis2(sb.T_kf_frame, fb.T_kf_frame, sb.covariance + fb.covariance);
+      if (d.gate_chi2 > F.gate_chi2) {
+        const double chi_f = mahalanobis2(fb.T_kf_frame, odometry_kf, fb.covariance + odometry_cov);
+        const double chi_s = mahalanobis2(sb.T_kf_frame, odometry_kf, sb.covariance + odometry_cov);
+        if (chi_s >= chi_f) {
+          use_s = false;
+          d.gate = Gate::kScanDropped;
+        } else {
+          use_f = false;
+          d.gate = Gate::kFeaturesDropped;
+        }
+      }
+    }
+  }
+
+  // The relative pose, equation (1), over the blocks kept.
   const bool measurements_ok = use_f || use_s;
-  SE2 T = predicted;
+  PoseSolverParams sp = P.solver;
+  if (information && use_f && use_s) {
+    // Weights in proportion to each residual's information, the features' kept at w1.
+    const double var_f = fb.point_sigma * fb.point_sigma * F.feature_inflation;
+    const double var_s = sb.point_sigma * sb.point_sigma * F.scan_inflation;
+    sp.w_scan = sp.w_feature * var_f / var_s;
+  }
+  d.w_scan = use_s ? sp.w_scan : 0.0;
+  // Every fallback takes the odometry since the keyframe, not the last frame's estimate composed
+  // with the odometry's step: an error that the last frame let through is not inherited.
+  SE2 T = odometry_kf;
   if (!measurements_ok) {
     d.fallback = Fallback::kTooFewMeasurements;
   } else {
     SE2 x = use_s ? scan_estimate : predicted;
     const auto t0 = std::chrono::steady_clock::now();
-    PoseSolverParams sp = P.solver;
     if (!solveRelativePose(use_f ? features : std::vector<FeatureMatch>{},
                            use_s ? scan : std::vector<ScanLineMatch>{}, sp, &x)) {
       d.fallback = Fallback::kSolveFailed;
@@ -170,20 +244,34 @@ SE2 PoseTracker::process(const FrameMeasurement& m, FrameDiagnostics* diag) {
   }
   // The odometry check: a visual estimate far from the odometry is not trusted.
   if (P.use_odometry_check && d.fallback == Fallback::kNone) {
-    const SE2 diff = odometry_kf.inverse() * T;
-    if (diff.translation().norm() > P.odometry_check_translation ||
-        std::abs(diff.theta()) > P.odometry_check_rotation) {
-      T = predicted;
+    bool reject = false;
+    if (information) {
+      // Farther from the odometry than the odometry itself can be off over this interval: the
+      // threshold is the odometry's, whatever the visual estimate claims for itself (a block that
+      // knows it is vague must not widen the check that catches it).
+      d.odometry_chi2 = mahalanobis2(T, odometry_kf, odometry_cov);
+      reject = d.odometry_chi2 > F.odometry_check_chi2;
+    } else {
+      const SE2 diff = odometry_kf.inverse() * T;
+      reject = diff.translation().norm() > P.odometry_check_translation ||
+               std::abs(diff.theta()) > P.odometry_check_rotation;
+    }
+    if (reject) {
+      T = odometry_kf;
       d.fallback = Fallback::kOdometryCheck;
     }
   }
+  d.T_kf_frame = T;
 
   WindowFrame w;
   w.index = poses_.size();
   w.T_kf_frame = T;
   if (d.fallback == Fallback::kNone) {
     if (use_f) w.features = std::move(observations);
-    if (use_s) w.scan = std::move(scan);
+    if (use_s) {
+      w.scan = std::move(scan);
+      w.scan_weight = information ? sp.w_scan * F.ba_scan_weight_scale : P.solver.w_scan;
+    }
   }
   window_.push_back(std::move(w));
   poses_.push_back({m.timestamp, T_W_kf_ * T});
@@ -202,7 +290,8 @@ void PoseTracker::closeKeyframe(size_t frame, const FrameMeasurement& m, FrameDi
     LocalBaProblem problem;
     if (kf_.has_features)
       for (const GroundFeature& f : kf_.features.features) problem.points.push_back(f.p_B);
-    for (const WindowFrame& w : window_) problem.frames.push_back({w.T_kf_frame, w.features, w.scan});
+    for (const WindowFrame& w : window_)
+      problem.frames.push_back({w.T_kf_frame, w.features, w.scan, w.scan_weight});
     const auto t0 = std::chrono::steady_clock::now();
     const LocalBaSummary s = solveLocalBundleAdjustment(&problem, params_.solver);
     d->t_ba_ms = msSince(t0);
@@ -215,6 +304,7 @@ void PoseTracker::closeKeyframe(size_t frame, const FrameMeasurement& m, FrameDi
     }
   }
   T_W_kf_ = poses_[frame].second;
+  kf_frame_ = frame;
   t_kf_ = t_prev_ = m.timestamp;
   kf_ = m;
   T_kf_prev_ = SE2();

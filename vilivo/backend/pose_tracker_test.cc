@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "vilivo/backend/synthetic_scan.h"
 #include "vilivo/core/counter_rng.h"
@@ -164,6 +166,124 @@ TEST(PoseTrackerTest, TheOdometryCheckReplacesAWildEstimate) {
     const SE2 T = unchecked.process(m);
     if (k == 20) {
       EXPECT_GT((T.translation() - d.T_W_B[k].translation()).norm(), 0.3);
+    }
+  }
+}
+
+// The consistency gate: from frame 10 on, the current scan is seen from 8 cm beside the true
+// pose (a segmentation error that moves the whole contour), while the features are right. Against
+// a keyframe from before frame 10 the two blocks disagree: the gate drops the scan and the fused
+// pose in the keyframe is the features'; without the gate the scan's pull, small as its weight is,
+// shows in it.
+struct GateRun {
+  double max_error = 0.0;  // m, of the pose in the keyframe, over the disagreeing frames
+  int disagreeing = 0, dropped = 0;
+};
+
+GateRun trackWithShiftedScans(bool gate) {
+  const Drive d = makeDrive(2.0);
+  const MotionPrediction odom(d.can, kWheelbase);
+  TrackerParams p;
+  p.mode = TrackerMode::kFused;
+  p.use_local_ba = false;
+  p.fusion.consistency_gate = gate;
+  // Scans that claim to be as good as their residuals say (as exact segmentation's are), so that
+  // their weight alone does not keep them from pulling.
+  p.fusion.scan_inflation = 1.0;
+  PoseTracker tracker(odom, p, d.T_W_B[0]);
+  GateRun r;
+  for (size_t k = 0; k < d.t.size(); ++k) {
+    FrameMeasurement m = measure(d, k, true, true);
+    if (k >= 10) m.scan = testing::roomScan(d.T_W_B[k] * SE2(0.0, 0.08, 0.0), 0.01, k);
+    FrameDiagnostics diag;
+    tracker.process(m, &diag);
+    if (k >= 10 && diag.kf_frame < 10) {
+      const SE2 truth = d.T_W_B[diag.kf_frame].inverse() * d.T_W_B[k];
+      r.max_error = std::max(r.max_error, (diag.T_kf_frame.translation() - truth.translation()).norm());
+      ++r.disagreeing;
+      r.dropped += diag.gate == Gate::kScanDropped;
+      EXPECT_EQ(diag.fallback, Fallback::kNone) << k;
+    }
+  }
+  return r;
+}
+
+TEST(PoseTrackerTest, TheConsistencyGateDropsAScanThatDisagreesWithTheFeatures) {
+  const GateRun gated = trackWithShiftedScans(true);
+  const GateRun ungated = trackWithShiftedScans(false);
+  std::printf("gated: %d of %d dropped, max error %.5f m; ungated %.5f m\n", gated.dropped,
+              gated.disagreeing, gated.max_error, ungated.max_error);
+  EXPECT_GE(gated.disagreeing, 20);
+  EXPECT_EQ(gated.dropped, gated.disagreeing);
+  EXPECT_EQ(ungated.dropped, 0);
+  EXPECT_LT(gated.max_error, 0.002);
+  EXPECT_GT(ungated.max_error, 0.01);
+}
+
+// The information weights: scans with 15 cm of independent range noise against features good to
+// a centimetre. Weighed by what they know, the scans cannot spoil the features' estimate; at the
+// paper's fixed w2 = 0.1 they do.
+double finalErrorWithNoisyScans(FusionWeighting weighting) {
+  const Drive d = makeDrive();
+  const MotionPrediction odom(d.can, kWheelbase);
+  TrackerParams p;
+  p.mode = TrackerMode::kFused;
+  p.fusion.weighting = weighting;
+  p.fusion.consistency_gate = false;
+  p.use_odometry_check = false;
+  PoseTracker tracker(odom, p, d.T_W_B[0]);
+  for (size_t k = 0; k < d.t.size(); ++k) {
+    FrameMeasurement m = measure(d, k, true, true);
+    m.scan = testing::roomScan(d.T_W_B[k], 0.15, k);
+    tracker.process(m);
+  }
+  return (tracker.trajectory().back().second.translation() - d.T_W_B.back().translation()).norm();
+}
+
+TEST(PoseTrackerTest, InformationWeightsKeepNoisyScansFromSpoilingTheFeatures) {
+  const double feature_only = track(TrackerMode::kFeature).final_error;
+  const double information = finalErrorWithNoisyScans(FusionWeighting::kInformation);
+  const double paper = finalErrorWithNoisyScans(FusionWeighting::kPaper);
+  std::printf("final error: feature-only %.5f m, fused information %.5f m, fused paper %.5f m\n",
+              feature_only, information, paper);
+  EXPECT_LT(information, feature_only * 1.5 + 0.001);
+  EXPECT_GT(paper, 2.0 * information);
+  EXPECT_EQ(fusionWeightingFromName("paper"), FusionWeighting::kPaper);
+  EXPECT_STREQ(fusionWeightingName(FusionWeighting::kInformation), "information");
+  EXPECT_THROW(fusionWeightingFromName("equal"), InputError);
+}
+
+// A fallback takes the odometry since the keyframe. Frame 20's features are all seen 4 cm off
+// (within what the odometry check lets through); frames 21-24 have no measurements. Their poses
+// are the keyframe's composed with the odometry since it, to the last bit, and not frame 20's
+// error carried on by the odometry's step.
+TEST(PoseTrackerTest, AFallbackTakesTheOdometrySinceTheKeyframe) {
+  const Drive d = makeDrive(2.0);
+  const MotionPrediction odom(d.can, kWheelbase);
+  TrackerParams p;
+  p.mode = TrackerMode::kFeature;
+  p.use_local_ba = false;
+  PoseTracker tracker(odom, p, d.T_W_B[0]);
+  SE2 T20;
+  for (size_t k = 0; k <= 24; ++k) {
+    FrameMeasurement m = measure(d, k, k <= 20, false);
+    if (k == 20)
+      for (GroundFeature& f : m.features.features) f.p_B += Eigen::Vector2d(0.04, 0.0);
+    FrameDiagnostics diag;
+    const SE2 T = tracker.process(m, &diag);
+    if (k == 20) {
+      ASSERT_EQ(diag.fallback, Fallback::kNone);
+      T20 = diag.T_kf_frame;
+      EXPECT_GT((T.translation() - d.T_W_B[k].translation()).norm(), 0.03);
+    }
+    if (k > 20) {
+      ASSERT_EQ(diag.fallback, Fallback::kTooFewMeasurements) << k;
+      EXPECT_EQ(diag.T_kf_frame.x(), diag.T_kf_odometry.x()) << k;
+      EXPECT_EQ(diag.T_kf_frame.y(), diag.T_kf_odometry.y()) << k;
+      EXPECT_EQ(diag.T_kf_frame.theta(), diag.T_kf_odometry.theta()) << k;
+      // Frame 20's 4 cm are not inherited.
+      const SE2 chained = T20 * odom.relative(d.t[20], d.t[k]);
+      EXPECT_GT((chained.translation() - diag.T_kf_frame.translation()).norm(), 0.03) << k;
     }
   }
 }

@@ -178,18 +178,32 @@ void writeOdometryRun(const std::string& dir, const OdometryRun& run) {
       "frame,timestamp,features,feature_matches,feature_inliers,scan_points,scan_correspondences,"
       "scan_inliers,fallback,keyframe,local_ba,missing_images,segmentation_iou,t_read_ms,t_surround_ms,"
       "t_segment_ms,t_lidar_ms,t_features_ms,t_match_ms,t_scan_ms,t_ransac_ms,t_solve_ms,t_ba_ms,"
-      "t_total_ms\n";
-  char line[512];
+      "t_total_ms,feature_sigma,scan_sigma,w_scan,gate_chi2,gate,odometry_chi2,kf_frame,feature_x,"
+      "feature_y,feature_theta,scan_x,scan_y,scan_theta,odometry_x,odometry_y,odometry_theta,pose_x,"
+      "pose_y,pose_theta\n";
+  char line[1024];
+  const auto pose = [](bool has, const SE2& T) {
+    char b[96];
+    if (has)
+      std::snprintf(b, sizeof b, "%.6f,%.6f,%.7f", T.x(), T.y(), T.theta());
+    else
+      std::snprintf(b, sizeof b, "nan,nan,nan");
+    return std::string(b);
+  };
   for (const PipelineFrame& p : run.frames) {
     const FrameDiagnostics& d = p.tracker;
     std::snprintf(line, sizeof line,
                   "%zu,%.6f,%d,%d,%d,%d,%d,%d,%s,%d,%d,%d,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
-                  "%.3f,%.3f,%.3f\n",
+                  "%.3f,%.3f,%.3f,%.5f,%.5f,%.6g,%.4g,%s,%.4g,%zu,%s,%s,%s,%s\n",
                   d.frame, d.timestamp, d.features, d.feature_matches, d.feature_inliers,
                   d.scan_points, d.scan_correspondences, d.scan_inliers, fallbackName(d.fallback),
                   d.keyframe ? 1 : 0, d.local_ba ? 1 : 0, p.missing_images, p.segmentation_iou,
                   p.t_read_ms, p.t_surround_ms, p.t_segment_ms, p.t_lidar_ms, p.t_features_ms, d.t_match_ms,
-                  d.t_scan_ms, d.t_ransac_ms, d.t_solve_ms, d.t_ba_ms, p.t_total_ms);
+                  d.t_scan_ms, d.t_ransac_ms, d.t_solve_ms, d.t_ba_ms, p.t_total_ms, d.feature_sigma,
+                  d.scan_sigma, d.w_scan, d.gate_chi2, gateName(d.gate), d.odometry_chi2, d.kf_frame,
+                  pose(d.has_feature_block, d.T_kf_features).c_str(),
+                  pose(d.has_scan_block, d.T_kf_scan).c_str(), pose(d.frame > 0, d.T_kf_odometry).c_str(),
+                  pose(d.frame > 0, d.T_kf_frame).c_str());
     csv += line;
   }
   writeFileAtomic(dir + "/diagnostics.csv", csv);
