@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -32,9 +33,10 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kModes = {"scan", "feature", "fused", "odometry"};
 
-// As `vilivo experiment` runs a scenario: the noisy segmenter with the scenario's noise and seed.
-OdometryOptions optionsFor(const sim::Scenario& s) {
+// As `vilivo experiment` runs a scenario: the scenario's noise and seed for the noisy segmenter.
+OdometryOptions optionsFor(const sim::Scenario& s, const std::string& segmenter = "noisy") {
   OdometryOptions o;
+  o.segmenter = segmenter;
   o.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);
   return o;
 }
@@ -64,12 +66,42 @@ Scores score(const Trajectory& gt, const Trajectory& est) {
   return s;
 }
 
+// What the scan path did in a run: the share of frames that fell back to the odometry and the
+// median number of scan inliers over the frames after the first.
+struct ScanPath {
+  double fallback_share = 0.0;
+  int median_scan_inliers = 0;
+};
+
+ScanPath scanPath(const OdometryRun& run) {
+  ScanPath p;
+  std::vector<int> inliers;
+  int fallbacks = 0;
+  for (size_t i = 1; i < run.frames.size(); ++i) {
+    fallbacks += run.frames[i].tracker.fallback != Fallback::kNone;
+    inliers.push_back(run.frames[i].tracker.scan_inliers);
+  }
+  if (inliers.empty()) return p;
+  p.fallback_share = static_cast<double>(fallbacks) / static_cast<double>(inliers.size());
+  std::nth_element(inliers.begin(), inliers.begin() + inliers.size() / 2, inliers.end());
+  p.median_scan_inliers = inliers[inliers.size() / 2];
+  return p;
+}
+
 struct E2eCase {
+  std::string name;
   std::string scenario;
+  std::string segmenter;
   // Upper bounds per mode: RE translation (%) and rotation (deg/m). Measured values (Release,
-  // 2026-12-16) in the comments; the bounds leave a margin for compiler and library differences,
-  // tight enough that a broken matcher or solver fails.
+  // 2026-12-21) in the comments below; the bounds leave a margin for compiler and library
+  // differences, tight enough that a broken matcher, solver or fusion fails.
   std::map<std::string, Scores> bounds;
+  // The scan path: scan-only's fallback share at most, its median scan inliers at least.
+  double max_scan_fallback_share;
+  int min_scan_inliers;
+  // With exact segmentation the scans alone turn less wrong than the odometry (in translation
+  // they do not, on 10 s: 2.1-2.8 % against 1.4-1.5 %).
+  bool scan_beats_odometry_in_rotation;
 };
 
 class EndToEnd : public ::testing::TestWithParam<E2eCase> {};
@@ -78,39 +110,63 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
   const E2eCase& c = GetParam();
   const sim::Scenario scenario = sim::loadScenario(c.scenario);
   const sim::RenderedSequence seq(scenario, 320, 200);
-  const std::vector<OdometryRun> runs = runOdometryModes(seq, optionsFor(scenario), kModes);
+  const std::vector<OdometryRun> runs = runOdometryModes(seq, optionsFor(scenario, c.segmenter), kModes);
   ASSERT_EQ(runs.size(), kModes.size());
   std::map<std::string, Scores> got;
+  std::map<std::string, ScanPath> path;
   for (size_t i = 0; i < kModes.size(); ++i) {
     ASSERT_EQ(runs[i].trajectory.size(), seq.frameCount()) << kModes[i];
     got[kModes[i]] = score(seq.groundTruth(), runs[i].trajectory);
-    std::printf("%s %-8s RE trans %.3f %%  rot %.4f deg/m\n", c.scenario.c_str(), kModes[i].c_str(),
-                got[kModes[i]].re_trans_perc, got[kModes[i]].re_rot_deg_per_m);
+    path[kModes[i]] = scanPath(runs[i]);
+    std::printf("%s %-8s RE trans %.3f %%  rot %.4f deg/m  fallbacks %.3f  scan inliers %d\n",
+                c.name.c_str(), kModes[i].c_str(), got[kModes[i]].re_trans_perc,
+                got[kModes[i]].re_rot_deg_per_m, path[kModes[i]].fallback_share,
+                path[kModes[i]].median_scan_inliers);
   }
   for (const auto& [mode, b] : c.bounds) {
     EXPECT_LT(got[mode].re_trans_perc, b.re_trans_perc) << mode;
     EXPECT_LT(got[mode].re_rot_deg_per_m, b.re_rot_deg_per_m) << mode;
   }
-  // The features beat the vehicle odometry they start from; the fusion does in rotation (in
-  // translation the noisy scans cost it its lead in the garage, as scan-only shows).
-  EXPECT_LT(got["feature"].re_trans_perc, got["odometry"].re_trans_perc);
-  EXPECT_LT(got["feature"].re_rot_deg_per_m, got["odometry"].re_rot_deg_per_m);
-  EXPECT_LT(got["fused"].re_rot_deg_per_m, got["odometry"].re_rot_deg_per_m);
+  // Features and the fusion beat the vehicle odometry they start from.
+  for (const char* mode : {"feature", "fused"}) {
+    EXPECT_LT(got[mode].re_trans_perc, got["odometry"].re_trans_perc) << mode;
+    EXPECT_LT(got[mode].re_rot_deg_per_m, got["odometry"].re_rot_deg_per_m) << mode;
+  }
+  // The scan path is alive: scan-only matches most frames with many inliers (a matcher that
+  // returns invalid falls back on every frame), and the fusion is not feature-only.
+  EXPECT_LE(path["scan"].fallback_share, c.max_scan_fallback_share);
+  EXPECT_GE(path["scan"].median_scan_inliers, c.min_scan_inliers);
+  EXPECT_NE(formatTum(runs[2].trajectory), formatTum(runs[1].trajectory)) << "fused equals feature-only";
+  if (c.scan_beats_odometry_in_rotation) EXPECT_LT(got["scan"].re_rot_deg_per_m, got["odometry"].re_rot_deg_per_m);
 }
 
-// Measured on 2026-12-16 (Release, GCC 12, 320x200, the scenarios' segmentation noise), RE
-// translation % / rotation deg/m:
-//   garage: scan 8.110 / 0.5943, feature 0.671 / 0.0885, fused 1.606 / 0.1408, odometry 1.416 / 0.2456
-//   lot:    scan 6.056 / 0.2936, feature 0.533 / 0.0682, fused 0.759 / 0.0840, odometry 1.495 / 0.2372
-// Bounds: 1.5 x the measured value.
+// Measured on 2026-12-21 (Release, GCC 12, 320x200), RE translation % / rotation deg/m, scan-only's
+// fallback share and median scan inliers:
+//   garage, noisy:  scan 4.606 / 0.5466 (0.40, 76), feature 0.793 / 0.0760, fused 0.781 / 0.0722,
+//                   odometry 1.416 / 0.2456
+//   lot, noisy:     scan 2.464 / 0.2496 (0.60, 69), feature 0.510 / 0.0518, fused 0.403 / 0.0761,
+//                   odometry 1.495 / 0.2372
+//   garage, exact:  scan 2.075 / 0.0974 (0.00, 100), feature 0.929 / 0.0820, fused 0.926 / 0.0858
+//   lot, exact:     scan 2.751 / 0.1294 (0.03, 84), feature 0.422 / 0.0689, fused 0.513 / 0.0439
+// Bounds: 1.5 x the measured value (the odometry's, which no change of the odometry moves, too);
+// fallback shares 0.2 above, inliers about 0.7 x. A scan matcher that returns invalid fails the
+// fallback share, the inliers, fused != feature-only and (exact segmentation) the rotation.
 INSTANTIATE_TEST_SUITE_P(
     Scenes, EndToEnd,
     ::testing::Values(
-        E2eCase{"tests/data/e2e/garage-10s.yaml",
-                {{"scan", {12.2, 0.90}}, {"feature", {1.0, 0.133}}, {"fused", {2.4, 0.211}}, {"odometry", {2.12, 0.368}}}},
-        E2eCase{"tests/data/e2e/lot-10s.yaml",
-                {{"scan", {9.1, 0.44}}, {"feature", {0.80, 0.102}}, {"fused", {1.14, 0.126}}, {"odometry", {2.24, 0.356}}}}),
-    [](const auto& info) { return info.index == 0 ? std::string("Garage") : std::string("Lot"); });
+        E2eCase{"Garage", "tests/data/e2e/garage-10s.yaml", "noisy",
+                {{"scan", {6.9, 0.82}}, {"feature", {1.19, 0.114}}, {"fused", {1.17, 0.108}}, {"odometry", {2.12, 0.368}}},
+                0.6, 50, false},
+        E2eCase{"Lot", "tests/data/e2e/lot-10s.yaml", "noisy",
+                {{"scan", {3.7, 0.374}}, {"feature", {0.77, 0.078}}, {"fused", {0.60, 0.114}}, {"odometry", {2.24, 0.356}}},
+                0.8, 45, false},
+        E2eCase{"GarageExactSegmentation", "tests/data/e2e/garage-10s.yaml", "ground-truth",
+                {{"scan", {3.1, 0.146}}, {"feature", {1.39, 0.123}}, {"fused", {1.39, 0.129}}, {"odometry", {2.12, 0.368}}},
+                0.2, 70, true},
+        E2eCase{"LotExactSegmentation", "tests/data/e2e/lot-10s.yaml", "ground-truth",
+                {{"scan", {4.1, 0.194}}, {"feature", {0.63, 0.103}}, {"fused", {0.77, 0.066}}, {"odometry", {2.24, 0.356}}},
+                0.23, 60, true}),
+    [](const auto& info) { return info.param.name; });
 
 // Every file of a folder, by relative path.
 std::map<std::string, std::string> folderBytes(const fs::path& dir) {
