@@ -86,6 +86,7 @@ void addRunCommands(CLI::App& app, Action* action) {
   struct MatchArgs {
     std::string ref, sens;
     std::vector<double> guess{0, 0, 0};
+    std::vector<double> guess_sigma;
     bool no_restart = false;
   };
   auto m = std::make_shared<MatchArgs>();
@@ -94,6 +95,10 @@ void addRunCommands(CLI::App& app, Action* action) {
   sm->add_option("REF", m->ref, "Reference scan (CSM laser_data JSON)")->required();
   sm->add_option("SENS", m->sens, "Sensor scan (CSM laser_data JSON)")->required();
   sm->add_option("--guess", m->guess, "First guess x y theta of SENS in REF")->expected(3);
+  sm->add_option("--guess-sigma", m->guess_sigma,
+                 "The guess as a prior with these standard deviations sx sy (m) stheta (rad)")
+      ->expected(3)
+      ->check(CLI::PositiveNumber);
   sm->add_flag("--no-restart", m->no_restart, "Turn off CSM's restart rule");
   sm->callback([=] {
     *action = [=] {
@@ -101,12 +106,16 @@ void addRunCommands(CLI::App& app, Action* action) {
       const LaserScan sens = fromCsmJson(readFile(m->sens), m->sens);
       ScanMatcherParams p;
       p.restart = !m->no_restart;
+      if (!m->guess_sigma.empty()) p.guess_sigma = Eigen::Vector3d(m->guess_sigma[0], m->guess_sigma[1], m->guess_sigma[2]);
       const ScanMatchResult r =
           ScanMatcher(p).match(ref, sens, SE2(m->guess[0], m->guess[1], m->guess[2]));
+      const Eigen::Matrix3d& c = r.covariance;
       std::printf("{\"x\": [%.9g, %.9g, %.9g], \"valid\": %d, \"iterations\": %d, \"nvalid\": %d, "
-                  "\"error\": %.9g}\n",
+                  "\"error\": %.9g, \"degenerate\": %d, \"information_ratio\": %.6g, "
+                  "\"cov_x\": [[%.6g, %.6g, %.6g], [%.6g, %.6g, %.6g], [%.6g, %.6g, %.6g]]}\n",
                   r.T_ref_sens.x(), r.T_ref_sens.y(), r.T_ref_sens.theta(), r.valid ? 1 : 0,
-                  r.iterations, r.nvalid, r.error);
+                  r.iterations, r.nvalid, r.error, r.degenerate ? 1 : 0, r.information_ratio,
+                  c(0, 0), c(0, 1), c(0, 2), c(1, 0), c(1, 1), c(1, 2), c(2, 0), c(2, 1), c(2, 2));
       return r.valid ? 0 : 1;
     };
   });

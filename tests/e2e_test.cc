@@ -99,9 +99,8 @@ struct E2eCase {
   // The scan path: scan-only's fallback share at most, its median scan inliers at least.
   double max_scan_fallback_share;
   int min_scan_inliers;
-  // With exact segmentation the scans alone turn less wrong than the odometry (in translation
-  // they do not, on 10 s: 2.1-2.8 % against 1.4-1.5 %).
-  bool scan_beats_odometry_in_rotation;
+  // With exact segmentation the scans alone (with the odometry as their prior) beat the odometry.
+  bool scan_beats_odometry;
 };
 
 class EndToEnd : public ::testing::TestWithParam<E2eCase> {};
@@ -137,35 +136,38 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
   EXPECT_LE(path["scan"].fallback_share, c.max_scan_fallback_share);
   EXPECT_GE(path["scan"].median_scan_inliers, c.min_scan_inliers);
   EXPECT_NE(formatTum(runs[2].trajectory), formatTum(runs[1].trajectory)) << "fused equals feature-only";
-  if (c.scan_beats_odometry_in_rotation) EXPECT_LT(got["scan"].re_rot_deg_per_m, got["odometry"].re_rot_deg_per_m);
+  if (c.scan_beats_odometry) {
+    EXPECT_LT(got["scan"].re_trans_perc, got["odometry"].re_trans_perc);
+    EXPECT_LT(got["scan"].re_rot_deg_per_m, got["odometry"].re_rot_deg_per_m);
+  }
 }
 
 // Measured on 2026-12-21 (Release, GCC 12, 320x200), RE translation % / rotation deg/m, scan-only's
 // fallback share and median scan inliers:
-//   garage, noisy:  scan 4.606 / 0.5466 (0.40, 76), feature 0.793 / 0.0760, fused 0.781 / 0.0722,
+//   garage, noisy:  scan 1.608 / 0.2966 (0.39, 76), feature 0.926 / 0.0972, fused 0.917 / 0.0980,
 //                   odometry 1.416 / 0.2456
-//   lot, noisy:     scan 2.464 / 0.2496 (0.60, 69), feature 0.510 / 0.0518, fused 0.403 / 0.0761,
+//   lot, noisy:     scan 1.479 / 0.2286 (0.58, 69), feature 0.522 / 0.0667, fused 0.430 / 0.0529,
 //                   odometry 1.495 / 0.2372
-//   garage, exact:  scan 2.075 / 0.0974 (0.00, 100), feature 0.929 / 0.0820, fused 0.926 / 0.0858
-//   lot, exact:     scan 2.751 / 0.1294 (0.03, 84), feature 0.422 / 0.0689, fused 0.513 / 0.0439
+//   garage, exact:  scan 1.361 / 0.1329 (0.00, 100), feature 0.925 / 0.0975, fused 0.940 / 0.0894
+//   lot, exact:     scan 1.352 / 0.1726 (0.015, 84), feature 0.386 / 0.0600, fused 0.392 / 0.0622
 // Bounds: 1.5 x the measured value (the odometry's, which no change of the odometry moves, too);
 // fallback shares 0.2 above, inliers about 0.7 x. A scan matcher that returns invalid fails the
-// fallback share, the inliers, fused != feature-only and (exact segmentation) the rotation.
+// fallback share, the inliers, fused != feature-only and (exact segmentation) scan < odometry.
 INSTANTIATE_TEST_SUITE_P(
     Scenes, EndToEnd,
     ::testing::Values(
         E2eCase{"Garage", "tests/data/e2e/garage-10s.yaml", "noisy",
-                {{"scan", {6.9, 0.82}}, {"feature", {1.19, 0.114}}, {"fused", {1.17, 0.108}}, {"odometry", {2.12, 0.368}}},
+                {{"scan", {2.41, 0.445}}, {"feature", {1.39, 0.146}}, {"fused", {1.38, 0.147}}, {"odometry", {2.12, 0.368}}},
                 0.6, 50, false},
         E2eCase{"Lot", "tests/data/e2e/lot-10s.yaml", "noisy",
-                {{"scan", {3.7, 0.374}}, {"feature", {0.77, 0.078}}, {"fused", {0.60, 0.114}}, {"odometry", {2.24, 0.356}}},
+                {{"scan", {2.22, 0.343}}, {"feature", {0.78, 0.100}}, {"fused", {0.65, 0.079}}, {"odometry", {2.24, 0.356}}},
                 0.8, 45, false},
         E2eCase{"GarageExactSegmentation", "tests/data/e2e/garage-10s.yaml", "ground-truth",
-                {{"scan", {3.1, 0.146}}, {"feature", {1.39, 0.123}}, {"fused", {1.39, 0.129}}, {"odometry", {2.12, 0.368}}},
+                {{"scan", {2.04, 0.199}}, {"feature", {1.39, 0.146}}, {"fused", {1.41, 0.134}}, {"odometry", {2.12, 0.368}}},
                 0.2, 70, true},
         E2eCase{"LotExactSegmentation", "tests/data/e2e/lot-10s.yaml", "ground-truth",
-                {{"scan", {4.1, 0.194}}, {"feature", {0.63, 0.103}}, {"fused", {0.77, 0.066}}, {"odometry", {2.24, 0.356}}},
-                0.23, 60, true}),
+                {{"scan", {2.03, 0.259}}, {"feature", {0.58, 0.090}}, {"fused", {0.59, 0.093}}, {"odometry", {2.24, 0.356}}},
+                0.2, 60, true}),
     [](const auto& info) { return info.param.name; });
 
 // Every file of a folder, by relative path.

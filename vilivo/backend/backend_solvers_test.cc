@@ -52,6 +52,29 @@ TEST(PoseSolverTest, CauchyLossResistsGrossOutliers) {
   EXPECT_NEAR(T.theta(), truth.theta(), 0.005);
 }
 
+// A prior joins the measurements as information: a strong one holds the solution at its pose, a
+// weak one leaves the measurements' solution, and one of the same information as the features
+// (here: along x only) lands half way along that axis.
+TEST(PoseSolverTest, APriorWeighsAsItsInformationSays) {
+  const SE2 truth(0.3, 0.0, 0.05);
+  std::vector<FeatureMatch> f;
+  for (const auto& p_kf : groundPoints(40)) f.push_back({p_kf, truth.inverse() * p_kf});
+  PosePrior prior;
+  prior.T = SE2(0.31, 0.0, 0.05);  // 1 cm off: well inside the features' Cauchy scale
+  const auto solve = [&](const Eigen::Matrix3d& sqrt_info) {
+    prior.sqrt_information = sqrt_info;
+    SE2 T(0.25, 0.0, 0.0);
+    EXPECT_TRUE(solveRelativePose(f, {}, PoseSolverParams{}, &T, nullptr, &prior));
+    return T;
+  };
+  EXPECT_NEAR(solve(1e4 * Eigen::Matrix3d::Identity()).x(), 0.31, 1e-4);
+  EXPECT_NEAR(solve(1e-4 * Eigen::Matrix3d::Identity()).x(), 0.3, 1e-6);
+  // 40 points, each x residual of weight 1: the information on x is 40 (sqrt 40 for the prior).
+  Eigen::Matrix3d half = Eigen::Matrix3d::Zero();
+  half(0, 0) = std::sqrt(40.0);
+  EXPECT_NEAR(solve(half).x(), 0.305, 3e-4);
+}
+
 TEST(PoseSolverTest, NothingToSolve) {
   SE2 T(1, 2, 0.3);
   EXPECT_FALSE(solveRelativePose({}, {}, PoseSolverParams{}, &T));

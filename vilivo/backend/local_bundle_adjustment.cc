@@ -5,6 +5,7 @@
 #include <array>
 #include <memory>
 
+#include "vilivo/backend/pose_prior_cost.h"
 #include "vilivo/backend/robust_losses.h"
 
 namespace vilivo {
@@ -36,6 +37,10 @@ LocalBaSummary solveLocalBundleAdjustment(LocalBaProblem* problem, const PoseSol
       frame_losses.push_back(std::make_unique<ceres::ScaledLoss>(
           new ceres::CauchyLoss(params.cauchy_scan), f.scan_weight, ceres::TAKE_OWNERSHIP));
       scan_loss = frame_losses.back().get();
+    }
+    if (f.has_prior) {
+      cp.AddResidualBlock(new PosePriorCost(f.prior), nullptr, poses[k].data());
+      ++summary.residuals;
     }
     for (const ScanLineMatch& m : f.scan) {
       cp.AddResidualBlock(new ceres::AutoDiffCostFunction<ScanResidual, 1, 3>(new ScanResidual(m)),

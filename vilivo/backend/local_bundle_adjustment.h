@@ -26,6 +26,9 @@ struct BaFrame {
   std::vector<ScanLineMatch> scan;  // against the keyframe's scan
   // The weight of each scan residual; negative: the solver's w_scan (the paper's w2).
   double scan_weight = -1.0;
+  // A prior on the frame's pose (the odometry since the keyframe, as in its own solve), if any.
+  bool has_prior = false;
+  PosePrior prior;
 };
 
 struct LocalBaProblem {

@@ -2,13 +2,15 @@
 
 #include <ceres/ceres.h>
 
+#include "vilivo/backend/pose_prior_cost.h"
 #include "vilivo/backend/robust_losses.h"
 
 namespace vilivo {
 
+
 bool solveRelativePose(const std::vector<FeatureMatch>& features,
                        const std::vector<ScanLineMatch>& scan, const PoseSolverParams& params,
-                       SE2* T_kf_cur, PoseSolveSummary* summary) {
+                       SE2* T_kf_cur, PoseSolveSummary* summary, const PosePrior* prior) {
   // At least three scalar equations for three unknowns.
   if (2 * features.size() + scan.size() < 3) return false;
   double x[3] = {T_kf_cur->x(), T_kf_cur->y(), T_kf_cur->theta()};
@@ -21,6 +23,7 @@ bool solveRelativePose(const std::vector<FeatureMatch>& features,
   for (const ScanLineMatch& m : scan)
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScanResidual, 1, 3>(new ScanResidual(m)),
                              losses.scan(), x);
+  if (prior) problem.AddResidualBlock(new PosePriorCost(*prior), nullptr, x);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = params.max_iterations;

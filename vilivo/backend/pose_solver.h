@@ -11,6 +11,7 @@
 // scan points.
 #pragma once
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "vilivo/backend/residuals.h"
@@ -33,10 +34,19 @@ struct PoseSolveSummary {
   int iterations = 0;
 };
 
+// A Gaussian prior on the pose: the residual sqrt_information * (x - T) in the solver's parameters
+// (tx, ty, theta), squared without a robust loss, in the same units as the weighted residuals.
+struct PosePrior {
+  SE2 T;
+  Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Zero();
+};
+
 // T_kf_cur in: the starting point (the prediction); out: the solution. Returns false (and leaves
-// T_kf_cur) when there is nothing to solve or Ceres fails.
+// T_kf_cur) when there is nothing to solve or Ceres fails. A prior joins the measurements; alone
+// it is not something to solve.
 bool solveRelativePose(const std::vector<FeatureMatch>& features,
                        const std::vector<ScanLineMatch>& scan, const PoseSolverParams& params,
-                       SE2* T_kf_cur, PoseSolveSummary* summary = nullptr);
+                       SE2* T_kf_cur, PoseSolveSummary* summary = nullptr,
+                       const PosePrior* prior = nullptr);
 
 }  // namespace vilivo

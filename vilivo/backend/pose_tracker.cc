@@ -3,6 +3,9 @@
 #include <chrono>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
 #include "vilivo/backend/block_estimate.h"
 #include "vilivo/backend/local_bundle_adjustment.h"
 #include "vilivo/core/error.h"
@@ -216,47 +219,63 @@ SE2 PoseTracker::process(const FrameMeasurement& m, FrameDiagnostics* diag) {
     }
   }
 
+  // The odometry check (kInformation), on each block before the solve: a block farther from the
+  // odometry than the odometry itself can be off over this interval is not trusted for this frame.
+  // The threshold is the odometry's, whatever the block claims for itself (a block that knows it is
+  // vague must not widen the check that catches it), and it is applied before the odometry joins
+  // the solve as a prior, which would pull a wrong block within reach of the check.
+  bool failed_check = false;
+  if (information && P.use_odometry_check && (use_f || use_s)) {
+    const double chi_f = use_f ? mahalanobis2(fb.T_kf_frame, odometry_kf, odometry_cov) : 0.0;
+    const double chi_s = use_s ? mahalanobis2(sb.T_kf_frame, odometry_kf, odometry_cov) : 0.0;
+    d.odometry_chi2 = std::max(chi_f, chi_s);
+    if (chi_f > F.odometry_check_chi2) use_f = false;
+    if (chi_s > F.odometry_check_chi2) use_s = false;
+    failed_check = !use_f && !use_s;
+  }
+
   // The relative pose, equation (1), over the blocks kept.
   const bool measurements_ok = use_f || use_s;
   PoseSolverParams sp = P.solver;
-  if (information && use_f && use_s) {
-    // Weights in proportion to each residual's information, the features' kept at w1.
+  PosePrior prior;
+  const bool use_prior = information && F.odometry_prior && measurements_ok;
+  if (information && measurements_ok) {
+    // Weights in proportion to each residual's information, in units of the first block's
+    // residual variance (kept at w1).
     const double var_f = fb.point_sigma * fb.point_sigma * F.feature_inflation;
     const double var_s = sb.point_sigma * sb.point_sigma * F.scan_inflation;
-    sp.w_scan = sp.w_feature * var_f / var_s;
+    const double var_ref = use_f ? var_f : var_s;
+    if (use_s) sp.w_scan = sp.w_feature * var_ref / var_s;
+    if (use_prior) {
+      prior.T = odometry_kf;
+      const Eigen::LLT<Eigen::Matrix3d> llt(odometry_cov.inverse());
+      prior.sqrt_information = std::sqrt(sp.w_feature * var_ref) * Eigen::Matrix3d(llt.matrixU());
+    }
   }
   d.w_scan = use_s ? sp.w_scan : 0.0;
   // Every fallback takes the odometry since the keyframe, not the last frame's estimate composed
   // with the odometry's step: an error that the last frame let through is not inherited.
   SE2 T = odometry_kf;
   if (!measurements_ok) {
-    d.fallback = Fallback::kTooFewMeasurements;
+    d.fallback = failed_check ? Fallback::kOdometryCheck : Fallback::kTooFewMeasurements;
   } else {
     SE2 x = use_s ? scan_estimate : predicted;
     const auto t0 = std::chrono::steady_clock::now();
     if (!solveRelativePose(use_f ? features : std::vector<FeatureMatch>{},
-                           use_s ? scan : std::vector<ScanLineMatch>{}, sp, &x)) {
+                           use_s ? scan : std::vector<ScanLineMatch>{}, sp, &x, nullptr,
+                           use_prior ? &prior : nullptr)) {
       d.fallback = Fallback::kSolveFailed;
     } else {
       T = x;
     }
     d.t_solve_ms = msSince(t0);
   }
-  // The odometry check: a visual estimate far from the odometry is not trusted.
-  if (P.use_odometry_check && d.fallback == Fallback::kNone) {
-    bool reject = false;
-    if (information) {
-      // Farther from the odometry than the odometry itself can be off over this interval: the
-      // threshold is the odometry's, whatever the visual estimate claims for itself (a block that
-      // knows it is vague must not widen the check that catches it).
-      d.odometry_chi2 = mahalanobis2(T, odometry_kf, odometry_cov);
-      reject = d.odometry_chi2 > F.odometry_check_chi2;
-    } else {
-      const SE2 diff = odometry_kf.inverse() * T;
-      reject = diff.translation().norm() > P.odometry_check_translation ||
-               std::abs(diff.theta()) > P.odometry_check_rotation;
-    }
-    if (reject) {
+  // The paper's odometry check, on the solution: a step that differs from the odometry by more
+  // than fixed thresholds is not trusted.
+  if (!information && P.use_odometry_check && d.fallback == Fallback::kNone) {
+    const SE2 diff = odometry_kf.inverse() * T;
+    if (diff.translation().norm() > P.odometry_check_translation ||
+        std::abs(diff.theta()) > P.odometry_check_rotation) {
       T = odometry_kf;
       d.fallback = Fallback::kOdometryCheck;
     }
@@ -272,6 +291,8 @@ SE2 PoseTracker::process(const FrameMeasurement& m, FrameDiagnostics* diag) {
       w.scan = std::move(scan);
       w.scan_weight = information ? sp.w_scan * F.ba_scan_weight_scale : P.solver.w_scan;
     }
+    w.has_prior = use_prior;
+    w.prior = prior;
   }
   window_.push_back(std::move(w));
   poses_.push_back({m.timestamp, T_W_kf_ * T});
@@ -290,8 +311,15 @@ void PoseTracker::closeKeyframe(size_t frame, const FrameMeasurement& m, FrameDi
     LocalBaProblem problem;
     if (kf_.has_features)
       for (const GroundFeature& f : kf_.features.features) problem.points.push_back(f.p_B);
-    for (const WindowFrame& w : window_)
-      problem.frames.push_back({w.T_kf_frame, w.features, w.scan, w.scan_weight});
+    // The frames' odometry priors share one error (the scale error and the steering bias act on
+    // every frame of the window alike), so together they carry about one frame's information about
+    // where the window lies: each keeps 1 / (frames) of its own.
+    const double prior_scale = 1.0 / std::sqrt(static_cast<double>(window_.size()));
+    for (const WindowFrame& w : window_) {
+      PosePrior prior = w.prior;
+      prior.sqrt_information *= prior_scale;
+      problem.frames.push_back({w.T_kf_frame, w.features, w.scan, w.scan_weight, w.has_prior, prior});
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const LocalBaSummary s = solveLocalBundleAdjustment(&problem, params_.solver);
     d->t_ba_ms = msSince(t0);

@@ -60,10 +60,13 @@ struct FusionParams {
   // Covariance inflation for errors correlated from point to point (block_estimate.h), measured
   // against the exact poses of rendered sequences (docs/odometry.md, "Fusion").
   double feature_inflation = 1.0;
-  double scan_inflation = 100.0;
+  double scan_inflation = 300.0;
   // The share of the scan's weight that its residuals keep in the local BA, where every frame of
   // the window is pulled against the same keyframe scan (its error is common to all of them).
   double ba_scan_weight_scale = 1.0;
+  // kInformation only: the odometry since the keyframe as a prior in equation (1), with the CAN
+  // noise model's covariance.
+  bool odometry_prior = true;
   // kInformation only: the odometry check from the CAN noise model, chi-square, 3 degrees of freedom.
   OdometryNoiseModel odometry_noise;
   double odometry_check_chi2 = 16.27;  // 0.1 % false alarms
@@ -151,6 +154,8 @@ class PoseTracker final {
     std::vector<BaObservation> features;
     std::vector<ScanLineMatch> scan;
     double scan_weight = 0.0;  // of each scan residual, relative to a feature's
+    bool has_prior = false;    // the odometry prior of its solve
+    PosePrior prior;
   };
 
   void closeKeyframe(size_t frame, const FrameMeasurement& m, FrameDiagnostics* d);

@@ -164,8 +164,9 @@ TEST(PoseTrackerTest, TheOdometryCheckReplacesAWildEstimate) {
     FrameMeasurement m = measure(d, k, false, true);
     if (k == 20) m.scan = testing::roomScan(d.T_W_B[k] * SE2(0.5, 0.0, 0.0), 0.01, k);
     const SE2 T = unchecked.process(m);
+    // (The odometry prior pulls the wrong scan part of the way back: 0.11 m of its 0.5 m remain.)
     if (k == 20) {
-      EXPECT_GT((T.translation() - d.T_W_B[k].translation()).norm(), 0.3);
+      EXPECT_GT((T.translation() - d.T_W_B[k].translation()).norm(), 0.05);
     }
   }
 }
@@ -251,6 +252,37 @@ TEST(PoseTrackerTest, InformationWeightsKeepNoisyScansFromSpoilingTheFeatures) {
   EXPECT_EQ(fusionWeightingFromName("paper"), FusionWeighting::kPaper);
   EXPECT_STREQ(fusionWeightingName(FusionWeighting::kInformation), "information");
   EXPECT_THROW(fusionWeightingFromName("equal"), InputError);
+}
+
+// The odometry prior: scans with 15 cm of independent range noise alone, in scan-only mode. With
+// the odometry as a prior (its CAN-model covariance) the scans cannot take the pose farther than
+// the odometry's uncertainty allows; without it they do.
+double scanOnlyErrorWithNoisyScans(bool odometry_prior) {
+  const Drive d = makeDrive();
+  const MotionPrediction odom(d.can, kWheelbase);
+  TrackerParams p;
+  p.mode = TrackerMode::kScan;
+  p.fusion.odometry_prior = odometry_prior;
+  p.use_odometry_check = false;
+  PoseTracker tracker(odom, p, d.T_W_B[0]);
+  double worst = 0.0;
+  for (size_t k = 0; k < d.t.size(); ++k) {
+    FrameMeasurement m = measure(d, k, false, true);
+    m.scan = testing::roomScan(d.T_W_B[k], 0.15, k);
+    FrameDiagnostics diag;
+    tracker.process(m, &diag);
+    if (k > 0) {
+      const SE2 truth = d.T_W_B[diag.kf_frame].inverse() * d.T_W_B[k];
+      worst = std::max(worst, (diag.T_kf_frame.translation() - truth.translation()).norm());
+    }
+  }
+  return worst;
+}
+
+TEST(PoseTrackerTest, TheOdometryPriorHoldsVagueScans) {
+  const double with = scanOnlyErrorWithNoisyScans(true), without = scanOnlyErrorWithNoisyScans(false);
+  std::printf("worst pose in keyframe, scan-only with 15 cm noise: prior %.4f m, none %.4f m\n", with, without);
+  EXPECT_LT(with, 0.7 * without);
 }
 
 // A fallback takes the odometry since the keyframe. Frame 20's features are all seen 4 cm off

@@ -1,5 +1,6 @@
 #include "vilivo/backend/scan_matcher.h"
 
+#include "vilivo/backend/block_estimate.h"
 #include "vilivo/core/counter_rng.h"
 
 #include <Eigen/Eigenvalues>
@@ -12,7 +13,7 @@
 namespace vilivo {
 
 bool solvePointToLine(const std::vector<Eigen::Vector2d>& p, const std::vector<Eigen::Vector2d>& q,
-                      const std::vector<Eigen::Vector2d>& n, SE2* T) {
+                      const std::vector<Eigen::Vector2d>& n, SE2* T, const PointToLinePrior* prior) {
   // Residual i: A_i x - b_i with x = (tx, ty, cos, sin),
   // A_i = (nx, ny, nx px + ny py, ny px - nx py), b_i = n . q.
   Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
@@ -24,6 +25,16 @@ bool solvePointToLine(const std::vector<Eigen::Vector2d>& p, const std::vector<E
     g += a * n[i].dot(q[i]);
   }
   if (p.size() < 3) return false;
+  if (prior) {
+    // weight * (t - t0)^2 on the translation; on the rotation r = (cos, sin), weight * |r - r0|^2
+    // = const - 2 weight r0 . r under |r| = 1: only the linear term counts.
+    M(0, 0) += prior->weight.x();
+    M(1, 1) += prior->weight.y();
+    g.x() += prior->weight.x() * prior->T.x();
+    g.y() += prior->weight.y() * prior->T.y();
+    g.z() += prior->weight.z() * std::cos(prior->T.theta());
+    g.w() += prior->weight.z() * std::sin(prior->T.theta());
+  }
   const Eigen::Matrix2d Mtt = M.topLeftCorner<2, 2>(), Mtr = M.topRightCorner<2, 2>();
   const Eigen::Matrix2d Mrr = M.bottomRightCorner<2, 2>();
   if (std::abs(Mtt.determinant()) < 1e-9 * std::max(1.0, Mtt.squaredNorm())) return false;
@@ -241,13 +252,15 @@ Iteration correspond(const ReferenceIndex& ref, const std::vector<int>& sens_ids
 
 struct Run {
   bool ok = false;
+  bool degenerate = false;  // a solve failed for want of geometry
   SE2 T;
   int iterations = 0;
   Iteration last;
 };
 
 Run icp(const ReferenceIndex& ref, const std::vector<int>& sens_ids,
-        const std::vector<Eigen::Vector2d>& sens_pts, const SE2& start, const ScanMatcherParams& prm) {
+        const std::vector<Eigen::Vector2d>& sens_pts, const SE2& start, const ScanMatcherParams& prm,
+        const PointToLinePrior* prior) {
   Run run;
   SE2 T = start;
   std::vector<Eigen::Vector2d> p, q, n;
@@ -280,7 +293,8 @@ Run icp(const ReferenceIndex& ref, const std::vector<int>& sens_ids,
       n.emplace_back(-dir.y(), dir.x());
     }
     SE2 next;
-    if (!solvePointToLine(p, q, n, &next)) {
+    if (!solvePointToLine(p, q, n, &next, prior)) {
+      run.degenerate = true;
       run.last = std::move(cur);
       return run;
     }
@@ -317,7 +331,16 @@ ScanMatchResult ScanMatcher::match(const LaserScan& ref_scan, const LaserScan& s
   }
   if (static_cast<int>(sens_ids.size()) < prm.min_correspondences) return result;
 
-  Run best = icp(ref, sens_ids, sens_pts, guess, prm);
+  PointToLinePrior guess_prior;
+  const PointToLinePrior* prior = nullptr;
+  if (prm.guess_sigma.minCoeff() > 0.0) {
+    guess_prior.T = guess;
+    // Both terms over the point noise: sum r^2 / sigma_p^2 + (x - x0)^2 / sigma_x^2, times sigma_p^2;
+    // the rotation's chord |r - r0| is the angle to second order.
+    guess_prior.weight = (prm.point_sigma * prm.point_sigma) * prm.guess_sigma.cwiseInverse().cwiseAbs2();
+    prior = &guess_prior;
+  }
+  Run best = icp(ref, sens_ids, sens_pts, guess, prm, prior);
   int iterations = best.iterations;
   const auto mean = [](const Run& r) {
     return r.last.corr.empty() ? std::numeric_limits<double>::infinity()
@@ -329,21 +352,50 @@ ScanMatchResult ScanMatcher::match(const LaserScan& ref_scan, const LaserScan& s
          {Eigen::Vector3d(prm.restart_dt, 0, 0), Eigen::Vector3d(-prm.restart_dt, 0, 0),
           Eigen::Vector3d(0, prm.restart_dt, 0), Eigen::Vector3d(0, -prm.restart_dt, 0),
           Eigen::Vector3d(0, 0, prm.restart_dtheta), Eigen::Vector3d(0, 0, -prm.restart_dtheta)}) {
-      const Run r = icp(ref, sens_ids, sens_pts, base * SE2(d.x(), d.y(), d.z()), prm);
+      const Run r = icp(ref, sens_ids, sens_pts, base * SE2(d.x(), d.y(), d.z()), prm, prior);
       iterations += r.iterations;
       if (r.ok && mean(r) < mean(best)) best = r;
     }
   }
   result.iterations = iterations;
-  if (!best.ok) return result;
+  if (!best.ok) {
+    result.degenerate = best.degenerate;
+    return result;
+  }
   const SE2 correction = guess.inverse() * best.T;
   if (std::abs(correction.theta()) > prm.max_angular_correction_deg * M_PI / 180.0 ||
       correction.translation().norm() > prm.max_linear_correction)
     return result;
-  result.valid = true;
-  result.T_ref_sens = best.T;
+  // The information of the correspondences at the solution, its conditioning and the covariance.
+  std::vector<ScanLineMatch> lines;
+  lines.reserve(best.last.corr.size());
+  double range2 = 0.0;
+  for (size_t i = 0; i < best.last.corr.size(); ++i) {
+    const ScanCorrespondence& c = best.last.corr[i];
+    const Eigen::Vector2d a = ref.point(c.ref1), b = ref.point(c.ref2);
+    const Eigen::Vector2d dir = (b - a).normalized();
+    const Eigen::Vector2d& pt = sens_pts[best.last.k[i]];
+    lines.push_back({pt, a, Eigen::Vector2d(-dir.y(), dir.x())});
+    range2 += pt.squaredNorm();
+  }
+  Eigen::Matrix3d N = pointToLineNormalMatrix(lines, best.T);
+  const double rho = std::sqrt(range2 / std::max<size_t>(1, lines.size()));
+  const Eigen::Vector3d scale(1.0, 1.0, rho > 0.0 ? 1.0 / rho : 1.0);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(scale.asDiagonal() * N * scale.asDiagonal());
+  const Eigen::Vector3d ev = es.eigenvalues();  // increasing
+  result.information_ratio = ev.z() > 0.0 ? std::max(0.0, ev.x()) / ev.z() : 0.0;
+  result.iterations = iterations;
   result.nvalid = static_cast<int>(best.last.corr.size());
   result.error = best.last.error;
+  result.degenerate = result.information_ratio < prm.min_information_ratio;
+  // Without a prior a degenerate match is no answer; with one, the guess fixes what the scans
+  // leave open, and the covariance says how well.
+  if (result.degenerate && !prior) return result;
+  if (prior) N.diagonal() += prior->weight;
+  const double sigma2 = lines.size() > 3 ? best.last.error / (static_cast<double>(lines.size()) - 3.0) : 0.0;
+  result.covariance = sigma2 * N.inverse();
+  result.valid = true;
+  result.T_ref_sens = best.T;
   result.correspondences = std::move(best.last.corr);
   return result;
 }

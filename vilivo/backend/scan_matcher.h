@@ -13,6 +13,13 @@
 // Restart: when the converged mean squared error is above restart_threshold_mean_error, the
 // matcher starts again from the estimate nudged by +-restart_dt and +-restart_dtheta and keeps the
 // best answer.
+//
+// Beyond CSM: the result carries a covariance, sigma^2 (J^T J)^-1 of the point-to-line residuals at
+// the solution with sigma^2 their mean square (points taken as independent: a segmented contour's
+// errors are not, see block_estimate.h); a match whose correspondences do not fix the pose (a
+// corridor: the information along it is nearly zero) is marked degenerate and invalid. The guess
+// may join each solve as a Gaussian prior (guess_sigma), so that the match stays near it where the
+// geometry is weak.
 #pragma once
 
 #include <vector>
@@ -38,6 +45,13 @@ struct ScanMatcherParams {
   double max_angular_correction_deg = 90.0;    // a result farther from the guess is invalid
   double max_linear_correction = 2.0;          // m
   int min_correspondences = 10;                // fewer: the match is invalid
+  // Degenerate: the smallest eigenvalue of the information (J^T J, with the rotation measured as
+  // the arc it moves the points by at their RMS range) below this share of the largest.
+  double min_information_ratio = 0.01;
+  // The guess as a prior: standard deviations of x, y (m) and theta (rad); off when any is <= 0.
+  // Weighed against the point-to-line residuals through their expected noise, point_sigma (m).
+  Eigen::Vector3d guess_sigma = Eigen::Vector3d::Zero();
+  double point_sigma = 0.05;
 };
 
 // Sensor point `sens` lies on the reference segment ref1 -> ref2 (consecutive valid rays).
@@ -54,6 +68,10 @@ struct ScanMatchResult {
   int iterations = 0;
   int nvalid = 0;      // correspondences used at the solution
   double error = 0.0;  // sum of squared point-to-line distances, m^2
+  // Of (x, y, theta) of T_ref_sens, points taken as independent (zero where there is no solution).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  bool degenerate = false;    // the correspondences do not fix the pose (then valid is false)
+  double information_ratio = 0.0;  // smallest / largest eigenvalue of the scaled information
   std::vector<ScanCorrespondence> correspondences;
 };
 
@@ -71,9 +89,18 @@ class ScanMatcher final {
   ScanMatcherParams params_;
 };
 
-// The closed-form point-to-line solve: the pose minimising sum_i (n_i . (T p_i - q_i))^2. Returns
-// false when the correspondences do not fix the pose (fewer than three, or degenerate).
+// A prior on the point-to-line solve: weight * (x - x0)^2 per coordinate, theta through
+// |(cos, sin) - (cos theta0, sin theta0)|^2 (the same to second order).
+struct PointToLinePrior {
+  SE2 T;
+  Eigen::Vector3d weight = Eigen::Vector3d::Zero();
+};
+
+// The closed-form point-to-line solve: the pose minimising sum_i (n_i . (T p_i - q_i))^2 (plus the
+// prior's terms). Returns false when the correspondences do not fix the pose (fewer than three,
+// or degenerate).
 bool solvePointToLine(const std::vector<Eigen::Vector2d>& p, const std::vector<Eigen::Vector2d>& q,
-                      const std::vector<Eigen::Vector2d>& n, SE2* T);
+                      const std::vector<Eigen::Vector2d>& n, SE2* T,
+                      const PointToLinePrior* prior = nullptr);
 
 }  // namespace vilivo

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 
 #include "vilivo/backend/synthetic_scan.h"
 
@@ -86,6 +88,70 @@ TEST(ScanMatcherTest, ACorrectionBeyondTheLimitIsInvalid) {
   ScanMatcherParams p;
   p.max_linear_correction = 0.05;  // the true correction from the guess is 0.3 m
   EXPECT_FALSE(ScanMatcher(p).match(ref, sens, SE2(0.4, 0, 0)).valid);
+}
+
+// A corridor: two parallel walls 3 m apart, one ray a degree, out to 7.6 m.
+LaserScan corridorScan(const SE2& T_W_S) {
+  LaserScan s;
+  for (int i = 0; i < 360; ++i) {
+    const double th = -M_PI + (i + 0.5) * M_PI / 180.0;
+    const Eigen::Vector2d o = T_W_S.translation();
+    const Eigen::Vector2d d = T_W_S.rotation() * Eigen::Vector2d(std::cos(th), std::sin(th));
+    double best = std::numeric_limits<double>::infinity();
+    for (const double wall : {1.5, -1.5})
+      if (std::abs(d.y()) > 1e-9) {
+        const double t = (wall - o.y()) / d.y();
+        if (t > 0) best = std::min(best, t);
+      }
+    const bool ok = best < 7.6;
+    s.theta.push_back(th);
+    s.range.push_back(ok ? best : std::nan(""));
+    s.valid.push_back(ok ? 1 : 0);
+  }
+  return s;
+}
+
+// The covariance of a match in a room is small and positive definite; a corridor's match is
+// degenerate (nothing fixes the motion along it) and invalid.
+TEST(ScanMatcherTest, ACorridorIsDegenerateARoomIsNot) {
+  const SE2 motion(0.3, 0.05, 0.02);
+  const ScanMatchResult room = ScanMatcher().match(roomScan(SE2()), roomScan(motion, 0.01, 1), SE2());
+  ASSERT_TRUE(room.valid);
+  EXPECT_FALSE(room.degenerate);
+  EXPECT_GT(room.information_ratio, 0.05);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(room.covariance);
+  EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
+  EXPECT_LT(std::sqrt(room.covariance(0, 0)), 0.005);  // 1 cm range noise on about 300 points
+  EXPECT_LT(std::abs(room.T_ref_sens.x() - motion.x()), 5.0 * std::sqrt(room.covariance(0, 0)) + 0.002);
+
+  const ScanMatchResult corridor =
+      ScanMatcher().match(corridorScan(SE2()), corridorScan(SE2(0.3, 0.05, 0.0)), SE2(0.25, 0.0, 0.0));
+  EXPECT_TRUE(corridor.degenerate);
+  EXPECT_FALSE(corridor.valid);
+  EXPECT_LT(corridor.information_ratio, 0.01);
+}
+
+// With the guess as a prior the corridor's match is valid: across the corridor and in rotation the
+// walls fix it, along it the guess does, with the prior's uncertainty.
+TEST(ScanMatcherTest, TheGuessPriorFixesWhatTheScansLeaveOpen) {
+  ScanMatcherParams p;
+  p.guess_sigma = Eigen::Vector3d(0.05, 0.05, 0.01);
+  const SE2 guess(0.25, 0.0, 0.0);
+  const ScanMatchResult r =
+      ScanMatcher(p).match(corridorScan(SE2()), corridorScan(SE2(0.3, 0.05, 0.0)), guess);
+  ASSERT_TRUE(r.valid);
+  EXPECT_TRUE(r.degenerate);  // the scans alone are
+  EXPECT_NEAR(r.T_ref_sens.x(), guess.x(), 0.01);  // along: the guess
+  EXPECT_NEAR(r.T_ref_sens.y(), 0.05, 0.002);       // across: the walls
+  EXPECT_NEAR(r.T_ref_sens.theta(), 0.0, 0.002);
+  EXPECT_GT(r.covariance(0, 0), 10.0 * r.covariance(1, 1));
+
+  // In a room the prior changes the answer by little: the scans know better.
+  const SE2 motion(0.3, 0.05, 0.02);
+  const ScanMatchResult free = ScanMatcher().match(roomScan(SE2()), roomScan(motion), SE2());
+  const ScanMatchResult held = ScanMatcher(p).match(roomScan(SE2()), roomScan(motion), SE2());
+  ASSERT_TRUE(free.valid && held.valid);
+  EXPECT_LT((held.T_ref_sens.translation() - free.T_ref_sens.translation()).norm(), 0.005);
 }
 
 }  // namespace
