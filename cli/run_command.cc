@@ -38,7 +38,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       "--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   run->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
   run->add_option("--fusion", a->fusion,
-                 "How scans and features are weighed: information (default: measured weights, the "
+                 "How scans and features are weighed: information (default: measured weights, the odometry prior, the "
                  "consistency gate, the CAN-model odometry check) or paper (w1 = 1, w2 = 0.1, 0.2 m / 0.1 rad)")
       ->check(CLI::IsMember({"information", "paper"}));
   run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
