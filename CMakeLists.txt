@@ -70,6 +70,22 @@ function(vilivo_add_test name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# The layers (scripts/check_layers.cmake): checked on every build, and as a test with a fixture tree
+# that breaks them.
+add_custom_target(vilivo_layer_check ALL
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/scripts/check_layers.cmake
+  COMMENT "Checking the include layers"
+  VERBATIM)
+if(VILIVO_BUILD_TESTS)
+  add_test(NAME Layers.TheSourceTreeKeepsItsLayers
+           COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${PROJECT_SOURCE_DIR}/scripts/check_layers.cmake)
+  add_test(NAME Layers.AForbiddenIncludeFails
+           COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/tests/data/layers -P ${PROJECT_SOURCE_DIR}/scripts/check_layers.cmake)
+  set_tests_properties(Layers.TheSourceTreeKeepsItsLayers Layers.AForbiddenIncludeFails PROPERTIES LABELS unit)
+  set_tests_properties(Layers.AForbiddenIncludeFails PROPERTIES
+    PASS_REGULAR_EXPRESSION "check_layers: 6 include\\(s\\) across a forbidden edge")
+endif()
+
 add_subdirectory(vilivo)
 add_subdirectory(sim)
 add_subdirectory(eval)

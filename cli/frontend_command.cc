@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "eval/scenario_noise.h"
+#include "eval/experiment/scenario_noise.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/core/se3.h"

@@ -5,7 +5,7 @@
 #include "cli/arguments.h"
 #include "cli/commands.h"
 #include "vilivo/frontend/segmenters.h"
-#include "eval/scenario_noise.h"
+#include "eval/experiment/scenario_noise.h"
 #include "eval/statistics.h"
 #include "vilivo/backend/scan_matcher.h"
 #include "vilivo/core/error.h"

@@ -7,9 +7,9 @@
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
-#include "eval/scenario_noise.h"
-#include "eval/segmentation_data.h"
-#include "sim/scenario.h"
+#include "eval/experiment/scenario_noise.h"
+#include "eval/experiment/segmentation_data.h"
+#include "sim/trajectory/scenario.h"
 #include "vilivo/core/error.h"
 #include "vilivo/frontend/segmenters.h"
 

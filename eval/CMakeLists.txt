@@ -40,14 +40,5 @@ if(TARGET vilivo_eval_cli_test)
   add_dependencies(vilivo_eval_cli_test vilivo_cli)
 endif()
 
-# Experiments: the odometry in several modes over one sequence, evaluated into a results tree.
-# A target of its own so that vilivo_eval stays free of the odometry.
-add_library(vilivo_experiment experiment.cc scenario_noise.cc segmentation_data.cc)
-target_include_directories(vilivo_experiment PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(vilivo_experiment PUBLIC vilivo_eval vilivo vilivo_sim PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs)
-
-# The odometry per frame on one core, on a sequence rendered once into memory (issue 6).
-if(VILIVO_BUILD_BENCHMARKS)
-  add_executable(vilivo_odometry_bench odometry_bench.cc)
-  target_link_libraries(vilivo_odometry_bench PRIVATE vilivo_experiment benchmark::benchmark opencv_core)
-endif()
+# The experiment layer (vilivo_experiment), the one place that joins sim, the odometry and eval.
+add_subdirectory(experiment)

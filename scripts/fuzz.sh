@@ -4,7 +4,7 @@
 # runs (build-fuzz/corpus), and the dataset's PNG decoder, differentially against OpenCV, on
 # tests/data/png-fuzz/ (build-fuzz/corpus-png). A crash, sanitizer report or unexpected exception
 # fails the script; libFuzzer leaves the input as build-fuzz/crash-* (replay: the target with FILE,
-# build-fuzz/sim/gltf_loader_fuzz or build-fuzz/vilivo/dataset/png_decoder_fuzz).
+# build-fuzz/sim/scene/gltf_loader_fuzz or build-fuzz/vilivo/dataset/png_decoder_fuzz).
 # Usage: scripts/fuzz.sh   (env: FUZZ_SECONDS, FUZZ_JOBS)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,8 +28,8 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-TMPDIR="$work" "$dir/sim/gltf_loader_fuzz" "$corpus" \
-  -dict=sim/gltf_loader_fuzz.dict -max_total_time="${FUZZ_SECONDS:-20}" -max_len=65536 \
+TMPDIR="$work" "$dir/sim/scene/gltf_loader_fuzz" "$corpus" \
+  -dict=sim/scene/gltf_loader_fuzz.dict -max_total_time="${FUZZ_SECONDS:-20}" -max_len=65536 \
   -rss_limit_mb=2048 -timeout=10 -artifact_prefix="$dir/" -print_final_stats=1
 
 png_corpus="$dir/corpus-png"

@@ -17,11 +17,11 @@
 #include <thread>
 
 #include "eval/evaluation.h"
-#include "eval/experiment.h"
-#include "eval/scenario_noise.h"
-#include "sim/dataset_writer.h"
-#include "sim/rendered_sequence.h"
-#include "sim/scenario.h"
+#include "eval/experiment/experiment.h"
+#include "eval/experiment/scenario_noise.h"
+#include "sim/dataset/dataset_writer.h"
+#include "sim/dataset/rendered_sequence.h"
+#include "sim/trajectory/scenario.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/dataset/dataset_reader.h"
 #include "vilivo/pipeline/odometry_pipeline.h"

@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "sim/renderer.h"
-#include "sim/test_scenes.h"
+#include "sim/render/renderer.h"
+#include "sim/scene/test_scenes.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/core/se3.h"
 #include "vilivo/frontend/ground_homography.h"

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "sim/renderer.h"
-#include "sim/test_scenes.h"
+#include "sim/render/renderer.h"
+#include "sim/scene/test_scenes.h"
 #include "vilivo/core/se3.h"
 #include "vilivo/frontend/free_space_segmenter.h"
 #include "vilivo/frontend/ground_features.h"

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "eval/segmentation_data.h"
+#include "eval/experiment/segmentation_data.h"
 #include "vilivo/frontend/segmenters.h"
 #include "vilivo/pipeline/odometry_pipeline.h"
-#include "sim/rendered_sequence.h"
+#include "sim/dataset/rendered_sequence.h"
 
 namespace vilivo {
 namespace {

@@ -1,5 +1,5 @@
-# vilivo_dataset: the dataset layout of docs/dataset-format.md, read by the odometry and written by
-# sim. It knows nothing of sim/.
+# vilivo_dataset: the dataset contract of docs/dataset-format.md, read by the odometry and written by
+# sim; it belongs to neither and includes only vilivo/core (scripts/check_layers.cmake).
 find_package(OpenSSL REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)

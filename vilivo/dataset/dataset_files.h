@@ -1,5 +1,9 @@
 // The text files of a dataset (docs/dataset-format.md), formatted and parsed in one place so that
 // the simulator's writer and DatasetReader agree byte for byte; and SHA-256 for the manifest.
+//
+// vilivo/dataset is the dataset contract: the files, the manifest, the frame source and the PNG
+// codecs that the simulator (sim/dataset/) writes and the odometry reads. It belongs to neither side
+// and includes only vilivo/core (scripts/check_layers.cmake fails the build otherwise).
 #pragma once
 
 #include <string>

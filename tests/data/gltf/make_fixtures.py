@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the small hand-made glTF fixtures of sim/gltf_loader_test.cc (run from this folder).
+"""Writes the small hand-made glTF fixtures of sim/scene/gltf_loader_test.cc (run from this folder).
 
 Each is a .gltf with its buffer (and images) as base64 data: URIs, so a fixture is one file.
 The expected values in the test are derived by hand from what is written here.

@@ -1,0 +1,86 @@
+#include "sim/render/embree_scene.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include "vilivo/core/error.h"
+
+namespace vilivo::sim {
+
+namespace {
+
+// Embree reports errors through the device; a failed build or a bad argument is a bug here, or
+// memory exhaustion.
+void checkDevice(RTCDevice device, const char* what) {
+  const RTCError e = rtcGetDeviceError(device);
+  if (e != RTC_ERROR_NONE)
+    throw std::runtime_error(std::string("Embree error ") + std::to_string(static_cast<int>(e)) +
+                             " in " + what);
+}
+
+}  // namespace
+
+EmbreeScene::EmbreeScene(const Scene& scene) : source_(scene) {
+  const auto t0 = std::chrono::steady_clock::now();
+  device_ = rtcNewDevice("verbose=0");
+  if (!device_) throw std::runtime_error("Embree: cannot create a device");
+  scene_ = rtcNewScene(device_);
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  meshes_.resize(scene.meshes.size());
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const Mesh& mesh = scene.meshes[m];
+    const size_t tris = mesh.indices.size() / 3;
+    MeshData& data = meshes_[m];
+    if (tris == 0) continue;
+    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          mesh.positions.size()));
+    for (size_t i = 0; i < mesh.positions.size(); ++i)
+      for (int c = 0; c < 3; ++c) v[3 * i + c] = mesh.positions[i][c];
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), tris));
+    for (size_t i = 0; i < 3 * tris; ++i) idx[i] = mesh.indices[i];
+    const bool emissive = mesh.material >= 0 && scene.materials[mesh.material].emissive.maxCoeff() > 0.0f;
+    unsigned mask = kMaskCamera;
+    if (!emissive && mesh.semantic_class != SemanticClass::kSky) mask |= kMaskShadow;
+    if (mesh.semantic_class != SemanticClass::kCeiling && mesh.semantic_class != SemanticClass::kSky)
+      mask |= kMaskFreeSpace;
+    rtcSetGeometryMask(geom, mask);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometryByID(scene_, geom, static_cast<unsigned>(m));
+    rtcReleaseGeometry(geom);
+    checkDevice(device_, "geometry set-up");
+
+    data.normal.resize(tris);
+    data.duv_dp.resize(tris, Eigen::Matrix<float, 2, 3>::Zero());
+    for (size_t t = 0; t < tris; ++t) {
+      const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1], i2 = mesh.indices[3 * t + 2];
+      const Eigen::Vector3f e1 = mesh.positions[i1] - mesh.positions[i0];
+      const Eigen::Vector3f e2 = mesh.positions[i2] - mesh.positions[i0];
+      const Eigen::Vector3f n = e1.cross(e2);
+      data.normal[t] = n.norm() > 0.0f ? n.normalized() : Eigen::Vector3f::UnitZ();
+      if (mesh.uvs.empty()) continue;
+      // dP = a e1 + b e2 on the plane; [a b] = (E^T E)^-1 E^T dP; duv = [uv1-uv0 uv2-uv0] [a b].
+      Eigen::Matrix<float, 3, 2> E;
+      E << e1, e2;
+      const Eigen::Matrix2f G = E.transpose() * E;
+      if (std::abs(G.determinant()) < 1e-20f) continue;
+      Eigen::Matrix2f UV;
+      UV << mesh.uvs[i1] - mesh.uvs[i0], mesh.uvs[i2] - mesh.uvs[i0];
+      data.duv_dp[t] = UV * G.inverse() * E.transpose();
+    }
+  }
+  rtcCommitScene(scene_);
+  checkDevice(device_, "BVH build");
+  build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+}  // namespace vilivo::sim

@@ -1,0 +1,27 @@
+# vilivo_sim_scene: glTF scenes loaded (textures decoded with stb_image, which tinygltf uses too),
+# scenes built and generated, semantic classes; the small test scenes.
+find_package(TinyGLTF REQUIRED)
+
+add_library(vilivo_sim_scene
+  gltf_loader.cc
+  scene.cc
+  scene_builder.cc
+  scene_generator.cc
+  semantic_class.cc
+  test_scenes.cc
+)
+target_include_directories(vilivo_sim_scene PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(vilivo_sim_scene PRIVATE /usr/include/stb)
+target_link_libraries(vilivo_sim_scene
+  PUBLIC vilivo_core Eigen3::Eigen opencv_core
+  PRIVATE TinyGLTF::TinyGLTF stb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+
+vilivo_add_test(vilivo_sim_scene_test
+  SOURCES gltf_loader_test.cc scene_builder_test.cc
+  LIBS vilivo_sim_scene opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
+if(VILIVO_BUILD_FUZZERS)
+  add_executable(gltf_loader_fuzz gltf_loader_fuzz.cc)
+  target_link_libraries(gltf_loader_fuzz PRIVATE vilivo_sim_scene)
+  target_compile_options(gltf_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(gltf_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()

@@ -1,0 +1,452 @@
+#include "sim/trajectory/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "vilivo/core/error.h"
+#include "vilivo/core/file_io.h"
+
+namespace vilivo::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+std::string fmt(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// Strict YAML access with errors naming file:line and the field's path.
+class Parser {
+ public:
+  explicit Parser(std::string file) : file_(std::move(file)) {}
+
+  std::string at(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    return m.line >= 0 ? file_ + ":" + std::to_string(m.line + 1) : file_;
+  }
+  void map(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsMap()) throw InputError(at(n), field, "a map");
+  }
+  void keys(const YAML::Node& n, const std::set<std::string>& allowed, const std::string& field) const {
+    map(n, field);
+    for (const auto& kv : n) {
+      const std::string key = kv.first.as<std::string>();
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw InputError(at(kv.first), field.empty() ? key : field + "." + key,
+                         "one of the keys " + list, "unknown key '" + key + "'");
+      }
+    }
+  }
+  YAML::Node required(const YAML::Node& n, const std::string& key, const std::string& field) const {
+    const YAML::Node v = n[key];
+    if (!v) throw InputError(at(n), join(field, key), "a value", "nothing (missing)");
+    return v;
+  }
+  double number(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) throw InputError(at(n), field, "a number", "a list or map");
+    const std::string s = n.Scalar();
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || end == s.c_str() || *end != '\0') throw InputError(at(n), field, "a number", "'" + s + "'");
+    if (!std::isfinite(v)) throw InputError(at(n), field, "a finite number", s);
+    return v;
+  }
+  double numberOr(const YAML::Node& m, const std::string& key, const std::string& field, double dflt) const {
+    const YAML::Node n = m[key];
+    return n ? number(n, join(field, key)) : dflt;
+  }
+  double nonNegative(const YAML::Node& m, const std::string& key, const std::string& field, double dflt) const {
+    const double v = numberOr(m, key, field, dflt);
+    if (v < 0.0) throw InputError(at(m[key]), join(field, key), "a number >= 0", fmt(v));
+    return v;
+  }
+  double positive(const YAML::Node& m, const std::string& key, const std::string& field, double dflt) const {
+    const double v = numberOr(m, key, field, dflt);
+    if (!(v > 0.0)) throw InputError(at(m[key] ? m[key] : m), join(field, key), "a positive number", fmt(v));
+    return v;
+  }
+  bool boolean(const YAML::Node& m, const std::string& key, const std::string& field, bool dflt) const {
+    const YAML::Node n = m[key];
+    if (!n) return dflt;
+    if (n.IsScalar()) {
+      const std::string s = n.Scalar();
+      if (s == "true") return true;
+      if (s == "false") return false;
+    }
+    throw InputError(at(n), join(field, key), "true or false", n.IsScalar() ? "'" + n.Scalar() + "'" : "a list or map");
+  }
+  std::string string(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) throw InputError(at(n), field, "a string", "a list or map");
+    return n.Scalar();
+  }
+  static std::string join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+};
+
+struct Context {
+  const Parser& p;
+  const VehicleParams& vehicle;
+};
+
+double minRadius(const VehicleParams& v) { return v.wheelbase / std::tan(v.maxSteeringAngle()); }
+
+// A drive manoeuvre: straight (length) or arc (radius or steering_deg; length or angle_deg).
+Manoeuvre parseDrive(const Context& c, const YAML::Node& body, bool arc, int direction,
+                     const std::string& field) {
+  const Parser& p = c.p;
+  Manoeuvre m;
+  m.kind = Manoeuvre::Kind::kDrive;
+  m.direction = direction;
+  m.where = p.at(body);
+  m.field = field;
+  if (body.IsScalar() && !arc) {
+    m.length = p.number(body, field + ".length");
+    if (!(m.length > 0.0)) throw InputError(p.at(body), field + ".length", "a positive length", fmt(m.length));
+    return m;
+  }
+  p.keys(body, {"length", "radius", "steering_deg", "angle_deg", "max_speed"}, field);
+  m.max_speed = p.nonNegative(body, "max_speed", field, 0.0);
+  const bool has_r = static_cast<bool>(body["radius"]), has_s = static_cast<bool>(body["steering_deg"]);
+  if (has_r && has_s)
+    throw InputError(p.at(body), field, "either radius or steering_deg", "both");
+  if (!arc && !has_r && !has_s) {
+    if (body["angle_deg"]) throw InputError(p.at(body["angle_deg"]), field + ".angle_deg", "no angle for a straight manoeuvre (give radius or steering_deg)");
+  } else if (!has_r && !has_s) {
+    throw InputError(p.at(body), field, "radius or steering_deg for an arc", "neither");
+  }
+  double kappa = 0.0;
+  if (has_r) {
+    const double r = p.number(body["radius"], field + ".radius");
+    if (std::abs(r) < minRadius(c.vehicle) - 1e-9)
+      throw InputError(p.at(body["radius"]), field + ".radius",
+                       "a radius of at least " + fmt(minRadius(c.vehicle)) +
+                           " m (the vehicle's steering limit of " + fmt(c.vehicle.max_steering_angle_deg) + " deg)",
+                       fmt(r));
+    kappa = 1.0 / r;
+    m.steering = std::atan(c.vehicle.wheelbase * kappa);
+  } else if (has_s) {
+    const double s = p.number(body["steering_deg"], field + ".steering_deg");
+    if (std::abs(s) > c.vehicle.max_steering_angle_deg + 1e-9)
+      throw InputError(p.at(body["steering_deg"]), field + ".steering_deg",
+                       "a steering angle within the vehicle's limit of +-" + fmt(c.vehicle.max_steering_angle_deg) + " deg",
+                       fmt(s));
+    m.steering = s * kDeg;
+    kappa = std::tan(m.steering) / c.vehicle.wheelbase;
+  }
+  const bool has_len = static_cast<bool>(body["length"]), has_ang = static_cast<bool>(body["angle_deg"]);
+  if (has_len == has_ang)
+    throw InputError(p.at(body), field, "exactly one of length and angle_deg", has_len ? "both" : "neither");
+  if (has_len) {
+    m.length = p.number(body["length"], field + ".length");
+    if (!(m.length > 0.0)) throw InputError(p.at(body["length"]), field + ".length", "a positive length", fmt(m.length));
+  } else {
+    const double a = p.number(body["angle_deg"], field + ".angle_deg");
+    if (!(a > 0.0)) throw InputError(p.at(body["angle_deg"]), field + ".angle_deg", "a positive angle (the sign of radius or steering_deg gives the side)", fmt(a));
+    if (std::abs(kappa) < 1e-12) throw InputError(p.at(body["angle_deg"]), field + ".angle_deg", "a curved arc for an angle");
+    m.length = a * kDeg / std::abs(kappa);
+  }
+  return m;
+}
+
+std::vector<Manoeuvre> parsePath(const Context& c, const YAML::Node& n) {
+  const Parser& p = c.p;
+  if (!n.IsSequence() || n.size() == 0) throw InputError(p.at(n), "path", "a non-empty list of manoeuvres");
+  std::vector<Manoeuvre> out;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string field = "path[" + std::to_string(i) + "]";
+    const YAML::Node item = n[i];
+    if (!item.IsMap() || item.size() != 1)
+      throw InputError(p.at(item), field, "a map with one key: straight, arc, reverse or stop");
+    const std::string kind = item.begin()->first.as<std::string>();
+    const YAML::Node body = item.begin()->second;
+    const std::string f = field + "." + kind;
+    if (kind == "straight") {
+      out.push_back(parseDrive(c, body, false, +1, f));
+    } else if (kind == "arc") {
+      out.push_back(parseDrive(c, body, true, +1, f));
+    } else if (kind == "reverse") {
+      out.push_back(parseDrive(c, body, false, -1, f));
+    } else if (kind == "stop") {
+      Manoeuvre m;
+      m.kind = Manoeuvre::Kind::kStop;
+      m.where = p.at(body);
+      m.field = f;
+      YAML::Node d = body;
+      if (body.IsMap()) {
+        p.keys(body, {"duration"}, f);
+        d = p.required(body, "duration", f);
+      }
+      if (d.IsScalar() && d.Scalar() == "auto") {
+        m.auto_duration = true;
+      } else {
+        m.duration = p.number(d, f + ".duration");
+        if (m.duration < 0.0) throw InputError(p.at(d), f + ".duration", "a duration >= 0 s or auto", fmt(m.duration));
+      }
+      out.push_back(m);
+    } else {
+      throw InputError(p.at(item.begin()->first), field, "one of straight, arc, reverse, stop",
+                       "unknown manoeuvre '" + kind + "'");
+    }
+  }
+  return out;
+}
+
+// Waypoints joined by straights and arcs of turn_radius (fillets): a feasible Ackermann path.
+std::vector<Manoeuvre> parseWaypoints(const Context& c, const YAML::Node& n, SE2* start) {
+  const Parser& p = c.p;
+  p.keys(n, {"turn_radius", "points", "max_speed"}, "waypoints");
+  const double R = p.positive(n, "turn_radius", "waypoints", minRadius(c.vehicle));
+  if (R < minRadius(c.vehicle) - 1e-9)
+    throw InputError(p.at(n["turn_radius"]), "waypoints.turn_radius",
+                     "a radius of at least " + fmt(minRadius(c.vehicle)) + " m (the steering limit)", fmt(R));
+  const double cap = p.nonNegative(n, "max_speed", "waypoints", 0.0);
+  const YAML::Node pts = p.required(n, "points", "waypoints");
+  if (!pts.IsSequence() || pts.size() < 2) throw InputError(p.at(pts), "waypoints.points", "a list of at least two [x, y] points");
+  std::vector<Eigen::Vector2d> q;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const std::string f = "waypoints.points[" + std::to_string(i) + "]";
+    if (!pts[i].IsSequence() || pts[i].size() != 2) throw InputError(p.at(pts[i]), f, "[x, y]");
+    q.emplace_back(p.number(pts[i][0], f + "[0]"), p.number(pts[i][1], f + "[1]"));
+    if (i > 0 && (q[i] - q[i - 1]).norm() < 1e-6) throw InputError(p.at(pts[i]), f, "a point apart from the previous one");
+  }
+  const size_t k = q.size();
+  std::vector<double> heading(k - 1), tangent(k, 0.0), turn(k, 0.0);
+  for (size_t i = 0; i + 1 < k; ++i) heading[i] = std::atan2(q[i + 1].y() - q[i].y(), q[i + 1].x() - q[i].x());
+  for (size_t i = 1; i + 1 < k; ++i) {
+    turn[i] = wrapAngle(heading[i] - heading[i - 1]);
+    if (std::abs(turn[i]) > M_PI - 1e-3)
+      throw InputError(p.at(pts[i]), "waypoints.points[" + std::to_string(i) + "]", "a turn of less than 180 degrees");
+    tangent[i] = R * std::tan(0.5 * std::abs(turn[i]));
+  }
+  *start = SE2(q[0], heading[0]);
+  std::vector<Manoeuvre> out;
+  for (size_t i = 0; i + 1 < k; ++i) {
+    const double seg = (q[i + 1] - q[i]).norm();
+    const double straight = seg - tangent[i] - tangent[i + 1];
+    const std::string f = "waypoints.points[" + std::to_string(i + 1) + "]";
+    if (straight < -1e-9)
+      throw InputError(p.at(pts[i + 1]), f,
+                       "waypoints far enough apart for turns of radius " + fmt(R) + " m (the legs need " +
+                           fmt(tangent[i] + tangent[i + 1]) + " m)",
+                       fmt(seg) + " m");
+    if (straight > 1e-9) {
+      Manoeuvre m;
+      m.length = straight;
+      m.max_speed = cap;
+      m.where = p.at(pts[i + 1]);
+      m.field = f;
+      out.push_back(m);
+    }
+    if (i + 2 < k && std::abs(turn[i + 1]) > 1e-9) {
+      Manoeuvre m;
+      m.length = R * std::abs(turn[i + 1]);
+      m.steering = std::copysign(std::atan(c.vehicle.wheelbase / R), turn[i + 1]);
+      m.max_speed = cap;
+      m.where = p.at(pts[i + 1]);
+      m.field = f + " (turn)";
+      out.push_back(m);
+    }
+  }
+  return out;
+}
+
+std::string resolve(const std::string& path, const std::string& base_dir) {
+  const fs::path p(path);
+  if (p.is_absolute() || base_dir.empty()) return p.lexically_normal().string();
+  return (fs::path(base_dir) / p).lexically_normal().string();
+}
+
+// The document's root map; errors name the file and line.
+YAML::Node loadRoot(const std::string& yaml_text, const std::string& where) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
+  }
+  if (!root.IsMap()) throw InputError(where, "", "a YAML map (docs/scenario-format.md)");
+  return root;
+}
+
+uint64_t parseSeed(const Parser& p, const YAML::Node& n) {
+  const double seed = p.number(n, "seed");
+  if (seed < 0 || seed != std::floor(seed) || seed > 9.0e15)
+    throw InputError(p.at(n), "seed", "a non-negative integer", fmt(seed));
+  return static_cast<uint64_t>(seed);
+}
+
+SegmentationNoise parseSegmentationNoiseBlock(const Parser& p, const YAML::Node& n) {
+  const std::string f = "segmentation_noise";
+  p.keys(n, {"boundary_displacement_px", "boundary_correlation_px", "false_obstacle_blobs", "blob_radius_px",
+             "missed_thin_width_px", "missed_thin_probability", "flicker"}, f);
+  SegmentationNoise g;
+  g.given = true;
+  g.boundary_displacement_px = p.nonNegative(n, "boundary_displacement_px", f, 0.0);
+  g.boundary_correlation_px = p.nonNegative(n, "boundary_correlation_px", f, 0.0);
+  g.false_obstacle_blobs = p.nonNegative(n, "false_obstacle_blobs", f, 0.0);
+  g.blob_radius_px = p.nonNegative(n, "blob_radius_px", f, 0.0);
+  g.missed_thin_width_px = p.nonNegative(n, "missed_thin_width_px", f, 0.0);
+  g.missed_thin_probability = p.nonNegative(n, "missed_thin_probability", f, 0.0);
+  g.flicker = p.nonNegative(n, "flicker", f, 0.0);
+  if (g.missed_thin_probability > 1.0) throw InputError(p.at(n["missed_thin_probability"]), f + ".missed_thin_probability", "a probability in [0, 1]", fmt(g.missed_thin_probability));
+  if (g.flicker > 1.0) throw InputError(p.at(n["flicker"]), f + ".flicker", "a value in [0, 1]", fmt(g.flicker));
+  return g;
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& where,
+                       const std::string& base_dir) {
+  const Parser p(where);
+  const YAML::Node root = loadRoot(yaml_text, where);
+  p.keys(root, {"name", "scene", "rig", "seed", "rates", "start", "limits", "speed", "path", "waypoints",
+                "noise", "camera", "segmentation_noise", "output", "check_collisions"},
+         "");
+  Scenario s;
+  s.file = where;
+  s.text = yaml_text;
+  s.name = root["name"] ? p.string(root["name"], "name") : fs::path(where).stem().string();
+
+  const YAML::Node scene = p.required(root, "scene", "");
+  s.scene_path = resolve(p.string(scene, "scene"), base_dir);
+  if (!fs::is_regular_file(s.scene_path))
+    throw InputError(p.at(scene), "scene", "an existing scene file (.glb or .gltf)", "'" + s.scene_path + "' (missing)");
+  const YAML::Node rig = p.required(root, "rig", "");
+  s.rig_path = resolve(p.string(rig, "rig"), base_dir);
+  if (!fs::is_regular_file(s.rig_path))
+    throw InputError(p.at(rig), "rig", "an existing rig file", "'" + s.rig_path + "' (missing)");
+  s.rig = loadRig(s.rig_path);
+
+  if (root["seed"]) s.seed = parseSeed(p, root["seed"]);
+  if (const YAML::Node r = root["rates"]) {
+    p.keys(r, {"camera_hz", "can_hz"}, "rates");
+    s.camera_hz = p.positive(r, "camera_hz", "rates", 25.0);
+    s.can_hz = p.positive(r, "can_hz", "rates", 30.0);
+  }
+  if (const YAML::Node l = root["limits"]) {
+    p.keys(l, {"max_steering_rate_deg_s", "accel", "decel", "lateral_accel"}, "limits");
+    s.limits.max_steering_rate = p.positive(l, "max_steering_rate_deg_s", "limits", s.limits.max_steering_rate / kDeg) * kDeg;
+    s.limits.accel = p.positive(l, "accel", "limits", s.limits.accel);
+    s.limits.decel = p.positive(l, "decel", "limits", s.limits.decel);
+    s.limits.lateral_accel = p.nonNegative(l, "lateral_accel", "limits", 0.0);
+  }
+  {
+    const YAML::Node sp = p.required(root, "speed", "");
+    p.keys(sp, {"max", "mean"}, "speed");
+    s.speed_where = p.at(sp);
+    const YAML::Node mx = p.required(sp, "max", "speed");
+    s.speed.max_speed = p.number(mx, "speed.max");
+    if (!(s.speed.max_speed > 0.0)) throw InputError(p.at(mx), "speed.max", "a positive speed", fmt(s.speed.max_speed));
+    if (sp["mean"]) {
+      s.speed.mean_speed = p.number(sp["mean"], "speed.mean");
+      if (!(s.speed.mean_speed > 0.0) || s.speed.mean_speed > s.speed.max_speed)
+        throw InputError(p.at(sp["mean"]), "speed.mean", "a positive speed no higher than speed.max", fmt(s.speed.mean_speed));
+    }
+  }
+  const Context c{p, s.rig.vehicle};
+  const bool has_path = static_cast<bool>(root["path"]), has_wp = static_cast<bool>(root["waypoints"]);
+  if (has_path == has_wp) throw InputError(where, "path", "exactly one of path and waypoints", has_path ? "both" : "neither");
+  if (has_path) {
+    if (const YAML::Node st = root["start"]) {
+      p.keys(st, {"x", "y", "yaw_deg"}, "start");
+      s.start = SE2(p.numberOr(st, "x", "start", 0.0), p.numberOr(st, "y", "start", 0.0),
+                    p.numberOr(st, "yaw_deg", "start", 0.0) * kDeg);
+    }
+    s.manoeuvres = parsePath(c, root["path"]);
+  } else {
+    if (root["start"]) throw InputError(p.at(root["start"]), "start", "no start with waypoints (the first two points give it)");
+    s.manoeuvres = parseWaypoints(c, root["waypoints"], &s.start);
+  }
+  for (const Manoeuvre& m : s.manoeuvres)
+    if (m.max_speed > 0.0 && m.max_speed < 1e-3)
+      throw InputError(m.where, m.field + ".max_speed", "a cap of at least 0.001 m/s", fmt(m.max_speed));
+
+  if (const YAML::Node n = root["noise"]) {
+    p.keys(n, {"wheel_speed", "steering", "gyro"}, "noise");
+    if (const YAML::Node w = n["wheel_speed"]) {
+      p.keys(w, {"scale_error", "stddev", "resolution"}, "noise.wheel_speed");
+      s.noise.wheel_speed.scale_error = p.numberOr(w, "scale_error", "noise.wheel_speed", 0.0);
+      if (std::abs(s.noise.wheel_speed.scale_error) >= 0.5)
+        throw InputError(p.at(w["scale_error"]), "noise.wheel_speed.scale_error", "a relative error within +-0.5", fmt(s.noise.wheel_speed.scale_error));
+      s.noise.wheel_speed.stddev = p.nonNegative(w, "stddev", "noise.wheel_speed", 0.0);
+      s.noise.wheel_speed.resolution = p.nonNegative(w, "resolution", "noise.wheel_speed", 0.0);
+    }
+    if (const YAML::Node w = n["steering"]) {
+      p.keys(w, {"bias_deg", "stddev_deg"}, "noise.steering");
+      s.noise.steering.bias = p.numberOr(w, "bias_deg", "noise.steering", 0.0) * kDeg;
+      s.noise.steering.stddev = p.nonNegative(w, "stddev_deg", "noise.steering", 0.0) * kDeg;
+    }
+    if (const YAML::Node w = n["gyro"]) {
+      p.keys(w, {"bias_deg_s", "stddev_deg_s"}, "noise.gyro");
+      s.noise.gyro.bias = p.numberOr(w, "bias_deg_s", "noise.gyro", 0.0) * kDeg;
+      s.noise.gyro.stddev = p.nonNegative(w, "stddev_deg_s", "noise.gyro", 0.0) * kDeg;
+    }
+  }
+  if (const YAML::Node n = root["camera"]) {
+    p.keys(n, {"exposure", "vignetting", "full_well", "read_noise", "noise"}, "camera");
+    s.camera.exposure = static_cast<float>(p.positive(n, "exposure", "camera", s.camera.exposure));
+    s.camera.vignetting = static_cast<float>(p.nonNegative(n, "vignetting", "camera", s.camera.vignetting));
+    if (s.camera.vignetting >= 1.0f) throw InputError(p.at(n["vignetting"]), "camera.vignetting", "a value in [0, 1)", fmt(s.camera.vignetting));
+    s.camera.full_well = static_cast<float>(p.positive(n, "full_well", "camera", s.camera.full_well));
+    s.camera.read_noise = static_cast<float>(p.nonNegative(n, "read_noise", "camera", s.camera.read_noise));
+    s.camera.noise = p.boolean(n, "noise", "camera", true);
+  }
+  if (const YAML::Node n = root["segmentation_noise"]) s.segmentation_noise = parseSegmentationNoiseBlock(p, n);
+  if (const YAML::Node n = root["output"]) {
+    p.keys(n, {"rgb_format", "jpeg_quality", "png_compression", "depth"}, "output");
+    if (n["rgb_format"]) {
+      s.output.rgb_format = p.string(n["rgb_format"], "output.rgb_format");
+      if (s.output.rgb_format != "png" && s.output.rgb_format != "jpg")
+        throw InputError(p.at(n["rgb_format"]), "output.rgb_format", "png or jpg", "'" + s.output.rgb_format + "'");
+    }
+    const double q = p.numberOr(n, "jpeg_quality", "output", 95);
+    if (q < 1 || q > 100 || q != std::floor(q)) throw InputError(p.at(n["jpeg_quality"]), "output.jpeg_quality", "an integer in 1..100", fmt(q));
+    s.output.jpeg_quality = static_cast<int>(q);
+    const double z = p.numberOr(n, "png_compression", "output", 1);
+    if (z < 0 || z > 9 || z != std::floor(z)) throw InputError(p.at(n["png_compression"]), "output.png_compression", "an integer in 0..9", fmt(z));
+    s.output.png_compression = static_cast<int>(z);
+    s.output.depth = p.boolean(n, "depth", "output", false);
+  }
+  s.check_collisions = p.boolean(root, "check_collisions", "", true);
+  return s;
+}
+
+SegmentationNoise parseSegmentationNoise(const std::string& yaml_text, const std::string& where, uint64_t* seed) {
+  const Parser p(where);
+  const YAML::Node root = loadRoot(yaml_text, where);
+  if (seed) *seed = root["seed"] ? parseSeed(p, root["seed"]) : 0;
+  return root["segmentation_noise"] ? parseSegmentationNoiseBlock(p, root["segmentation_noise"]) : SegmentationNoise{};
+}
+
+Scenario loadScenario(const std::string& path) {
+  const std::string text = readFile(path);
+  return parseScenario(text, path, fs::path(path).parent_path().string());
+}
+
+AckermannTrajectory buildTrajectory(const Scenario& s) {
+  return AckermannTrajectory(s.start, s.manoeuvres, s.rig.vehicle, s.limits, s.speed,
+                             s.speed_where.empty() ? s.file : s.speed_where);
+}
+
+std::vector<double> cameraTimes(const Scenario& s, const AckermannTrajectory& trajectory) {
+  const auto n = static_cast<size_t>(std::floor(trajectory.duration() * s.camera_hz + 1e-9));
+  std::vector<double> t(n + 1);
+  for (size_t f = 0; f <= n; ++f) t[f] = static_cast<double>(f) / s.camera_hz;
+  return t;
+}
+
+}  // namespace vilivo::sim

@@ -1,0 +1,207 @@
+// Tests of scenario files: the paper's Table I from the committed scenarios' ground truth, the
+// Fig. 8 hard cases' geometry, and strict parsing (errors name file:line and the field).
+#include "sim/trajectory/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/trajectory/collision.h"
+#include "sim/scene/gltf_loader.h"
+#include "vilivo/core/error.h"
+
+namespace vilivo::sim {
+namespace {
+
+struct TableRow {
+  const char* name;
+  double length, mean, max;
+};
+
+// Length, mean and max speed measured on the ground truth sampled at the camera frames, as an
+// evaluation tool would: chords between consecutive poses, speed by finite differences.
+TEST(Scenario, PaperSequencesMatchTableI) {
+  const TableRow rows[] = {{"outdoor-park", 37.12, 0.30, 0.71},
+                           {"outdoor-navi", 198.50, 0.68, 0.97},
+                           {"indoor-park", 69.90, 0.52, 1.15},
+                           {"indoor-navi", 128.38, 0.64, 0.96}};
+  for (const TableRow& row : rows) {
+    SCOPED_TRACE(row.name);
+    const Scenario s = loadScenario(std::string("scenes/scenarios/") + row.name + ".yaml");
+    const AckermannTrajectory t = buildTrajectory(s);
+    const std::vector<double> times = cameraTimes(s, t);
+    double length = 0.0, vmax = 0.0;
+    bool reverses = false;
+    int turns = 0;
+    double turned = 0.0;
+    SE2 prev = t.state(times[0]).pose;
+    for (size_t i = 1; i < times.size(); ++i) {
+      const SE2 p = t.state(times[i]).pose;
+      const SE2 rel = prev.inverse() * p;
+      const double d = rel.translation().norm();
+      length += d;
+      vmax = std::max(vmax, d / (times[i] - times[i - 1]));
+      reverses |= rel.x() < -1e-6;
+      turned += rel.theta();
+      if (std::abs(turned) > 80.0 * M_PI / 180.0) {
+        ++turns;
+        turned = 0.0;
+      }
+      prev = p;
+    }
+    const double mean = length / (times.back() - times.front());
+    EXPECT_NEAR(length, row.length, 0.01 * row.length);
+    EXPECT_NEAR(mean, row.mean, 0.01 * row.mean);
+    EXPECT_NEAR(vmax, row.max, 0.01 * row.max);
+    const bool park = std::string(row.name).find("park") != std::string::npos;
+    if (park) {
+      EXPECT_TRUE(reverses) << "a park sequence reverses into a bay";
+    } else {
+      EXPECT_GE(turns, 4) << "a navi sequence turns at least four times";
+    }
+    // And the path is clear of the scene's obstacles.
+    EXPECT_NO_THROW(checkTrajectoryCollisions(t, ObstacleMap(loadGltfScene(s.scene_path)), s.rig.vehicle, s.file));
+  }
+}
+
+TEST(Scenario, Fig8HardCases) {
+  {
+    // Scan-poor: for most of the path nothing stands within 7.6 m of the footprint.
+    const Scenario s = loadScenario("scenes/scenarios/fig8-scan-poor.yaml");
+    const AckermannTrajectory t = buildTrajectory(s);
+    const ObstacleMap obstacles(loadGltfScene(s.scene_path));
+    int open = 0, all = 0;
+    for (const auto& st : t.samplesAlongPath(0.5)) {
+      ++all;
+      open += obstacles.clearance(st.pose, s.rig.vehicle, 7.6) >= 7.6;
+    }
+    EXPECT_GE(open, 0.8 * all);
+  }
+  {
+    // Feature-poor: walls and cars within 3 m all along.
+    const Scenario s = loadScenario("scenes/scenarios/fig8-feature-poor.yaml");
+    const AckermannTrajectory t = buildTrajectory(s);
+    const ObstacleMap obstacles(loadGltfScene(s.scene_path));
+    for (const auto& st : t.samplesAlongPath(0.5)) EXPECT_LT(obstacles.clearance(st.pose, s.rig.vehicle, 7.6), 3.0);
+  }
+}
+
+const char* kHeader = R"(scene: ../outdoor-lot.glb
+rig: ../rigs/default-640x400.yaml
+seed: 3
+speed: {max: 1.0}
+)";
+
+// The error a scenario text raises (base dir scenes/scenarios), or fails.
+InputError errorOf(const std::string& text) {
+  try {
+    const Scenario s = parseScenario(text, "bad.yaml", "scenes/scenarios");
+    buildTrajectory(s);
+  } catch (const InputError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no error for:\n" << text;
+  return InputError("", "", "");
+}
+
+TEST(Scenario, ParsesManoeuvresAndNoise) {
+  const Scenario s = parseScenario(std::string(kHeader) + R"(noise:
+  wheel_speed: {scale_error: 0.02, stddev: 0.01}
+  gyro: {bias_deg_s: 0.5}
+path:
+  - straight: 5
+  - arc: {radius: -6, angle_deg: 90}
+  - arc: {steering_deg: 20, length: 4}
+  - stop: 1.5
+  - reverse: {length: 3, max_speed: 0.3}
+  - stop: auto
+)", "ok.yaml", "scenes/scenarios");
+  ASSERT_EQ(s.manoeuvres.size(), 6u);
+  EXPECT_NEAR(s.manoeuvres[1].length, 6 * M_PI / 2, 1e-12);
+  EXPECT_LT(s.manoeuvres[1].steering, 0.0);
+  EXPECT_NEAR(s.manoeuvres[2].steering, 20 * M_PI / 180, 1e-12);
+  EXPECT_EQ(s.manoeuvres[4].direction, -1);
+  EXPECT_TRUE(s.manoeuvres[5].auto_duration);
+  EXPECT_NEAR(s.noise.gyro.bias, 0.5 * M_PI / 180, 1e-12);
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_EQ(s.camera_hz, 25.0);
+  EXPECT_EQ(s.can_hz, 30.0);
+}
+
+TEST(Scenario, WaypointsBecomeStraightsAndFillets) {
+  const Scenario s = parseScenario(std::string(kHeader) + R"(waypoints:
+  turn_radius: 6
+  points: [[0, 0], [20, 0], [20, 20]]
+)", "ok.yaml", "scenes/scenarios");
+  const AckermannTrajectory t = buildTrajectory(s);
+  EXPECT_NEAR(t.length(), 14 + 6 * M_PI / 2 + 14, 1e-9);
+  const SE2 end = t.state(t.duration()).pose;
+  EXPECT_NEAR(end.x(), 20, 0.02);
+  EXPECT_NEAR(end.y(), 20, 0.02);
+  EXPECT_NEAR(end.theta(), M_PI / 2, 1e-9);
+}
+
+TEST(Scenario, BadInputNamesFileLineAndField) {
+  {
+    const InputError e = errorOf(std::string(kHeader) + "path:\n  - straight: 5\nbogus: 1\n");
+    EXPECT_EQ(e.file(), "bad.yaml:7");
+    EXPECT_EQ(e.field(), "bogus");
+  }
+  {
+    const InputError e = errorOf(std::string(kHeader) + "path:\n  - straight: {length: 5, max_speed: -1}\n");
+    EXPECT_EQ(e.file(), "bad.yaml:6");
+    EXPECT_EQ(e.field(), "path[0].straight.max_speed");
+  }
+  {
+    const InputError e = errorOf(std::string(kHeader) + "path:\n  - straight: 5\n  - arc: {steering_deg: 40, length: 3}\n");
+    EXPECT_EQ(e.file(), "bad.yaml:7");
+    EXPECT_EQ(e.field(), "path[1].arc.steering_deg");
+  }
+  {
+    const InputError e = errorOf(std::string(kHeader) + "path:\n  - arc: {radius: 3, angle_deg: 90}\n");
+    EXPECT_EQ(e.field(), "path[0].arc.radius");  // below the 4.07 m turning radius
+  }
+  {
+    const InputError e = errorOf("scene: ../outdoor-lot.glb\nrig: ../rigs/default-640x400.yaml\nspeed: {max: -1}\npath:\n  - straight: 5\n");
+    EXPECT_EQ(e.file(), "bad.yaml:3");
+    EXPECT_EQ(e.field(), "speed.max");
+  }
+  {
+    const InputError e = errorOf("scene: ../missing.glb\nrig: ../rigs/default-640x400.yaml\nspeed: {max: 1}\npath:\n  - straight: 5\n");
+    EXPECT_EQ(e.file(), "bad.yaml:1");
+    EXPECT_EQ(e.field(), "scene");
+  }
+  {
+    const InputError e = errorOf("scene: ../outdoor-lot.glb\nrig: nope.yaml\nspeed: {max: 1}\npath:\n  - straight: 5\n");
+    EXPECT_EQ(e.file(), "bad.yaml:2");
+    EXPECT_EQ(e.field(), "rig");
+  }
+  {
+    // Infeasible: 0.9 m/s mean with a 1 m/s max on a 10 m straight.
+    const InputError e = errorOf("scene: ../outdoor-lot.glb\nrig: ../rigs/default-640x400.yaml\nspeed: {max: 1, mean: 0.9}\npath:\n  - straight: 10\n");
+    EXPECT_EQ(e.file(), "bad.yaml:3");
+    EXPECT_EQ(e.field(), "speed.mean");
+  }
+  {
+    const InputError e = errorOf(std::string(kHeader) + "path:\n  - fly: 5\n");
+    EXPECT_EQ(e.field(), "path[0]");
+  }
+}
+
+TEST(Scenario, PathThroughAnObstacleNamesTimeAndObject) {
+  // Aisle A heading north runs into the parked cars and the island.
+  const Scenario s = parseScenario(std::string(kHeader) + "start: {x: -20, y: 0, yaw_deg: 90}\npath:\n  - straight: 12\n",
+                                   "bad.yaml", "scenes/scenarios");
+  const AckermannTrajectory t = buildTrajectory(s);
+  try {
+    checkTrajectoryCollisions(t, ObstacleMap(loadGltfScene(s.scene_path)), s.rig.vehicle, s.file);
+    FAIL() << "no collision reported";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "path[0].straight");
+    EXPECT_NE(e.found().find("at t = "), std::string::npos) << e.what();
+    EXPECT_NE(e.found().find("hits 'rowA_n_car"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vilivo::sim

@@ -1,0 +1,1 @@
+#include "sim/dataset/rendered_sequence.h"

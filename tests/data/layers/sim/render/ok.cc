@@ -1,0 +1,2 @@
+#include "sim/scene/scene.h"
+#include "vilivo/dataset/dataset_files.h"

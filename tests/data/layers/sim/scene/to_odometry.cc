@@ -1,0 +1,1 @@
+#include "vilivo/backend/pose_tracker.h"

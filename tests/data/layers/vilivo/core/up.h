@@ -1,0 +1,1 @@
+#include "vilivo/frontend/laser_scan.h"
