@@ -4,9 +4,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <cmath>
 #include <memory>
 
 #include "cli/commands.h"
+#include "vilivo/core/path_policy.h"
 #include "eval/dashboard.h"
 #include "eval/evaluation.h"
 #include "eval/metrics_json.h"
@@ -77,6 +79,24 @@ eval::Baseline loadBaselineArgs(const BaselineArgs& a) {
 
 }  // namespace
 
+// The JSON pointer of the first number that is not finite (nlohmann keeps them as doubles and
+// writes them as null), or "".
+std::string firstNonFinite(const nlohmann::json& j, const std::string& at) {
+  if (j.is_number_float()) return std::isfinite(j.get<double>()) ? "" : (at.empty() ? "/" : at);
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string found = firstNonFinite(it.value(), at + "/" + it.key());
+      if (!found.empty()) return found;
+    }
+  } else if (j.is_array()) {
+    for (size_t i = 0; i < j.size(); ++i) {
+      const std::string found = firstNonFinite(j[i], at + "/" + std::to_string(i));
+      if (!found.empty()) return found;
+    }
+  }
+  return "";
+}
+
 void addEvalCommands(CLI::App& app, Action* action) {
   struct EvalArgs {
     std::string gt, est, output;
@@ -120,6 +140,12 @@ void addEvalCommands(CLI::App& app, Action* action) {
       o.time_offset = a->offset;
       o.gt_name = a->gt;
       o.est_name = a->est;
+      // The metrics must not replace an input.
+      if (!a->output.empty())
+        for (const std::string* in : {&a->gt, &a->est, &a->baseline.file})
+          if (!in->empty() && isSameFile(a->output, *in))
+            throw InputError(a->output, "-o", "a file other than the inputs (--gt, --est, --baseline)",
+                             "the same file as " + *in);
       // Read the baseline first: a bad baseline path fails before the work.
       std::unique_ptr<eval::Baseline> baseline;
       if (!a->baseline.file.empty())
@@ -129,6 +155,11 @@ void addEvalCommands(CLI::App& app, Action* action) {
       eval::MetricsJsonOptions jo;
       jo.samples = !a->no_samples;
       const nlohmann::json j = eval::metricsToJson(r, jo);
+      // A finite input can still overflow (a position of 1e300): no metric may be other than finite.
+      const std::string bad_metric = firstNonFinite(j, "");
+      if (!bad_metric.empty())
+        throw InputError(a->est, "", "a trajectory whose metrics are finite (positions within physical limits)",
+                         "a non-finite value at " + bad_metric);
       if (!a->output.empty()) {
         writeFileAtomic(a->output, j.dump(1) + "\n");
         std::printf("wrote %s\n", a->output.c_str());

@@ -94,6 +94,33 @@ TEST_F(EvalCli, BadInputExitsTwoWithTheFileAndLine) {
   EXPECT_EQ(run(eval("good.tum", "--baseline " + q(dir_ / "absent.json")), &out), 2) << out;
 }
 
+// -o naming an input is refused before anything is written, and the input is left as it was.
+TEST_F(EvalCli, TheMetricsNeverReplaceAnInput) {
+  const std::string before = readFile((dir_ / "gt.tum").string());
+  for (const std::string& target : {std::string("gt.tum"), std::string("good.tum"), std::string("./gt.tum")}) {
+    std::string out;
+    EXPECT_EQ(run("cd " + q(dir_) + " && " + kVilivo + " eval --gt gt.tum --est good.tum -o " + target, &out), 2)
+        << target << ": " << out;
+    EXPECT_NE(out.find("a file other than the inputs"), std::string::npos) << out;
+  }
+  EXPECT_EQ(readFile((dir_ / "gt.tum").string()), before);
+}
+
+// A finite trajectory whose metrics overflow (a position of 1e300) is an error, not a null in the JSON.
+TEST_F(EvalCli, MetricsThatOverflowAreAnError) {
+  std::string text = readFile((dir_ / "good.tum").string());
+  const size_t line = text.find('\n', text.size() / 2) + 1;
+  const size_t sp = text.find(' ', line);
+  const size_t sp2 = text.find(' ', sp + 1);
+  text.replace(sp + 1, sp2 - sp - 1, "1e300");
+  writeFileAtomic((dir_ / "huge.tum").string(), text);
+  std::string out;
+  EXPECT_EQ(run(eval("huge.tum", "-o " + q(dir_ / "m.json")), &out), 2) << out;
+  EXPECT_NE(out.find("huge.tum"), std::string::npos) << out;
+  EXPECT_NE(out.find("non-finite"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir_ / "m.json"));
+}
+
 TEST_F(EvalCli, BaselineGatesOnRegression) {
   ASSERT_EQ(run(eval("good.tum", "-o " + q(dir_ / "base.json"))), 0);
   std::string out;

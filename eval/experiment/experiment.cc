@@ -1,5 +1,7 @@
 #include "eval/experiment/experiment.h"
 
+#include "vilivo/core/path_policy.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -52,8 +54,7 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     throw InputError(source.where() + "/groundtruth.tum", "", "a ground truth to evaluate against", "none");
   if (options.results_dir.empty()) throw InputError("", "-o", "a results folder");
   for (const auto& [value, field] : {std::pair{&options.scenario_name, "--name"}, std::pair{&options.run_name, "--run"}})
-    if (value->empty() || value->find('/') != std::string::npos)
-      throw InputError("", field, "a non-empty name without '/'", "'" + *value + "'");
+    checkPathComponent(*value, "", field);
   std::vector<std::string> folders;
   for (const std::string& m : options.modes) {
     folders.push_back(modeFolderName(m));

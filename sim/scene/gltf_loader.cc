@@ -1,5 +1,7 @@
 #include "sim/scene/gltf_loader.h"
 
+#include "vilivo/core/path_policy.h"
+
 #include <stb_image.h>
 #include <tiny_gltf.h>
 
@@ -163,6 +165,34 @@ float readComponent(const uint8_t* p, int component_type, bool normalized) {
   }
 }
 
+// tinygltf's file callbacks, refusing any file outside the scene's folder (and remembering it).
+struct FolderGuard {
+  std::string folder;
+  std::string escaped;  // the first file asked for outside the folder
+};
+
+bool guardedFileExists(const std::string& abs_filename, void* user_data) {
+  auto* g = static_cast<FolderGuard*>(user_data);
+  const bool exists = tinygltf::FileExists(abs_filename, nullptr);
+  if (!isInsideFolder(abs_filename, g->folder)) {
+    // tinygltf probes several folders: only a file that is there outside would have been read.
+    if (exists && g->escaped.empty()) g->escaped = abs_filename;
+    return false;
+  }
+  return exists;
+}
+
+bool guardedReadWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& filepath,
+                          void* user_data) {
+  auto* g = static_cast<FolderGuard*>(user_data);
+  if (!isInsideFolder(filepath, g->folder)) {
+    if (g->escaped.empty()) g->escaped = filepath;
+    if (err) *err += "refused a file outside the scene's folder: " + filepath + "\n";
+    return false;
+  }
+  return tinygltf::ReadWholeFile(out, err, filepath, nullptr);
+}
+
 class Loader {
  public:
   explicit Loader(std::string path) : path_(std::move(path)) {}
@@ -197,11 +227,20 @@ class Loader {
       fail("", "a glTF file under 4 GiB", std::to_string(bytes.size()) + " bytes");
 
     tinygltf::TinyGLTF gltf;
+    // Every file the scene names is read from inside its folder (vilivo/core/path_policy.h).
+    const std::string dir = directoryOf(path_);
+    FolderGuard guard{dir, {}};
+    tinygltf::FsCallbacks fs_callbacks;
+    fs_callbacks.FileExists = &guardedFileExists;
+    fs_callbacks.ExpandFilePath = &tinygltf::ExpandFilePath;
+    fs_callbacks.ReadWholeFile = &guardedReadWholeFile;
+    fs_callbacks.WriteWholeFile = &tinygltf::WriteWholeFile;
+    fs_callbacks.user_data = &guard;
+    gltf.SetFsCallbacks(fs_callbacks);
     ImageLoadContext ctx;
     ctx.model = &model_;
     gltf.SetImageLoader(&keepEncodedImage, &ctx);
     std::string err, warn;
-    const std::string dir = directoryOf(path_);
     bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     bool ok;
     if (binary) {
@@ -212,6 +251,9 @@ class Loader {
                                     reinterpret_cast<const char*>(bytes.data()),
                                     static_cast<unsigned int>(bytes.size()), dir);
     }
+    if (!guard.escaped.empty())
+      fail("uri", "a file inside the scene's folder " + quoted(dir) + " (no '..', absolute paths or links out)",
+           quoted(guard.escaped));
     if (!ok) {
       while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
       for (char& c : err)

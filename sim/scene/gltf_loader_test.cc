@@ -285,6 +285,25 @@ TEST_F(GltfLoaderTest, SixteenBitPngIsReducedToEightBits) {
 
 // ---- bad input ----------------------------------------------------------------------------
 
+// A scene reads only from its own folder: a buffer or image URI that climbs out of it (or is
+// absolute) is refused with the URI named, even where the file exists.
+TEST_F(GltfLoaderTest, UrisOutsideTheScenesFolderAreRefused) {
+  const json doc = triangleDoc({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
+  fs::create_directories(dir_ / "scene");
+  // The buffer's bytes beside the scene's folder, and a copy inside it.
+  json outside = doc, inside = doc, absolute = doc;
+  const std::string bytes = bytesOf(std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0}) + bytesOf(std::vector<uint16_t>{0, 1, 2});
+  writeBytes((dir_ / "tri.bin").string(), bytes);
+  writeBytes((dir_ / "scene" / "tri.bin").string(), bytes);
+  outside["buffers"][0]["uri"] = "../tri.bin";
+  inside["buffers"][0]["uri"] = "tri.bin";
+  absolute["buffers"][0]["uri"] = (dir_ / "tri.bin").string();
+  EXPECT_EQ(loadGltfScene(write("scene/inside.gltf", inside)).triangleCount(), 1u);
+  expectError(write("scene/outside.gltf", outside), {"uri", "inside the scene's folder", "tri.bin"});
+  // An absolute URI is taken inside the folder by tinygltf (joined to it), so it is not found there.
+  expectError(write("scene/absolute.gltf", absolute), {"tri.bin", "not found"});
+}
+
 TEST_F(GltfLoaderTest, MissingFile) { expectError(path("nothing_here.gltf"), {"cannot open"}); }
 
 TEST_F(GltfLoaderTest, MalformedJson) {

@@ -1,5 +1,7 @@
 #include "sim/trajectory/scenario.h"
 
+#include "vilivo/core/path_policy.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -320,6 +322,9 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
   s.file = where;
   s.text = yaml_text;
   s.name = root["name"] ? p.string(root["name"], "name") : fs::path(where).stem().string();
+  // The name becomes the results tree's <scenario>/ folder.
+  checkPathComponent(s.name, root["name"] ? p.at(root["name"]) : where,
+                     root["name"] ? "name" : "name (from the file name; set name: to choose one)");
 
   const YAML::Node scene = p.required(root, "scene", "");
   s.scene_path = resolve(p.string(scene, "scene"), base_dir);

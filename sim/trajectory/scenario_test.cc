@@ -203,5 +203,16 @@ TEST(Scenario, PathThroughAnObstacleNamesTimeAndObject) {
   }
 }
 
+// A scenario's name becomes a folder of the results tree: one that climbs out of it is refused.
+TEST(ScenarioTest, ANameThatIsNotAFileNameIsRefused) {
+  for (const char* name : {"..", "../../x", "a/b", ".hidden"}) {
+    const InputError e = errorOf("name: '" + std::string(name) + "'\n" + kHeader + "path:\n  - straight: 5\n");
+    EXPECT_EQ(e.field(), "name") << name;
+    EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(parseScenario(std::string("name: lot-2\n") + kHeader + "path:\n  - straight: 5\n", "ok.yaml",
+                          "scenes/scenarios").name, "lot-2");
+}
+
 }  // namespace
 }  // namespace vilivo::sim

@@ -4,6 +4,7 @@ add_library(vilivo_core
   double_sphere.cc
   file_io.cc
   kannala_brandt.cc
+  path_policy.cc
   pinhole.cc
   progress.cc
   radial_poly.cc
@@ -18,5 +19,5 @@ target_link_libraries(vilivo_core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 vilivo_add_test(vilivo_core_test
-  SOURCES camera_model_test.cc counter_rng_test.cc file_io_test.cc rig_test.cc se2_test.cc tum_test.cc
+  SOURCES camera_model_test.cc counter_rng_test.cc file_io_test.cc path_policy_test.cc rig_test.cc se2_test.cc tum_test.cc
   LIBS vilivo_core opencv_core opencv_calib3d)

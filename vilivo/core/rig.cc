@@ -1,5 +1,7 @@
 #include "vilivo/core/rig.h"
 
+#include "vilivo/core/path_policy.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -126,6 +128,8 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
     throw InputError(at(where, n), "cameras[" + std::to_string(index) + "].name",
                      "a camera name");
   cam.name = name.Scalar();
+  // The name becomes the dataset's cameras/<name>/ folders.
+  checkPathComponent(cam.name, at(where, n), "cameras[" + std::to_string(index) + "].name");
   const std::string prefix = "cameras[" + cam.name + "].";
   checkKeys(n, {"name", "model", "resolution", "fov_deg", "intrinsics", "T_B_C"}, where,
             "cameras[" + cam.name + "]");

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include <cmath>
 #include <filesystem>
 #include <unistd.h>
@@ -239,6 +242,21 @@ TEST(RigImportTest, KalibrChainWithoutImu) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "cam0.camera_model");
   }
+  std::filesystem::remove(path);
+}
+
+// A camera's name becomes the dataset's cameras/<name>/ folders: one that climbs out is refused.
+TEST(RigTest, ACameraNameThatIsNotAFileNameIsRefused) {
+  std::ifstream in(kRigSmall);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("name: front");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 11, "name: ../../../x");
+  const std::string path = tempPath("climbing_camera.yaml");
+  std::ofstream(path) << text;
+  const InputError e = loadError(path);
+  EXPECT_EQ(e.field(), "cameras[0].name");
+  EXPECT_NE(std::string(e.what()).find("'../../../x'"), std::string::npos) << e.what();
   std::filesystem::remove(path);
 }
 
