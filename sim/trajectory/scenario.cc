@@ -1,5 +1,7 @@
 #include "sim/trajectory/scenario.h"
 
+#include "vilivo/core/yaml_document.h"
+
 #include "vilivo/core/path_policy.h"
 
 #include <yaml-cpp/yaml.h>
@@ -274,12 +276,7 @@ std::string resolve(const std::string& path, const std::string& base_dir) {
 
 // The document's root map; errors name the file and line.
 YAML::Node loadRoot(const std::string& yaml_text, const std::string& where) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
-  }
+  const YAML::Node root = loadYamlDocument(yaml_text, where);
   if (!root.IsMap()) throw InputError(where, "", "a YAML map (docs/scenario-format.md)");
   return root;
 }

@@ -12,6 +12,7 @@ add_library(vilivo_core
   rig_check.cc
   rig_import.cc
   tum.cc
+  yaml_document.cc
 )
 target_include_directories(vilivo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_core
@@ -19,5 +20,5 @@ target_link_libraries(vilivo_core
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 vilivo_add_test(vilivo_core_test
-  SOURCES camera_model_test.cc counter_rng_test.cc file_io_test.cc path_policy_test.cc rig_test.cc se2_test.cc tum_test.cc
+  SOURCES camera_model_test.cc counter_rng_test.cc file_io_test.cc path_policy_test.cc rig_test.cc yaml_document_test.cc se2_test.cc tum_test.cc
   LIBS vilivo_core opencv_core opencv_calib3d)

@@ -1,5 +1,7 @@
 #include "vilivo/core/rig.h"
 
+#include "vilivo/core/yaml_document.h"
+
 #include "vilivo/core/path_policy.h"
 
 #include <yaml-cpp/yaml.h>
@@ -170,12 +172,7 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
 }  // namespace
 
 Rig parseRig(const std::string& yaml_text, const std::string& where) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
-  }
+  const YAML::Node root = loadYamlDocument(yaml_text, where);
   if (!root.IsMap()) throw InputError(where, "", "a YAML map with name, vehicle and cameras");
   checkKeys(root, {"name", "vehicle", "cameras"}, where, "");
   Rig rig;

@@ -1,5 +1,7 @@
 #include "vilivo/core/rig_import.h"
 
+#include "vilivo/core/yaml_document.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -125,12 +127,7 @@ RigCamera importWoodScapeCamera(const std::string& path, double fov_deg) {
 std::vector<RigCamera> importKalibrCamchain(const std::string& path,
                                             const Eigen::Isometry3d& T_B_I, double fov_deg,
                                             const std::vector<std::string>& names) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(readFile(path));
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
-  }
+  const YAML::Node root = loadYamlDocument(readFile(path), path);
   if (!root.IsMap()) throw InputError(path, "", "a Kalibr camchain (a map cam0, cam1, ...)");
   std::vector<RigCamera> out;
   Eigen::Isometry3d T_C0_Cprev = Eigen::Isometry3d::Identity();  // for the T_cn_cnm1 chain

@@ -1,5 +1,7 @@
 #include "vilivo/frontend/ground_homography.h"
 
+#include "vilivo/core/yaml_document.h"
+
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/SVD>
@@ -156,12 +158,7 @@ double number(const YAML::Node& n, const std::string& where, const std::string& 
 
 GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& text,
                                                              const std::string& where) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(where + ":" + std::to_string(e.mark.line + 1), "", "valid YAML", e.msg);
-  }
+  const YAML::Node root = loadYamlDocument(text, where);
   checkKeys(root, {"name", "vehicle", "cameras"}, {"vehicle", "cameras"}, where, "");
   GroundHomographyCalibration calib;
   calib.name = root["name"] ? root["name"].as<std::string>() : "ground-homography";
