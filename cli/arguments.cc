@@ -29,4 +29,15 @@ void parseResolution(const std::string& s, int* width, int* height) {
     throw InputError("", "--resolution", "WxH, e.g. 640x400", "'" + s + "'");
 }
 
+bool missingImagesBeyondLimit(size_t missing, size_t images, bool allow) {
+  if (images == 0 || static_cast<double>(missing) <= kMaxMissingImageShare * static_cast<double>(images))
+    return false;
+  std::fprintf(stderr,
+               "%s: %zu of %zu camera images were missing or unreadable (%.1f %%, more than %.0f %%); the "
+               "outputs are written (diagnostics.csv: missing_images per frame), but the run is not to "
+               "be trusted; --allow-missing accepts it\n",
+               allow ? "warning" : "error", missing, images, 100.0 * missing / images, 100.0 * kMaxMissingImageShare);
+  return !allow;
+}
+
 }  // namespace vilivo::cli

@@ -14,4 +14,11 @@ void parseFrames(const std::string& s, size_t* first, size_t* end);
 // --resolution.
 void parseResolution(const std::string& s, int* width, int* height);
 
+// More than this share of the camera images missing or unreadable, and a run is not to be trusted.
+inline constexpr double kMaxMissingImageShare = 0.01;
+
+// True (and says so on stderr, with the counts and --allow-missing) when more than
+// kMaxMissingImageShare of `images` were missing and `allow` is false.
+bool missingImagesBeyondLimit(size_t missing, size_t images, bool allow);
+
 }  // namespace vilivo::cli

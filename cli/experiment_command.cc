@@ -33,6 +33,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
     int threads = 0;
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
     std::string fusion = "information";
+    bool allow_missing = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand(
@@ -61,6 +62,8 @@ void addExperimentCommands(CLI::App& app, Action* action) {
                  "How scans and features are weighed: information (default: measured weights, the odometry prior, the "
                  "consistency gate, the CAN-model odometry check) or paper (w1 = 1, w2 = 0.1, 0.2 m / 0.1 rad)")
       ->check(CLI::IsMember({"information", "paper"}));
+  c->add_flag("--allow-missing", a->allow_missing,
+              "Exit 0 even when more than 1 % of the camera images are missing or unreadable");
   c->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   c->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   c->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
@@ -140,6 +143,12 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         }
       std::printf("%s/%s, run %s, %zu frames:\n%s", o.results_dir.c_str(), o.scenario_name.c_str(),
                   o.run_name.c_str(), total, eval::formatExperimentTable(results).c_str());
+      size_t missing = 0, images = 0;
+      for (const eval::ModeResult& r : results) {
+        missing = std::max(missing, r.missing_images);
+        images = std::max(images, r.camera_images);
+      }
+      if (missingImagesBeyondLimit(missing, images, a->allow_missing)) return 1;
       return 0;
     };
   });

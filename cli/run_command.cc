@@ -23,6 +23,7 @@ void addRunCommands(CLI::App& app, Action* action) {
     std::string dataset, output, mode = "fused", segmenter = "noisy", frames, model;
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
     std::string fusion = "information";
+    bool allow_missing = false;
     uint64_t seed = 0;
   };
   auto a = std::make_shared<RunArgs>();
@@ -41,6 +42,8 @@ void addRunCommands(CLI::App& app, Action* action) {
                  "How scans and features are weighed: information (default: measured weights, the odometry prior, the "
                  "consistency gate, the CAN-model odometry check) or paper (w1 = 1, w2 = 0.1, 0.2 m / 0.1 rad)")
       ->check(CLI::IsMember({"information", "paper"}));
+  run->add_flag("--allow-missing", a->allow_missing,
+                "Exit 0 even when more than 1 % of the camera images are missing or unreadable");
   run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   run->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   run->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
@@ -64,6 +67,9 @@ void addRunCommands(CLI::App& app, Action* action) {
           std::move(runOdometryModes(dataset, o, {a->mode}, [&](size_t done, size_t) { bar.update(done); }).front());
       bar.finish();
       writeOdometryRun(a->output, r);
+      size_t missing = 0;
+      for (const auto& f : r.frames) missing += static_cast<size_t>(f.missing_images);
+      const size_t images = r.frames.size() * dataset.rig().cameras.size();
       size_t fallbacks = 0;
       for (const auto& f : r.frames) fallbacks += f.tracker.fallback != Fallback::kNone;
       std::printf("%s: %zu poses, %zu keyframes, %zu odometry fallbacks (mode %s, segmenter %s)\n",
@@ -79,6 +85,7 @@ void addRunCommands(CLI::App& app, Action* action) {
                     eval::computeStatistics(total).median, eval::percentile(total, 0.99),
                     eval::computeStatistics(read).median);
       }
+      if (missingImagesBeyondLimit(missing, images, a->allow_missing)) return 1;
       return 0;
     };
   });

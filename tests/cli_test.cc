@@ -143,6 +143,53 @@ TEST(CliTest, ExperimentRejectsBadInputWithTheFieldNamed) {
   std::filesystem::remove_all(out);
 }
 
+// No silent success: a run whose camera images are mostly missing exits 1 (with the outputs
+// written) unless --allow-missing; CAN that does not cover the frames, or a wheel speed beyond
+// physical limits, is an input error naming odometry.csv.
+TEST(CliTest, RunRefusesToSucceedOnMissingImagesOrBadCan) {
+  namespace fs = std::filesystem;
+  const std::string root = tempDir("run_silent");
+  const std::string ds = root + "/ds";
+  ASSERT_EQ(vilivo("sim tests/data/e2e/garage-10s.yaml --resolution 320x200 -o " + ds).exit_code, 0);
+  const auto copy = [&](const std::string& name) {
+    fs::copy(ds, root + "/" + name, fs::copy_options::recursive);
+    return root + "/" + name;
+  };
+  const std::string missing = copy("missing");
+  for (const auto& e : fs::directory_iterator(missing + "/cameras/front/rgb")) fs::remove(e.path());
+  CliRun r = vilivo("run " + missing + " --mode feature --frames 0:20 -o " + root + "/o1");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("20 of 80 camera images were missing"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(root + "/o1/diagnostics.csv"));
+  r = vilivo("run " + missing + " --mode feature --frames 0:20 --allow-missing -o " + root + "/o2");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning"), std::string::npos) << r.output;
+
+  const auto readText = [](const std::string& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string can = readText(ds + "/odometry.csv");
+  const std::string short_can = copy("short_can");
+  std::ofstream(short_can + "/odometry.csv") << can.substr(0, can.find('\n', can.size() / 4) + 1);
+  r = vilivo("run " + short_can + " --mode feature -o " + root + "/o3");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("odometry.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("covering every frame"), std::string::npos) << r.output;
+
+  const std::string huge = copy("huge_speed");
+  std::string text = can;
+  const size_t line3 = text.find('\n', text.find('\n', text.find('\n') + 1) + 1) + 1;  // the 4th line
+  const size_t c1 = text.find(',', line3), c2 = text.find(',', c1 + 1);
+  text.replace(c1 + 1, c2 - c1 - 1, "1e300");
+  std::ofstream(huge + "/odometry.csv") << text;
+  r = vilivo("run " + huge + " --mode feature --frames 0:20 -o " + root + "/o4");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("odometry.csv:4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("wheel_speed"), std::string::npos) << r.output;
+  fs::remove_all(root);
+}
+
 TEST(CliTest, ScenePreviewWritesAPictureAndRejectsAPathOffTheScene) {
   const std::string out = tempDir("preview");
   std::filesystem::create_directories(out);

@@ -91,6 +91,8 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     for (const PipelineFrame& f : run.frames) {
       ms.push_back(f.t_total_ms);
       r.fallbacks += f.tracker.fallback != Fallback::kNone;
+      r.missing_images += static_cast<size_t>(f.missing_images);
+      r.camera_images += source.rig().cameras.size();
       if (f.segmentation_iou >= 0.0) {
         iou_sum += f.segmentation_iou;
         ++iou_frames;

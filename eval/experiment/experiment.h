@@ -54,6 +54,8 @@ struct ModeResult {
   double segmentation_iou_labels_mean = -1.0;  // against the carried labels; -1: none
   size_t fallbacks = 0;                // frames that fell back to the odometry
   size_t keyframes = 0;
+  size_t missing_images = 0;           // camera images missing or unreadable, over the frames
+  size_t camera_images = 0;            // camera images the frames should have had
 };
 
 // The results-tree folder of a mode name.

@@ -102,6 +102,13 @@ std::vector<CanSample> parseOdometryCsv(const std::string& text, const std::stri
     const auto r = parseRow(lines[i], 4, where, i + 1, names);
     if (!out.empty() && !(r[0] > out.back().timestamp))
       throw InputError(where + ":" + std::to_string(i + 1), "timestamp", "increasing timestamps", "'" + lines[i] + "'");
+    // Physical limits: a parking vehicle's CAN, not a value that would overflow the odometry.
+    static const double limits[] = {0.0, kMaxWheelSpeed, kMaxSteeringAngle, kMaxYawRate};
+    static const char* const what[] = {"", "a wheel speed within +-100 m/s", "a steering angle within +-1.5 rad",
+                                       "a yaw rate within +-10 rad/s"};
+    for (int c = 1; c < 4; ++c)
+      if (!(std::abs(r[c]) <= limits[c]))
+        throw InputError(where + ":" + std::to_string(i + 1), names[c], what[c], "'" + lines[i] + "'");
     out.push_back({r[0], r[1], r[2], r[3]});
   }
   return out;

@@ -19,7 +19,11 @@ inline constexpr int kDatasetVersion = 1;
 // frames.csv: "frame,timestamp" then one line a frame.
 std::string formatFramesCsv(const std::vector<double>& timestamps);
 std::vector<double> parseFramesCsv(const std::string& text, const std::string& where);
-// odometry.csv: "timestamp,wheel_speed,steering_angle,yaw_rate" then one line a message.
+// odometry.csv: "timestamp,wheel_speed,steering_angle,yaw_rate" then one line a message; values
+// beyond physical limits (below) are refused with the line.
+inline constexpr double kMaxWheelSpeed = 100.0;    // m/s
+inline constexpr double kMaxSteeringAngle = 1.5;   // rad
+inline constexpr double kMaxYawRate = 10.0;        // rad/s
 std::string formatOdometryCsv(const std::vector<CanSample>& samples);
 std::vector<CanSample> parseOdometryCsv(const std::string& text, const std::string& where);
 

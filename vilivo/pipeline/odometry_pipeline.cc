@@ -47,6 +47,19 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
   const size_t first = std::min(options.first_frame, source.frameCount());
   const size_t end = std::min(options.end_frame, source.frameCount());
   if (first >= end) throw InputError(source.where(), "frames", "at least one frame in the range");
+  // The CAN must cover the frames: beyond its ends the motion prediction would hold the last
+  // sample for ever, and the odometry would look fine while it is made up.
+  {
+    const std::vector<CanSample>& can = source.odometry();
+    const double t0 = source.timestamp(first), t1 = source.timestamp(end - 1);
+    if (t0 < can.front().timestamp - kCanCoverageSlack || t1 > can.back().timestamp + kCanCoverageSlack) {
+      char found[160];
+      std::snprintf(found, sizeof found, "CAN from %.3f to %.3f s, frames from %.3f to %.3f s",
+                    can.front().timestamp, can.back().timestamp, t0, t1);
+      throw InputError(source.where() + "/odometry.csv", "timestamp",
+                       "CAN samples covering every frame (within 0.5 s of its ends)", found);
+    }
+  }
   SE2 T_W_B0;
   const Trajectory& gt = source.groundTruth();
   const double t_first = source.timestamp(first);

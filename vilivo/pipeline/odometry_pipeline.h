@@ -17,6 +17,10 @@
 
 namespace vilivo {
 
+// How far the frames may reach beyond the CAN's first and last sample (s).
+inline constexpr double kCanCoverageSlack = 0.5;
+
+
 struct OdometryOptions {
   TrackerParams tracker;
   // "ground-truth" (the dataset's label images carried into the bird's-eye view), "noisy"
