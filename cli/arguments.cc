@@ -25,8 +25,14 @@ void parseFrames(const std::string& s, size_t* first, size_t* end) {
 void parseResolution(const std::string& s, int* width, int* height) {
   if (s.empty()) return;
   char tail = 0;
-  if (std::sscanf(s.c_str(), "%dx%d%c", width, height, &tail) != 2 || *width <= 0 || *height <= 0)
+  long long w = 0, h = 0;
+  if (std::sscanf(s.c_str(), "%lldx%lld%c", &w, &h, &tail) != 2 || w <= 0 || h <= 0)
     throw InputError("", "--resolution", "WxH, e.g. 640x400", "'" + s + "'");
+  if (w > kMaxImageSide || h > kMaxImageSide)
+    throw InputError("", "--resolution", "each side at most " + std::to_string(kMaxImageSide) + " pixels",
+                     "'" + s + "'");
+  *width = static_cast<int>(w);
+  *height = static_cast<int>(h);
 }
 
 bool missingImagesBeyondLimit(size_t missing, size_t images, bool allow) {

@@ -10,8 +10,9 @@ namespace vilivo::cli {
 // is empty. Throws InputError naming --frames.
 void parseFrames(const std::string& s, size_t* first, size_t* end);
 
-// "WxH" into width and height; an empty string leaves them as they are. Throws InputError naming
-// --resolution.
+// "WxH" into width and height, each side 1 to kMaxImageSide; an empty string leaves them as they
+// are. Throws InputError naming --resolution.
+inline constexpr long long kMaxImageSide = 8192;
 void parseResolution(const std::string& s, int* width, int* height);
 
 // More than this share of the camera images missing or unreadable, and a run is not to be trusted.

@@ -134,6 +134,12 @@ TEST(CliTest, ExperimentRejectsBadInputWithTheFieldNamed) {
   r = vilivo("experiment tests/data/e2e/garage-10s.yaml --resolution 300x300 -o " + out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("--resolution"), std::string::npos) << r.output;
+  for (const char* res : {"64000x40000", "4000000000x2500000000", "-320x200"}) {
+    r = vilivo("experiment tests/data/e2e/garage-10s.yaml --resolution " + std::string(res) + " -o " + out);
+    EXPECT_EQ(r.exit_code, 2) << res << ": " << r.output;
+    EXPECT_NE(r.output.find("--resolution"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  }
   r = vilivo("experiment tests/data/e2e/no-such.yaml -o " + out);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("no-such.yaml"), std::string::npos) << r.output;

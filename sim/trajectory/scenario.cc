@@ -120,6 +120,9 @@ Manoeuvre parseDrive(const Context& c, const YAML::Node& body, bool arc, int dir
   if (body.IsScalar() && !arc) {
     m.length = p.number(body, field + ".length");
     if (!(m.length > 0.0)) throw InputError(p.at(body), field + ".length", "a positive length", fmt(m.length));
+    if (m.length > kMaxManoeuvreLength)
+      throw InputError(p.at(body), field + ".length", "a manoeuvre of at most " + fmt(kMaxManoeuvreLength) + " m",
+                       fmt(m.length) + " m");
     return m;
   }
   p.keys(body, {"length", "radius", "steering_deg", "angle_deg", "max_speed"}, field);
@@ -163,6 +166,9 @@ Manoeuvre parseDrive(const Context& c, const YAML::Node& body, bool arc, int dir
     if (std::abs(kappa) < 1e-12) throw InputError(p.at(body["angle_deg"]), field + ".angle_deg", "a curved arc for an angle");
     m.length = a * kDeg / std::abs(kappa);
   }
+  if (m.length > kMaxManoeuvreLength)
+    throw InputError(p.at(body), field + (has_len ? ".length" : ".angle_deg"),
+                     "a manoeuvre of at most " + fmt(kMaxManoeuvreLength) + " m", fmt(m.length) + " m");
   return m;
 }
 
@@ -199,6 +205,8 @@ std::vector<Manoeuvre> parsePath(const Context& c, const YAML::Node& n) {
       } else {
         m.duration = p.number(d, f + ".duration");
         if (m.duration < 0.0) throw InputError(p.at(d), f + ".duration", "a duration >= 0 s or auto", fmt(m.duration));
+        if (m.duration > kMaxStopDuration)
+          throw InputError(p.at(d), f + ".duration", "a stop of at most " + fmt(kMaxStopDuration) + " s", fmt(m.duration));
       }
       out.push_back(m);
     } else {
@@ -338,6 +346,10 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
     p.keys(r, {"camera_hz", "can_hz"}, "rates");
     s.camera_hz = p.positive(r, "camera_hz", "rates", 25.0);
     s.can_hz = p.positive(r, "can_hz", "rates", 30.0);
+    for (const auto& [value, key] : {std::pair{s.camera_hz, "camera_hz"}, std::pair{s.can_hz, "can_hz"}})
+      if (!(value >= kMinRateHz && value <= kMaxRateHz))
+        throw InputError(p.at(r[key]), std::string("rates.") + key,
+                         "a rate from " + fmt(kMinRateHz) + " to " + fmt(kMaxRateHz) + " Hz", fmt(value));
   }
   if (const YAML::Node l = root["limits"]) {
     p.keys(l, {"max_steering_rate_deg_s", "accel", "decel", "lateral_accel"}, "limits");
@@ -445,7 +457,11 @@ AckermannTrajectory buildTrajectory(const Scenario& s) {
 }
 
 std::vector<double> cameraTimes(const Scenario& s, const AckermannTrajectory& trajectory) {
-  const auto n = static_cast<size_t>(std::floor(trajectory.duration() * s.camera_hz + 1e-9));
+  const double frames = std::floor(trajectory.duration() * s.camera_hz + 1e-9);
+  if (!(frames < static_cast<double>(kMaxFrames)))
+    throw InputError(s.file, "rates.camera_hz",
+                     "at most " + std::to_string(kMaxFrames) + " frames (duration x camera_hz)", fmt(frames + 1));
+  const auto n = static_cast<size_t>(frames);
   std::vector<double> t(n + 1);
   for (size_t f = 0; f <= n; ++f) t[f] = static_cast<double>(f) / s.camera_hz;
   return t;

@@ -4,6 +4,7 @@
 // missing scene or rig is an InputError naming the file, the line and the field.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -15,6 +16,15 @@
 #include "vilivo/core/se2.h"
 
 namespace vilivo::sim {
+
+// Limits on what sizes memory and loops, checked when a scenario is read (a clear error instead of
+// an allocation that fails or a render that never ends).
+inline constexpr double kMinRateHz = 0.1;
+inline constexpr double kMaxRateHz = 1000.0;
+inline constexpr double kMaxManoeuvreLength = 10000.0;  // m
+inline constexpr double kMaxStopDuration = 3600.0;      // s
+inline constexpr size_t kMaxFrames = 10000000;
+
 
 // Parameters of the front end's noisy segmentation model (issue 5); the simulator only carries
 // them. Units: bird's-eye pixels, frames.

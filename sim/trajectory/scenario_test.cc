@@ -214,5 +214,15 @@ TEST(ScenarioTest, ANameThatIsNotAFileNameIsRefused) {
                           "scenes/scenarios").name, "lot-2");
 }
 
+// What sizes memory or loops has a limit, with the field named, instead of an allocation failure.
+TEST(ScenarioTest, SizesBeyondTheLimitsAreRefusedWithTheField) {
+  EXPECT_EQ(errorOf(std::string(kHeader) + "rates: {camera_hz: 1e9}\npath:\n  - straight: 5\n").field(), "rates.camera_hz");
+  EXPECT_EQ(errorOf(std::string(kHeader) + "rates: {camera_hz: 1e300}\npath:\n  - straight: 5\n").field(), "rates.camera_hz");
+  EXPECT_EQ(errorOf(std::string(kHeader) + "rates: {can_hz: 0.001}\npath:\n  - straight: 5\n").field(), "rates.can_hz");
+  EXPECT_EQ(errorOf(std::string(kHeader) + "path:\n  - straight: 1e9\n").field(), "path[0].straight.length");
+  EXPECT_EQ(errorOf(std::string(kHeader) + "path:\n  - straight: 5\n  - stop: 1e12\n").field(), "path[1].stop.duration");
+  EXPECT_EQ(errorOf(std::string(kHeader) + "path:\n  - arc: {radius: 1e6, angle_deg: 90}\n").field(), "path[0].arc.angle_deg");
+}
+
 }  // namespace
 }  // namespace vilivo::sim
