@@ -1,6 +1,10 @@
 #include "cli/arguments.h"
 
 #include <cstdio>
+#include <string>
+#include <unistd.h>
+#include <fstream>
+#include <filesystem>
 #include <cstdlib>
 
 #include "vilivo/core/error.h"
@@ -33,6 +37,25 @@ void parseResolution(const std::string& s, int* width, int* height) {
                      "'" + s + "'");
   *width = static_cast<int>(w);
   *height = static_cast<int>(h);
+}
+
+void requireWritableFolder(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(dir, "-o", "a folder that can be created", ec.message());
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, "-o", "a folder", "another kind of file");
+  const fs::path probe = fs::path(dir) / (".vilivo-write-test." + std::to_string(::getpid()));
+  {
+    std::ofstream out(probe);
+    out << "x";
+    out.flush();
+    if (!out) {
+      fs::remove(probe, ec);
+      throw InputError(dir, "-o", "a folder this user can write", "writing a file there failed");
+    }
+  }
+  fs::remove(probe, ec);
 }
 
 bool missingImagesBeyondLimit(size_t missing, size_t images, bool allow) {

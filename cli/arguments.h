@@ -15,6 +15,11 @@ void parseFrames(const std::string& s, size_t* first, size_t* end);
 inline constexpr long long kMaxImageSide = 8192;
 void parseResolution(const std::string& s, int* width, int* height);
 
+// Creates `dir` if needed and checks that a file can be written in it, before any work: throws
+// InputError naming the folder and -o otherwise (a read-only or full disk fails here, not after
+// the run).
+void requireWritableFolder(const std::string& dir);
+
 // More than this share of the camera images missing or unreadable, and a run is not to be trusted.
 inline constexpr double kMaxMissingImageShare = 0.01;
 

@@ -89,6 +89,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         o.commit = env && *env ? env : "unknown";
       }
 
+      requireWritableFolder(a->output);
       std::unique_ptr<FrameSource> source;
       std::unique_ptr<sim::Scenario> scenario;
       std::string name;

@@ -60,6 +60,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       o.noise = eval::datasetNoise(a->dataset, o.noise);
       if (seed->count() > 0) o.noise.seed = a->seed;
       if (!a->frames.empty()) parseFrames(a->frames, &o.first_frame, &o.end_frame);
+      requireWritableFolder(a->output);
       const DatasetReader dataset(a->dataset);
       const size_t total = std::min(o.end_frame, dataset.frameCount()) - std::min(o.first_frame, dataset.frameCount());
       ProgressBar bar("frames", total);

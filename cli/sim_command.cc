@@ -207,6 +207,7 @@ void addSimCommands(CLI::App& app, Action* action) {
   euroc->callback([=] {
     *action = [=] {
       const DatasetReader d(ea->dataset);
+      requireWritableFolder(ea->output);
       const EurocExportReport r = exportEuroc(d, ea->camera, ea->output);
       std::printf("%s: %zu frames of camera %s as %s", ea->output.c_str(), r.frames, ea->camera.c_str(),
                   r.camera_model.c_str());

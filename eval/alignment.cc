@@ -1,5 +1,7 @@
 #include "eval/alignment.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <Eigen/SVD>
 #include <cmath>
 
@@ -133,7 +135,29 @@ AlignmentResult alignTrajectory(const std::vector<Eigen::Isometry3d>& est,
   if (!(s2 > 1e-18) && r.warning.empty())
     r.warning = "the aligned estimate positions do not spread: the rotation of the " +
                 toString(type) + " alignment is undetermined";
-  r.alignment = umeyama(model, data, type != AlignmentType::kSim3, type == AlignmentType::kPosYaw);
+  // Positions along one line leave the rotation about that line undetermined: se3 and sim3 would
+  // pick one from the noise (up to a half turn about the travel axis on a straight drive). For a
+  // vehicle on the ground the sane choice is a rotation about the vertical alone.
+  bool yaw_only = type == AlignmentType::kPosYaw;
+  if (!yaw_only && s2 > 1e-18) {
+    Eigen::Vector3d mu = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) mu += data[i];
+    mu /= double(n);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) cov += (data[i] - mu) * (data[i] - mu).transpose();
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();  // increasing
+    if (!(ev(1) > kCollinearExtentRatio * kCollinearExtentRatio * ev(2))) {
+      yaw_only = true;
+      if (r.warning.empty())
+        r.warning = "the aligned estimate positions lie along one line (their second extent is under " +
+                    std::to_string(static_cast<int>(100 * kCollinearExtentRatio)) +
+                    " % of the first): the " + toString(type) +
+                    " rotation about that line is undetermined; aligned with a rotation about the vertical "
+                    "only (as posyaw)" + (type == AlignmentType::kSim3 ? ", with the sim3 scale" : "");
+      r.yaw_only_fallback = true;
+    }
+  }
+  r.alignment = umeyama(model, data, type != AlignmentType::kSim3, yaw_only);
   if (!std::isfinite(r.alignment.scale) || !(r.alignment.scale > 0.0))
     throw InputError("", "alignment", "a positive finite sim3 scale",
                      std::to_string(r.alignment.scale));

@@ -42,10 +42,15 @@ Alignment umeyama(const std::vector<Eigen::Vector3d>& model, const std::vector<E
 // The yaw angle theta that maximises trace(Rz(theta) * C).
 double bestYaw(const Eigen::Matrix3d& C);
 
+// Positions whose second extent (standard deviation across their main direction) is under this
+// share of the first count as collinear: se3 and sim3 then align with a yaw-only rotation.
+inline constexpr double kCollinearExtentRatio = 0.01;
+
 struct AlignmentResult {
   Alignment alignment;
   int frames_used = 0;    // how many matched poses the alignment was estimated from
   std::string warning;    // non-empty when the alignment is ill-conditioned or N was clamped
+  bool yaw_only_fallback = false;  // se3 / sim3 fell back to a yaw-only rotation (collinear positions)
 };
 
 // Aligns matched pose pairs (est[k] with gt[k]). num_frames < 0 uses all pairs; a value above

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <random>
 
 #include "eval/ate.h"
@@ -65,6 +66,36 @@ TEST(Alignment, Se3OnARigidCopyGivesZeroAteAndUnitScale) {
   EXPECT_LT((a.alignment.R - R).norm(), 1e-9);
   const AbsoluteErrorSamples e = absoluteError(poses(gt), poses(est), a.alignment);
   for (double v : e.trans_m) EXPECT_LT(v, 1e-8);
+}
+
+// A straight drive: the positions lie along one line, so se3 and sim3 cannot tell a rotation about
+// it (noise would pick one, up to a half turn); they fall back to a yaw-only rotation and say so.
+TEST(Alignment, CollinearPositionsFallBackToAYawOnlyRotation) {
+  Trajectory gt, est;
+  for (int k = 0; k < 200; ++k) {
+    StampedPose p;
+    p.timestamp = 0.1 * k;
+    p.T_W_B = Eigen::Isometry3d::Identity();
+    p.T_W_B.translation() = Eigen::Vector3d(0.05 * k, 0.0, 0.0);
+    gt.push_back(p);
+    // The estimate: the same line, yawed and shifted, with millimetre noise across it.
+    StampedPose q = p;
+    const double noise_y = 0.001 * std::sin(1.7 * k), noise_z = 0.001 * std::cos(2.3 * k);
+    q.T_W_B.translation() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+                            Eigen::Vector3d(0.05 * k, noise_y, noise_z) + Eigen::Vector3d(1, 2, 0);
+    est.push_back(q);
+  }
+  for (const AlignmentType type : {AlignmentType::kSe3, AlignmentType::kSim3}) {
+    const AlignmentResult a = alignTrajectory(poses(est), poses(gt), type, -1);
+    EXPECT_TRUE(a.yaw_only_fallback) << toString(type);
+    EXPECT_NE(a.warning.find("lie along one line"), std::string::npos) << a.warning;
+    // A rotation about the vertical only, undoing the 0.3 rad yaw.
+    EXPECT_NEAR(a.alignment.R(2, 2), 1.0, 1e-12) << toString(type);
+    EXPECT_NEAR(std::atan2(a.alignment.R(1, 0), a.alignment.R(0, 0)), -0.3, 1e-3) << toString(type);
+  }
+  // A drive that turns is not collinear: no fallback.
+  const Trajectory curve = testing::wiggle(300);
+  EXPECT_FALSE(alignTrajectory(poses(curve), poses(curve), AlignmentType::kSe3, -1).yaw_only_fallback);
 }
 
 TEST(Alignment, Se3DoesNotAbsorbAScaleError) {

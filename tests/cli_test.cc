@@ -193,6 +193,14 @@ TEST(CliTest, RunRefusesToSucceedOnMissingImagesOrBadCan) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("odometry.csv:4"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("wheel_speed"), std::string::npos) << r.output;
+  // An output folder that cannot be made fails before the work (a read-only folder likewise, for a
+  // user who is not root).
+  for (const std::string& cmd : {"run " + ds + " --mode feature", "experiment " + ds, "export euroc " + ds + " --camera front"}) {
+    r = vilivo(cmd + " -o " + ds + "/frames.csv/out");
+    EXPECT_EQ(r.exit_code, 2) << cmd << ": " << r.output;
+    EXPECT_NE(r.output.find("-o"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("frames/s"), std::string::npos) << r.output;
+  }
   fs::remove_all(root);
 }
 
