@@ -18,6 +18,7 @@
 #include "sim/preview/scene_preview.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/dataset/dataset_verify.h"
 #include "vilivo/dataset/euroc_export.h"
 
 namespace vilivo::cli {
@@ -189,6 +190,21 @@ void addSimCommands(CLI::App& app, Action* action) {
                   sa->output.c_str(), r.frames, r.rendered, r.seconds > 0 ? r.rendered / r.seconds : 0.0,
                   r.frames_seconds > 0 ? r.rendered / r.frames_seconds : 0.0, r.seconds - r.frames_seconds, r.skipped,
                   r.complete ? "complete (manifest.json written)" : "incomplete (no manifest yet)");
+      return 0;
+    };
+  });
+
+  // vilivo dataset verify
+  CLI::App* dataset = app.add_subcommand("dataset", "Datasets as files");
+  dataset->require_subcommand(1);
+  auto verify_dir = std::make_shared<std::string>();
+  CLI::App* verify = dataset->add_subcommand(
+      "verify", "Check a dataset against its manifest: schema, every file listed, every SHA-256");
+  verify->add_option("DATASET", *verify_dir, "Dataset folder")->required();
+  verify->callback([=] {
+    *action = [=] {
+      const DatasetVerification v = verifyDataset(*verify_dir);
+      std::printf("%s: %zu files of %zu frames match manifest.json\n", verify_dir->c_str(), v.files, v.frames);
       return 0;
     };
   });

@@ -163,7 +163,14 @@ TEST(CliTest, RunRefusesToSucceedOnMissingImagesOrBadCan) {
   };
   const std::string missing = copy("missing");
   for (const auto& e : fs::directory_iterator(missing + "/cameras/front/rgb")) fs::remove(e.path());
-  CliRun r = vilivo("run " + missing + " --mode feature --frames 0:20 -o " + root + "/o1");
+  // The dataset verifies against its manifest; the damaged copy does not, naming the first file.
+  CliRun r = vilivo("dataset verify " + ds);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("match manifest.json"), std::string::npos) << r.output;
+  r = vilivo("dataset verify " + missing);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("cameras/front/rgb/000000.png"), std::string::npos) << r.output;
+  r = vilivo("run " + missing + " --mode feature --frames 0:20 -o " + root + "/o1");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("20 of 80 camera images were missing"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(root + "/o1/diagnostics.csv"));

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <fstream>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -56,13 +57,31 @@ std::vector<std::string> frameFiles(const Rig& rig, const Scenario& s, size_t fr
   return out;
 }
 
-// A frame is complete when all of its files exist and none is empty (an empty file is what a
-// power cut can leave behind a rename whose data never reached the disk).
+// Whether an image file ends as a whole one does: a PNG with its IEND chunk, a JPEG with its EOI
+// marker. A file cut short (a disk that filled, a copy interrupted) does not.
+bool imageFileEnds(const fs::path& path, uintmax_t size) {
+  static const unsigned char kPngEnd[12] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  const bool png = path.extension() == ".png";
+  const size_t need = png ? sizeof kPngEnd : 2;
+  if (size < need) return false;
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(size - need));
+  unsigned char tail[12] = {};
+  in.read(reinterpret_cast<char*>(tail), static_cast<std::streamsize>(need));
+  if (!in) return false;
+  if (png) return std::memcmp(tail, kPngEnd, sizeof kPngEnd) == 0;
+  return tail[0] == 0xFF && tail[1] == 0xD9;
+}
+
+// A frame is complete when all of its files exist, none is empty (an empty file is what a power
+// cut can leave behind a rename whose data never reached the disk) and each image ends as a whole
+// one does; a frame that is not is rendered again on resume.
 bool frameComplete(const std::string& dir, const std::vector<std::string>& files) {
   std::error_code ec;
   for (const auto& f : files) {
-    const auto size = fs::file_size(fs::path(dir) / f, ec);
-    if (ec || size == 0) return false;
+    const fs::path path = fs::path(dir) / f;
+    const auto size = fs::file_size(path, ec);
+    if (ec || size == 0 || !imageFileEnds(path, size)) return false;
   }
   return true;
 }

@@ -3,6 +3,8 @@
 // same bytes as one run, and a folder holding another dataset is refused.
 #include "sim/dataset/dataset_writer.h"
 
+#include "vilivo/dataset/dataset_verify.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -174,6 +176,67 @@ TEST_F(DatasetWriterTest, SplitRendersAreByteIdenticalAndAnotherDatasetIsRefused
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(e.file().find("scenario.yaml"), std::string::npos) << e.what();
+  }
+}
+
+// A resume re-renders a kept frame whose image was cut short (a full disk, an interrupted copy):
+// the file no longer ends with its PNG IEND chunk. The finished dataset equals an uninterrupted one.
+TEST_F(DatasetWriterTest, ResumeReRendersAFrameCutShort) {
+  const Scenario s = parseScenario(tinyScenario(1.0), "tiny.yaml", "");
+  WriterOptions o;
+  o.width = 160;
+  o.height = 100;
+  writeDataset(s, (dir_ / "whole").string(), o);
+  o.end_frame = 7;
+  writeDataset(s, (dir_ / "cut").string(), o);
+  // Frame 3's front image loses its last 100 bytes (still not empty).
+  const fs::path victim = dir_ / "cut" / "cameras" / "front" / "rgb" / "000003.png";
+  ASSERT_TRUE(fs::exists(victim)) << victim;
+  fs::resize_file(victim, fs::file_size(victim) - 100);
+  o.end_frame = static_cast<size_t>(-1);
+  const WriterResult r = writeDataset(s, (dir_ / "cut").string(), o);
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.skipped, 6u);  // frames 0-2 and 4-6 kept, 3 rendered again with the rest
+  EXPECT_TRUE(readTree(dir_ / "whole") == readTree(dir_ / "cut"));
+}
+
+// A dataset verifies against its manifest; a changed byte, a manifest with the wrong shape or a
+// path that climbs out of the dataset is an error naming the file or the field.
+TEST_F(DatasetWriterTest, VerifyChecksTheManifestAndEveryHash) {
+  const Scenario s = parseScenario(tinyScenario(1.0), "tiny.yaml", "");
+  WriterOptions o;
+  o.width = 160;
+  o.height = 100;
+  const std::string ds = (dir_ / "ds").string();
+  const WriterResult r = writeDataset(s, ds, o);
+  const DatasetVerification v = verifyDataset(ds);
+  EXPECT_EQ(v.frames, r.frames);
+  EXPECT_GT(v.files, 9u * r.frames);
+  // One byte of one label image changed.
+  const fs::path label = dir_ / "ds" / "cameras" / "left" / "label" / "000002.png";
+  std::string bytes = readFile(label.string());
+  bytes[bytes.size() / 2] ^= 0x20;
+  writeFileAtomic(label.string(), bytes);
+  try {
+    verifyDataset(ds);
+    ADD_FAILURE() << "a changed file verified";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.file().find("cameras/left/label/000002.png"), std::string::npos) << e.what();
+    EXPECT_EQ(e.field(), "sha256");
+  }
+  // A manifest of the wrong shape, or naming a file outside the dataset.
+  const std::string manifest = (dir_ / "ds" / "manifest.json").string();
+  nlohmann::json m = nlohmann::json::parse(readFile(manifest));
+  for (const nlohmann::json& files : {nlohmann::json::array({1, 2, 3}), nlohmann::json{{"../escape.txt", std::string(64, 'a')}}}) {
+    nlohmann::json bad = m;
+    bad["files"] = files;
+    writeFileAtomic(manifest, bad.dump());
+    try {
+      verifyDataset(ds);
+      ADD_FAILURE() << "a bad manifest verified: " << files.dump();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), "files") << e.what();
+    }
   }
 }
 

@@ -8,6 +8,7 @@ pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # the fast PN
 add_library(vilivo_dataset
   dataset_files.cc
   dataset_reader.cc
+  dataset_verify.cc
   euroc_export.cc
   png_decoder.cc
   png_encoder.cc
