@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_pipeline.h>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -115,6 +116,39 @@ void writeFrameFile(const std::string& path, const std::vector<uchar>& bytes) {
   }
 }
 
+// An advisory lock on DIR/.vilivo-sim.lock (flock, released by the kernel when the process dies),
+// holding the writer's pid; removed when the writer is done.
+class DatasetLock final {
+ public:
+  explicit DatasetLock(const std::string& dir) : path_((fs::path(dir) / ".vilivo-sim.lock").string()) {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(dir, "-o", "a folder where a lock file can be made", std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {};
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError(dir, "-o", "a dataset folder that no other `vilivo sim` is writing",
+                       "locked by pid " + std::string(n > 0 ? buf : "?") + " (" + path_ + ")");
+    }
+    const std::string pid = std::to_string(::getpid());
+    if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) < 0) {
+      // The lock holds without the pid; only the message of a second writer is poorer.
+    }
+  }
+  ~DatasetLock() {
+    if (fd_ < 0) return;
+    ::unlink(path_.c_str());
+    ::close(fd_);
+  }
+  DatasetLock(const DatasetLock&) = delete;
+  DatasetLock& operator=(const DatasetLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
 // Leftovers of a killed run: temporaries of writeFileAtomic.
 void removeTemporaries(const std::string& dir) {
   std::error_code ec;
@@ -134,6 +168,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
 
   const Scene scene = loadGltfScene(scenario.scene_path);
+  const std::string scene_sha = sha256File(scenario.scene_path);
   const ScenarioSequence sequence = buildSequence(scenario, scene, options.width, options.height);
   const Rig& rig = sequence.rig;
   const std::vector<double>& times = sequence.times;
@@ -149,20 +184,22 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
       {"groundtruth.tum", formatTum(gt)},
       {"odometry.csv", formatOdometryCsv(can)},
       {"renderer.txt", rendererBackendName(options.renderer) + "\n"},
+      // The scene file's hash: a resume after the scene was regenerated is refused.
+      {"scene.sha256", scene_sha + "  " + fs::path(scenario.scene_path).filename().string() + "\n"},
   };
   const std::string scenario_sha = sha256Hex(scenario.text);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw InputError(dir, "-o", "a folder that can be created", ec.message());
+  // One writer at a time: a second `vilivo sim` into the same folder is refused, naming the first.
+  const DatasetLock lock(dir);
+  // Every kept file is checked before any is written: a folder that holds another dataset (or
+  // anything else) is refused untouched.
   for (const auto& [rel, content] : fixed) {
     const std::string path = (fs::path(dir) / rel).string();
-    if (fs::exists(path)) {
-      if (readFile(path) != content)
-        throw InputError(path, "", "the file of the same scenario and options (to resume a render)",
-                         "a different file: this folder holds another dataset; choose another -o");
-    } else {
-      writeFileAtomic(path, content);
-    }
+    if (fs::exists(path) && readFile(path) != content)
+      throw InputError(path, "", "the file of the same scenario and options (to resume a render)",
+                       "a different file: this folder holds another dataset; choose another -o");
   }
   WriterResult result;
   result.frames = n;
@@ -171,6 +208,10 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     result.complete = true;
     result.skipped = n;
     return result;
+  }
+  for (const auto& [rel, content] : fixed) {
+    const std::string path = (fs::path(dir) / rel).string();
+    if (!fs::exists(path)) writeFileAtomic(path, content);
   }
   removeTemporaries(dir);
 
@@ -269,6 +310,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     m["version"] = kDatasetVersion;
     m["scenario"] = scenario.name;
     m["scenario_sha256"] = scenario_sha;
+    m["scene_sha256"] = scene_sha;
     m["frames"] = n;
     std::vector<std::string> cams;
     for (const RigCamera& c : rig.cameras) cams.push_back(c.name);

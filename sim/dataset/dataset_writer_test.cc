@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "vilivo/core/error.h"
@@ -81,7 +83,7 @@ TEST_F(DatasetWriterTest, WritesWhatTheReaderReadsBack) {
   const auto m = nlohmann::json::parse(readFile((dir_ / "a" / "manifest.json").string()));
   EXPECT_EQ(m["frames"].get<size_t>(), d.frameCount());
   // Six fixed files (scenario, rig, frames, ground truth, odometry, renderer), nine per frame.
-  EXPECT_EQ(m["files"].size(), 6 + d.frameCount() * 9);
+  EXPECT_EQ(m["files"].size(), 7 + d.frameCount() * 9);
   EXPECT_EQ(m["renderer"].get<std::string>(), "embree");
   for (const auto& [rel, sum] : m["files"].items()) EXPECT_EQ(sha256File((dir_ / "a" / rel).string()), sum.get<std::string>()) << rel;
   // A missing image is an error naming it.
@@ -237,6 +239,54 @@ TEST_F(DatasetWriterTest, VerifyChecksTheManifestAndEveryHash) {
     } catch (const InputError& e) {
       EXPECT_EQ(e.field(), "files") << e.what();
     }
+  }
+}
+
+// One writer at a time (an advisory lock naming the holder's pid, gone when the writer is done);
+// a folder that holds another dataset is refused untouched; a resume after the scene file changed
+// is refused, naming scene.sha256.
+TEST_F(DatasetWriterTest, LockedFoldersForeignFoldersAndAChangedSceneAreRefused) {
+  const std::string scene = (dir_ / "scene.glb").string();
+  fs::create_directories(dir_);
+  fs::copy_file("scenes/outdoor-lot.glb", scene);
+  std::string text = tinyScenario(1.0);
+  text.replace(text.find(fs::current_path().string() + "/scenes/outdoor-lot.glb"),
+               (fs::current_path().string() + "/scenes/outdoor-lot.glb").size(), scene);
+  const Scenario s = parseScenario(text, "tiny.yaml", "");
+  WriterOptions o;
+  o.width = 160;
+  o.height = 100;
+  const std::string ds = (dir_ / "ds").string();
+  o.end_frame = 3;
+  writeDataset(s, ds, o);
+  EXPECT_FALSE(fs::exists(dir_ / "ds" / ".vilivo-sim.lock"));  // released and removed
+  {
+    // Another writer holds the lock.
+    const int fd = ::open((dir_ / "ds" / ".vilivo-sim.lock").c_str(), O_RDWR | O_CREAT, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    ASSERT_EQ(::write(fd, "4242", 4), 4);
+    try {
+      writeDataset(s, ds, o);
+      ADD_FAILURE() << "a locked folder was written";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("locked by pid 4242"), std::string::npos) << e.what();
+    }
+    ::close(fd);
+    fs::remove(dir_ / "ds" / ".vilivo-sim.lock");
+  }
+  // Another scenario into the folder: refused, nothing in it changed.
+  const auto before = readTree(dir_ / "ds");
+  EXPECT_THROW(writeDataset(parseScenario(tinyScenario(1.5), "tiny.yaml", ""), ds, o), InputError);
+  EXPECT_TRUE(readTree(dir_ / "ds") == before);
+  // The scene file replaced by another scene before the resume.
+  fs::copy_file("scenes/indoor-garage.glb", scene, fs::copy_options::overwrite_existing);
+  o.end_frame = static_cast<size_t>(-1);
+  try {
+    writeDataset(s, ds, o);
+    ADD_FAILURE() << "a resume with another scene went on";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.file().find("scene.sha256"), std::string::npos) << e.what();
   }
 }
 
