@@ -44,6 +44,14 @@ std::map<std::string, std::string> readTree(const fs::path& dir) {
   return out;
 }
 
+// The writer's options with cameras at 160x100: small frames, fast tests.
+WriterOptions smallImages() {
+  WriterOptions o;
+  o.width = 160;
+  o.height = 100;
+  return o;
+}
+
 class DatasetWriterTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -58,9 +66,7 @@ class DatasetWriterTest : public ::testing::Test {
 
 TEST_F(DatasetWriterTest, WritesWhatTheReaderReadsBack) {
   const Scenario s = parseScenario(tinyScenario(2.0), "tiny.yaml", "");
-  WriterOptions o;
-  o.width = 160;
-  o.height = 100;
+  WriterOptions o = smallImages();
   o.threads = 2;
   const WriterResult r = writeDataset(s, (dir_ / "a").string(), o);
   ASSERT_TRUE(r.complete);
@@ -121,9 +127,7 @@ TEST_F(DatasetWriterTest, WritesWhatTheReaderReadsBack) {
 // (what the dataset reader decodes), its timestamp in data.csv, and the calibration files.
 TEST_F(DatasetWriterTest, EurocExportWritesEveryFrameAsPngWithItsCalibration) {
   const Scenario s = parseScenario(tinyScenario(1.0) + "output: {rgb_format: jpg}\n", "tiny.yaml", "");
-  WriterOptions o;
-  o.width = 160;
-  o.height = 100;
+  WriterOptions o = smallImages();
   ASSERT_TRUE(writeDataset(s, (dir_ / "jpg").string(), o).complete);
   const DatasetReader d((dir_ / "jpg").string());
   ASSERT_GT(d.frameCount(), 3u);
@@ -155,9 +159,7 @@ TEST_F(DatasetWriterTest, EurocExportWritesEveryFrameAsPngWithItsCalibration) {
 
 TEST_F(DatasetWriterTest, SplitRendersAreByteIdenticalAndAnotherDatasetIsRefused) {
   const Scenario s = parseScenario(tinyScenario(1.0), "tiny.yaml", "");
-  WriterOptions o;
-  o.width = 160;
-  o.height = 100;
+  WriterOptions o = smallImages();
   writeDataset(s, (dir_ / "whole").string(), o);
   o.end_frame = 7;
   WriterResult r = writeDataset(s, (dir_ / "split").string(), o);
@@ -185,9 +187,7 @@ TEST_F(DatasetWriterTest, SplitRendersAreByteIdenticalAndAnotherDatasetIsRefused
 // the file no longer ends with its PNG IEND chunk. The finished dataset equals an uninterrupted one.
 TEST_F(DatasetWriterTest, ResumeReRendersAFrameCutShort) {
   const Scenario s = parseScenario(tinyScenario(1.0), "tiny.yaml", "");
-  WriterOptions o;
-  o.width = 160;
-  o.height = 100;
+  WriterOptions o = smallImages();
   writeDataset(s, (dir_ / "whole").string(), o);
   o.end_frame = 7;
   writeDataset(s, (dir_ / "cut").string(), o);
@@ -206,9 +206,7 @@ TEST_F(DatasetWriterTest, ResumeReRendersAFrameCutShort) {
 // path that climbs out of the dataset is an error naming the file or the field.
 TEST_F(DatasetWriterTest, VerifyChecksTheManifestAndEveryHash) {
   const Scenario s = parseScenario(tinyScenario(1.0), "tiny.yaml", "");
-  WriterOptions o;
-  o.width = 160;
-  o.height = 100;
+  WriterOptions o = smallImages();
   const std::string ds = (dir_ / "ds").string();
   const WriterResult r = writeDataset(s, ds, o);
   const DatasetVerification v = verifyDataset(ds);
@@ -253,9 +251,7 @@ TEST_F(DatasetWriterTest, LockedFoldersForeignFoldersAndAChangedSceneAreRefused)
   text.replace(text.find(fs::current_path().string() + "/scenes/outdoor-lot.glb"),
                (fs::current_path().string() + "/scenes/outdoor-lot.glb").size(), scene);
   const Scenario s = parseScenario(text, "tiny.yaml", "");
-  WriterOptions o;
-  o.width = 160;
-  o.height = 100;
+  WriterOptions o = smallImages();
   const std::string ds = (dir_ / "ds").string();
   o.end_frame = 3;
   writeDataset(s, ds, o);
