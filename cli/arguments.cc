@@ -1,11 +1,12 @@
 #include "cli/arguments.h"
 
-#include <cstdio>
-#include <string>
 #include <unistd.h>
-#include <fstream>
-#include <filesystem>
+
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "vilivo/core/error.h"
 

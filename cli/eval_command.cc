@@ -3,18 +3,18 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <cmath>
+#include <iostream>
 #include <memory>
 
 #include "cli/commands.h"
-#include "vilivo/core/path_policy.h"
 #include "eval/dashboard.h"
 #include "eval/evaluation.h"
 #include "eval/metrics_json.h"
 #include "eval/regression.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/path_policy.h"
 #include "vilivo/core/tum.h"
 
 namespace vilivo::cli {
@@ -77,8 +77,6 @@ eval::Baseline loadBaselineArgs(const BaselineArgs& a) {
   return b;
 }
 
-}  // namespace
-
 // The JSON pointer of the first number that is not finite (nlohmann keeps them as doubles and
 // writes them as null), or "".
 std::string firstNonFinite(const nlohmann::json& j, const std::string& at) {
@@ -96,6 +94,8 @@ std::string firstNonFinite(const nlohmann::json& j, const std::string& at) {
   }
   return "";
 }
+
+}  // namespace
 
 void addEvalCommands(CLI::App& app, Action* action) {
   struct EvalArgs {

@@ -68,11 +68,12 @@ void addRunCommands(CLI::App& app, Action* action) {
           std::move(runOdometryModes(dataset, o, {a->mode}, [&](size_t done, size_t) { bar.update(done); }).front());
       bar.finish();
       writeOdometryRun(a->output, r);
-      size_t missing = 0;
-      for (const auto& f : r.frames) missing += static_cast<size_t>(f.missing_images);
+      size_t fallbacks = 0, missing = 0;
+      for (const auto& f : r.frames) {
+        fallbacks += f.tracker.fallback != Fallback::kNone;
+        missing += static_cast<size_t>(f.missing_images);
+      }
       const size_t images = r.frames.size() * dataset.rig().cameras.size();
-      size_t fallbacks = 0;
-      for (const auto& f : r.frames) fallbacks += f.tracker.fallback != Fallback::kNone;
       std::printf("%s: %zu poses, %zu keyframes, %zu odometry fallbacks (mode %s, segmenter %s)\n",
                   a->output.c_str(), r.trajectory.size(), r.keyframes.size(), fallbacks,
                   a->mode.c_str(), a->segmenter.c_str());

@@ -1,7 +1,6 @@
 #include "eval/alignment.h"
 
 #include <Eigen/Eigenvalues>
-
 #include <Eigen/SVD>
 #include <cmath>
 
@@ -45,13 +44,14 @@ Eigen::Matrix3d rotZ(double theta) {
   return Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
-double spread(const std::vector<Eigen::Vector3d>& pts, std::size_t n) {
+// 1/n sum (p - mu)(p - mu)^T over the first n points; its trace is their spread.
+Eigen::Matrix3d positionCovariance(const std::vector<Eigen::Vector3d>& pts, std::size_t n) {
   Eigen::Vector3d mu = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) mu += pts[i];
   mu /= double(n);
-  double s = 0.0;
-  for (std::size_t i = 0; i < n; ++i) s += (pts[i] - mu).squaredNorm();
-  return s / double(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) cov += (pts[i] - mu) * (pts[i] - mu).transpose();
+  return cov / double(n);
 }
 
 }  // namespace
@@ -127,7 +127,8 @@ AlignmentResult alignTrajectory(const std::vector<Eigen::Isometry3d>& est,
     model[i] = gt[i].translation();
     data[i] = est[i].translation();
   }
-  const double s2 = spread(data, n);
+  const Eigen::Matrix3d cov = positionCovariance(data, n);
+  const double s2 = cov.trace();
   if (type == AlignmentType::kSim3 && !(s2 > 1e-18))
     throw InputError("", "alignment",
                      "estimated positions that spread (sim3 needs a non-zero variance)",
@@ -140,11 +141,6 @@ AlignmentResult alignTrajectory(const std::vector<Eigen::Isometry3d>& est,
   // vehicle on the ground the sane choice is a rotation about the vertical alone.
   bool yaw_only = type == AlignmentType::kPosYaw;
   if (!yaw_only && s2 > 1e-18) {
-    Eigen::Vector3d mu = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < n; ++i) mu += data[i];
-    mu /= double(n);
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < n; ++i) cov += (data[i] - mu) * (data[i] - mu).transpose();
     const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();  // increasing
     if (!(ev(1) > kCollinearExtentRatio * kCollinearExtentRatio * ev(2))) {
       yaw_only = true;

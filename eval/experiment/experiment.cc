@@ -1,7 +1,5 @@
 #include "eval/experiment/experiment.h"
 
-#include "vilivo/core/path_policy.h"
-
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
@@ -12,6 +10,7 @@
 #include "eval/statistics.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/path_policy.h"
 
 namespace vilivo::eval {
 

@@ -290,9 +290,11 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     result.render_seconds = render_seconds;
   }
 
-  // The manifest, once every frame of the scenario is there.
+  // The manifest, once every frame of the scenario is there. Frames a..b-1 are: each was kept
+  // whole or has just been written; the others (another run's share of a split render) are checked.
   bool all = true;
-  for (size_t f = 0; f < n && all; ++f) all = frameComplete(dir, frameFiles(rig, scenario, f));
+  for (size_t f = 0; f < n && all; ++f)
+    if (f < a || f >= b) all = frameComplete(dir, frameFiles(rig, scenario, f));
   if (all) {
     const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (dfd >= 0) {

@@ -1,7 +1,5 @@
 #include "sim/scene/gltf_loader.h"
 
-#include "vilivo/core/path_policy.h"
-
 #include <stb_image.h>
 #include <tiny_gltf.h>
 
@@ -18,6 +16,7 @@
 
 #include "sim/scene/gltf_convert.h"
 #include "vilivo/core/error.h"
+#include "vilivo/core/path_policy.h"
 
 namespace vilivo::sim {
 

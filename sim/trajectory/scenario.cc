@@ -1,9 +1,5 @@
 #include "sim/trajectory/scenario.h"
 
-#include "vilivo/core/yaml_document.h"
-
-#include "vilivo/core/path_policy.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -13,6 +9,8 @@
 
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/path_policy.h"
+#include "vilivo/core/yaml_document.h"
 
 namespace vilivo::sim {
 
@@ -108,6 +106,12 @@ struct Context {
 
 double minRadius(const VehicleParams& v) { return v.wheelbase / std::tan(v.maxSteeringAngle()); }
 
+// A manoeuvre's length within kMaxManoeuvreLength (it sizes the speed profile's grid).
+void requireManoeuvreLength(const Parser& p, const YAML::Node& at, const std::string& field, double length) {
+  if (length > kMaxManoeuvreLength)
+    throw InputError(p.at(at), field, "a manoeuvre of at most " + fmt(kMaxManoeuvreLength) + " m", fmt(length) + " m");
+}
+
 // A drive manoeuvre: straight (length) or arc (radius or steering_deg; length or angle_deg).
 Manoeuvre parseDrive(const Context& c, const YAML::Node& body, bool arc, int direction,
                      const std::string& field) {
@@ -120,9 +124,7 @@ Manoeuvre parseDrive(const Context& c, const YAML::Node& body, bool arc, int dir
   if (body.IsScalar() && !arc) {
     m.length = p.number(body, field + ".length");
     if (!(m.length > 0.0)) throw InputError(p.at(body), field + ".length", "a positive length", fmt(m.length));
-    if (m.length > kMaxManoeuvreLength)
-      throw InputError(p.at(body), field + ".length", "a manoeuvre of at most " + fmt(kMaxManoeuvreLength) + " m",
-                       fmt(m.length) + " m");
+    requireManoeuvreLength(p, body, field + ".length", m.length);
     return m;
   }
   p.keys(body, {"length", "radius", "steering_deg", "angle_deg", "max_speed"}, field);
@@ -166,9 +168,7 @@ Manoeuvre parseDrive(const Context& c, const YAML::Node& body, bool arc, int dir
     if (std::abs(kappa) < 1e-12) throw InputError(p.at(body["angle_deg"]), field + ".angle_deg", "a curved arc for an angle");
     m.length = a * kDeg / std::abs(kappa);
   }
-  if (m.length > kMaxManoeuvreLength)
-    throw InputError(p.at(body), field + (has_len ? ".length" : ".angle_deg"),
-                     "a manoeuvre of at most " + fmt(kMaxManoeuvreLength) + " m", fmt(m.length) + " m");
+  requireManoeuvreLength(p, body, field + (has_len ? ".length" : ".angle_deg"), m.length);
   return m;
 }
 

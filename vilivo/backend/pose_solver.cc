@@ -7,7 +7,6 @@
 
 namespace vilivo {
 
-
 bool solveRelativePose(const std::vector<FeatureMatch>& features,
                        const std::vector<ScanLineMatch>& scan, const PoseSolverParams& params,
                        SE2* T_kf_cur, PoseSolveSummary* summary, const PosePrior* prior) {

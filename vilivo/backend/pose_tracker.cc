@@ -148,18 +148,13 @@ SE2 PoseTracker::process(const FrameMeasurement& m, FrameDiagnostics* diag) {
     if (sm.valid) {
       scan_estimate = sm.T_ref_sens;
       d.scan_correspondences = static_cast<int>(sm.correspondences.size());
-      std::vector<ScanLineMatch> lines;
+      const std::vector<ScanLineMatch>& lines = sm.lines;
       std::vector<Eigen::Vector2d> a, b;
-      for (const ScanCorrespondence& c : sm.correspondences) {
-        const Eigen::Vector2d q1 = kf_.scan.point_B(c.ref1), q2 = kf_.scan.point_B(c.ref2);
-        const Eigen::Vector2d dir = (q2 - q1).normalized();
-        const Eigen::Vector2d n(-dir.y(), dir.x());
-        const Eigen::Vector2d p = m.scan.point_B(c.sens);
-        lines.push_back({p, q1, n});
+      for (const ScanLineMatch& l : lines) {
         // The pair for RANSAC: the point and its foot on the reference line.
-        const Eigen::Vector2d pk = sm.T_ref_sens * p;
-        a.push_back(pk - n.dot(pk - q1) * n);
-        b.push_back(p);
+        const Eigen::Vector2d pk = sm.T_ref_sens * l.p_cur;
+        a.push_back(pk - l.n_kf.dot(pk - l.q_kf) * l.n_kf);
+        b.push_back(l.p_cur);
       }
       std::vector<int> inliers;
       t0 = std::chrono::steady_clock::now();

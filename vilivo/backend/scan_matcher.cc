@@ -397,6 +397,7 @@ ScanMatchResult ScanMatcher::match(const LaserScan& ref_scan, const LaserScan& s
   result.valid = true;
   result.T_ref_sens = best.T;
   result.correspondences = std::move(best.last.corr);
+  result.lines = std::move(lines);
   return result;
 }
 

@@ -24,6 +24,7 @@
 
 #include <vector>
 
+#include "vilivo/backend/residuals.h"
 #include "vilivo/core/se2.h"
 #include "vilivo/frontend/laser_scan.h"
 
@@ -73,6 +74,9 @@ struct ScanMatchResult {
   bool degenerate = false;    // the correspondences do not fix the pose (then valid is false)
   double information_ratio = 0.0;  // smallest / largest eigenvalue of the scaled information
   std::vector<ScanCorrespondence> correspondences;
+  // Each correspondence as the residual of the solves uses it: the sensor point on the reference
+  // line through ref1 towards ref2, in the scans' own frames.
+  std::vector<ScanLineMatch> lines;
 };
 
 class ScanMatcher final {

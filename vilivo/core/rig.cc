@@ -1,9 +1,5 @@
 #include "vilivo/core/rig.h"
 
-#include "vilivo/core/yaml_document.h"
-
-#include "vilivo/core/path_policy.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -15,7 +11,9 @@
 #include "vilivo/core/camera_factory.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/path_policy.h"
 #include "vilivo/core/se3.h"
+#include "vilivo/core/yaml_document.h"
 
 namespace vilivo {
 

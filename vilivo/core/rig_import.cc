@@ -1,7 +1,5 @@
 #include "vilivo/core/rig_import.h"
 
-#include "vilivo/core/yaml_document.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -12,6 +10,7 @@
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/core/se3.h"
+#include "vilivo/core/yaml_document.h"
 
 namespace vilivo {
 

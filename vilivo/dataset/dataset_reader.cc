@@ -12,9 +12,33 @@
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/dataset/dataset_files.h"
+#include "vilivo/dataset/manifest.h"
 #include "vilivo/dataset/png_decoder.h"
 
 namespace vilivo {
+
+nlohmann::json readManifestJson(const std::string& path) {
+  try {
+    return nlohmann::json::parse(readFile(path));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, "", "valid JSON", e.what());
+  }
+}
+
+ManifestHeader checkManifestHeader(const nlohmann::json& m, const std::string& where) {
+  if (!m.is_object() || m.value("format", std::string()) != kDatasetFormat)
+    throw InputError(where, "format", std::string("\"") + kDatasetFormat + "\"");
+  if (!m.contains("version") || !m["version"].is_number_integer() || m["version"].get<int>() != kDatasetVersion)
+    throw InputError(where, "version", std::to_string(kDatasetVersion));
+  if (!m.contains("frames") || !m["frames"].is_number_unsigned())
+    throw InputError(where, "frames", "a frame count");
+  ManifestHeader h;
+  h.frames = m["frames"].get<size_t>();
+  h.rgb_format = m.value("rgb_format", std::string("png"));
+  if (h.rgb_format != "png" && h.rgb_format != "jpg") throw InputError(where, "rgb_format", "png or jpg", h.rgb_format);
+  return h;
+}
+
 
 namespace fs = std::filesystem;
 
@@ -33,22 +57,9 @@ DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete) : di
                      "no manifest: an interrupted render? run `vilivo sim` again to resume it");
   size_t manifest_frames = 0;
   if (have_manifest) {
-    nlohmann::json m;
-    try {
-      m = nlohmann::json::parse(readFile(manifest_path));
-    } catch (const nlohmann::json::exception& e) {
-      throw InputError(manifest_path, "", "valid JSON", e.what());
-    }
-    if (!m.is_object() || m.value("format", std::string()) != kDatasetFormat)
-      throw InputError(manifest_path, "format", std::string("\"") + kDatasetFormat + "\"");
-    if (!m.contains("version") || !m["version"].is_number_integer() || m["version"].get<int>() != kDatasetVersion)
-      throw InputError(manifest_path, "version", std::to_string(kDatasetVersion));
-    if (!m.contains("frames") || !m["frames"].is_number_unsigned())
-      throw InputError(manifest_path, "frames", "a frame count");
-    manifest_frames = m["frames"].get<size_t>();
-    const std::string fmt = m.value("rgb_format", std::string("png"));
-    if (fmt != "png" && fmt != "jpg") throw InputError(manifest_path, "rgb_format", "png or jpg", fmt);
-    rgb_extension_ = "." + fmt;
+    const ManifestHeader h = checkManifestHeader(readManifestJson(manifest_path), manifest_path);
+    manifest_frames = h.frames;
+    rgb_extension_ = "." + h.rgb_format;
   }
   rig_ = loadRig((fs::path(dir) / "calibration" / "rig.yaml").string());
   const std::string frames_path = (fs::path(dir) / "frames.csv").string();

@@ -5,9 +5,9 @@
 #include <set>
 
 #include "vilivo/core/error.h"
-#include "vilivo/core/file_io.h"
 #include "vilivo/dataset/dataset_files.h"
 #include "vilivo/dataset/dataset_reader.h"
+#include "vilivo/dataset/manifest.h"
 
 namespace vilivo {
 
@@ -36,24 +36,13 @@ DatasetVerification verifyDataset(const std::string& dir) {
   const std::string where = (fs::path(dir) / "manifest.json").string();
   if (!fs::exists(where))
     throw InputError(where, "", "a complete dataset (manifest.json is written last)", "no manifest");
-  nlohmann::json m;
-  try {
-    m = nlohmann::json::parse(readFile(where));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(where, "", "valid JSON", e.what());
-  }
-  if (!m.is_object() || m.value("format", std::string()) != kDatasetFormat)
-    throw InputError(where, "format", std::string("\"") + kDatasetFormat + "\"");
-  if (!m.contains("version") || !m["version"].is_number_integer() || m["version"].get<int>() != kDatasetVersion)
-    throw InputError(where, "version", std::to_string(kDatasetVersion));
-  if (!m.contains("frames") || !m["frames"].is_number_unsigned())
-    throw InputError(where, "frames", "a frame count");
+  const nlohmann::json m = readManifestJson(where);
+  const ManifestHeader header = checkManifestHeader(m, where);
   if (!m.contains("cameras") || !m["cameras"].is_array() || m["cameras"].empty())
     throw InputError(where, "cameras", "a list of camera names");
   for (const auto& c : m["cameras"])
     if (!c.is_string()) throw InputError(where, "cameras", "camera names (strings)");
-  const std::string rgb = m.value("rgb_format", std::string("png"));
-  if (rgb != "png" && rgb != "jpg") throw InputError(where, "rgb_format", "png or jpg", rgb);
+  const std::string& rgb = header.rgb_format;
   if (!m.contains("files") || !m["files"].is_object() || m["files"].empty())
     throw InputError(where, "files", "an object of relative paths and their SHA-256 (hex)",
                      m.contains("files") ? std::string(m["files"].type_name()) : "none");
@@ -66,7 +55,7 @@ DatasetVerification verifyDataset(const std::string& dir) {
     listed.insert(it.key());
   }
   // Every frame's images are listed.
-  const size_t frames = m["frames"].get<size_t>();
+  const size_t frames = header.frames;
   std::vector<std::string> expected = {"calibration/rig.yaml", "frames.csv", "odometry.csv", "groundtruth.tum"};
   for (size_t f = 0; f < frames; ++f) {
     const std::string stem = frameStem(f);

@@ -1,7 +1,5 @@
 #include "vilivo/frontend/ground_homography.h"
 
-#include "vilivo/core/yaml_document.h"
-
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/SVD>
@@ -14,6 +12,7 @@
 #include "vilivo/core/camera_factory.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/yaml_document.h"
 #include "vilivo/frontend/surround_view.h"
 
 namespace vilivo {
