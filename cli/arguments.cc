@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "vilivo/core/error.h"
 
 namespace vilivo::cli {
@@ -38,6 +40,16 @@ void parseResolution(const std::string& s, int* width, int* height) {
                      "'" + s + "'");
   *width = static_cast<int>(w);
   *height = static_cast<int>(h);
+}
+
+void addFusionOptions(CLI::App* command, std::string* fusion, bool* allow_missing) {
+  command
+      ->add_option("--fusion", *fusion,
+                   "How scans and features are weighed: information (default: measured weights, the odometry prior, the "
+                   "consistency gate, the CAN-model odometry check) or paper (w1 = 1, w2 = 0.1, 0.2 m / 0.1 rad)")
+      ->check(CLI::IsMember({"information", "paper"}));
+  command->add_flag("--allow-missing", *allow_missing,
+                    "Exit 0 even when more than 1 % of the camera images are missing or unreadable");
 }
 
 void requireWritableFolder(const std::string& dir) {

@@ -4,7 +4,15 @@
 #include <cstddef>
 #include <string>
 
+namespace CLI {
+class App;
+}
+
 namespace vilivo::cli {
+
+// The options that `run` and `experiment` share for the fusion: --fusion information|paper and
+// --allow-missing.
+void addFusionOptions(CLI::App* command, std::string* fusion, bool* allow_missing);
 
 // "A:B" (B exclusive; either side may be empty) into [first, end); `end` keeps its value when B
 // is empty. Throws InputError naming --frames.

@@ -58,12 +58,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
   c->add_option("--resolution", a->resolution, "Image size WxH for a scenario (the rig scaled, same aspect)");
   c->add_option("--renderer", a->renderer, "Renderer backend for a scenario: embree (default) or osmesa");
   c->add_option("--threads", a->threads, "Worker threads of the renderer (default: all cores)")->check(CLI::Range(1, 1024));
-  c->add_option("--fusion", a->fusion,
-                 "How scans and features are weighed: information (default: measured weights, the odometry prior, the "
-                 "consistency gate, the CAN-model odometry check) or paper (w1 = 1, w2 = 0.1, 0.2 m / 0.1 rad)")
-      ->check(CLI::IsMember({"information", "paper"}));
-  c->add_flag("--allow-missing", a->allow_missing,
-              "Exit 0 even when more than 1 % of the camera images are missing or unreadable");
+  addFusionOptions(c, &a->fusion, &a->allow_missing);
   c->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   c->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   c->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");

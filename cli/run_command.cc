@@ -38,12 +38,7 @@ void addRunCommands(CLI::App& app, Action* action) {
   CLI::Option* seed = run->add_option(
       "--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   run->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
-  run->add_option("--fusion", a->fusion,
-                 "How scans and features are weighed: information (default: measured weights, the odometry prior, the "
-                 "consistency gate, the CAN-model odometry check) or paper (w1 = 1, w2 = 0.1, 0.2 m / 0.1 rad)")
-      ->check(CLI::IsMember({"information", "paper"}));
-  run->add_flag("--allow-missing", a->allow_missing,
-                "Exit 0 even when more than 1 % of the camera images are missing or unreadable");
+  addFusionOptions(run, &a->fusion, &a->allow_missing);
   run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   run->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   run->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");

@@ -11,6 +11,7 @@
 namespace vilivo {
 namespace {
 
+using testing::corridorScan;
 using testing::roomScan;
 
 TEST(PointToLineSolveTest, RecoversAKnownMotionExactly) {
@@ -88,27 +89,6 @@ TEST(ScanMatcherTest, ACorrectionBeyondTheLimitIsInvalid) {
   ScanMatcherParams p;
   p.max_linear_correction = 0.05;  // the true correction from the guess is 0.3 m
   EXPECT_FALSE(ScanMatcher(p).match(ref, sens, SE2(0.4, 0, 0)).valid);
-}
-
-// A corridor: two parallel walls 3 m apart, one ray a degree, out to 7.6 m.
-LaserScan corridorScan(const SE2& T_W_S) {
-  LaserScan s;
-  for (int i = 0; i < 360; ++i) {
-    const double th = -M_PI + (i + 0.5) * M_PI / 180.0;
-    const Eigen::Vector2d o = T_W_S.translation();
-    const Eigen::Vector2d d = T_W_S.rotation() * Eigen::Vector2d(std::cos(th), std::sin(th));
-    double best = std::numeric_limits<double>::infinity();
-    for (const double wall : {1.5, -1.5})
-      if (std::abs(d.y()) > 1e-9) {
-        const double t = (wall - o.y()) / d.y();
-        if (t > 0) best = std::min(best, t);
-      }
-    const bool ok = best < 7.6;
-    s.theta.push_back(th);
-    s.range.push_back(ok ? best : std::nan(""));
-    s.valid.push_back(ok ? 1 : 0);
-  }
-  return s;
 }
 
 // The covariance of a match in a room is small and positive definite; a corridor's match is

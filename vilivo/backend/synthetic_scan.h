@@ -12,20 +12,15 @@
 
 namespace vilivo::testing {
 
-// The scan of a room seen from `T_W_S` (the scan frame in the world): walls of a 14 m x 10 m
-// room, a pillar and a parked car, one ray a degree, the nearest hit kept; rays beyond 7.6 m
+struct Segment {
+  Eigen::Vector2d a, b;
+};
+
+// The scan of line segments seen from `T_W_S` (the scan frame in the world): one ray a degree,
+// the nearest hit kept, with Gaussian range noise of `noise` (m) keyed by `seed`; rays beyond 7.6 m
 // (the surround view's reach) are invalid.
-inline LaserScan roomScan(const SE2& T_W_S, double noise = 0.0, uint64_t seed = 0) {
-  struct Segment {
-    Eigen::Vector2d a, b;
-  };
-  std::vector<Segment> segs = {
-      {{-6, -4}, {8, -4}}, {{8, -4}, {8, 6}}, {{8, 6}, {-6, 6}}, {{-6, 6}, {-6, -4}},
-      // a pillar
-      {{3.5, -2.6}, {4.1, -2.6}}, {{4.1, -2.6}, {4.1, -2.0}}, {{4.1, -2.0}, {3.5, -2.0}}, {{3.5, -2.0}, {3.5, -2.6}},
-      // a car
-      {{-3, -2.5}, {-1, -2.5}}, {{-1, -2.5}, {-1, -0.7}}, {{-1, -0.7}, {-3, -0.7}}, {{-3, -0.7}, {-3, -2.5}},
-  };
+inline LaserScan segmentScan(const SE2& T_W_S, const std::vector<Segment>& segs, double noise = 0.0,
+                             uint64_t seed = 0) {
   LaserScan s;
   for (int i = 0; i < 360; ++i) {
     const double th = -M_PI + (i + 0.5) * M_PI / 180.0;
@@ -48,6 +43,23 @@ inline LaserScan roomScan(const SE2& T_W_S, double noise = 0.0, uint64_t seed = 
     s.valid.push_back(ok ? 1 : 0);
   }
   return s;
+}
+
+// The scan of a room: walls of a 14 m x 10 m room, a pillar and a parked car.
+inline LaserScan roomScan(const SE2& T_W_S, double noise = 0.0, uint64_t seed = 0) {
+  static const std::vector<Segment> segs = {
+      {{-6, -4}, {8, -4}}, {{8, -4}, {8, 6}}, {{8, 6}, {-6, 6}}, {{-6, 6}, {-6, -4}},
+      // a pillar
+      {{3.5, -2.6}, {4.1, -2.6}}, {{4.1, -2.6}, {4.1, -2.0}}, {{4.1, -2.0}, {3.5, -2.0}}, {{3.5, -2.0}, {3.5, -2.6}},
+      // a car
+      {{-3, -2.5}, {-1, -2.5}}, {{-1, -2.5}, {-1, -0.7}}, {{-1, -0.7}, {-3, -0.7}}, {{-3, -0.7}, {-3, -2.5}},
+  };
+  return segmentScan(T_W_S, segs, noise, seed);
+}
+
+// The scan of a corridor: two parallel walls 3 m apart, far longer than the scan reaches.
+inline LaserScan corridorScan(const SE2& T_W_S) {
+  return segmentScan(T_W_S, {{{-100, 1.5}, {100, 1.5}}, {{-100, -1.5}, {100, -1.5}}});
 }
 
 }  // namespace vilivo::testing
