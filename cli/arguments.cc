@@ -10,6 +10,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "eval/experiment/scenario_noise.h"
+#include "sim/trajectory/scenario.h"
 #include "vilivo/core/error.h"
 
 namespace vilivo::cli {
@@ -50,6 +52,19 @@ void addFusionOptions(CLI::App* command, std::string* fusion, bool* allow_missin
       ->check(CLI::IsMember({"information", "paper"}));
   command->add_flag("--allow-missing", *allow_missing,
                     "Exit 0 even when more than 1 % of the camera images are missing or unreadable");
+}
+
+void addNoisePresetOption(CLI::App* command, std::string* preset) {
+  command
+      ->add_option("--noise-preset", *preset,
+                   "The noisy segmenter's errors from a preset instead of the scenario's segmentation_noise: fitted (to "
+                   "the shipped network, docs/segmenters.md) or harsh (the pre-fit values, for stress tests)")
+      ->check(CLI::IsMember(sim::SegmentationNoise::presetNames()));
+}
+
+SegmentationNoiseParams withNoisePreset(const SegmentationNoiseParams& noise, const std::string& preset) {
+  if (preset.empty()) return noise;
+  return eval::frontEndNoise(sim::SegmentationNoise::fromPreset(preset, "--noise-preset"), noise.seed);
 }
 
 void requireWritableFolder(const std::string& dir) {

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <string>
 
+#include "vilivo/frontend/noisy_segmenter.h"
+
 namespace CLI {
 class App;
 }
@@ -13,6 +15,11 @@ namespace vilivo::cli {
 // The options that `run` and `experiment` share for the fusion: --fusion information|paper and
 // --allow-missing.
 void addFusionOptions(CLI::App* command, std::string* fusion, bool* allow_missing);
+// --noise-preset NAME: the noisy segmenter's errors from a named preset (fitted, harsh) instead of
+// the scenario's segmentation_noise block.
+void addNoisePresetOption(CLI::App* command, std::string* preset);
+// The preset's noise with `noise`'s seed, or `noise` unchanged when preset is empty.
+SegmentationNoiseParams withNoisePreset(const SegmentationNoiseParams& noise, const std::string& preset);
 
 // "A:B" (B exclusive; either side may be empty) into [first, end); `end` keeps its value when B
 // is empty. Throws InputError naming --frames.

@@ -32,7 +32,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
     uint64_t seed = 0;
     int threads = 0;
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
-    std::string fusion = "information";
+    std::string fusion = "information", noise_preset;
     bool allow_missing = false;
   };
   auto a = std::make_shared<Args>();
@@ -59,6 +59,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
   c->add_option("--renderer", a->renderer, "Renderer backend for a scenario: embree (default) or osmesa");
   c->add_option("--threads", a->threads, "Worker threads of the renderer (default: all cores)")->check(CLI::Range(1, 1024));
   addFusionOptions(c, &a->fusion, &a->allow_missing);
+  addNoisePresetOption(c, &a->noise_preset);
   c->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   c->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   c->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
@@ -103,13 +104,14 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         scenario = std::make_unique<sim::Scenario>(sim::loadScenario(a->input));
         const sim::Scenario& s = *scenario;
         name = s.name;
-        if (s.segmentation_noise.given) o.odometry.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);
+        o.odometry.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);
         const sim::RendererBackend backend =
             sim::parseRendererBackend(a->renderer.empty() ? "embree" : a->renderer);
         o.renderer = sim::rendererBackendName(backend);
         source = std::make_unique<sim::RenderedSequence>(s, w, h, backend);
       }
       if (seed->count() > 0) o.odometry.noise.seed = a->seed;
+      o.odometry.noise = withNoisePreset(o.odometry.noise, a->noise_preset);
       o.scenario_name = a->name.empty() ? name : a->name;
       o.run_name = a->run;
       if (o.run_name.empty()) {

@@ -20,7 +20,7 @@ namespace vilivo::cli {
 
 void addRunCommands(CLI::App& app, Action* action) {
   struct RunArgs {
-    std::string dataset, output, mode = "fused", segmenter = "noisy", frames, model;
+    std::string dataset, output, mode = "fused", segmenter = "noisy", frames, model, noise_preset;
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
     std::string fusion = "information";
     bool allow_missing = false;
@@ -39,6 +39,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       "--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   run->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
   addFusionOptions(run, &a->fusion, &a->allow_missing);
+  addNoisePresetOption(run, &a->noise_preset);
   run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   run->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   run->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
@@ -54,6 +55,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       o.onnx_model = a->model;
       o.noise = eval::datasetNoise(a->dataset, o.noise);
       if (seed->count() > 0) o.noise.seed = a->seed;
+      o.noise = withNoisePreset(o.noise, a->noise_preset);
       if (!a->frames.empty()) parseFrames(a->frames, &o.first_frame, &o.end_frame);
       requireWritableFolder(a->output);
       const DatasetReader dataset(a->dataset);

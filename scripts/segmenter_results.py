@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Writes docs/segmenters.md: the odometry with the ground-truth, noisy and onnx segmenters side by
-side, and the odometry error as a function of the segmentation IoU.
+"""Writes docs/segmenters.md: the odometry with the ground-truth, noisy (fitted and harsh noise) and
+onnx segmenters side by side, the odometry error as a function of the segmentation IoU, and the
+noise model's fit to the network (`vilivo segmenter fit`'s output, --fit).
 
 Reads the results tree of scripts/segmenter-study.sh: RESULTS/<scenario>.<segmenter>/<mode>/<run>/
 with run.json (segmenter, segmentation_iou_mean) and metrics.json (summary.re_trans_perc_mean).
@@ -19,9 +20,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-SEGMENTERS = ["ground-truth", "noisy", "onnx"]
+SEGMENTERS = ["ground-truth", "noisy", "noisy-harsh", "onnx"]
 MODES = ["scan-only", "feature-only", "scan+feature"]
-MARKERS = {"ground-truth": "o", "noisy": "s", "onnx": "^"}
+MARKERS = {"ground-truth": "o", "noisy": "s", "noisy-harsh": "D", "onnx": "^"}
 COLOURS = {"scan-only": "#d62728", "feature-only": "#1f77b4", "scan+feature": "#2ca02c", "odometry": "#7f7f7f"}
 
 
@@ -75,6 +76,8 @@ def main():
     ap.add_argument("--title", default="ViLiVO with a learned segmenter")
     ap.add_argument("--notes", default="", help="a markdown paragraph on how the study was run")
     ap.add_argument("--findings", default="", help="a markdown file appended after the figure")
+    ap.add_argument("--fit", default="", help="`vilivo segmenter fit`'s output, shown under its own heading")
+    ap.add_argument("--fit-notes", default="", help="a markdown paragraph on how the fit was run")
     a = ap.parse_args()
     rows = load(a.results, a.run)
     scenarios = sorted({k[0] for k in rows})
@@ -107,8 +110,10 @@ def main():
     out = ["# " + a.title, ""]
     if a.notes:
         out += [a.notes, ""]
-    out += ["The same frames of each scenario with three free-space segmenters: `ground-truth` (the rendered "
-            "labels carried into the surround view), `noisy` (that plus the scenario's modelled CNN errors) and "
+    out += ["The same frames of each scenario with four free-space segmenters: `ground-truth` (the rendered "
+            "labels carried into the surround view), `noisy` (that plus the scenario's modelled CNN errors: the "
+            "`fitted` preset, [fitted to the network](#the-noise-models-fit)), `noisy-harsh` (the same model with "
+            "the `harsh` preset, the values before the fit) and "
             "`onnx` (the shipped network, vilivo/frontend/models/free-space-small.onnx, trained on other scenes). "
             "IoU is the pipeline's per-frame IoU of free space, averaged over the frames: against the labels carried "
             "into the surround view (what a perfect segmenter outputs: the segmenter's own error; the figure's axis) "
@@ -131,6 +136,19 @@ def main():
     if a.findings:
         with open(a.findings) as f:
             out += [f.read().rstrip(), ""]
+    if a.fit:
+        with open(a.fit) as f:
+            fit = f.read().rstrip()
+        yaml, _, table = fit.partition("\n\n")
+        if not yaml.startswith("segmentation_noise:") or not table.lstrip().startswith("|"):
+            sys.exit("%s: expected `vilivo segmenter fit`'s output (the YAML block, a blank line, the table)" % a.fit)
+        out += ["## The noise model's fit", ""]
+        if a.fit_notes:
+            out += [a.fit_notes, ""]
+        out += ["The fitted values (the `fitted` preset, sim/trajectory/scenario.cc):", "", "```yaml", yaml, "```", "",
+                "The network's errors, the model's with the fitted values and with the harsh preset, measured the "
+                "same way on the same label masks (eval/experiment/segmentation_errors.h; px of the surround view, "
+                "0.0398 m; range from the view's centre; the cap on |d| is 12 px):", "", table.strip(), ""]
     with open(a.output + ".tmp", "w") as f:
         f.write("\n".join(out) + "\n")
     os.replace(a.output + ".tmp", a.output)

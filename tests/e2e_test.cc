@@ -34,10 +34,13 @@ namespace fs = std::filesystem;
 const std::vector<std::string> kModes = {"scan", "feature", "fused", "odometry"};
 
 // As `vilivo experiment` runs a scenario: the scenario's noise and seed for the noisy segmenter.
-OdometryOptions optionsFor(const sim::Scenario& s, const std::string& segmenter = "noisy") {
+// noise_preset: another preset than the scenario's (the harsh stress case).
+OdometryOptions optionsFor(const sim::Scenario& s, const std::string& segmenter = "noisy",
+                           const std::string& noise_preset = "") {
   OdometryOptions o;
   o.segmenter = segmenter;
-  o.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);
+  o.noise = eval::frontEndNoise(
+      noise_preset.empty() ? s.segmentation_noise : sim::SegmentationNoise::fromPreset(noise_preset), s.seed);
   return o;
 }
 
@@ -99,8 +102,9 @@ struct E2eCase {
   // The scan path: scan-only's fallback share at most, its median scan inliers at least.
   double max_scan_fallback_share;
   int min_scan_inliers;
-  // With exact segmentation the scans alone (with the odometry as their prior) beat the odometry.
+  // The scans alone (with the odometry as their prior) beat the odometry.
   bool scan_beats_odometry;
+  std::string noise_preset = "";  // "": the scenario's (fitted)
 };
 
 class EndToEnd : public ::testing::TestWithParam<E2eCase> {};
@@ -109,7 +113,8 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
   const E2eCase& c = GetParam();
   const sim::Scenario scenario = sim::loadScenario(c.scenario);
   const sim::RenderedSequence seq(scenario, 320, 200);
-  const std::vector<OdometryRun> runs = runOdometryModes(seq, optionsFor(scenario, c.segmenter), kModes);
+  const std::vector<OdometryRun> runs =
+      runOdometryModes(seq, optionsFor(scenario, c.segmenter, c.noise_preset), kModes);
   ASSERT_EQ(runs.size(), kModes.size());
   std::map<std::string, Scores> got;
   std::map<std::string, ScanPath> path;

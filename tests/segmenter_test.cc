@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "eval/experiment/segmentation_data.h"
+#include "eval/experiment/segmentation_noise_fit.h"
 #include "vilivo/frontend/segmenters.h"
 #include "vilivo/pipeline/odometry_pipeline.h"
 #include "sim/dataset/rendered_sequence.h"
@@ -74,6 +75,49 @@ TEST(ShippedModelTest, OdometryRunsWithTheOnnxSegmenter) {
   }
   std::printf("garage-10s at 320x200, frames 0-11: least IoU %.4f\n", iou_min);
   EXPECT_GE(iou_min, 0.76);  // measured 0.8134
+}
+
+// The fitted noise preset is the network's errors (docs/segmenters.md): on frames the fit never
+// saw (the test garage, another route through another scene than most of the fit's), the model
+// with the preset and the network agree on the statistics the scan matcher feels, and the harsh
+// preset is well above the network. A retrained network or a changed noise model that drifts
+// apart fails here; `vilivo segmenter fit` then gives the new values.
+TEST(ShippedModelTest, TheFittedNoisePresetIsTheNetworksErrors) {
+  const sim::Scenario s = sim::loadScenario("tests/data/e2e/lot-10s.yaml");
+  const sim::RenderedSequence seq(s, 320, 200);
+  eval::SampleOptions o;
+  o.end_frame = 60;
+  o.every = 1;
+  eval::SegmentationErrorMeter network;
+  eval::TruthMasks truths;
+  eval::measureSegmenter(
+      seq, o,
+      [](const SurroundView& view) {
+        SegmenterOptions so;
+        so.name = "onnx";
+        so.onnx_threads = 1;
+        return makeSegmenter(so, view);
+      },
+      &network, &truths);
+  const eval::SegmentationErrors net = network.result();
+  const eval::SegmentationErrorOptions opt;
+  const eval::SegmentationErrors fitted =
+      eval::modelErrors(sim::SegmentationNoise::fromPreset("fitted"), s.seed, {truths}, opt);
+  const eval::SegmentationErrors harsh =
+      eval::modelErrors(sim::SegmentationNoise::fromPreset("harsh"), s.seed, {truths}, opt);
+  std::printf("%s", eval::segmentationErrorsTable({{"network", net}, {"fitted", fitted}, {"harsh", harsh}}, opt).c_str());
+  ASSERT_EQ(net.frames, 60u);
+  // Measured (2026-12-22, 320x200): spread network 2.98 / fitted 3.01 / harsh 4.32 px; spatial
+  // correlation at 8 px 0.574 / 0.561 / 0.817; lag-1 correlation 0.811 / 0.799 / 0.904; false
+  // obstacles 14.6 / 8.2 / 1.1 a frame at a mean range of 8.02 / 8.01 / 5.72 m.
+  EXPECT_NEAR(fitted.displacement_spread_px, net.displacement_spread_px, 0.35 * net.displacement_spread_px);
+  EXPECT_NEAR(fitted.spatial_correlation[1], net.spatial_correlation[1], 0.15);  // 8 px
+  EXPECT_GT(harsh.spatial_correlation[1], net.spatial_correlation[1] + 0.15);
+  EXPECT_NEAR(fitted.temporal_correlation[0], net.temporal_correlation[0], 0.08);
+  EXPECT_GT(fitted.false_obstacles_per_frame, 0.4 * net.false_obstacles_per_frame);
+  EXPECT_LT(fitted.false_obstacles_per_frame, 2.5 * net.false_obstacles_per_frame);
+  EXPECT_NEAR(fitted.false_obstacle_mean_range_m, net.false_obstacle_mean_range_m, 0.8);
+  EXPECT_LT(harsh.false_obstacle_mean_range_m, net.false_obstacle_mean_range_m - 1.5);
 }
 
 }  // namespace

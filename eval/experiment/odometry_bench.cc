@@ -55,7 +55,7 @@ void BM_OdometryPerFrame(benchmark::State& state, const std::string& mode) {
   options.tracker.mode = trackerModeFromName(mode);
   // As `vilivo run` on the dataset `vilivo sim` writes of it: the scenario's noise, or the default.
   const sim::Scenario& sc = source.scenario();
-  if (sc.segmentation_noise.given) options.noise = eval::frontEndNoise(sc.segmentation_noise, sc.seed);
+  options.noise = eval::frontEndNoise(sc.segmentation_noise, sc.seed);
   std::vector<double> total, surround, segment, lidar, features, tracker;
   for (auto _ : state) {
     const OdometryRun run = runOdometry(source, options);

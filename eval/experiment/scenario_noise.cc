@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "vilivo/core/bev_grid.h"
 #include "vilivo/core/file_io.h"
 
 namespace vilivo::eval {
@@ -17,6 +18,12 @@ SegmentationNoiseParams frontEndNoise(const sim::SegmentationNoise& n, uint64_t 
   p.blob_radius_max_px = 1.6 * n.blob_radius_px;
   p.thin_obstacle_px = n.missed_thin_width_px;
   p.miss_probability = n.missed_thin_probability;
+  p.boundary_range_exponent = n.boundary_range_exponent;
+  p.boundary_reference_px = 5.0 / (BevGrid::kPaperExtent / BevGrid::kPaperSize);
+  p.boundary_period_frames = n.boundary_period_frames;
+  p.boundary_static_share = n.boundary_static_share;
+  p.boundary_erosion_limit = n.boundary_erosion_limit;
+  p.blob_range_exponent = n.blob_range_exponent;
   return p;
 }
 
@@ -25,7 +32,7 @@ SegmentationNoiseParams datasetNoise(const std::string& dataset_dir, const Segme
   if (!std::filesystem::is_regular_file(path)) return fallback;
   uint64_t seed = 0;
   const sim::SegmentationNoise n = sim::parseSegmentationNoise(readFile(path), path, &seed);
-  return n.given ? frontEndNoise(n, seed) : fallback;
+  return frontEndNoise(n, seed);
 }
 
 }  // namespace vilivo::eval

@@ -8,7 +8,9 @@
 #include <filesystem>
 
 #include "sim/dataset/rendered_sequence.h"
+#include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/progress.h"
 #include "vilivo/frontend/surround_view.h"
 
 namespace vilivo::eval {
@@ -82,6 +84,43 @@ SegmenterScore scoreSegmenter(
     score.ms_median = ms[ms.size() / 2];
   }
   return score;
+}
+
+void measureSegmenter(const FrameSource& source, const SampleOptions& options,
+                      const std::function<std::unique_ptr<FreeSpaceSegmenter>(const SurroundView&)>& make,
+                      SegmentationErrorMeter* meter, std::vector<std::pair<uint64_t, cv::Mat>>* truths) {
+  const SurroundView view(source.rig());
+  const GroundTruthSegmenter truth(view);
+  // One mask per obstacle class of the simulator's labels: everything else counted free.
+  std::map<int, std::unique_ptr<GroundTruthSegmenter>> by_class;
+  for (int c = 3; c <= 8; ++c) {
+    std::array<bool, 256> only_c;
+    only_c.fill(true);
+    only_c[c] = false;
+    by_class[c] = std::make_unique<GroundTruthSegmenter>(view, only_c);
+  }
+  const std::unique_ptr<FreeSpaceSegmenter> segmenter = make(view);
+  const size_t end = std::min(options.end_frame, source.frameCount());
+  const size_t every = std::max<size_t>(options.every, 1);
+  ProgressBar progress("frames", end > options.first_frame ? (end - options.first_frame + every - 1) / every : 0);
+  size_t done = 0;
+  for (size_t i = options.first_frame; i < end; i += every) {
+    const SequenceFrame frame = source.frame(i);
+    bool labelled = !frame.label.empty();
+    for (const cv::Mat& l : frame.label) labelled &= !l.empty();
+    if (!labelled) throw InputError(source.where(), "labels", "label images for every camera (frame " + std::to_string(i) + ")");
+    SegmentationInput in;
+    in.frame = i;
+    in.surround_view = view.render(frame.rgb);
+    in.labels = frame.label;
+    const cv::Mat t = truth.segment(in);
+    std::map<int, cv::Mat> classes;
+    for (const auto& [c, seg] : by_class) classes[c] = seg->segment(in) == kMaskObstacle;
+    meter->add(i, t, segmenter->segment(in), classes);
+    if (truths) truths->emplace_back(i, t);
+    progress.update(++done);
+  }
+  progress.finish();
 }
 
 }  // namespace vilivo::eval

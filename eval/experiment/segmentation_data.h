@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "eval/experiment/segmentation_errors.h"
 #include "sim/trajectory/scenario.h"
+#include "vilivo/dataset/frame_source.h"
 #include "vilivo/frontend/free_space_segmenter.h"
 
 namespace vilivo::eval {
@@ -50,5 +52,14 @@ struct SegmenterScore {
 SegmenterScore scoreSegmenter(
     const sim::Scenario& scenario, const SampleOptions& options,
     const std::function<std::unique_ptr<FreeSpaceSegmenter>(const SurroundView&)>& make);
+
+// The frames of `source` (first_frame, end_frame and every of `options`; its size fixed) through
+// the segmenter that make(view) builds, each added to `meter` against the labels carried into the
+// view, with per-class masks for the obstacle classes of the labels. truths, when given, receives
+// the carried labels' masks (frame, mask), the noise model's input for a fit on the same frames.
+// Needs the source's labels (an InputError naming it otherwise).
+void measureSegmenter(const FrameSource& source, const SampleOptions& options,
+                      const std::function<std::unique_ptr<FreeSpaceSegmenter>(const SurroundView&)>& make,
+                      SegmentationErrorMeter* meter, std::vector<std::pair<uint64_t, cv::Mat>>* truths = nullptr);
 
 }  // namespace vilivo::eval

@@ -11,14 +11,7 @@ noise:
   steering: {bias_deg: 0.3, stddev_deg: 0.1}
   gyro: {bias_deg_s: 0.15, stddev_deg_s: 0.05}
 camera: {exposure: 2.5, vignetting: 0.35, full_well: 6000, read_noise: 0.004, noise: true}
-segmentation_noise:
-  boundary_displacement_px: 3.0
-  boundary_correlation_px: 40.0
-  false_obstacle_blobs: 1.5
-  blob_radius_px: 6.0
-  missed_thin_width_px: 4.0
-  missed_thin_probability: 0.3
-  flicker: 0.5
+segmentation_noise: {preset: fitted}   # the shipped network's errors (docs/segmenters.md); harsh: the stress preset
 output: {rgb_format: png, png_compression: 1, depth: false}
 limits: {max_steering_rate_deg_s: 30, accel: 0.4, decel: 0.5, lateral_accel: 0.5}
 speed: {max: 1.15, mean: 0.52}

@@ -296,21 +296,45 @@ uint64_t parseSeed(const Parser& p, const YAML::Node& n) {
   return static_cast<uint64_t>(seed);
 }
 
+// A scenario without a segmentation_noise block gets the fitted preset.
+SegmentationNoise defaultSegmentationNoise() {
+  SegmentationNoise g = SegmentationNoise::fromPreset("fitted");
+  g.given = false;
+  return g;
+}
+
 SegmentationNoise parseSegmentationNoiseBlock(const Parser& p, const YAML::Node& n) {
   const std::string f = "segmentation_noise";
-  p.keys(n, {"boundary_displacement_px", "boundary_correlation_px", "false_obstacle_blobs", "blob_radius_px",
-             "missed_thin_width_px", "missed_thin_probability", "flicker"}, f);
+  if (!n.IsMap()) throw InputError(p.at(n), f, "a map (a preset and/or the model's fields)", "a scalar or list");
+  p.keys(n, {"preset", "boundary_displacement_px", "boundary_correlation_px", "false_obstacle_blobs", "blob_radius_px",
+             "missed_thin_width_px", "missed_thin_probability", "flicker", "boundary_range_exponent",
+             "boundary_period_frames", "boundary_static_share", "boundary_erosion_limit", "blob_range_exponent"}, f);
   SegmentationNoise g;
+  if (n["preset"]) g = SegmentationNoise::fromPreset(p.string(n["preset"], f + ".preset"), p.at(n["preset"]));
   g.given = true;
-  g.boundary_displacement_px = p.nonNegative(n, "boundary_displacement_px", f, 0.0);
-  g.boundary_correlation_px = p.nonNegative(n, "boundary_correlation_px", f, 0.0);
-  g.false_obstacle_blobs = p.nonNegative(n, "false_obstacle_blobs", f, 0.0);
-  g.blob_radius_px = p.nonNegative(n, "blob_radius_px", f, 0.0);
-  g.missed_thin_width_px = p.nonNegative(n, "missed_thin_width_px", f, 0.0);
-  g.missed_thin_probability = p.nonNegative(n, "missed_thin_probability", f, 0.0);
-  g.flicker = p.nonNegative(n, "flicker", f, 0.0);
+  g.boundary_displacement_px = p.nonNegative(n, "boundary_displacement_px", f, g.boundary_displacement_px);
+  g.boundary_correlation_px = p.nonNegative(n, "boundary_correlation_px", f, g.boundary_correlation_px);
+  g.false_obstacle_blobs = p.nonNegative(n, "false_obstacle_blobs", f, g.false_obstacle_blobs);
+  g.blob_radius_px = p.nonNegative(n, "blob_radius_px", f, g.blob_radius_px);
+  g.missed_thin_width_px = p.nonNegative(n, "missed_thin_width_px", f, g.missed_thin_width_px);
+  g.missed_thin_probability = p.nonNegative(n, "missed_thin_probability", f, g.missed_thin_probability);
+  g.flicker = p.nonNegative(n, "flicker", f, g.flicker);
+  g.boundary_range_exponent = p.nonNegative(n, "boundary_range_exponent", f, g.boundary_range_exponent);
+  g.boundary_static_share = p.nonNegative(n, "boundary_static_share", f, g.boundary_static_share);
+  g.boundary_erosion_limit = p.nonNegative(n, "boundary_erosion_limit", f, g.boundary_erosion_limit);
+  g.blob_range_exponent = p.nonNegative(n, "blob_range_exponent", f, g.blob_range_exponent);
+  if (g.blob_range_exponent > 16.0) throw InputError(p.at(n["blob_range_exponent"]), f + ".blob_range_exponent", "a number in [0, 16]", fmt(g.blob_range_exponent));
+  if (g.boundary_erosion_limit > 1.0) throw InputError(p.at(n["boundary_erosion_limit"]), f + ".boundary_erosion_limit", "a share in [0, 1]", fmt(g.boundary_erosion_limit));
+  const double period = p.numberOr(n, "boundary_period_frames", f, g.boundary_period_frames);
+  if (g.boundary_static_share > 1.0) throw InputError(p.at(n["boundary_static_share"]), f + ".boundary_static_share", "a share in [0, 1]", fmt(g.boundary_static_share));
   if (g.missed_thin_probability > 1.0) throw InputError(p.at(n["missed_thin_probability"]), f + ".missed_thin_probability", "a probability in [0, 1]", fmt(g.missed_thin_probability));
   if (g.flicker > 1.0) throw InputError(p.at(n["flicker"]), f + ".flicker", "a value in [0, 1]", fmt(g.flicker));
+  if (g.boundary_range_exponent > 4.0) throw InputError(p.at(n["boundary_range_exponent"]), f + ".boundary_range_exponent", "a number in [0, 4]", fmt(g.boundary_range_exponent));
+  if (period < 1 || period > 100000 || period != std::floor(period)) throw InputError(p.at(n["boundary_period_frames"]), f + ".boundary_period_frames", "an integer in 1..100000", fmt(period));
+  g.boundary_period_frames = static_cast<int>(period);
+  // The displacement field's reach is bounded by the noise model (a few sigma); a spread of a
+  // whole view is a typing error, not a model.
+  if (g.boundary_displacement_px > 100.0) throw InputError(p.at(n["boundary_displacement_px"]), f + ".boundary_displacement_px", "at most 100 px", fmt(g.boundary_displacement_px));
   return g;
 }
 
@@ -419,7 +443,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
     s.camera.read_noise = static_cast<float>(p.nonNegative(n, "read_noise", "camera", s.camera.read_noise));
     s.camera.noise = p.boolean(n, "noise", "camera", true);
   }
-  if (const YAML::Node n = root["segmentation_noise"]) s.segmentation_noise = parseSegmentationNoiseBlock(p, n);
+  s.segmentation_noise = root["segmentation_noise"] ? parseSegmentationNoiseBlock(p, root["segmentation_noise"])
+                                                    : defaultSegmentationNoise();
   if (const YAML::Node n = root["output"]) {
     p.keys(n, {"rgb_format", "jpeg_quality", "png_compression", "depth"}, "output");
     if (n["rgb_format"]) {
@@ -439,11 +464,52 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
   return s;
 }
 
+const std::vector<std::string>& SegmentationNoise::presetNames() {
+  static const std::vector<std::string> names = {"fitted", "harsh"};
+  return names;
+}
+
+SegmentationNoise SegmentationNoise::fromPreset(const std::string& name, const std::string& where) {
+  SegmentationNoise g;
+  g.preset = name;
+  g.given = true;
+  if (name == "fitted") {
+    // `vilivo segmenter fit` of the shipped network on frames 0-799 of outdoor-park, indoor-park,
+    // outdoor-navi, indoor-navi and fig8-feature-poor at 320x200, 8 rounds from harsh
+    // (docs/segmenters.md, "The noise model's fit"), rounded.
+    g.boundary_displacement_px = 1.29;
+    g.boundary_range_exponent = 1.87;
+    g.boundary_correlation_px = 14.3;
+    g.boundary_period_frames = 21;
+    g.boundary_static_share = 0.41;
+    g.boundary_erosion_limit = 0.53;
+    g.flicker = 0.23;
+    g.false_obstacle_blobs = 16.6;
+    g.blob_radius_px = 10.5;
+    g.blob_range_exponent = 6.5;
+    g.missed_thin_width_px = 4.0;
+    g.missed_thin_probability = 0.79;
+  } else if (name == "harsh") {
+    g.boundary_displacement_px = 3.0;
+    g.boundary_correlation_px = 40.0;
+    g.false_obstacle_blobs = 1.5;
+    g.blob_radius_px = 6.0;
+    g.missed_thin_width_px = 4.0;
+    g.missed_thin_probability = 0.3;
+    g.flicker = 0.5;
+  } else {
+    std::string names;
+    for (const std::string& n : presetNames()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(where, "segmentation_noise.preset", "one of " + names, "'" + name + "'");
+  }
+  return g;
+}
+
 SegmentationNoise parseSegmentationNoise(const std::string& yaml_text, const std::string& where, uint64_t* seed) {
   const Parser p(where);
   const YAML::Node root = loadRoot(yaml_text, where);
   if (seed) *seed = root["seed"] ? parseSeed(p, root["seed"]) : 0;
-  return root["segmentation_noise"] ? parseSegmentationNoiseBlock(p, root["segmentation_noise"]) : SegmentationNoise{};
+  return root["segmentation_noise"] ? parseSegmentationNoiseBlock(p, root["segmentation_noise"]) : defaultSegmentationNoise();
 }
 
 Scenario loadScenario(const std::string& path) {

@@ -28,15 +28,35 @@ inline constexpr size_t kMaxFrames = 10000000;
 
 // Parameters of the front end's noisy segmentation model (issue 5); the simulator only carries
 // them. Units: bird's-eye pixels, frames.
+// The modelled errors of a free-space network (vilivo/frontend/noisy_segmenter.h). A scenario
+// names a preset, fields given beside it override the preset's:
+//  - "fitted": fitted to the shipped ONNX network's errors on the committed scenes, which it was
+//    not trained on (`vilivo segmenter fit`, docs/segmenters.md): the scenarios' default;
+//  - "harsh": the values used before the fit, 4-5x harder on the scan matcher than the network,
+//    for stress tests.
 struct SegmentationNoise {
   double boundary_displacement_px = 0.0;  // std of the smooth random field moving the boundary
+                                          // (at 5 m from the footprint's centre when the
+                                          // range exponent is not 0)
   double boundary_correlation_px = 0.0;   // its correlation length along the boundary
   double false_obstacle_blobs = 0.0;      // mean number of spurious obstacle blobs per frame
   double blob_radius_px = 0.0;            // their mean radius
+  double blob_range_exponent = 0.0;       // blob centres' area density grows as range^exponent
+                                          // (0: uniform)
   double missed_thin_width_px = 0.0;      // obstacles thinner than this may be missed
   double missed_thin_probability = 0.0;   // probability that such an obstacle is missed
   double flicker = 0.0;                   // 0: noise frozen over time, 1: new every frame
+  double boundary_range_exponent = 0.0;   // the spread grows as (range / 5 m)^exponent
+  int boundary_period_frames = 25;        // the field drifts from one draw to the next over this
+  double boundary_static_share = 0.0;     // the share of its variance that never drifts
+  double boundary_erosion_limit = 1.0;    // an obstacle's core deeper than this share of its
+                                          // depth is never displaced away (1: no limit)
+  std::string preset;                     // the preset it started from, "" for none
   bool given = false;                     // the scenario has a segmentation_noise block
+
+  // Throws InputError (field segmentation_noise.preset) for a name not in presetNames().
+  static SegmentationNoise fromPreset(const std::string& name, const std::string& where = "");
+  static const std::vector<std::string>& presetNames();
 };
 
 struct OutputSettings {

@@ -128,6 +128,55 @@ path:
   EXPECT_EQ(s.can_hz, 30.0);
 }
 
+// segmentation_noise: a preset, fields beside it override it; no block is the fitted preset;
+// an unknown preset and out-of-range fields are errors that name the field.
+TEST(Scenario, SegmentationNoisePresets) {
+  const std::string path = "path:\n  - straight: 5\n";
+  const Scenario none = parseScenario(std::string(kHeader) + path, "ok.yaml", "scenes/scenarios");
+  const SegmentationNoise fitted = SegmentationNoise::fromPreset("fitted");
+  EXPECT_FALSE(none.segmentation_noise.given);
+  EXPECT_EQ(none.segmentation_noise.preset, "fitted");
+  EXPECT_EQ(none.segmentation_noise.boundary_displacement_px, fitted.boundary_displacement_px);
+  EXPECT_GT(fitted.boundary_range_exponent, 0.0);
+
+  const Scenario harsh = parseScenario(std::string(kHeader) + "segmentation_noise: {preset: harsh, flicker: 0.25}\n" + path,
+                                       "ok.yaml", "scenes/scenarios");
+  EXPECT_TRUE(harsh.segmentation_noise.given);
+  EXPECT_EQ(harsh.segmentation_noise.boundary_displacement_px, 3.0);
+  EXPECT_EQ(harsh.segmentation_noise.boundary_correlation_px, 40.0);
+  EXPECT_EQ(harsh.segmentation_noise.boundary_range_exponent, 0.0);
+  EXPECT_EQ(harsh.segmentation_noise.flicker, 0.25);  // overridden
+
+  // Without a preset the fields not given are 0 (and the period its default).
+  const Scenario own = parseScenario(std::string(kHeader) + "segmentation_noise: {boundary_displacement_px: 2}\n" + path,
+                                     "ok.yaml", "scenes/scenarios");
+  EXPECT_EQ(own.segmentation_noise.boundary_displacement_px, 2.0);
+  EXPECT_EQ(own.segmentation_noise.false_obstacle_blobs, 0.0);
+  EXPECT_EQ(own.segmentation_noise.boundary_period_frames, 25);
+
+  const struct {
+    const char* block;
+    const char* field;
+  } bad[] = {{"{preset: gentle}", "segmentation_noise.preset"},
+             {"{boundary_static_share: 1.5}", "segmentation_noise.boundary_static_share"},
+             {"{boundary_erosion_limit: -0.1}", "segmentation_noise.boundary_erosion_limit"},
+             {"{boundary_range_exponent: 9}", "segmentation_noise.boundary_range_exponent"},
+             {"{boundary_period_frames: 2.5}", "segmentation_noise.boundary_period_frames"},
+             {"{boundary_displacement_px: 1e6}", "segmentation_noise.boundary_displacement_px"},
+             {"harsh", "segmentation_noise"}};
+  for (const auto& b : bad) {
+    SCOPED_TRACE(b.block);
+    try {
+      parseScenario(std::string(kHeader) + "segmentation_noise: " + b.block + "\n" + path, "bad.yaml",
+                    "scenes/scenarios");
+      ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), b.field) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.yaml"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Scenario, WaypointsBecomeStraightsAndFillets) {
   const Scenario s = parseScenario(std::string(kHeader) + R"(waypoints:
   turn_radius: 6

@@ -16,7 +16,7 @@ namespace vilivo {
 
 namespace {
 
-enum Substream : uint64_t { kSlowField = 0, kFlickerField = 1, kBlobs = 2, kMisses = 3 };
+enum Substream : uint64_t { kSlowField = 0, kFlickerField = 1, kBlobs = 2, kMisses = 3, kStaticField = 4 };
 
 double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
 
@@ -134,19 +134,38 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
   cv::Mat d_field;
   double d_min = 0.0, d_max = 0.0;
   if (displace) {
-    d_field = cv::Mat(n, n, CV_32F, cv::Scalar(P.boundary_bias_px));
+    // The random part first (zero mean), then g(r) and the bias.
+    const bool ranged = P.boundary_range_exponent != 0.0;
+    d_field = cv::Mat(n, n, CV_32F, cv::Scalar(ranged ? 0.0 : P.boundary_bias_px));
     if (P.boundary_sigma_px > 0.0) {
+      const double share = std::clamp(P.boundary_static_share, 0.0, 1.0);
+      const double drifting = std::sqrt(1.0 - share) * P.boundary_sigma_px;
       const int period = std::max(1, P.boundary_period_frames);
       const uint64_t epoch = frame / period;
       const double a = smoothstep(static_cast<double>(frame % period) / period);
       const double norm = std::sqrt((1 - a) * (1 - a) + a * a);
-      addSmoothField(d_field, P.boundary_length_px, P.seed, epoch, kSlowField,
-                     (1 - a) / norm * P.boundary_sigma_px);
-      addSmoothField(d_field, P.boundary_length_px, P.seed, epoch + 1, kSlowField,
-                     a / norm * P.boundary_sigma_px);
+      if (drifting > 0.0) {
+        addSmoothField(d_field, P.boundary_length_px, P.seed, epoch, kSlowField, (1 - a) / norm * drifting);
+        addSmoothField(d_field, P.boundary_length_px, P.seed, epoch + 1, kSlowField, a / norm * drifting);
+      }
+      if (share > 0.0)
+        addSmoothField(d_field, P.boundary_length_px, P.seed, 0, kStaticField, std::sqrt(share) * P.boundary_sigma_px);
     }
     if (P.flicker_sigma_px > 0.0)
       addSmoothField(d_field, P.flicker_length_px, P.seed, frame, kFlickerField, P.flicker_sigma_px);
+    if (ranged) {
+      VILIVO_CHECK_MSG(P.boundary_reference_px > 0.0, "segmentation noise: the reference range must be > 0 px");
+      const double c = 0.5 * (n - 1), half_p = 0.5 * P.boundary_range_exponent;
+      const double inv_ref2 = 1.0 / (P.boundary_reference_px * P.boundary_reference_px);
+      for (int v = 0; v < n; ++v) {
+        float* row = d_field.ptr<float>(v);
+        const double dv2 = (v - c) * (v - c);
+        for (int u = 0; u < n; ++u) {
+          const double r2 = ((u - c) * (u - c) + dv2) * inv_ref2;
+          row[u] = static_cast<float>(P.boundary_bias_px + std::pow(r2, half_p) * row[u]);
+        }
+      }
+    }
     cv::minMaxLoc(d_field, &d_min, &d_max);
   }
   // Every decision below compares a distance to the other kind with a threshold of at most
@@ -204,6 +223,25 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
   cv::Mat out(n, n, CV_8UC1);
   if (displace) {
     if (!dist_current) dist = distanceToOtherKind(obstacle, band);
+    // The erosion limit: an obstacle's pixels deeper than the limit x its largest depth never turn
+    // free (a network thins an object, it does not wipe it out; step 1 does that). Objects whose
+    // depth reaches the band are deeper than any erosion anyway.
+    if (P.boundary_erosion_limit < 1.0) {
+      const RunComponents components(obstacle, 255);
+      std::vector<float> max_dist(components.count(), 0.0f);
+      for (const RunComponents::Run& run : components.runs()) {
+        const float* d = dist.ptr<float>(run.row);
+        for (int u = run.begin; u < run.end; ++u) max_dist[run.component] = std::max(max_dist[run.component], d[u]);
+      }
+      const float limit = static_cast<float>(std::max(0.0, P.boundary_erosion_limit));
+      for (const RunComponents::Run& run : components.runs()) {
+        const float m = max_dist[run.component];
+        if (m >= band) continue;
+        float* d = dist.ptr<float>(run.row);
+        for (int u = run.begin; u < run.end; ++u)
+          if (d[u] > limit * m) d[u] = 1e9f;
+      }
+    }
     for (int v = 0; v < n; ++v)
       displaceRow(obstacle.ptr<uint8_t>(v), dist.ptr<float>(v), d_field.ptr<float>(v), n,
                   out.ptr<uint8_t>(v));
@@ -221,8 +259,23 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
   for (int b = 0; b < blobs; ++b) {
     CounterRng r(P.seed, RandomStream::kSegmentationNoise, frame, kBlobs,
                  static_cast<uint64_t>(b) + 1);
-    const int u = std::min(n - 1, static_cast<int>(r.uniform() * n));
-    const int v = std::min(n - 1, static_cast<int>(r.uniform() * n));
+    int u = std::min(n - 1, static_cast<int>(r.uniform() * n));
+    int v = std::min(n - 1, static_cast<int>(r.uniform() * n));
+    if (P.blob_range_exponent > 0.0) {
+      // The centre in polar form with an area density proportional to r^exponent (the range's
+      // CDF (r / r_corner)^(exponent + 2)), drawn again while it falls outside the view (at
+      // most 64 times, then clamped to it).
+      const double c = 0.5 * (n - 1), corner = std::sqrt(2.0) * c;
+      for (int tries = 0; tries < 64; ++tries) {
+        const double range = corner * std::pow(r.uniform(), 1.0 / (P.blob_range_exponent + 2.0));
+        const double angle = 2.0 * M_PI * r.uniform();
+        u = static_cast<int>(std::lround(c + range * std::cos(angle)));
+        v = static_cast<int>(std::lround(c + range * std::sin(angle)));
+        if (u >= 0 && v >= 0 && u < n && v < n) break;
+      }
+      u = std::clamp(u, 0, n - 1);
+      v = std::clamp(v, 0, n - 1);
+    }
     const double span = P.blob_radius_max_px - P.blob_radius_min_px;
     const double ra = P.blob_radius_min_px + span * r.uniform();
     const double rb = P.blob_radius_min_px + span * r.uniform();

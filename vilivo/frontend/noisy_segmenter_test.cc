@@ -1,6 +1,9 @@
 #include "vilivo/frontend/noisy_segmenter.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
 
 #include "vilivo/frontend/surround_view.h"
 
@@ -128,6 +131,78 @@ TEST(NoisySegmenterTest, FalseBlobsInFreeSpace) {
     frames_with_blobs += cv::countNonZero((m == kMaskFree) & (out == kMaskObstacle)) > 0;
   }
   EXPECT_GE(frames_with_blobs, 15);  // P(no blob in a frame) = exp(-3) = 5 %
+}
+
+// With a range exponent the boundary moves more far from the view's centre than near it: two
+// circular boundaries, at 0.64 and 1.36 x the reference range.
+TEST(NoisySegmenterTest, RangeExponentGrowsTheSpreadWithRange) {
+  cv::Mat m(384, 384, CV_8UC1, cv::Scalar(kMaskObstacle));
+  cv::circle(m, {192, 192}, 170, cv::Scalar(kMaskFree), cv::FILLED);
+  cv::circle(m, {192, 192}, 80, cv::Scalar(kMaskObstacle), cv::FILLED);
+  cv::circle(m, {192, 192}, 40, cv::Scalar(kMaskFree), cv::FILLED);
+  const FixedSegmenter base(m);
+  const auto farOverNear = [&](double exponent) {
+    SegmentationNoiseParams p = SegmentationNoiseParams::none();
+    p.seed = 4;
+    p.boundary_sigma_px = 2.0;
+    p.boundary_length_px = 12.0;
+    p.boundary_range_exponent = exponent;
+    p.boundary_reference_px = 125.0;
+    const NoisySegmenter n(base, p);
+    double near = 0, far = 0;
+    for (uint64_t f = 0; f < 8; ++f) {
+      const cv::Mat changed = n.corrupt(m, f * 100) != m;
+      for (int v = 0; v < 384; ++v)
+        for (int u = 0; u < 384; ++u) {
+          if (!changed.at<uint8_t>(v, u)) continue;
+          const double r = std::hypot(u - 191.5, v - 191.5);
+          if (r > 60 && r < 100) near += 1.0 / 80;  // per unit of boundary length
+          if (r > 150 && r < 190) far += 1.0 / 170;
+        }
+    }
+    return far / near;
+  };
+  const double flat = farOverNear(0.0), ranged = farOverNear(2.0);
+  EXPECT_GT(flat, 0.6);
+  EXPECT_LT(flat, 1.6);
+  EXPECT_GT(ranged, 3.0);  // (1.36 / 0.64)^2 = 4.5 in displacement
+}
+
+// The erosion limit keeps an object's core: a 12 px bar under a bias that shrinks obstacles by
+// 10 px vanishes without it and keeps its middle with it.
+TEST(NoisySegmenterTest, ErosionLimitKeepsAnObjectsCore) {
+  cv::Mat m(384, 384, CV_8UC1, cv::Scalar(kMaskFree));
+  m(cv::Rect(100, 50, 12, 200)).setTo(kMaskObstacle);
+  const FixedSegmenter base(m);
+  SegmentationNoiseParams p = SegmentationNoiseParams::none();
+  p.boundary_bias_px = -10.0;
+  EXPECT_EQ(cv::countNonZero(NoisySegmenter(base, p).corrupt(m, 0) == kMaskObstacle), 0);
+  p.boundary_erosion_limit = 0.5;
+  const cv::Mat kept = NoisySegmenter(base, p).corrupt(m, 0);
+  const int left = cv::countNonZero(kept == kMaskObstacle);
+  EXPECT_GT(left, 0);
+  EXPECT_LT(left, 12 * 200);
+  EXPECT_EQ(kept.at<uint8_t>(150, 105), kMaskObstacle);  // the middle columns
+  EXPECT_EQ(kept.at<uint8_t>(150, 100), kMaskFree);      // the edge went
+  // Nothing outside the bar changed.
+  EXPECT_EQ(cv::countNonZero((kept == kMaskObstacle) & (m != kMaskObstacle)), 0);
+}
+
+// A static share of 1 freezes the slow field: frames far apart give the same mask; without it
+// they differ.
+TEST(NoisySegmenterTest, StaticShareNeverDrifts) {
+  const cv::Mat m = sceneMask();
+  const FixedSegmenter base(m);
+  SegmentationNoiseParams p = SegmentationNoiseParams::none();
+  p.seed = 9;
+  p.boundary_sigma_px = 3.0;
+  p.boundary_static_share = 1.0;
+  const NoisySegmenter frozen(base, p);
+  EXPECT_EQ(cv::countNonZero(frozen.corrupt(m, 3) != frozen.corrupt(m, 3000)), 0);
+  EXPECT_GT(cv::countNonZero(frozen.corrupt(m, 3) != m), 0);
+  p.boundary_static_share = 0.0;
+  const NoisySegmenter drifting(base, p);
+  EXPECT_GT(cv::countNonZero(drifting.corrupt(m, 3) != drifting.corrupt(m, 3000)), 0);
 }
 
 }  // namespace
