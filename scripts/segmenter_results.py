@@ -133,9 +133,6 @@ def main():
             odo = fmt(rows.get((scenario, s, "odometry"), {}).get("re"))
             out.append("| %s | `%s` | %s | %s | %s | %s |" % (scenario, s, fmt(iou, 3), fmt(iou_x, 3), " | ".join(res), odo))
     out += ["", "![RE against segmentation IoU](%s)" % os.path.relpath(fig_path, os.path.dirname(a.output) or "."), ""]
-    if a.findings:
-        with open(a.findings) as f:
-            out += [f.read().rstrip(), ""]
     if a.fit:
         with open(a.fit) as f:
             fit = f.read().rstrip()
@@ -149,6 +146,9 @@ def main():
                 "The network's errors, the model's with the fitted values and with the harsh preset, measured the "
                 "same way on the same label masks (eval/experiment/segmentation_errors.h; px of the surround view, "
                 "0.0398 m; range from the view's centre; the cap on |d| is 12 px):", "", table.strip(), ""]
+    if a.findings:
+        with open(a.findings) as f:
+            out += [f.read().rstrip(), ""]
     with open(a.output + ".tmp", "w") as f:
         f.write("\n".join(out) + "\n")
     os.replace(a.output + ".tmp", a.output)

@@ -149,6 +149,33 @@ TEST(CliTest, ExperimentRejectsBadInputWithTheFieldNamed) {
   std::filesystem::remove_all(out);
 }
 
+// `vilivo segmenter errors` and `fit` on a few rendered frames: the table and the JSON, the fitted
+// block; bad input names what was wrong.
+TEST(CliTest, SegmenterErrorsAndFit) {
+  const std::string out = tempDir("segmenter_errors");
+  CliRun r = vilivo("segmenter errors tests/data/e2e/lot-10s.yaml --frames 0:4 --resolution 320x200 -o " + out +
+                    "/errors.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("| boundary displacement spread"), std::string::npos) << r.output;
+  std::ifstream json(out + "/errors.json");
+  const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"frames\": 4"), std::string::npos) << text;
+  r = vilivo("segmenter fit tests/data/e2e/lot-10s.yaml --frames 0:4 --resolution 320x200 --rounds 1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("segmentation_noise:\n  boundary_displacement_px:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("| network | fitted model | harsh preset |"), std::string::npos) << r.output;
+  r = vilivo("segmenter fit tests/data/e2e/lot-10s.yaml --start gentle");
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--start"), std::string::npos) << r.output;
+  r = vilivo("segmenter errors " + out);  // a folder that is not a dataset
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(out), std::string::npos) << r.output;
+  r = vilivo("experiment tests/data/e2e/lot-10s.yaml --noise-preset gentle -o " + out);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--noise-preset"), std::string::npos) << r.output;
+  std::filesystem::remove_all(out);
+}
+
 // No silent success: a run whose camera images are mostly missing exits 1 (with the outputs
 // written) unless --allow-missing; CAN that does not cover the frames, or a wheel speed beyond
 // physical limits, is an input error naming odometry.csv.

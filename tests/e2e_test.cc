@@ -147,14 +147,16 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
   }
 }
 
-// Measured on 2026-12-21 (Release, GCC 12, 320x200), RE translation % / rotation deg/m, scan-only's
-// fallback share and median scan inliers:
-//   garage, noisy:  scan 1.608 / 0.2966 (0.39, 76), feature 0.926 / 0.0972, fused 0.917 / 0.0980,
+// Measured on 2026-12-22 (Release, GCC 12, 320x200), RE translation % / rotation deg/m, scan-only's
+// fallback share and median scan inliers; noisy = the fitted preset (docs/segmenters.md):
+//   garage, noisy:  scan 1.385 / 0.2429 (0.36, 79), feature 0.773 / 0.0860, fused 0.773 / 0.0860,
 //                   odometry 1.416 / 0.2456
-//   lot, noisy:     scan 1.479 / 0.2286 (0.58, 69), feature 0.522 / 0.0667, fused 0.430 / 0.0529,
+//   lot, noisy:     scan 1.519 / 0.2432 (0.55, 77), feature 0.407 / 0.0804, fused 0.426 / 0.0776,
 //                   odometry 1.495 / 0.2372
-//   garage, exact:  scan 1.361 / 0.1329 (0.00, 100), feature 0.925 / 0.0975, fused 0.940 / 0.0894
-//   lot, exact:     scan 1.352 / 0.1726 (0.015, 84), feature 0.386 / 0.0600, fused 0.392 / 0.0622
+//   garage, exact:  scan 1.361 / 0.1329 (0.00, 100), feature 0.925 / 0.0975, fused 0.943 / 0.0894
+//   lot, exact:     scan 1.352 / 0.1726 (0.015, 84), feature 0.386 / 0.0600, fused 0.393 / 0.0625
+//   lot, harsh:     scan 1.479 / 0.2286 (0.58, 69), feature 0.522 / 0.0667, fused 0.431 / 0.0529
+//                   (scan and feature to the digit what the noise model gave before the fit)
 // Bounds: 1.5 x the measured value (the odometry's, which no change of the odometry moves, too);
 // fallback shares 0.2 above, inliers about 0.7 x. A scan matcher that returns invalid fails the
 // fallback share, the inliers, fused != feature-only and (exact segmentation) scan < odometry.
@@ -162,17 +164,20 @@ INSTANTIATE_TEST_SUITE_P(
     Scenes, EndToEnd,
     ::testing::Values(
         E2eCase{"Garage", "tests/data/e2e/garage-10s.yaml", "noisy",
-                {{"scan", {2.41, 0.445}}, {"feature", {1.39, 0.146}}, {"fused", {1.38, 0.147}}, {"odometry", {2.12, 0.368}}},
-                0.6, 50, false},
+                {{"scan", {2.08, 0.364}}, {"feature", {1.16, 0.129}}, {"fused", {1.16, 0.129}}, {"odometry", {2.12, 0.368}}},
+                0.56, 55, false},
         E2eCase{"Lot", "tests/data/e2e/lot-10s.yaml", "noisy",
-                {{"scan", {2.22, 0.343}}, {"feature", {0.78, 0.100}}, {"fused", {0.65, 0.079}}, {"odometry", {2.24, 0.356}}},
-                0.8, 45, false},
+                {{"scan", {2.28, 0.365}}, {"feature", {0.61, 0.121}}, {"fused", {0.64, 0.116}}, {"odometry", {2.24, 0.356}}},
+                0.75, 54, false},
         E2eCase{"GarageExactSegmentation", "tests/data/e2e/garage-10s.yaml", "ground-truth",
                 {{"scan", {2.04, 0.199}}, {"feature", {1.39, 0.146}}, {"fused", {1.41, 0.134}}, {"odometry", {2.12, 0.368}}},
                 0.2, 70, true},
         E2eCase{"LotExactSegmentation", "tests/data/e2e/lot-10s.yaml", "ground-truth",
-                {{"scan", {2.03, 0.259}}, {"feature", {0.58, 0.090}}, {"fused", {0.59, 0.093}}, {"odometry", {2.24, 0.356}}},
-                0.2, 60, true}),
+                {{"scan", {2.03, 0.259}}, {"feature", {0.58, 0.090}}, {"fused", {0.59, 0.094}}, {"odometry", {2.24, 0.356}}},
+                0.2, 60, true},
+        E2eCase{"LotHarshNoise", "tests/data/e2e/lot-10s.yaml", "noisy",
+                {{"scan", {2.22, 0.343}}, {"feature", {0.78, 0.100}}, {"fused", {0.65, 0.079}}, {"odometry", {2.24, 0.356}}},
+                0.8, 45, false, "harsh"}),
     [](const auto& info) { return info.param.name; });
 
 // Every file of a folder, by relative path.

@@ -284,7 +284,9 @@ SE2 PoseTracker::process(const FrameMeasurement& m, FrameDiagnostics* diag) {
     if (use_f) w.features = std::move(observations);
     if (use_s) {
       w.scan = std::move(scan);
-      w.scan_weight = information ? sp.w_scan * F.ba_scan_weight_scale : P.solver.w_scan;
+      // The scale weighs the scans against the features in the BA; alone they keep their weight.
+      const double scale = P.mode == TrackerMode::kFused ? F.ba_scan_weight_scale : 1.0;
+      w.scan_weight = information ? sp.w_scan * scale : P.solver.w_scan;
     }
     w.has_prior = use_prior;
     w.prior = prior;

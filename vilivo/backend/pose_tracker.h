@@ -61,9 +61,11 @@ struct FusionParams {
   // against the exact poses of rendered sequences (docs/odometry.md, "Fusion").
   double feature_inflation = 1.0;
   double scan_inflation = 300.0;
-  // The share of the scan's weight that its residuals keep in the local BA, where every frame of
-  // the window is pulled against the same keyframe scan (its error is common to all of them).
-  double ba_scan_weight_scale = 1.0;
+  // The share of the scan's weight that its residuals keep in the local BA of the fused mode,
+  // where every frame of the window is pulled against the same keyframe scan (its error is common
+  // to all of them) while each feature point has one observation. 0.3 measured with the fitted
+  // segmentation noise (docs/odometry.md, "Fusion"); scan-only keeps the whole weight.
+  double ba_scan_weight_scale = 0.3;
   // kInformation only: the odometry since the keyframe as a prior in equation (1), with the CAN
   // noise model's covariance.
   bool odometry_prior = true;
