@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "vilivo/core/bev_grid.h"
 #include "vilivo/core/counter_rng.h"
 #include "vilivo/core/error.h"
 #include "vilivo/frontend/banded_distance.h"
@@ -97,6 +98,20 @@ void displaceRow(const uint8_t* obstacle, const float* dist, const float* field,
   }
 }
 
+// g(r) = (r / reference)^exponent over an n x n view, r from its centre (double: the field is
+// scaled in double and rounded once).
+cv::Mat rangeGain(int n, double exponent, double reference_px) {
+  VILIVO_CHECK_MSG(reference_px > 0.0, "segmentation noise: the reference range must be > 0 px");
+  cv::Mat g(n, n, CV_64F);
+  const double c = 0.5 * (n - 1), half_p = 0.5 * exponent, inv_ref2 = 1.0 / (reference_px * reference_px);
+  for (int v = 0; v < n; ++v) {
+    double* row = g.ptr<double>(v);
+    const double dv2 = (v - c) * (v - c);
+    for (int u = 0; u < n; ++u) row[u] = std::pow(((u - c) * (u - c) + dv2) * inv_ref2, half_p);
+  }
+  return g;
+}
+
 int poisson(double mean, CounterRng* rng) {
   if (mean <= 0.0) return 0;
   const double u = rng->uniform();
@@ -111,6 +126,12 @@ int poisson(double mean, CounterRng* rng) {
 }
 
 }  // namespace
+
+NoisySegmenter::NoisySegmenter(const FreeSpaceSegmenter& base, const SegmentationNoiseParams& params)
+    : base_(base), params_(params) {
+  if (params_.boundary_range_exponent != 0.0)
+    gain_ = rangeGain(BevGrid::kPaperSize, params_.boundary_range_exponent, params_.boundary_reference_px);
+}
 
 SegmentationNoiseParams SegmentationNoiseParams::none() {
   SegmentationNoiseParams p;
@@ -154,16 +175,12 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
     if (P.flicker_sigma_px > 0.0)
       addSmoothField(d_field, P.flicker_length_px, P.seed, frame, kFlickerField, P.flicker_sigma_px);
     if (ranged) {
-      VILIVO_CHECK_MSG(P.boundary_reference_px > 0.0, "segmentation noise: the reference range must be > 0 px");
-      const double c = 0.5 * (n - 1), half_p = 0.5 * P.boundary_range_exponent;
-      const double inv_ref2 = 1.0 / (P.boundary_reference_px * P.boundary_reference_px);
+      const cv::Mat gain =
+          gain_.rows == n ? gain_ : rangeGain(n, P.boundary_range_exponent, P.boundary_reference_px);
       for (int v = 0; v < n; ++v) {
         float* row = d_field.ptr<float>(v);
-        const double dv2 = (v - c) * (v - c);
-        for (int u = 0; u < n; ++u) {
-          const double r2 = ((u - c) * (u - c) + dv2) * inv_ref2;
-          row[u] = static_cast<float>(P.boundary_bias_px + std::pow(r2, half_p) * row[u]);
-        }
+        const double* g = gain.ptr<double>(v);
+        for (int u = 0; u < n; ++u) row[u] = static_cast<float>(P.boundary_bias_px + g[u] * row[u]);
       }
     }
     cv::minMaxLoc(d_field, &d_min, &d_max);

@@ -64,8 +64,7 @@ struct SegmentationNoiseParams {
 class NoisySegmenter final : public FreeSpaceSegmenter {
  public:
   // Keeps a reference to `base`, which must outlive this.
-  NoisySegmenter(const FreeSpaceSegmenter& base, const SegmentationNoiseParams& params)
-      : base_(base), params_(params) {}
+  NoisySegmenter(const FreeSpaceSegmenter& base, const SegmentationNoiseParams& params);
   std::string name() const override { return "noisy"; }
   cv::Mat segment(const SegmentationInput& input) const override {
     return corrupt(base_.segment(input), input.frame);
@@ -77,6 +76,7 @@ class NoisySegmenter final : public FreeSpaceSegmenter {
  private:
   const FreeSpaceSegmenter& base_;
   SegmentationNoiseParams params_;
+  cv::Mat gain_;  // g(r) of the paper's view size, when the range exponent is not 0
 };
 
 }  // namespace vilivo
