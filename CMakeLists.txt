@@ -70,6 +70,19 @@ function(vilivo_add_test name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# A libFuzzer target (scripts/fuzz.sh): vilivo_add_fuzzer(name SOURCES ... LIBS ...), built only in
+# a VILIVO_BUILD_FUZZERS tree.
+function(vilivo_add_fuzzer name)
+  if(NOT VILIVO_BUILD_FUZZERS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+endfunction()
+
 # The layers (scripts/check_layers.cmake): checked on every build, and as a test with a fixture tree
 # that breaks them.
 add_custom_target(vilivo_layer_check ALL

@@ -19,9 +19,4 @@ target_link_libraries(vilivo_sim_scene
 vilivo_add_test(vilivo_sim_scene_test
   SOURCES gltf_loader_test.cc scene_builder_test.cc
   LIBS vilivo_sim_scene opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
-if(VILIVO_BUILD_FUZZERS)
-  add_executable(gltf_loader_fuzz gltf_loader_fuzz.cc)
-  target_link_libraries(gltf_loader_fuzz PRIVATE vilivo_sim_scene)
-  target_compile_options(gltf_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(gltf_loader_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-endif()
+vilivo_add_fuzzer(gltf_loader_fuzz SOURCES gltf_loader_fuzz.cc LIBS vilivo_sim_scene)

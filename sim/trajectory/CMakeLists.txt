@@ -14,3 +14,4 @@ target_link_libraries(vilivo_sim_trajectory
 vilivo_add_test(vilivo_sim_trajectory_test
   SOURCES ackermann_path_test.cc can_model_test.cc scenario_test.cc
   LIBS vilivo_sim_trajectory)
+vilivo_add_fuzzer(scenario_fuzz SOURCES scenario_fuzz.cc LIBS vilivo_sim_trajectory)

@@ -22,3 +22,4 @@ target_link_libraries(vilivo_core
 vilivo_add_test(vilivo_core_test
   SOURCES camera_model_test.cc counter_rng_test.cc file_io_test.cc path_policy_test.cc rig_test.cc yaml_document_test.cc se2_test.cc tum_test.cc
   LIBS vilivo_core opencv_core opencv_calib3d)
+vilivo_add_fuzzer(text_inputs_fuzz SOURCES text_inputs_fuzz.cc LIBS vilivo_core)

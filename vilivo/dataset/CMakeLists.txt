@@ -22,9 +22,5 @@ target_link_libraries(vilivo_dataset
 vilivo_add_test(vilivo_dataset_test
   SOURCES png_decoder_test.cc png_encoder_test.cc run_deflate_test.cc
   LIBS vilivo_dataset opencv_core opencv_imgcodecs ZLIB::ZLIB)
-if(VILIVO_BUILD_FUZZERS)
-  add_executable(png_decoder_fuzz png_decoder_fuzz.cc)
-  target_link_libraries(png_decoder_fuzz PRIVATE vilivo_dataset opencv_core opencv_imgcodecs ZLIB::ZLIB)
-  target_compile_options(png_decoder_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_options(png_decoder_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-endif()
+vilivo_add_fuzzer(png_decoder_fuzz SOURCES png_decoder_fuzz.cc LIBS vilivo_dataset opencv_core opencv_imgcodecs ZLIB::ZLIB)
+vilivo_add_fuzzer(manifest_fuzz SOURCES manifest_fuzz.cc LIBS vilivo_dataset nlohmann_json::nlohmann_json)

@@ -26,7 +26,8 @@ nlohmann::json readManifestJson(const std::string& path) {
 }
 
 ManifestHeader checkManifestHeader(const nlohmann::json& m, const std::string& where) {
-  if (!m.is_object() || m.value("format", std::string()) != kDatasetFormat)
+  if (!m.is_object() || !m.contains("format") || !m["format"].is_string() ||
+      m["format"].get<std::string>() != kDatasetFormat)
     throw InputError(where, "format", std::string("\"") + kDatasetFormat + "\"");
   if (!m.contains("version") || !m["version"].is_number_integer() || m["version"].get<int>() != kDatasetVersion)
     throw InputError(where, "version", std::to_string(kDatasetVersion));
@@ -34,6 +35,8 @@ ManifestHeader checkManifestHeader(const nlohmann::json& m, const std::string& w
     throw InputError(where, "frames", "a frame count");
   ManifestHeader h;
   h.frames = m["frames"].get<size_t>();
+  if (m.contains("rgb_format") && !m["rgb_format"].is_string())
+    throw InputError(where, "rgb_format", "png or jpg", m["rgb_format"].dump());
   h.rgb_format = m.value("rgb_format", std::string("png"));
   if (h.rgb_format != "png" && h.rgb_format != "jpg") throw InputError(where, "rgb_format", "png or jpg", h.rgb_format);
   return h;

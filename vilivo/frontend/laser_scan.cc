@@ -104,6 +104,9 @@ LaserScan fromCsmJson(const std::string& text, const std::string& where) {
     throw InputError(where, "nrays", "a non-negative integer",
                      j.contains("nrays") ? j["nrays"].dump() : "nothing");
   const size_t n = j["nrays"].get<size_t>();
+  // The matcher's work grows with the rays; a LiDAR has a few thousand.
+  if (n > kMaxCsmRays)
+    throw InputError(where, "nrays", "at most " + std::to_string(kMaxCsmRays) + " rays", std::to_string(n));
   const json& theta = requireArray(j, "theta", n, where);
   const json& readings = requireArray(j, "readings", n, where);
   const json& valid = requireArray(j, "valid", n, where);
@@ -116,6 +119,9 @@ LaserScan fromCsmJson(const std::string& text, const std::string& where) {
     if (!theta[i].is_number())
       throw InputError(where, "theta" + at, "a number", theta[i].dump());
     s.theta[i] = theta[i].get<double>();
+    // The matcher finds neighbours by bearing: the rays come in increasing order, as CSM's do.
+    if (!std::isfinite(s.theta[i]) || (i > 0 && !(s.theta[i] > s.theta[i - 1])))
+      throw InputError(where, "theta" + at, "finite bearings in increasing order", theta[i].dump());
     if (!valid[i].is_number_integer() && !valid[i].is_boolean())
       throw InputError(where, "valid" + at, "0 or 1", valid[i].dump());
     const bool v = valid[i].is_boolean() ? valid[i].get<bool>() : valid[i].get<int64_t>() != 0;

@@ -41,6 +41,8 @@ std::string toCsmJson(const LaserScan& scan);
 // missing nrays/theta/readings/valid, arrays of the wrong length, or a valid ray without a finite
 // non-negative reading. `origin_B` is not in the format: the scan gets the default.
 LaserScan fromCsmJson(const std::string& json_text, const std::string& where);
+// fromCsmJson refuses more rays than this (InputError naming nrays).
+inline constexpr size_t kMaxCsmRays = 100000;
 
 // A log of scans, one JSON object a line (the form CSM's tools read and write).
 void writeCsmLog(const std::string& path, const std::vector<LaserScan>& scans);  // atomic

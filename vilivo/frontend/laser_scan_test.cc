@@ -94,6 +94,10 @@ TEST(LaserScanTest, BadCsmJsonIsAnInputError) {
   expectError(R"({"nrays": 1, "theta": ["a"], "readings": [1], "valid": [1]})", "theta[0]");
   expectError(R"({"nrays": 1, "theta": [0], "readings": [1], "valid": [1], "odometry": [1]})",
               "odometry");
+  // Bearings out of order (a scan written clockwise) or repeated, and more rays than any LiDAR.
+  expectError(R"({"nrays": 3, "theta": [0.2, 0.1, 0.0], "readings": [1, 1, 1], "valid": [1, 1, 1]})", "theta[1]");
+  expectError(R"({"nrays": 2, "theta": [0.1, 0.1], "readings": [1, 1], "valid": [1, 1]})", "theta[1]");
+  expectError(R"({"nrays": 2000000, "theta": [], "readings": [], "valid": []})", "nrays");
   // An invalid ray may carry any reading (CSM writes the raw value): it reads as NaN.
   const LaserScan s =
       fromCsmJson(R"({"nrays": 1, "theta": [0], "readings": [5], "valid": [0]})", "scan.json");
