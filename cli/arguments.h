@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <string>
 
+#include "vilivo/core/rig.h"
 #include "vilivo/frontend/noisy_segmenter.h"
 
 namespace CLI {
@@ -25,9 +26,8 @@ SegmentationNoiseParams withNoisePreset(const SegmentationNoiseParams& noise, co
 // is empty. Throws InputError naming --frames.
 void parseFrames(const std::string& s, size_t* first, size_t* end);
 
-// "WxH" into width and height, each side 1 to kMaxImageSide; an empty string leaves them as they
-// are. Throws InputError naming --resolution.
-inline constexpr long long kMaxImageSide = 8192;
+// "WxH" into width and height, each side 1 to kMaxImageSide (vilivo/core/rig.h); an empty string
+// leaves them as they are. Throws InputError naming --resolution.
 void parseResolution(const std::string& s, int* width, int* height);
 
 // Creates `dir` if needed and checks that a file can be written in it, before any work: throws

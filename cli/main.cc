@@ -17,6 +17,16 @@ int main(int argc, char** argv) {
   vilivo::cli::addSimCommands(app, &action);
   vilivo::cli::addExperimentCommands(app, &action);
   vilivo::cli::addSegmenterCommands(app, &action);
+  // A first word that is neither a subcommand nor an option: name it (CLI11 would only say that a
+  // subcommand is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known |= sub->check_name(argv[1]);
+    if (!known) {
+      std::cerr << "error: '" << argv[1] << "' is not a vilivo command (vilivo --help lists them)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -17,3 +17,9 @@ find_package(TBB REQUIRED)
 vilivo_add_test(vilivo_e2e_test SOURCES e2e_test.cc LIBS vilivo_experiment vilivo_sim TBB::tbb LABEL e2e)
 # The shipped ONNX free-space model on the committed scenes (issue 10).
 vilivo_add_test(vilivo_segmenter_test SOURCES segmenter_test.cc LIBS vilivo_experiment vilivo_sim)
+# The bad-input corpus (issue 23): tests/data/bad/cases.tsv and damaged datasets through the program.
+vilivo_add_test(vilivo_bad_input_test SOURCES bad_input_test.cc LABEL cli)
+if(TARGET vilivo_bad_input_test)
+  target_compile_definitions(vilivo_bad_input_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
+  add_dependencies(vilivo_bad_input_test vilivo_cli)
+endif()

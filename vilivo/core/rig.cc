@@ -139,6 +139,11 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
   if (res[0] != std::floor(res[0]) || res[1] != std::floor(res[1]) || res[0] < 1 || res[1] < 1)
     throw InputError(at(where, n["resolution"]), prefix + "resolution",
                      "two positive integers [width, height]");
+  // Images are allocated from it: the same bound as --resolution.
+  if (res[0] > kMaxImageSide || res[1] > kMaxImageSide)
+    throw InputError(at(where, n["resolution"]), prefix + "resolution",
+                     "at most " + std::to_string(kMaxImageSide) + " x " + std::to_string(kMaxImageSide),
+                     std::to_string(static_cast<long long>(res[0])) + " x " + std::to_string(static_cast<long long>(res[1])));
   const double fov_deg = number(required(n, "fov_deg", where, prefix), where, prefix + "fov_deg");
   const YAML::Node intr = required(n, "intrinsics", where, prefix);
   if (!intr.IsMap()) throw InputError(at(where, intr), prefix + "intrinsics", "a map of numbers");
@@ -146,7 +151,8 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
   for (const auto& kv : intr)
     k[kv.first.as<std::string>()] =
         number(kv.second, where, prefix + "intrinsics." + kv.first.as<std::string>());
-  cam.model = makeCameraModel(model.as<std::string>(), static_cast<int>(res[0]),
+  if (!model.IsScalar()) throw InputError(at(where, model), prefix + "model", "a camera model name", "a list or map");
+  cam.model = makeCameraModel(model.Scalar(), static_cast<int>(res[0]),
                               static_cast<int>(res[1]), fov_deg, k, at(where, intr), prefix);
 
   const YAML::Node T = required(n, "T_B_C", where, prefix);
@@ -163,6 +169,10 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
     throw InputError(at(where, T["quaternion_xyzw"]), prefix + "T_B_C.quaternion_xyzw",
                      "a unit quaternion (norm within 1e-4 of 1)", buf);
   }
+  // A camera on a car: within 100 m of B (a typing error in the units is caught here, not as a
+  // surround view that sees nothing).
+  if (Eigen::Vector3d(t[0], t[1], t[2]).norm() > 100.0)
+    throw InputError(at(where, T["translation"]), prefix + "T_B_C.translation", "within 100 m of B");
   cam.T_B_C = makeIsometry(quat, Eigen::Vector3d(t[0], t[1], t[2]));
   return cam;
 }
@@ -176,7 +186,8 @@ Rig parseRig(const std::string& yaml_text, const std::string& where) {
   Rig rig;
   try {
     const YAML::Node name = required(root, "name", where, "");
-    rig.name = name.as<std::string>();
+    if (!name.IsScalar()) throw InputError(at(where, name), "name", "a rig name", "a list or map");
+    rig.name = name.Scalar();
     rig.vehicle = parseVehicle(required(root, "vehicle", where, ""), where);
     const YAML::Node cams = required(root, "cameras", where, "");
     if (!cams.IsSequence() || cams.size() == 0)

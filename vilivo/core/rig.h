@@ -26,6 +26,10 @@ struct VehicleParams {
   double maxSteeringAngle() const;  // radians
 };
 
+// A camera image's width and height at most (rig files and --resolution): images are allocated
+// from them.
+inline constexpr int kMaxImageSide = 8192;
+
 struct RigCamera {
   std::string name;
   std::shared_ptr<const CameraModel> model;

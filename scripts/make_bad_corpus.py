@@ -1,0 +1,290 @@
+#!/usr/bin/python3
+"""Writes the bad-input corpus tests/data/bad/ that tests/bad_input_test.cc runs (issue 23).
+
+Each case is a file made from a valid one (the e2e lot scenario, the default rig, a short TUM
+trajectory, a CSM scan) with one thing broken, and a line of tests/data/bad/cases.tsv:
+
+    name <TAB> expected exit code <TAB> a fragment the message must contain <TAB> vilivo arguments
+
+where {bad} in the arguments stands for tests/data/bad. The fragment is what a user needs to find
+the fault: the field's name (as the parsers spell it) or the file. The corpus is committed; run
+this script again after a format changes (it needs PyYAML, which the tests do not):
+
+    /usr/bin/python3 scripts/make_bad_corpus.py
+"""
+
+import copy
+import json
+import os
+import shutil
+
+import yaml
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+OUT = os.path.join(ROOT, "tests", "data", "bad")
+
+
+def load(path):
+    with open(os.path.join(ROOT, path)) as f:
+        return yaml.safe_load(f)
+
+
+def set_path(doc, path, value):
+    """path: dotted keys and [i] indices; value None deletes the key."""
+    parts = []
+    for p in path.split("."):
+        while "[" in p:
+            head, rest = p.split("[", 1)
+            if head:
+                parts.append(head)
+            idx, p = rest.split("]", 1)
+            parts.append(int(idx))
+        if p:
+            parts.append(p)
+    node = doc
+    for k in parts[:-1]:
+        node = node[k]
+    if value is DELETE:
+        del node[parts[-1]]
+    else:
+        node[parts[-1]] = value
+
+
+DELETE = object()
+cases = []
+if os.path.isdir(OUT):
+    shutil.rmtree(OUT)
+os.makedirs(OUT)
+
+
+def write(kind, name, text):
+    os.makedirs(os.path.join(OUT, kind), exist_ok=True)
+    with open(os.path.join(OUT, kind, name), "w") as f:
+        f.write(text)
+    return "{bad}/%s/%s" % (kind, name)
+
+
+def add(name, code, fragment, args):
+    assert "\t" not in fragment and "\t" not in args
+    cases.append((name, code, fragment, args))
+
+
+# ---- scenarios: `vilivo scenario show FILE` ----
+scenario = load("tests/data/e2e/lot-10s.yaml")
+scenario["scene"] = "../../../../scenes/outdoor-lot.glb"
+scenario["rig"] = "../../../../scenes/rigs/default-640x400.yaml"
+scenario_mutations = [
+    ("seed", -1), ("seed", 1.5), ("seed", "abc"), ("seed", 1e20),
+    ("rates.camera_hz", 0), ("rates.camera_hz", -5), ("rates.camera_hz", 1e9), ("rates.camera_hz", "x"),
+    ("rates.camera_hz", 1e300), ("rates.can_hz", 0), ("rates.can_hz", -1), ("rates.can_hz", 1e6),
+    ("speed.max", 0), ("speed.max", -1), ("speed.max", "fast"), ("speed.mean", 0), ("speed.mean", -0.5),
+    ("limits.accel", 0), ("limits.accel", -1), ("limits.decel", 0), ("limits.max_steering_rate_deg_s", 0),
+    ("limits.max_steering_rate_deg_s", -30), ("limits.accel", "x"),
+    ("noise.wheel_speed.scale_error", -1), ("noise.wheel_speed.scale_error", "x"),
+    ("noise.wheel_speed.stddev", -0.01), ("noise.wheel_speed.resolution", -1),
+    ("noise.steering.bias_deg", "x"), ("noise.steering.stddev_deg", -1),
+    ("noise.gyro.bias_deg_s", "x"), ("noise.gyro.stddev_deg_s", -1),
+    ("camera.exposure", -1), ("camera.exposure", "x"), ("camera.vignetting", -0.5), ("camera.full_well", 0),
+    ("camera.read_noise", -1), ("camera.noise", "yes"), ("camera.noise", 1),
+    ("segmentation_noise.preset", "gentle"), ("segmentation_noise.preset", 3),
+    ("segmentation_noise.boundary_displacement_px", -1), ("segmentation_noise.boundary_displacement_px", 1e6),
+    ("segmentation_noise.boundary_range_exponent", 9), ("segmentation_noise.boundary_range_exponent", -1),
+    ("segmentation_noise.boundary_static_share", 1.5), ("segmentation_noise.boundary_erosion_limit", 2),
+    ("segmentation_noise.boundary_period_frames", 0), ("segmentation_noise.boundary_period_frames", 2.5),
+    ("segmentation_noise.flicker", 2), ("segmentation_noise.missed_thin_probability", 1.5),
+    ("segmentation_noise.false_obstacle_blobs", -3), ("segmentation_noise.blob_range_exponent", 40),
+    ("segmentation_noise.blob_radius_px", "x"), ("segmentation_noise.unknown_key", 1),
+    ("output.rgb_format", "bmp"), ("output.jpeg_quality", 0), ("output.jpeg_quality", 101),
+    ("output.jpeg_quality", 50.5), ("output.png_compression", 10), ("output.png_compression", -1),
+    ("output.depth", "maybe"), ("check_collisions", "no"), ("check_collisions", 0),
+    ("waypoints.turn_radius", 0), ("waypoints.turn_radius", -6), ("waypoints.points", []),
+    ("waypoints.points", [[27, 0]]), ("waypoints.points", [[27, 0], ["a", 0]]),
+    ("waypoints.points", [[27, 0], [34.5]]), ("waypoints.points", "here"),
+    ("name", "../escape"), ("name", "a/b"), ("name", ""), ("name", ".."),
+    ("scene", "../../../../scenes/no-such.glb"), ("rig", "../../../../scenes/rigs/no-such.yaml"),
+    ("scene", DELETE), ("rig", DELETE), ("scene", 5), ("rates", "fast"), ("noise", [1, 2]),
+    ("unknown_section", {"a": 1}),
+]
+# Every numeric field of the scenario also as NaN, infinity and a list.
+numeric_scenario = ["seed", "rates.camera_hz", "rates.can_hz", "speed.max", "speed.mean", "limits.accel",
+                    "limits.decel", "limits.max_steering_rate_deg_s", "noise.wheel_speed.scale_error",
+                    "noise.wheel_speed.stddev", "noise.wheel_speed.resolution", "noise.steering.bias_deg",
+                    "noise.steering.stddev_deg", "noise.gyro.bias_deg_s", "noise.gyro.stddev_deg_s",
+                    "camera.exposure", "camera.vignetting", "camera.full_well", "camera.read_noise",
+                    "output.png_compression", "waypoints.turn_radius"]
+for path in numeric_scenario:
+    for value in (float("nan"), float("inf"), [1, 2]):
+        scenario_mutations.append((path, value))
+for i, (path, value) in enumerate(scenario_mutations):
+    doc = copy.deepcopy(scenario)
+    set_path(doc, path, value)
+    field = path.split("[")[0]
+    if field == "segmentation_noise.unknown_key":
+        field = "unknown_key"
+    if field == "unknown_section":
+        field = "unknown_section"
+    name = "scenario-%03d.yaml" % i
+    add(name, 2, field, "scenario show " + write("scenario", name, yaml.safe_dump(doc, sort_keys=False)))
+
+# Route forms: a path instead of waypoints, with bad manoeuvres.
+route = {k: v for k, v in scenario.items() if k != "waypoints"}
+route["start"] = {"x": 27, "y": 0, "yaw_deg": 0}
+path_mutations = [
+    ("path[0].straight", -5), ("path[0].straight", 0), ("path[0].straight", 1e9), ("path[0].straight", "x"),
+    ("path[0]", {"teleport": 5}), ("path[0]", {"arc": {"radius": 0, "angle_deg": 90}}),
+    ("path[0]", {"arc": {"radius": 6}}), ("path[0]", {"arc": {"steering_deg": 90, "length": 4}}),
+    ("path[0]", {"stop": -1}), ("path[0]", {"stop": 1e12}), ("path[0]", {"stop": "soon"}),
+    ("path[0]", {"reverse": {"length": -3}}), ("path[0]", {"reverse": {"length": 3, "max_speed": -1}}),
+    ("path[0]", {"straight": 5, "arc": 3}), ("path", []), ("path", "forward"),
+    ("start.x", "x"), ("start.yaw_deg", "north"), ("start", [0, 0]),
+]
+for i, (path, value) in enumerate(path_mutations):
+    doc = copy.deepcopy(route)
+    doc["path"] = [{"straight": 5}, {"arc": {"radius": -6, "angle_deg": 45}}]
+    set_path(doc, path, value)
+    name = "route-%03d.yaml" % i
+    field = path.split("[")[0] if not path.startswith("path") else "path"
+    if path.startswith("start."):
+        field = path
+    add(name, 2, field, "scenario show " + write("scenario", name, yaml.safe_dump(doc, sort_keys=False)))
+# Both route forms at once, and none.
+doc = copy.deepcopy(route)
+doc["path"] = [{"straight": 5}]
+doc["waypoints"] = scenario["waypoints"]
+add("route-both.yaml", 2, "waypoints", "scenario show " + write("scenario", "route-both.yaml", yaml.safe_dump(doc, sort_keys=False)))
+doc = copy.deepcopy(route)
+add("route-none.yaml", 2, "path", "scenario show " + write("scenario", "route-none.yaml", yaml.safe_dump(doc, sort_keys=False)))
+# Not YAML, not a map, a duplicate key, empty.
+for name, text, fragment in [
+    ("text-notyaml.yaml", "name: [unclosed\n", "text-notyaml.yaml"),
+    ("text-list.yaml", "- 1\n- 2\n", "text-list.yaml"),
+    ("text-empty.yaml", "", "text-empty.yaml"),
+    ("text-duplicate.yaml", yaml.safe_dump(scenario, sort_keys=False) + "seed: 5\n", "seed"),
+    ("text-binary.yaml", "\x00\x01\x02\xff", "text-binary.yaml"),
+]:
+    add(name, 2, fragment, "scenario show " + write("scenario", name, text))
+
+# ---- rigs: `vilivo calib check FILE` ----
+rig = load("scenes/rigs/default-640x400.yaml")
+rig_mutations = [
+    ("vehicle.wheelbase", 0), ("vehicle.wheelbase", -2.85), ("vehicle.wheelbase", "long"),
+    ("vehicle.track", 0), ("vehicle.length", -1), ("vehicle.width", 0), ("vehicle.rear_overhang", -1),
+    ("vehicle.max_steering_angle_deg", 0), ("vehicle.max_steering_angle_deg", 95),
+    ("vehicle", DELETE), ("cameras", []), ("cameras", "four"), ("name", [1, 2]),
+    ("cameras[0].name", "../x"), ("cameras[0].name", "a/b"), ("cameras[0].name", ""),
+    ("cameras[1].name", "front"), ("cameras[0].model", "pinhole_magic"), ("cameras[0].model", DELETE),
+    ("cameras[0].resolution", [0, 400]), ("cameras[0].resolution", [640]), ("cameras[0].resolution", [-640, 400]),
+    ("cameras[0].resolution", [640000, 400000]), ("cameras[0].resolution", "640x400"),
+    ("cameras[0].fov_deg", 0), ("cameras[0].fov_deg", 400), ("cameras[0].fov_deg", -190),
+    ("cameras[0].intrinsics", DELETE), ("cameras[0].intrinsics.k1", "x"), ("cameras[0].intrinsics.k1", 0),
+    ("cameras[0].intrinsics.k1", -169.0), ("cameras[0].intrinsics.aspect_ratio", 0),
+    ("cameras[0].intrinsics.unknown", 1),
+    ("cameras[0].T_B_C", DELETE), ("cameras[0].T_B_C.quaternion_xyzw", [0, 0, 0, 0]),
+    ("cameras[0].T_B_C.quaternion_xyzw", [0, 0, 1]), ("cameras[0].T_B_C.quaternion_xyzw", "up"),
+    ("cameras[0].T_B_C.translation", [1, 2]), ("cameras[0].T_B_C.translation", ["a", 0, 0]),
+    ("cameras[0].T_B_C.translation", [1e300, 0, 0]), ("cameras[0].unknown_key", 3),
+]
+numeric_rig = ["vehicle.wheelbase", "vehicle.track", "vehicle.length", "vehicle.width", "vehicle.rear_overhang",
+               "vehicle.max_steering_angle_deg", "cameras[0].fov_deg", "cameras[0].intrinsics.k1",
+               "cameras[0].intrinsics.k2", "cameras[0].intrinsics.cx_offset", "cameras[0].intrinsics.aspect_ratio"]
+for path in numeric_rig:
+    for value in (float("nan"), [1, 2]):
+        rig_mutations.append((path, value))
+for i, (path, value) in enumerate(rig_mutations):
+    doc = copy.deepcopy(rig)
+    set_path(doc, path, value)
+    field = path.replace("[0]", "").replace("[1]", "")
+    leaf = field.split(".")[-1]
+    name = "rig-%03d.yaml" % i
+    add(name, 2, leaf, "calib check " + write("rig", name, yaml.safe_dump(doc, sort_keys=False)))
+for name, text, fragment in [
+    ("rig-notyaml.yaml", "cameras: [\n", "rig-notyaml.yaml"),
+    ("rig-empty.yaml", "", "rig-empty.yaml"),
+    ("rig-duplicate.yaml", yaml.safe_dump(rig, sort_keys=False) + "name: twice\n", "name"),
+]:
+    add(name, 2, fragment, "calib check " + write("rig", name, text))
+
+# ---- trajectories: `vilivo eval --gt GOOD --est BAD` ----
+good = "# timestamp tx ty tz qx qy qz qw\n" + "".join(
+    "%.2f %.3f 0 0 0 0 0 1\n" % (0.1 * i, 0.05 * i) for i in range(60))
+gt = write("tum", "good.tum", good)
+tum_cases = [
+    ("tum-short-line.tum", "0.0 1 2 3 0 0 0 1\n0.1 1 2 3 0 0 0\n"),
+    ("tum-text.tum", "0.0 1 2 3 0 0 0 1\nzero one two three 0 0 0 1\n"),
+    ("tum-nan.tum", "0.0 1 2 3 0 0 0 1\n0.1 nan 2 3 0 0 0 1\n"),
+    ("tum-inf.tum", "0.0 1 2 3 0 0 0 1\n0.1 inf 2 3 0 0 0 1\n"),
+    ("tum-huge.tum", "0.0 1 2 3 0 0 0 1\n0.1 1e300 2 3 0 0 0 1\n0.2 1 2 3 0 0 0 1\n"),
+    ("tum-backwards.tum", "0.2 1 2 3 0 0 0 1\n0.1 1 2 3 0 0 0 1\n"),
+    ("tum-repeated.tum", "0.1 1 2 3 0 0 0 1\n0.1 1 2 3 0 0 0 1\n"),
+    ("tum-zero-quaternion.tum", "0.0 1 2 3 0 0 0 0\n0.1 1 2 3 0 0 0 1\n"),
+    ("tum-empty.tum", ""),
+    ("tum-comments.tum", "# nothing here\n# at all\n"),
+    ("tum-extra.tum", "0.0 1 2 3 0 0 0 1 9\n"),
+    ("tum-binary.tum", "\x00\x01\xff\xfe"),
+    ("tum-disjoint.tum", "".join("%.2f 0 0 0 0 0 0 1\n" % (100 + 0.1 * i) for i in range(20))),
+]
+for name, text in tum_cases:
+    est = write("tum", name, text)
+    add(name, 2, name, "eval --gt %s --est %s -o {out}/metrics.json" % (gt, est))
+
+# ---- CSM scans: `vilivo scan-match GOOD BAD` ----
+scan = {"nrays": 5, "min_theta": -0.2, "max_theta": 0.2, "theta": [-0.2, -0.1, 0.0, 0.1, 0.2],
+        "readings": [2.0, 2.1, 2.2, 2.1, 2.0], "valid": [1, 1, 1, 1, 1],
+        "odometry": [0, 0, 0], "estimate": [None, None, None], "true_pose": [None, None, None],
+        "timestamp": [1, 0]}
+ref = write("csm", "good.json", json.dumps(scan) + "\n")
+csm_mutations = [
+    ("nrays", -1), ("nrays", 2.5), ("nrays", "five"), ("nrays", 2000000), ("nrays", DELETE), ("nrays", 6),
+    ("theta", [0.2, 0.1, 0.0, -0.1, -0.2]), ("theta", [0, 0, 0, 0, 0]), ("theta", "all"),
+    ("theta[2]", "x"), ("theta[2]", None), ("readings", [1, 2]), ("readings[1]", -1), ("readings[1]", "far"),
+    ("readings[1]", None), ("valid", [1, 1]), ("valid[0]", "yes"), ("valid[0]", 0.5),
+    ("odometry", [1, 2]), ("odometry", "origin"), ("timestamp", [1]), ("timestamp", "now"),
+]
+for i, (path, value) in enumerate(csm_mutations):
+    doc = copy.deepcopy(scan)
+    set_path(doc, path, value)
+    name = "csm-%03d.json" % i
+    field = path.split("[")[0]
+    sens = write("csm", name, json.dumps(doc) + "\n")
+    add(name, 2, field, "scan-match %s %s" % (ref, sens))
+for name, text in [("csm-notjson.json", "{nrays: 3"), ("csm-list.json", "[1, 2, 3]\n"), ("csm-empty.json", "")]:
+    add(name, 2, name, "scan-match %s %s" % (ref, write("csm", name, text)))
+
+# ---- command lines ----
+lot = "tests/data/e2e/lot-10s.yaml"
+for i, (args, code, fragment) in enumerate([
+    ("experiment %s --resolution 0x200 -o {out}" % lot, 2, "--resolution"),
+    ("experiment %s --resolution 320 -o {out}" % lot, 2, "--resolution"),
+    ("experiment %s --resolution axb -o {out}" % lot, 2, "--resolution"),
+    ("experiment %s --resolution 99999x99999 -o {out}" % lot, 2, "--resolution"),
+    ("experiment %s --frames 5:2 -o {out}" % lot, 2, "--frames"),
+    ("experiment %s --frames a:b -o {out}" % lot, 2, "--frames"),
+    ("experiment %s --run ../x -o {out}" % lot, 2, "--run"),
+    ("experiment %s --name a/b -o {out}" % lot, 2, "--name"),
+    ("experiment %s --modes scan,warp -o {out}" % lot, 105, "warp"),
+    ("experiment %s --segmenter magic -o {out}" % lot, 105, "--segmenter"),
+    ("experiment %s --noise-preset gentle -o {out}" % lot, 105, "--noise-preset"),
+    ("experiment %s --fusion average -o {out}" % lot, 105, "--fusion"),
+    ("experiment %s --renderer povray -o {out}" % lot, 2, "--renderer"),
+    ("experiment {bad}/no-such.yaml -o {out}", 2, "no-such.yaml"),
+    ("run {bad}/no-such-dataset -o {out}", 2, "no-such-dataset"),
+    ("run {bad}/tum -o {out}", 2, "{bad}/tum"),
+    ("sim %s -o {out}/sim --resolution 10x10000" % lot, 2, "--resolution"),
+    ("scenario show", 106, "SCENARIO"),
+    ("calib check", 106, "RIG"),
+    ("segmenter fit %s --rounds 500" % lot, 105, "--rounds"),
+    ("segmenter errors {bad}/csm", 2, "{bad}/csm"),
+    ("dataset verify {bad}/no-such-dataset", 2, "no-such-dataset"),
+    ("dataset verify {bad}/tum", 2, "{bad}/tum"),
+    ("eval --gt {bad}/tum/good.tum --est {bad}/tum/good.tum -o {bad}/tum/good.tum", 2, "-o"),
+    ("eval --gt {bad}/tum/good.tum --est {bad}/tum/good.tum --align mirror -o {out}/m.json", 105, "--align"),
+    ("teleport", 2, "teleport"),
+]):
+    add("cli-%03d" % i, code, fragment, args)
+
+with open(os.path.join(OUT, "cases.tsv"), "w") as f:
+    f.write("# name\texit code\tmessage fragment\tvilivo arguments ({bad}: tests/data/bad, {out}: a scratch folder)\n")
+    f.write("# Generated by scripts/make_bad_corpus.py; edit that, not this.\n")
+    for c in cases:
+        f.write("%s\t%d\t%s\t%s\n" % c)
+print("%d cases in %s" % (len(cases), OUT))
