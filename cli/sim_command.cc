@@ -95,7 +95,9 @@ void addSimCommands(CLI::App& app, Action* action) {
     *action = [=] {
       const sim::Scenario s = sim::loadScenario(*scenario_path);
       const sim::AckermannTrajectory t = sim::buildTrajectory(s);
-      const sim::ObstacleMap obstacles(sim::loadGltfScene(s.scene_path));
+      const sim::Scene scene = sim::loadGltfScene(s.scene_path);
+      sim::checkTrajectoryOnGround(t, sim::groundBounds(scene, s.scene_path), s.file);
+      const sim::ObstacleMap obstacles(scene);
       if (s.check_collisions) sim::checkTrajectoryCollisions(t, obstacles, s.rig.vehicle, s.file);
       double min_clear = 1e9;
       for (const auto& st : t.samplesAlongPath(0.1))

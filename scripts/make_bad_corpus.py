@@ -137,6 +137,7 @@ path_mutations = [
     ("path[0]", {"reverse": {"length": -3}}), ("path[0]", {"reverse": {"length": 3, "max_speed": -1}}),
     ("path[0]", {"straight": 5, "arc": 3}), ("path", []), ("path", "forward"),
     ("start.x", "x"), ("start.yaw_deg", "north"), ("start", [0, 0]),
+    ("start", {"x": 5000, "y": 0, "yaw_deg": 0}), ("start", {"x": 27, "y": -3000, "yaw_deg": 90}),
 ]
 for i, (path, value) in enumerate(path_mutations):
     doc = copy.deepcopy(route)
@@ -146,6 +147,8 @@ for i, (path, value) in enumerate(path_mutations):
     field = path.split("[")[0] if not path.startswith("path") else "path"
     if path.startswith("start."):
         field = path
+    if isinstance(value, dict) and value.get("x") in (5000, 27) and "yaw_deg" in value:
+        field = "on the scene's ground"  # a start off the map: the path leaves the ground at t = 0
     add(name, 2, field, "scenario show " + write("scenario", name, yaml.safe_dump(doc, sort_keys=False)))
 # Both route forms at once, and none.
 doc = copy.deepcopy(route)

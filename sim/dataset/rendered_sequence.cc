@@ -14,6 +14,7 @@ namespace vilivo::sim {
 ScenarioSequence buildSequence(const Scenario& scenario, const Scene& scene, int width, int height) {
   ScenarioSequence s{rigAtResolution(scenario.rig, width, height, scenario.file), buildTrajectory(scenario),
                      {}, {}, {}};
+  checkTrajectoryOnGround(s.trajectory, groundBounds(scene, scenario.scene_path), scenario.file);
   if (scenario.check_collisions)
     checkTrajectoryCollisions(s.trajectory, ObstacleMap(scene), scenario.rig.vehicle, scenario.file);
   s.times = cameraTimes(scenario, s.trajectory);

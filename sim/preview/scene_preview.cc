@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/trajectory/collision.h"
 #include "vilivo/core/error.h"
 
 namespace vilivo::sim {
@@ -47,32 +48,13 @@ cv::Mat renderScenePreview(const Scene& scene, const Scenario& scenario, const A
   if (!(options.metres_per_pixel > 0) || !(options.footprint_every_m > 0) || options.margin_m < 0)
     throw InputError(scenario.file, "preview", "a positive scale and footprint interval");
   // The drivable ground's extent.
-  Eigen::Vector2f lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
-  for (const Mesh& m : scene.meshes)
-    if (isFreeSpace(m.semantic_class))
-      for (const Eigen::Vector3f& p : m.positions) {
-        lo = lo.cwiseMin(p.head<2>());
-        hi = hi.cwiseMax(p.head<2>());
-      }
-  if (!(lo.x() <= hi.x())) throw InputError(scenario.scene_path, "meshes", "drivable ground to draw a path on", "none");
-
-  // Every point of the path and of the footprint's corners on the ground.
+  const GroundBounds ground = groundBounds(scene, scenario.scene_path);
+  checkTrajectoryOnGround(trajectory, ground, scenario.file);
+  const Eigen::Vector2f lo = ground.lo.cast<float>(), hi = ground.hi.cast<float>();
   const VehicleParams& v = scenario.rig.vehicle;
   const std::vector<VehicleState> samples = trajectory.samplesAlongPath(0.05);
   const Eigen::Vector2d corners_B[4] = {{-v.rear_overhang, -0.5 * v.width}, {v.length - v.rear_overhang, -0.5 * v.width},
                                         {v.length - v.rear_overhang, 0.5 * v.width}, {-v.rear_overhang, 0.5 * v.width}};
-  for (const VehicleState& s : samples) {
-    const Eigen::Vector2d p = s.pose.translation();
-    if (p.x() < lo.x() || p.x() > hi.x() || p.y() < lo.y() || p.y() > hi.y()) {
-      char where[160];
-      std::snprintf(where, sizeof where, "(%.2f, %.2f) at t = %.2f s, %.1f m along, in '%s'", p.x(), p.y(), s.t,
-                    s.distance, trajectory.manoeuvreAt(s.t).c_str());
-      char expected[160];
-      std::snprintf(expected, sizeof expected, "a path on the scene's ground, x in [%.1f, %.1f], y in [%.1f, %.1f]",
-                    lo.x(), hi.x(), lo.y(), hi.y());
-      throw InputError(scenario.file, "path", expected, std::string("it leaves it at ") + where);
-    }
-  }
 
   const double mpp = options.metres_per_pixel, margin = options.margin_m;
   const int width = static_cast<int>(std::ceil((hi.x() - lo.x() + 2 * margin) / mpp));

@@ -176,4 +176,33 @@ void checkTrajectoryCollisions(const AckermannTrajectory& trajectory, const Obst
   }
 }
 
+GroundBounds groundBounds(const Scene& scene, const std::string& scene_file) {
+  GroundBounds g;
+  g.lo = Eigen::Vector2d::Constant(INFINITY);
+  g.hi = Eigen::Vector2d::Constant(-INFINITY);
+  for (const Mesh& m : scene.meshes)
+    if (isFreeSpace(m.semantic_class))
+      for (const Eigen::Vector3f& p : m.positions) {
+        g.lo = g.lo.cwiseMin(p.head<2>().cast<double>());
+        g.hi = g.hi.cwiseMax(p.head<2>().cast<double>());
+      }
+  if (!(g.lo.x() <= g.hi.x())) throw InputError(scene_file, "meshes", "drivable ground to drive on", "none");
+  return g;
+}
+
+void checkTrajectoryOnGround(const AckermannTrajectory& trajectory, const GroundBounds& g, const std::string& where) {
+  for (const VehicleState& s : trajectory.samplesAlongPath(0.05)) {
+    const Eigen::Vector2d p = s.pose.translation();
+    if (p.x() < g.lo.x() || p.x() > g.hi.x() || p.y() < g.lo.y() || p.y() > g.hi.y()) {
+      char at[160];
+      std::snprintf(at, sizeof at, "(%.2f, %.2f) at t = %.2f s, %.1f m along, in '%s'", p.x(), p.y(), s.t,
+                    s.distance, trajectory.manoeuvreAt(s.t).c_str());
+      char expected[160];
+      std::snprintf(expected, sizeof expected, "a path on the scene's ground, x in [%.1f, %.1f], y in [%.1f, %.1f]",
+                    g.lo.x(), g.hi.x(), g.lo.y(), g.hi.y());
+      throw InputError(where, "path", expected, std::string("it leaves it at ") + at);
+    }
+  }
+}
+
 }  // namespace vilivo::sim

@@ -49,4 +49,17 @@ class ObstacleMap final {
 void checkTrajectoryCollisions(const AckermannTrajectory& trajectory, const ObstacleMap& obstacles,
                                const VehicleParams& vehicle, const std::string& where);
 
+// The bounding box of the scene's drivable ground (the meshes whose class is free space).
+struct GroundBounds {
+  Eigen::Vector2d lo = Eigen::Vector2d::Zero(), hi = Eigen::Vector2d::Zero();
+};
+// Throws InputError naming the scene file when it has no drivable ground.
+GroundBounds groundBounds(const Scene& scene, const std::string& scene_file);
+
+// Checks every 5 cm of path that the vehicle's reference point stays over the ground's box (a
+// start off the map would render a void): throws InputError naming `where`, field "path", the
+// box and where the path leaves it.
+void checkTrajectoryOnGround(const AckermannTrajectory& trajectory, const GroundBounds& ground,
+                             const std::string& where);
+
 }  // namespace vilivo::sim
