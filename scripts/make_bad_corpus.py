@@ -200,6 +200,10 @@ for i, (path, value) in enumerate(rig_mutations):
     leaf = field.split(".")[-1]
     name = "rig-%03d.yaml" % i
     add(name, 2, leaf, "calib check " + write("rig", name, yaml.safe_dump(doc, sort_keys=False)))
+many = copy.deepcopy(rig)
+many["cameras"] = [dict(copy.deepcopy(rig["cameras"][i % 4]), name="cam%03d" % i) for i in range(100)]
+add("rig-100-cameras.yaml", 2, "at most 64 cameras",
+    "calib check " + write("rig", "rig-100-cameras.yaml", yaml.safe_dump(many, sort_keys=False)))
 for name, text, fragment in [
     ("rig-notyaml.yaml", "cameras: [\n", "rig-notyaml.yaml"),
     ("rig-empty.yaml", "", "rig-empty.yaml"),

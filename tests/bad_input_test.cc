@@ -111,6 +111,20 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadInputCase, ::testing::ValuesIn(corpus()), []
   return n;
 });
 
+// A rig file of megabytes is refused by its size before YAML reads it (a 50 MB rig took minutes).
+TEST(BadInput, AHugeRigFileIsRefusedBySize) {
+  const std::string dir = scratch() + "/huge";
+  fs::create_directories(dir);
+  {
+    std::ifstream in("scenes/rigs/default-640x400.yaml");
+    std::ofstream out(dir + "/rig.yaml");
+    out << in.rdbuf();
+    for (int i = 0; i < 200000; ++i) out << "# padding\n";
+  }
+  expectOutcome("huge rig", vilivo("calib check " + dir + "/rig.yaml"), 2, "KiB");
+  fs::remove_all(dir);
+}
+
 // Damaged copies of a small rendered dataset: `dataset verify` names the first bad file or field,
 // `run` refuses what it cannot trust.
 TEST(BadInput, DamagedDatasets) {

@@ -1,5 +1,7 @@
 #include "vilivo/core/rig.h"
 
+#include <filesystem>
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -192,6 +194,10 @@ Rig parseRig(const std::string& yaml_text, const std::string& where) {
     const YAML::Node cams = required(root, "cameras", where, "");
     if (!cams.IsSequence() || cams.size() == 0)
       throw InputError(at(where, cams), "cameras", "a non-empty list of cameras");
+    // Each camera costs a lens table and a share of the surround view's build.
+    if (cams.size() > kMaxRigCameras)
+      throw InputError(at(where, cams), "cameras", "at most " + std::to_string(kMaxRigCameras) + " cameras",
+                       std::to_string(cams.size()));
     std::set<std::string> names;
     for (size_t i = 0; i < cams.size(); ++i) {
       RigCamera c = parseCamera(cams[i], i, where);
@@ -207,7 +213,15 @@ Rig parseRig(const std::string& yaml_text, const std::string& where) {
   return rig;
 }
 
-Rig loadRig(const std::string& path) { return parseRig(readFile(path), path); }
+Rig loadRig(const std::string& path) {
+  // A rig is a few kilobytes; a file of megabytes is not one (and YAML would take long to say so).
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxRigFileBytes)
+    throw InputError(path, "", "a rig file of at most " + std::to_string(kMaxRigFileBytes / 1024) + " KiB",
+                     std::to_string(size / 1024) + " KiB");
+  return parseRig(readFile(path), path);
+}
 
 std::string formatRig(const Rig& rig) {
   YAML::Emitter out;

@@ -29,6 +29,9 @@ struct VehicleParams {
 // A camera image's width and height at most (rig files and --resolution): images are allocated
 // from them.
 inline constexpr int kMaxImageSide = 8192;
+// A rig's cameras at most, and its file's size (parseRig, loadRig: InputError beyond).
+inline constexpr size_t kMaxRigCameras = 64;
+inline constexpr size_t kMaxRigFileBytes = 1 << 20;
 
 struct RigCamera {
   std::string name;
