@@ -2,6 +2,7 @@
 vilivo_add_test(vilivo_cli_test SOURCES cli_test.cc LABEL cli)
 if(TARGET vilivo_cli_test)
   target_compile_definitions(vilivo_cli_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
+  target_include_directories(vilivo_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(vilivo_cli_test vilivo_cli)
 endif()
 # The front end on rendered frames (issue 5).
@@ -21,5 +22,6 @@ vilivo_add_test(vilivo_segmenter_test SOURCES segmenter_test.cc LIBS vilivo_expe
 vilivo_add_test(vilivo_bad_input_test SOURCES bad_input_test.cc LABEL cli)
 if(TARGET vilivo_bad_input_test)
   target_compile_definitions(vilivo_bad_input_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
+  target_include_directories(vilivo_bad_input_test PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(vilivo_bad_input_test vilivo_cli)
 endif()

@@ -4,6 +4,8 @@
 // its line says: the exit code, a fragment of the message that names the field or the file, never
 // a crash or an "internal error".
 #include <gtest/gtest.h>
+
+#include "tests/cli_run.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,22 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code;
-  std::string output;
-};
+using Outcome = cli_testing::CliRun;
 
-Outcome vilivo(const std::string& args) {
-  const std::string cmd = std::string(VILIVO_CLI) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1000 - (WIFSIGNALED(status) ? WTERMSIG(status) : 0), out};
-}
+Outcome vilivo(const std::string& args) { return cli_testing::runCli(args); }
 
 std::string replaceAll(std::string s, const std::string& from, const std::string& to) {
   for (size_t p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size())) s.replace(p, from.size(), to);

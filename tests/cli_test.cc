@@ -1,5 +1,7 @@
 // The `vilivo` program as a user runs it: exit codes and the messages on bad input.
 #include <gtest/gtest.h>
+
+#include "tests/cli_run.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,23 +14,13 @@
 
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
+using cli_testing::CliRun;
 
 CliRun vilivo(const std::string& args) {
-  const std::string cmd = std::string(VILIVO_CLI) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
+  const CliRun r = cli_testing::runCli(args);
   // A crash (a signal) is never an acceptable answer to bad input.
-  EXPECT_TRUE(WIFEXITED(status)) << cmd << " died: " << out;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  EXPECT_GE(r.exit_code, 0) << args << " died: " << r.output;
+  return r;
 }
 
 TEST(CliTest, HelpListsTheSubcommands) {

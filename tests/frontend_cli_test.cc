@@ -1,6 +1,8 @@
 // `vilivo frontend` on a one-frame dataset rendered here: the pictures and numbers it writes, and
 // its messages on bad input (exit status 2, naming the file and the camera).
 #include <gtest/gtest.h>
+
+#include "tests/cli_run.h"
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
@@ -22,22 +24,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int exit_code;
-  std::string output;
-};
+using cli_testing::CliRun;
 
 CliRun vilivoCli(const std::string& args) {
-  const std::string cmd = std::string(VILIVO_CLI) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  EXPECT_NE(pipe, nullptr);
-  std::string out;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  EXPECT_TRUE(WIFEXITED(status)) << cmd << " died: " << out;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  const CliRun r = cli_testing::runCli(args);
+  EXPECT_GE(r.exit_code, 0) << args << " died: " << r.output;
+  return r;
 }
 
 bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
