@@ -1,5 +1,5 @@
-// vilivo segmenter data | score | errors: training data for a learned free-space segmenter, a
-// segmenter's IoU on a scenario's path, and its errors measured as the noise model's fit needs.
+// vilivo segmenter data | score | errors | fit: training data for a learned free-space segmenter, a
+// segmenter's IoU on a scenario's path, its errors, and the noise model fitted to them.
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 

@@ -164,6 +164,10 @@ for name, text, fragment in [
     ("text-empty.yaml", "", "text-empty.yaml"),
     ("text-duplicate.yaml", yaml.safe_dump(scenario, sort_keys=False) + "seed: 5\n", "seed"),
     ("text-binary.yaml", "\x00\x01\x02\xff", "text-binary.yaml"),
+    # A complex key (the scenario fuzzer's first finding: yaml-cpp's bad conversion escaped).
+    ("text-complex-key.yaml", "? [a, b]\n: 1\n" + yaml.safe_dump(scenario, sort_keys=False), "as a key"),
+    ("text-complex-manoeuvre.yaml", yaml.safe_dump({k: v for k, v in route.items()}, sort_keys=False)
+     + "path:\n  - ? [straight]\n    : 5\n", "path[0]"),
 ]:
     add(name, 2, fragment, "scenario show " + write("scenario", name, text))
 

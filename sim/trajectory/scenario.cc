@@ -41,7 +41,9 @@ class Parser {
   void keys(const YAML::Node& n, const std::set<std::string>& allowed, const std::string& field) const {
     map(n, field);
     for (const auto& kv : n) {
-      const std::string key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar())
+        throw InputError(at(kv.first), field.empty() ? "(key)" : field, "keys that are names", "a list or map as a key");
+      const std::string key = kv.first.Scalar();
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -181,7 +183,9 @@ std::vector<Manoeuvre> parsePath(const Context& c, const YAML::Node& n) {
     const YAML::Node item = n[i];
     if (!item.IsMap() || item.size() != 1)
       throw InputError(p.at(item), field, "a map with one key: straight, arc, reverse or stop");
-    const std::string kind = item.begin()->first.as<std::string>();
+    if (!item.begin()->first.IsScalar())
+      throw InputError(p.at(item), field, "a map with one key: straight, arc, reverse or stop", "a list or map as the key");
+    const std::string kind = item.begin()->first.Scalar();
     const YAML::Node body = item.begin()->second;
     const std::string f = field + "." + kind;
     if (kind == "straight") {
