@@ -212,6 +212,8 @@ for name, text, fragment in [
     ("rig-notyaml.yaml", "cameras: [\n", "rig-notyaml.yaml"),
     ("rig-empty.yaml", "", "rig-empty.yaml"),
     ("rig-duplicate.yaml", yaml.safe_dump(rig, sort_keys=False) + "name: twice\n", "name"),
+    # The rig fuzzer's finding: a complex key escaped as yaml-cpp's bad conversion.
+    ("rig-complex-key.yaml", "? [a]\n: 1\n" + yaml.safe_dump(rig, sort_keys=False), "as a key"),
 ]:
     add(name, 2, fragment, "calib check " + write("rig", name, text))
 

@@ -44,7 +44,10 @@ std::string at(const std::string& where, const YAML::Node& node) {
 void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
                const std::string& where, const std::string& field) {
   for (const auto& kv : map) {
-    const std::string key = kv.first.as<std::string>();
+    if (!kv.first.IsScalar())
+      throw InputError(at(where, kv.first), field.empty() ? "(key)" : field, "keys that are names",
+                       "a list or map as a key");
+    const std::string key = kv.first.Scalar();
     if (!allowed.count(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -142,17 +145,21 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
     throw InputError(at(where, n["resolution"]), prefix + "resolution",
                      "two positive integers [width, height]");
   // Images are allocated from it: the same bound as --resolution.
-  if (res[0] > kMaxImageSide || res[1] > kMaxImageSide)
+  if (res[0] > kMaxImageSide || res[1] > kMaxImageSide) {
+    char found[64];
+    std::snprintf(found, sizeof found, "%.0f x %.0f", res[0], res[1]);  // no cast: the values may be huge
     throw InputError(at(where, n["resolution"]), prefix + "resolution",
-                     "at most " + std::to_string(kMaxImageSide) + " x " + std::to_string(kMaxImageSide),
-                     std::to_string(static_cast<long long>(res[0])) + " x " + std::to_string(static_cast<long long>(res[1])));
+                     "at most " + std::to_string(kMaxImageSide) + " x " + std::to_string(kMaxImageSide), found);
+  }
   const double fov_deg = number(required(n, "fov_deg", where, prefix), where, prefix + "fov_deg");
   const YAML::Node intr = required(n, "intrinsics", where, prefix);
   if (!intr.IsMap()) throw InputError(at(where, intr), prefix + "intrinsics", "a map of numbers");
   std::map<std::string, double> k;
-  for (const auto& kv : intr)
-    k[kv.first.as<std::string>()] =
-        number(kv.second, where, prefix + "intrinsics." + kv.first.as<std::string>());
+  for (const auto& kv : intr) {
+    if (!kv.first.IsScalar())
+      throw InputError(at(where, kv.first), prefix + "intrinsics", "names as keys", "a list or map as a key");
+    k[kv.first.Scalar()] = number(kv.second, where, prefix + "intrinsics." + kv.first.Scalar());
+  }
   if (!model.IsScalar()) throw InputError(at(where, model), prefix + "model", "a camera model name", "a list or map");
   cam.model = makeCameraModel(model.Scalar(), static_cast<int>(res[0]),
                               static_cast<int>(res[1]), fov_deg, k, at(where, intr), prefix);
@@ -184,9 +191,9 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
 Rig parseRig(const std::string& yaml_text, const std::string& where) {
   const YAML::Node root = loadYamlDocument(yaml_text, where);
   if (!root.IsMap()) throw InputError(where, "", "a YAML map with name, vehicle and cameras");
-  checkKeys(root, {"name", "vehicle", "cameras"}, where, "");
   Rig rig;
   try {
+    checkKeys(root, {"name", "vehicle", "cameras"}, where, "");
     const YAML::Node name = required(root, "name", where, "");
     if (!name.IsScalar()) throw InputError(at(where, name), "name", "a rig name", "a list or map");
     rig.name = name.Scalar();
