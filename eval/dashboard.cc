@@ -45,7 +45,7 @@ std::vector<fs::path> subdirs(const fs::path& p) {
 json readJson(const fs::path& p) {
   try {
     return json::parse(readFile(p.string()));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
     throw InputError(p.string(), "", "JSON", std::string("a parse error: ") + e.what());
   }
 }

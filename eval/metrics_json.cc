@@ -102,7 +102,7 @@ json readMetricsJson(const std::string& path) {
   json j;
   try {
     j = json::parse(readFile(path));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
     throw InputError(path, "", "a JSON metrics file", std::string("a parse error: ") + e.what());
   }
   if (!j.is_object() || !j.contains("schema") || j["schema"] != kMetricsSchema)

@@ -84,7 +84,7 @@ Baseline loadBaseline(const std::string& path, const std::vector<std::string>& m
   json j;
   try {
     j = json::parse(readFile(path));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
     throw InputError(path, "", "a JSON baseline file", std::string("a parse error: ") + e.what());
   }
   return parseBaseline(j, path, metrics);

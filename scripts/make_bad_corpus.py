@@ -260,7 +260,8 @@ for i, (path, value) in enumerate(csm_mutations):
     field = path.split("[")[0]
     sens = write("csm", name, json.dumps(doc) + "\n")
     add(name, 2, field, "scan-match %s %s" % (ref, sens))
-for name, text in [("csm-notjson.json", "{nrays: 3"), ("csm-list.json", "[1, 2, 3]\n"), ("csm-empty.json", "")]:
+for name, text in [("csm-overflow.json", '{"nrays": 1, "theta": [77777e777777777777], "readings": [1], "valid": [1]}'),
+                   ("csm-notjson.json", "{nrays: 3"), ("csm-list.json", "[1, 2, 3]\n"), ("csm-empty.json", "")]:
     add(name, 2, name, "scan-match %s %s" % (ref, write("csm", name, text)))
 
 # ---- command lines ----

@@ -91,7 +91,7 @@ RigCamera importWoodScapeCamera(const std::string& path, double fov_deg) {
   json j;
   try {
     j = json::parse(readFile(path));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double
     throw InputError(path, "", "valid JSON", e.what());
   }
   RigCamera cam;

@@ -96,7 +96,7 @@ LaserScan fromCsmJson(const std::string& text, const std::string& where) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers beyond a double (out_of_range)
     throw InputError(where, "", "a JSON laser_data object", e.what());
   }
   if (!j.is_object()) throw InputError(where, "", "a JSON laser_data object", j.type_name());
