@@ -87,6 +87,13 @@ void SegmentationErrorMeter::add(uint64_t frame, const cv::Mat& truth, const cv:
   // Boundary displacement.
   cv::Mat d(n, n, CV_32F, cv::Scalar(kNaN));
   const double centre = (n - 1) / 2.0;
+  // The range bin of a view position (range_edges_m, from the view's centre).
+  const auto rangeBin = [&](double u, double v) {
+    const double r_m = std::hypot(u - centre, v - centre) * options_.metres_per_pixel;
+    size_t b = 0;
+    while (b < options_.range_edges_m.size() && r_m >= options_.range_edges_m[b]) ++b;
+    return b;
+  };
   for (int v = 1; v + 1 < n; ++v) {
     const uint8_t* t = truth.ptr<uint8_t>(v);
     const uint8_t* s = segmented.ptr<uint8_t>(v);
@@ -111,9 +118,7 @@ void SegmentationErrorMeter::add(uint64_t frame, const cv::Mat& truth, const cv:
       }
       d.at<float>(v, u) = static_cast<float>(disp);
       displacements_.push_back(static_cast<float>(disp));
-      const double r_m = std::hypot(u - centre, v - centre) * options_.metres_per_pixel;
-      size_t ring = 0;
-      while (ring < options_.range_edges_m.size() && r_m >= options_.range_edges_m[ring]) ++ring;
+      const size_t ring = rangeBin(u, v);
       by_range_[ring].push_back(static_cast<float>(disp));
       ring_n_[ring] += 1;
       ring_s_[ring] += disp;
@@ -174,12 +179,6 @@ void SegmentationErrorMeter::add(uint64_t frame, const cv::Mat& truth, const cv:
     false_area_by_range_.assign(bins, 0.0);
     deep_free_by_range_.assign(bins, 0.0);
   }
-  const auto rangeBin = [&](double u, double v) {
-    const double r_m = std::hypot(u - centre, v - centre) * options_.metres_per_pixel;
-    size_t b = 0;
-    while (b < options_.range_edges_m.size() && r_m >= options_.range_edges_m[b]) ++b;
-    return b;
-  };
   for (int v = 0; v < n; ++v) {
     const uint8_t* f = deep_free.ptr<uint8_t>(v);
     const uint8_t* i = invented.ptr<uint8_t>(v);

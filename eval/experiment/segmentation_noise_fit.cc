@@ -77,23 +77,14 @@ std::pair<RangeLine, RangeLine> rangeLines(const SegmentationErrors& t, const Se
   return {fit(yt), fit(ym)};
 }
 
-double thinMissedRate(const SegmentationErrors& e, const SegmentationErrorOptions& o, double width) {
+// The missed share of the objects in the thickness bins that lie within [lo_px, hi_px] (the open
+// last bin's upper edge is infinite); NaN without objects there.
+double missedRate(const SegmentationErrors& e, const SegmentationErrorOptions& o, double lo_px, double hi_px) {
   size_t n = 0, missed = 0;
   for (size_t b = 0; b < e.objects.size(); ++b) {
-    const double upper = b < o.thickness_edges_px.size() ? o.thickness_edges_px[b] : 1e9;
-    if (upper > width + 1e-9) break;
-    n += e.objects[b];
-    missed += e.objects_missed[b];
-  }
-  return n ? static_cast<double>(missed) / n : std::numeric_limits<double>::quiet_NaN();
-}
-
-// The same for objects thicker than that, up to 16 px (the bins below the open last one).
-double thickMissedRate(const SegmentationErrors& e, const SegmentationErrorOptions& o, double width) {
-  size_t n = 0, missed = 0;
-  for (size_t b = 0; b < o.thickness_edges_px.size() && b < e.objects.size(); ++b) {
     const double lower = b == 0 ? 0.0 : o.thickness_edges_px[b - 1];
-    if (lower + 1e-9 < width) continue;
+    const double upper = b < o.thickness_edges_px.size() ? o.thickness_edges_px[b] : INFINITY;
+    if (lower + 1e-9 < lo_px || upper > hi_px + 1e-9) continue;
     n += e.objects[b];
     missed += e.objects_missed[b];
   }
@@ -206,13 +197,14 @@ SegmentationNoiseFit fitSegmentationNoise(const SegmentationErrors& target, cons
           0.0, 16.0);
     // The erosion limit from the missed share of objects thicker than the thin ones (which only
     // erosion takes away in the model): a square-root step, the share reacts steeply.
-    const double et = thickMissedRate(target, o, n.missed_thin_width_px);
-    const double em = thickMissedRate(m, o, n.missed_thin_width_px);
+    // Thicker than the thin ones, up to the last finite edge (16 px).
+    const double et = missedRate(target, o, n.missed_thin_width_px, o.thickness_edges_px.back());
+    const double em = missedRate(m, o, n.missed_thin_width_px, o.thickness_edges_px.back());
     if (std::isfinite(et) && std::isfinite(em) && em > 0)
       n.boundary_erosion_limit = std::clamp(scaled(n.boundary_erosion_limit, std::sqrt(std::max(et, 1e-3) / em)), 0.05, 1.0);
     // Missed thin objects: the model misses q + (1 - q) m0 of them, m0 from the displacement.
-    const double rt = thinMissedRate(target, o, n.missed_thin_width_px);
-    const double rm = thinMissedRate(m, o, n.missed_thin_width_px);
+    const double rt = missedRate(target, o, 0.0, n.missed_thin_width_px);
+    const double rm = missedRate(m, o, 0.0, n.missed_thin_width_px);
     if (std::isfinite(rt) && std::isfinite(rm)) {
       const double q = n.missed_thin_probability;
       const double m0 = q < 1.0 ? std::clamp((rm - q) / (1.0 - q), 0.0, 0.99) : 0.0;
