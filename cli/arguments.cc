@@ -1,11 +1,13 @@
 #include "cli/arguments.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -54,6 +56,12 @@ void addFusionOptions(CLI::App* command, std::string* fusion, bool* allow_missin
                     "Exit 0 even when more than 1 % of the camera images are missing or unreadable");
 }
 
+void addNoVerifyOption(CLI::App* command, bool* no_verify) {
+  command->add_flag("--no-verify", *no_verify,
+                    "Read the dataset without checking each file against the manifest's SHA-256 (a dataset edited on "
+                    "purpose; `vilivo dataset verify` lists what differs)");
+}
+
 void addNoisePresetOption(CLI::App* command, std::string* preset) {
   command
       ->add_option("--noise-preset", *preset,
@@ -74,16 +82,15 @@ void requireWritableFolder(const std::string& dir) {
   if (ec) throw InputError(dir, "-o", "a folder that can be created", ec.message());
   if (!fs::is_directory(dir, ec)) throw InputError(dir, "-o", "a folder", "another kind of file");
   const fs::path probe = fs::path(dir) / (".vilivo-write-test." + std::to_string(::getpid()));
-  {
-    std::ofstream out(probe);
-    out << "x";
-    out.flush();
-    if (!out) {
-      fs::remove(probe, ec);
-      throw InputError(dir, "-o", "a folder this user can write", "writing a file there failed");
-    }
-  }
+  // A byte written and flushed through the descriptor: a read-only folder fails at open, a full
+  // disk at write (errno says which).
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const bool wrote = fd >= 0 && ::write(fd, "x", 1) == 1 && ::fsync(fd) == 0;
+  const int err = errno;
+  if (fd >= 0) ::close(fd);
   fs::remove(probe, ec);
+  if (!wrote)
+    throw InputError(dir, "-o", "a folder this user can write", std::string("writing a file there failed: ") + std::strerror(err));
 }
 
 bool missingImagesBeyondLimit(size_t missing, size_t images, bool allow) {

@@ -22,6 +22,10 @@ void addNoisePresetOption(CLI::App* command, std::string* preset);
 // The preset's noise with `noise`'s seed, or `noise` unchanged when preset is empty.
 SegmentationNoiseParams withNoisePreset(const SegmentationNoiseParams& noise, const std::string& preset);
 
+// --no-verify: read a dataset without checking its files against the manifest's SHA-256 (for a
+// dataset edited on purpose; `vilivo dataset verify` says what differs).
+void addNoVerifyOption(CLI::App* command, bool* no_verify);
+
 // "A:B" (B exclusive; either side may be empty) into [first, end); `end` keeps its value when B
 // is empty. Throws InputError naming --frames.
 void parseFrames(const std::string& s, size_t* first, size_t* end);

@@ -34,6 +34,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
     std::string fusion = "information", noise_preset;
     bool allow_missing = false;
+    bool no_verify = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand(
@@ -59,6 +60,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
   c->add_option("--renderer", a->renderer, "Renderer backend for a scenario: embree (default) or osmesa");
   c->add_option("--threads", a->threads, "Worker threads of the renderer (default: all cores)")->check(CLI::Range(1, 1024));
   addFusionOptions(c, &a->fusion, &a->allow_missing);
+  addNoVerifyOption(c, &a->no_verify);
   addNoisePresetOption(c, &a->noise_preset);
   c->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   c->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
@@ -94,7 +96,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
           throw InputError(a->input, "--resolution", "a scenario file (a dataset's images have their size)");
         if (!a->renderer.empty())
           throw InputError(a->input, "--renderer", "a scenario file (a dataset is rendered already)");
-        source = std::make_unique<DatasetReader>(a->input);
+        source = std::make_unique<DatasetReader>(a->input, /*allow_incomplete=*/false, /*verify=*/!a->no_verify);
         o.odometry.noise = eval::datasetNoise(a->input, o.odometry.noise);
         name = std::filesystem::path(a->input).lexically_normal().filename().string();
         if (name.empty()) name = std::filesystem::path(a->input).lexically_normal().parent_path().filename().string();

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "cli/arguments.h"
 #include "cli/commands.h"
 #include "eval/experiment/scenario_noise.h"
 #include "vilivo/core/error.h"
@@ -39,11 +40,12 @@ struct FrontendArgs {
   size_t frame = 0;
   uint64_t seed = 0;
   bool seed_given = false;
+  bool no_verify = false;
 };
 
 int runFrontend(const FrontendArgs& a) {
   // An inspection tool: a dataset still being written (no manifest yet) is fine.
-  const DatasetReader dataset(a.dataset, /*allow_incomplete=*/true);
+  const DatasetReader dataset(a.dataset, /*allow_incomplete=*/true, /*verify=*/!a.no_verify);
   const std::string rig_path =
       a.calibration.empty() ? (fs::path(a.dataset) / "calibration" / "rig.yaml").string()
                             : a.calibration;
@@ -157,6 +159,7 @@ void addFrontendCommands(CLI::App& app, Action* action) {
   fe->add_option("DATASET", a->dataset, "Dataset folder (docs/dataset-format.md)")->required();
   fe->add_option("--frame", a->frame, "Frame index")->required();
   fe->add_option("-o,--output", a->output, "Output folder")->required();
+  addNoVerifyOption(fe, &a->no_verify);
   fe->add_option("--segmenter", a->segmenter, "ground-truth (default), noisy or onnx")
       ->check(CLI::IsMember(segmenterNames()));
   fe->add_option("--model", a->model, "ONNX model for --segmenter onnx (default: the shipped one)");

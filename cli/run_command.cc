@@ -24,6 +24,7 @@ void addRunCommands(CLI::App& app, Action* action) {
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
     std::string fusion = "information";
     bool allow_missing = false;
+    bool no_verify = false;
     uint64_t seed = 0;
   };
   auto a = std::make_shared<RunArgs>();
@@ -39,6 +40,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       "--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
   run->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
   addFusionOptions(run, &a->fusion, &a->allow_missing);
+  addNoVerifyOption(run, &a->no_verify);
   addNoisePresetOption(run, &a->noise_preset);
   run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   run->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
@@ -58,7 +60,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       o.noise = withNoisePreset(o.noise, a->noise_preset);
       if (!a->frames.empty()) parseFrames(a->frames, &o.first_frame, &o.end_frame);
       requireWritableFolder(a->output);
-      const DatasetReader dataset(a->dataset);
+      const DatasetReader dataset(a->dataset, /*allow_incomplete=*/false, /*verify=*/!a->no_verify);
       const size_t total = std::min(o.end_frame, dataset.frameCount()) - std::min(o.first_frame, dataset.frameCount());
       ProgressBar bar("frames", total);
       const OdometryRun r =

@@ -31,12 +31,12 @@ struct Sequence {
   std::string name;
 };
 
-Sequence openSequence(const std::string& input, const std::string& resolution) {
+Sequence openSequence(const std::string& input, const std::string& resolution, bool verify) {
   Sequence s;
   if (std::filesystem::is_directory(input)) {
     if (!resolution.empty())
       throw InputError(input, "--resolution", "a scenario file (a dataset's images have their size)");
-    s.source = std::make_unique<DatasetReader>(input);
+    s.source = std::make_unique<DatasetReader>(input, /*allow_incomplete=*/false, verify);
     s.noise = eval::datasetNoise(input, s.noise);
     s.name = std::filesystem::path(input).lexically_normal().filename().string();
     if (s.name.empty()) s.name = std::filesystem::path(input).lexically_normal().parent_path().filename().string();
@@ -135,6 +135,7 @@ void addSegmenterCommands(CLI::App& app, Action* action) {
     size_t every = 1;
     int rounds = 8;
     uint64_t seed = 1;
+    bool no_verify = false;
   };
   const auto addInputs = [](CLI::App* c, ErrorsArgs* a) {
     c->add_option("INPUTS", a->inputs, "Dataset folders or scenario YAML files (rendered in memory)")->required();
@@ -144,6 +145,7 @@ void addSegmenterCommands(CLI::App& app, Action* action) {
     c->add_option("--frames", a->frames, "A:B, the frames of each input (end exclusive)");
     c->add_option("--resolution", a->resolution, "Camera image size WxH for scenarios (the rig scaled)");
     c->add_option("-o,--output", a->output, "Also write the result as JSON to this file");
+    addNoVerifyOption(c, &a->no_verify);
   };
   // The segmenter's errors pooled over the inputs (each measured apart, so that no temporal pair
   // spans two), and the inputs' label masks when `truths` is given.
@@ -158,7 +160,7 @@ void addSegmenterCommands(CLI::App& app, Action* action) {
     eval::SegmentationErrorMeter meter;
     for (const std::string& input : a.inputs) {
       eval::SegmentationErrorMeter one(meter.options());
-      const Sequence s = openSequence(input, a.resolution);
+      const Sequence s = openSequence(input, a.resolution, !a.no_verify);
       SegmenterOptions so;
       so.name = a.segmenter;
       so.noise = s.noise;

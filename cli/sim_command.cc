@@ -216,15 +216,17 @@ void addSimCommands(CLI::App& app, Action* action) {
   exp->require_subcommand(1);
   struct ExportArgs {
     std::string dataset, camera, output;
+    bool no_verify = false;
   };
   auto ea = std::make_shared<ExportArgs>();
   CLI::App* euroc = exp->add_subcommand("euroc", "One camera in the EuRoC layout with a Kalibr camchain");
   euroc->add_option("DATASET", ea->dataset, "Dataset folder")->required();
   euroc->add_option("--camera", ea->camera, "Camera name (front, rear, left, right)")->required();
   euroc->add_option("-o,--output", ea->output, "Output folder")->required();
+  addNoVerifyOption(euroc, &ea->no_verify);
   euroc->callback([=] {
     *action = [=] {
-      const DatasetReader d(ea->dataset);
+      const DatasetReader d(ea->dataset, /*allow_incomplete=*/false, /*verify=*/!ea->no_verify);
       requireWritableFolder(ea->output);
       const EurocExportReport r = exportEuroc(d, ea->camera, ea->output);
       std::printf("%s: %zu frames of camera %s as %s", ea->output.c_str(), r.frames, ea->camera.c_str(),

@@ -115,7 +115,8 @@ TEST(BadInput, AHugeRigFileIsRefusedBySize) {
 }
 
 // Damaged copies of a small rendered dataset: `dataset verify` names the first bad file or field,
-// `run` refuses what it cannot trust.
+// `run` refuses what it cannot trust: "run" cases read with --no-verify (the parsers and the path
+// policy, as for a user's own recording), "run-verified" ones check the files against the manifest.
 TEST(BadInput, DamagedDatasets) {
   const std::string root = scratch() + "/datasets";
   const std::string ds = root + "/good";
@@ -132,7 +133,7 @@ TEST(BadInput, DamagedDatasets) {
   const std::string manifest = read(ds + "/manifest.json");
   const std::string frame = "cameras/front/rgb/000003.png";
   struct Damage {
-    std::string name, command;  // "verify" or "run"
+    std::string name, command;  // "verify", "run" (--no-verify) or "run-verified"
     int exit_code;
     std::string fragment;
     std::function<void(const std::string&)> apply;
@@ -162,6 +163,26 @@ TEST(BadInput, DamagedDatasets) {
          write(d + "/calibration/rig.yaml", replaceAll(read(d + "/calibration/rig.yaml"), "name: front", "name: ../../front"));
        }},
       {"no-frames-csv", "run", 2, "frames.csv", [&](const std::string& d) { fs::remove(d + "/frames.csv"); }},
+      {"edited-frame", "run-verified", 2, frame + ": sha256",
+       [&](const std::string& d) { fs::copy_file(d + "/cameras/front/rgb/000004.png", d + "/" + frame, fs::copy_options::overwrite_existing); }},
+      {"edited-odometry", "run-verified", 2, "odometry.csv: sha256",
+       [&](const std::string& d) { write(d + "/odometry.csv", replaceAll(read(d + "/odometry.csv"), "0.", "1.")); }},
+      {"edited-rig", "run-verified", 2, "rig.yaml: sha256",
+       [&](const std::string& d) { write(d + "/calibration/rig.yaml", read(d + "/calibration/rig.yaml") + "# edited\n"); }},
+      {"files-a-list", "run-verified", 2, "files",
+       [&](const std::string& d) {
+         const size_t at = manifest.find("\"files\"");
+         const size_t end = manifest.find('}', at);
+         write(d + "/manifest.json", manifest.substr(0, at) + "\"files\": [1, 2, 3]" + manifest.substr(end + 1));
+       }},
+      {"files-one-unlisted", "run-verified", 2, "cameras/rear/label/000002.png",
+       [&](const std::string& d) {
+         const size_t at = manifest.find("\"cameras/rear/label/000002.png\"");
+         const size_t end = manifest.find('\n', at);
+         write(d + "/manifest.json", manifest.substr(0, at) + "\"x\": \"" + std::string(64, '0') + "\"," + manifest.substr(end));
+       }},
+      {"cameras-other-order", "run-verified", 2, "cameras",
+       [&](const std::string& d) { write(d + "/manifest.json", replaceAll(manifest, "\"front\",", "\"front\", \"spare\",")); }},
       {"no-images", "run", 1, "missing",
        [&](const std::string& d) {
          for (const char* cam : {"front", "rear", "left", "right"})
@@ -173,8 +194,10 @@ TEST(BadInput, DamagedDatasets) {
     const std::string d = root + "/" + dmg.name;
     fs::copy(ds, d, fs::copy_options::recursive);
     dmg.apply(d);
+    const std::string run = "run " + d + " --mode feature --frames 0:10 -o " + root + "/out-" + dmg.name;
     const Outcome r = dmg.command == "verify" ? vilivo("dataset verify " + d)
-                                              : vilivo("run " + d + " --mode feature --frames 0:10 -o " + root + "/out-" + dmg.name);
+                      : dmg.command == "run"  ? vilivo(run + " --no-verify")
+                                              : vilivo(run);
     expectOutcome(dmg.name, r, dmg.exit_code, dmg.fragment);
   }
   fs::remove_all(root);

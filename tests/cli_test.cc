@@ -204,7 +204,12 @@ TEST(CliTest, RunRefusesToSucceedOnMissingImagesOrBadCan) {
   const std::string can = readText(ds + "/odometry.csv");
   const std::string short_can = copy("short_can");
   std::ofstream(short_can + "/odometry.csv") << can.substr(0, can.find('\n', can.size() / 4) + 1);
+  // An edited file fails the manifest's hash first; with --no-verify the CAN checks of a user's
+  // own recording speak.
   r = vilivo("run " + short_can + " --mode feature -o " + root + "/o3");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("odometry.csv: sha256"), std::string::npos) << r.output;
+  r = vilivo("run " + short_can + " --mode feature --no-verify -o " + root + "/o3");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("odometry.csv"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("covering every frame"), std::string::npos) << r.output;
@@ -215,7 +220,7 @@ TEST(CliTest, RunRefusesToSucceedOnMissingImagesOrBadCan) {
   const size_t c1 = text.find(',', line3), c2 = text.find(',', c1 + 1);
   text.replace(c1 + 1, c2 - c1 - 1, "1e300");
   std::ofstream(huge + "/odometry.csv") << text;
-  r = vilivo("run " + huge + " --mode feature --frames 0:20 -o " + root + "/o4");
+  r = vilivo("run " + huge + " --mode feature --frames 0:20 --no-verify -o " + root + "/o4");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("odometry.csv:4"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("wheel_speed"), std::string::npos) << r.output;

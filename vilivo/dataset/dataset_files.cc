@@ -114,18 +114,30 @@ std::vector<CanSample> parseOdometryCsv(const std::string& text, const std::stri
   return out;
 }
 
-std::string sha256Hex(const std::string& bytes) {
-  unsigned char md[EVP_MAX_MD_SIZE];
-  unsigned int len = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), md, &len, EVP_sha256(), nullptr) != 1)
-    throw std::runtime_error("EVP_Digest(sha256) failed");
-  static const char* hex = "0123456789abcdef";
+namespace {
+
+std::string hex(const unsigned char* md, unsigned len) {
+  static const char* digits = "0123456789abcdef";
   std::string out;
   for (unsigned i = 0; i < len; ++i) {
-    out += hex[md[i] >> 4];
-    out += hex[md[i] & 15];
+    out += digits[md[i] >> 4];
+    out += digits[md[i] & 15];
   }
   return out;
+}
+
+}  // namespace
+
+std::string sha256Hex(const uint8_t* data, size_t size) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  if (EVP_Digest(data, size, md, &len, EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("EVP_Digest(sha256) failed");
+  return hex(md, len);
+}
+
+std::string sha256Hex(const std::string& bytes) {
+  return sha256Hex(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
 }
 
 std::string sha256File(const std::string& path) {
@@ -142,13 +154,7 @@ std::string sha256File(const std::string& path) {
   unsigned int len = 0;
   EVP_DigestFinal_ex(ctx, md, &len);
   EVP_MD_CTX_free(ctx);
-  static const char* hex = "0123456789abcdef";
-  std::string out;
-  for (unsigned i = 0; i < len; ++i) {
-    out += hex[md[i] >> 4];
-    out += hex[md[i] & 15];
-  }
-  return out;
+  return hex(md, len);
 }
 
 }  // namespace vilivo

@@ -6,6 +6,8 @@
 // and includes only vilivo/core (scripts/check_layers.cmake fails the build otherwise).
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,7 @@ std::vector<CanSample> parseOdometryCsv(const std::string& text, const std::stri
 
 // The SHA-256 of bytes, as 64 lower-case hex digits (OpenSSL's EVP interface).
 std::string sha256Hex(const std::string& bytes);
+std::string sha256Hex(const uint8_t* data, size_t size);
 // The SHA-256 of a file's content; throws InputError naming the file when it cannot be read.
 std::string sha256File(const std::string& path);
 

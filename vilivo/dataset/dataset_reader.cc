@@ -42,6 +42,62 @@ ManifestHeader checkManifestHeader(const nlohmann::json& m, const std::string& w
   return h;
 }
 
+namespace {
+
+bool isSha256Hex(const std::string& s) {
+  if (s.size() != 64) return false;
+  for (const char c : s)
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  return true;
+}
+
+bool staysInside(const std::string& rel) {
+  const std::filesystem::path p(rel);
+  if (rel.empty() || p.is_absolute()) return false;
+  for (const std::filesystem::path& part : p)
+    if (part == ".." || part == ".") return false;
+  return true;
+}
+
+}  // namespace
+
+Manifest checkManifest(const nlohmann::json& j, const std::string& where) {
+  Manifest m;
+  m.header = checkManifestHeader(j, where);
+  if (!j.contains("cameras") || !j["cameras"].is_array() || j["cameras"].empty())
+    throw InputError(where, "cameras", "a list of camera names");
+  for (const auto& c : j["cameras"]) {
+    if (!c.is_string()) throw InputError(where, "cameras", "camera names (strings)", c.dump());
+    m.cameras.push_back(c.get<std::string>());
+  }
+  if (!j.contains("files") || !j["files"].is_object() || j["files"].empty())
+    throw InputError(where, "files", "an object of relative paths and their SHA-256 (hex)",
+                     j.contains("files") ? std::string(j["files"].type_name()) : "none");
+  for (auto it = j["files"].begin(); it != j["files"].end(); ++it) {
+    if (!staysInside(it.key()))
+      throw InputError(where, "files", "paths inside the dataset (relative, no '..')", "'" + it.key() + "'");
+    if (!it.value().is_string() || !isSha256Hex(it.value().get<std::string>()))
+      throw InputError(where, "files." + it.key(), "a SHA-256 of 64 lowercase hex digits", it.value().dump());
+    m.files.emplace(it.key(), it.value().get<std::string>());
+  }
+  const size_t per_frame = 2 * m.cameras.size() + 1;
+  if (m.header.frames > m.files.size() / per_frame)  // before the list below is made of it
+    throw InputError(where, "files", "every file of the dataset listed (" + std::to_string(per_frame) + " a frame)",
+                     std::to_string(m.files.size()) + " files for " + std::to_string(m.header.frames) + " frames");
+  std::vector<std::string> expected = {"calibration/rig.yaml", "frames.csv", "odometry.csv", "groundtruth.tum"};
+  for (size_t f = 0; f < m.header.frames; ++f) {
+    const std::string stem = frameStem(f);
+    for (const std::string& c : m.cameras) {
+      expected.push_back("cameras/" + c + "/rgb/" + stem + "." + m.header.rgb_format);
+      expected.push_back("cameras/" + c + "/label/" + stem + ".png");
+    }
+    expected.push_back("free_space/" + stem + ".png");
+  }
+  for (const std::string& e : expected)
+    if (!m.files.count(e)) throw InputError(where, "files", "every file of the dataset listed", "'" + e + "' missing");
+  return m;
+}
+
 
 namespace fs = std::filesystem;
 
@@ -51,7 +107,7 @@ std::string frameStem(size_t frame) {
   return buf;
 }
 
-DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete) : dir_(dir) {
+DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete, bool verify) : dir_(dir) {
   if (!fs::is_directory(dir)) throw InputError(dir, "", "a dataset folder (docs/dataset-format.md)", "no such folder");
   const std::string manifest_path = (fs::path(dir) / "manifest.json").string();
   bool have_manifest = fs::exists(manifest_path);
@@ -59,49 +115,112 @@ DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete) : di
     throw InputError(manifest_path, "", "a complete dataset (manifest.json is written last)",
                      "no manifest: an interrupted render? run `vilivo sim` again to resume it");
   size_t manifest_frames = 0;
+  std::vector<std::string> manifest_cameras;
   if (have_manifest) {
-    const ManifestHeader h = checkManifestHeader(readManifestJson(manifest_path), manifest_path);
-    manifest_frames = h.frames;
-    rgb_extension_ = "." + h.rgb_format;
+    Manifest m = checkManifest(readManifestJson(manifest_path), manifest_path);
+    manifest_frames = m.header.frames;
+    manifest_cameras = std::move(m.cameras);
+    rgb_extension_ = "." + m.header.rgb_format;
+    if (verify) hashes_ = std::move(m.files);
   }
-  rig_ = loadRig((fs::path(dir) / "calibration" / "rig.yaml").string());
+  const std::string rig_path = (fs::path(dir) / "calibration" / "rig.yaml").string();
+  checkFileHash("calibration/rig.yaml");
+  rig_ = loadRig(rig_path);
+  if (have_manifest) {
+    std::vector<std::string> names;
+    for (const RigCamera& c : rig_.cameras) names.push_back(c.name);
+    if (names != manifest_cameras) {
+      std::string listed;
+      for (const std::string& c : manifest_cameras) listed += (listed.empty() ? "" : ", ") + c;
+      throw InputError(manifest_path, "cameras", "the cameras of calibration/rig.yaml, in its order", listed);
+    }
+  }
   const std::string frames_path = (fs::path(dir) / "frames.csv").string();
+  checkFileHash("frames.csv");
   timestamps_ = parseFramesCsv(readFile(frames_path), frames_path);
   if (have_manifest && manifest_frames != timestamps_.size())
     throw InputError(manifest_path, "frames", std::to_string(timestamps_.size()) + " (the lines of frames.csv)",
                      std::to_string(manifest_frames));
   const std::string odo_path = (fs::path(dir) / "odometry.csv").string();
-  if (fs::exists(odo_path)) odometry_ = parseOdometryCsv(readFile(odo_path), odo_path);
+  if (fs::exists(odo_path)) {
+    checkFileHash("odometry.csv");
+    odometry_ = parseOdometryCsv(readFile(odo_path), odo_path);
+  }
   const std::string gt_path = (fs::path(dir) / "groundtruth.tum").string();
-  if (fs::exists(gt_path)) ground_truth_ = readTum(gt_path);
+  if (fs::exists(gt_path)) {
+    checkFileHash("groundtruth.tum");
+    ground_truth_ = readTum(gt_path);
+  }
   if (!have_manifest && !rig_.cameras.empty()) {
     const fs::path jpg = fs::path(dir) / "cameras" / rig_.cameras[0].name / "rgb" / (frameStem(0) + ".jpg");
     if (fs::exists(jpg)) rgb_extension_ = ".jpg";
   }
 }
 
-std::string DatasetReader::rgbPath(const std::string& camera, size_t frame) const {
-  return (fs::path(dir_) / "cameras" / camera / "rgb" / (frameStem(frame) + rgb_extension_)).string();
+void DatasetReader::checkHash(const std::string& rel, const uint8_t* data, size_t size) const {
+  const auto it = hashes_.find(rel);
+  if (it == hashes_.end()) return;
+  if (sha256Hex(data, size) != it->second)
+    throw InputError((fs::path(dir_) / rel).string(), "sha256", "the manifest's " + it->second.substr(0, 12) + "...",
+                     "a different file (damaged or replaced after the render; `vilivo dataset verify` lists them)");
 }
 
-namespace {
+void DatasetReader::checkFileHash(const std::string& rel) const {
+  if (!hashes_.count(rel)) return;
+  const std::string path = (fs::path(dir_) / rel).string();
+  if (!fs::is_regular_file(path)) return;  // the parser names the missing file
+  const FileBytes bytes(path);
+  checkHash(rel, bytes.data(), bytes.size());
+}
+
+std::string DatasetReader::rgbPath(const std::string& camera, size_t frame) const {
+  return (fs::path(dir_) / rgbFile(camera, frame)).string();
+}
+
+std::string DatasetReader::rgbFile(const std::string& camera, size_t frame) const {
+  return "cameras/" + camera + "/rgb/" + frameStem(frame) + rgb_extension_;
+}
+
+std::string DatasetReader::rgbBytes(const std::string& camera, size_t frame) const {
+  const std::string rel = rgbFile(camera, frame);
+  const std::string path = (fs::path(dir_) / rel).string();
+  if (!fs::exists(path)) throw InputError(path, "", "an image file", "missing");
+  const FileBytes bytes(path);
+  checkHash(rel, bytes.data(), bytes.size());
+  return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+}
 
 // The file's pixels as cv::imread(path, flags) gives them; the dataset's own PNGs through the
-// fast decoder (png_decoder.h), anything else through OpenCV.
-cv::Mat decodeImage(const std::string& path, int flags) {
+// fast decoder (png_decoder.h), anything else through OpenCV. The bytes are checked against the
+// manifest's hash before they are decoded (a file that differs throws even when missing_ok).
+cv::Mat DatasetReader::readImage(const std::string& rel, int flags, int type, int width, int height,
+                                 bool missing_ok) const {
+  const std::string path = (fs::path(dir_) / rel).string();
+  if (!fs::exists(path)) {
+    if (missing_ok) return {};
+    throw InputError(path, "", "an image file", "missing");
+  }
   const FileBytes bytes(path);
-  const uint8_t* data = bytes.data();
-  cv::Mat m;
-  if ((flags == cv::IMREAD_COLOR || flags == cv::IMREAD_UNCHANGED) &&
-      decodeSimplePng(data, bytes.size(), flags == cv::IMREAD_COLOR, &m))
-    return m;
-  if (bytes.size() == 0 || bytes.size() > static_cast<size_t>(INT32_MAX)) return m;  // unreadable
-  return cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<uint8_t*>(data)), flags);
+  checkHash(rel, bytes.data(), bytes.size());
+  if (missing_ok) {
+    try {
+      return decodeImage(rel, flags, type, width, height, bytes);
+    } catch (const InputError&) {
+      return {};
+    }
+  }
+  return decodeImage(rel, flags, type, width, height, bytes);
 }
 
-cv::Mat readImage(const std::string& path, int flags, int type, int width, int height) {
-  if (!fs::exists(path)) throw InputError(path, "", "an image file", "missing");
-  cv::Mat m = decodeImage(path, flags);
+cv::Mat DatasetReader::decodeImage(const std::string& rel, int flags, int type, int width, int height,
+                                   const FileBytes& bytes) const {
+  const std::string path = (fs::path(dir_) / rel).string();
+  const uint8_t* data = bytes.data();
+  cv::Mat m;
+  if (!((flags == cv::IMREAD_COLOR || flags == cv::IMREAD_UNCHANGED) &&
+        decodeSimplePng(data, bytes.size(), flags == cv::IMREAD_COLOR, &m)) &&
+      bytes.size() > 0 && bytes.size() <= static_cast<size_t>(INT32_MAX))
+    m = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<uint8_t*>(data)), flags);
   if (m.empty()) throw InputError(path, "", "a readable image", "corrupt or unreadable");
   if (m.type() != type) throw InputError(path, "", "an image of the dataset's pixel type", "another type");
   if (m.cols != width || m.rows != height)
@@ -110,22 +229,20 @@ cv::Mat readImage(const std::string& path, int flags, int type, int width, int h
   return m;
 }
 
-}  // namespace
-
 cv::Mat DatasetReader::rgb(const std::string& camera, size_t frame) const {
   const RigCamera* c = rig_.find(camera);
   if (!c) throw InputError(dir_, "camera", "a camera of the rig", "'" + camera + "'");
   if (frame >= frameCount()) throw InputError(dir_, "frame", "a frame below " + std::to_string(frameCount()), std::to_string(frame));
-  return readImage(rgbPath(camera, frame), cv::IMREAD_COLOR, CV_8UC3, c->model->width(), c->model->height());
+  return readImage(rgbFile(camera, frame), cv::IMREAD_COLOR, CV_8UC3, c->model->width(), c->model->height(),
+                   /*missing_ok=*/false);
 }
 
 cv::Mat DatasetReader::label(const std::string& camera, size_t frame) const {
   const RigCamera* c = rig_.find(camera);
   if (!c) throw InputError(dir_, "camera", "a camera of the rig", "'" + camera + "'");
-  const fs::path d = fs::path(dir_) / "cameras" / camera / "label";
-  if (!fs::is_directory(d)) return {};
-  return readImage((d / (frameStem(frame) + ".png")).string(), cv::IMREAD_UNCHANGED, CV_8UC1,
-                   c->model->width(), c->model->height());
+  if (!fs::is_directory(fs::path(dir_) / "cameras" / camera / "label")) return {};
+  return readImage("cameras/" + camera + "/label/" + frameStem(frame) + ".png", cv::IMREAD_UNCHANGED, CV_8UC1,
+                   c->model->width(), c->model->height(), /*missing_ok=*/false);
 }
 
 // The frame's images (an RGB and a label image per camera, the free space) are decoded side by
@@ -144,11 +261,11 @@ SequenceFrame DatasetReader::frame(size_t frame) const {
         if (k == 2 * cameras) {
           images[k] = freeSpace(frame);
         } else if (k % 2 == 0) {
-          try {
-            images[k] = rgb(rig_.cameras[k / 2].name, frame);
-          } catch (const InputError&) {
-            images[k] = cv::Mat();  // a missing or unreadable camera image: the tracker goes on
-          }
+          // A missing or unreadable camera image is left empty (the tracker goes on); one that
+          // differs from the manifest's hash is an error.
+          const RigCamera& c = rig_.cameras[k / 2];
+          images[k] = readImage(rgbFile(c.name, frame), cv::IMREAD_COLOR, CV_8UC3, c.model->width(),
+                                c.model->height(), /*missing_ok=*/true);
         } else {
           images[k] = label(rig_.cameras[k / 2].name, frame);
         }
@@ -169,9 +286,9 @@ SequenceFrame DatasetReader::frame(size_t frame) const {
 }
 
 cv::Mat DatasetReader::freeSpace(size_t frame) const {
-  const fs::path d = fs::path(dir_) / "free_space";
-  if (!fs::is_directory(d)) return {};
-  return readImage((d / (frameStem(frame) + ".png")).string(), cv::IMREAD_UNCHANGED, CV_8UC1, 384, 384);
+  if (!fs::is_directory(fs::path(dir_) / "free_space")) return {};
+  return readImage("free_space/" + frameStem(frame) + ".png", cv::IMREAD_UNCHANGED, CV_8UC1, 384, 384,
+                   /*missing_ok=*/false);
 }
 
 }  // namespace vilivo

@@ -5,6 +5,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,11 +18,16 @@
 
 namespace vilivo {
 
+class FileBytes;
+
 class DatasetReader final : public FrameSource {
  public:
   // Throws InputError naming the file and field for a missing or malformed part. An incomplete
-  // dataset (no manifest.json) is an error unless allow_incomplete.
-  explicit DatasetReader(const std::string& dir, bool allow_incomplete = false);
+  // dataset (no manifest.json) is an error unless allow_incomplete. With verify, every file read
+  // (the text files here, each image when it is read) is checked against the manifest's SHA-256 and
+  // one that differs is an InputError naming it: a run on a dataset edited after its render fails
+  // instead of measuring something else (about 0.2 ms a frame at 320x200, docs/guarantees.md).
+  explicit DatasetReader(const std::string& dir, bool allow_incomplete = false, bool verify = true);
 
   const std::string& dir() const { return dir_; }
   const std::string& where() const override { return dir_; }
@@ -41,6 +48,8 @@ class DatasetReader final : public FrameSource {
   cv::Mat freeSpace(size_t frame) const;                         // CV_8UC1, 384 x 384
 
   std::string rgbPath(const std::string& camera, size_t frame) const;
+  // The RGB image's file, its hash checked (for exports that copy it as it is).
+  std::string rgbBytes(const std::string& camera, size_t frame) const;
 
  private:
   std::string dir_;
@@ -49,6 +58,14 @@ class DatasetReader final : public FrameSource {
   std::vector<CanSample> odometry_;
   Trajectory ground_truth_;
   std::string rgb_extension_ = ".png";
+  std::map<std::string, std::string> hashes_;  // the manifest's files, when verifying
+
+  std::string rgbFile(const std::string& camera, size_t frame) const;  // relative to dir_
+  cv::Mat readImage(const std::string& rel, int flags, int type, int width, int height, bool missing_ok) const;
+  cv::Mat decodeImage(const std::string& rel, int flags, int type, int width, int height, const FileBytes& bytes) const;
+  // Throw InputError when the manifest lists rel with another hash; files it does not list pass.
+  void checkHash(const std::string& rel, const uint8_t* data, size_t size) const;
+  void checkFileHash(const std::string& rel) const;
 };
 
 // "000042": the file stem of a frame.

@@ -93,10 +93,9 @@ EurocExportReport exportEuroc(const DatasetReader& dataset, const std::string& c
   std::string csv = "#timestamp [ns],filename\n";
   for (size_t f = 0; f < dataset.frameCount(); ++f) {
     const std::string name = ns(dataset.timestamp(f)) + ".png";
-    const std::string src = dataset.rgbPath(camera, f);
     const std::string dst = (cam0 / "data" / name).string();
-    if (fs::path(src).extension() == ".png") {
-      writeFileAtomic(dst, readFile(src));
+    if (fs::path(dataset.rgbPath(camera, f)).extension() == ".png") {
+      writeFileAtomic(dst, dataset.rgbBytes(camera, f));
     } else {
       const std::vector<uint8_t> buf = encodePng(dataset.rgb(camera, f));
       writeFileAtomic(dst, std::string(buf.begin(), buf.end()));

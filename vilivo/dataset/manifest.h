@@ -4,7 +4,9 @@
 
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace vilivo {
 
@@ -18,5 +20,17 @@ nlohmann::json readManifestJson(const std::string& path);
 
 // format, version, frames and rgb_format checked; throws InputError naming `where` and the field.
 ManifestHeader checkManifestHeader(const nlohmann::json& m, const std::string& where);
+
+// The whole manifest: the header, the camera names and every file with its SHA-256.
+struct Manifest {
+  ManifestHeader header;
+  std::vector<std::string> cameras;
+  std::map<std::string, std::string> files;  // relative path -> SHA-256, 64 lower-case hex digits
+};
+
+// The header and the schema checked (cameras a list of names; files an object of relative paths
+// inside the dataset, no '..', each with a SHA-256; every file of every frame listed); no file is
+// read. Throws InputError naming `where` and the field, or the first file the list lacks.
+Manifest checkManifest(const nlohmann::json& m, const std::string& where);
 
 }  // namespace vilivo
