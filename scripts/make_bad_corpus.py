@@ -171,6 +171,178 @@ for name, text, fragment in [
 ]:
     add(name, 2, fragment, "scenario show " + write("scenario", name, text))
 
+# ---- glTF scenes: `vilivo scenario show` of a scenario on the broken scene ----
+# The base scene is an 80 m square of drivable ground with a texture (tex.png) and a wall, its
+# geometry in base.bin; each case breaks one thing in a copy of its JSON (or a .glb, or the bytes).
+import base64
+import struct
+import zlib
+
+
+def png_bytes(width, height, rgb):
+    rows = b"".join(b"\0" + bytes(rgb) * width for _ in range(height))
+
+    def chunk(tag, data):
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+
+
+def gltf_base(positions):
+    """Ground (vertices 0-3, with uv) and wall (4-7); the indices of both, then 6 out of range."""
+    pos = struct.pack("<%df" % (3 * len(positions)), *[c for p in positions for c in p])  # 96 bytes
+    uv = struct.pack("<8f", 0, 0, 1, 0, 1, 1, 0, 1)                                      # 32
+    idx = struct.pack("<12H", 0, 1, 2, 0, 2, 3, 0, 1, 2, 0, 2, 3)                        # 24
+    bad_idx = struct.pack("<6H", 4, 5, 6, 4, 6, 7)                                        # 12
+    data = pos + uv + idx + bad_idx
+    doc = {
+        "asset": {"version": "2.0", "generator": "scripts/make_bad_corpus.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0, 1]}],
+        "nodes": [{"name": "ground", "mesh": 0}, {"name": "wall", "mesh": 1}],
+        "meshes": [
+            {"name": "ground_mesh", "extras": {"vilivo_class": "drivable_ground"},
+             "primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]},
+            {"name": "wall_mesh", "extras": {"vilivo_class": "wall"},
+             "primitives": [{"attributes": {"POSITION": 3}, "indices": 4}]},
+        ],
+        "materials": [{"name": "asphalt", "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+        "textures": [{"source": 0}],
+        "images": [{"uri": "tex.png"}],
+        "buffers": [{"uri": "base.bin", "byteLength": len(data)}],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 48},    # 0 ground positions
+            {"buffer": 0, "byteOffset": 96, "byteLength": 32},   # 1 ground uv
+            {"buffer": 0, "byteOffset": 128, "byteLength": 12},  # 2 ground indices
+            {"buffer": 0, "byteOffset": 48, "byteLength": 48},   # 3 wall positions
+            {"buffer": 0, "byteOffset": 140, "byteLength": 12},  # 4 wall indices
+            {"buffer": 0, "byteOffset": 152, "byteLength": 12},  # 5 indices out of range
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+             "min": [-40, -40, 0], "max": [40, 40, 0]},
+            {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+            {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"},
+            {"bufferView": 3, "componentType": 5126, "count": 4, "type": "VEC3",
+             "min": [-40, 30, 0], "max": [40, 30, 3]},
+            {"bufferView": 4, "componentType": 5123, "count": 6, "type": "SCALAR"},
+        ],
+    }
+    return doc, data
+
+
+GROUND_AND_WALL = [(-40, -40, 0), (40, -40, 0), (40, 40, 0), (-40, 40, 0),
+                   (-40, 30, 0), (40, 30, 0), (40, 30, 3), (-40, 30, 3)]
+gltf_doc, gltf_data = gltf_base(GROUND_AND_WALL)
+gdir = os.path.join(OUT, "gltf")
+os.makedirs(gdir, exist_ok=True)
+with open(os.path.join(gdir, "base.bin"), "wb") as f:
+    f.write(gltf_data)
+with open(os.path.join(gdir, "tex.png"), "wb") as f:
+    f.write(png_bytes(4, 4, (90, 90, 90)))
+with open(os.path.join(gdir, "not-an-image.png"), "w") as f:
+    f.write("this is text, not a PNG\n")
+nan_data = bytearray(gltf_data)
+nan_data[4:8] = struct.pack("<f", float("nan"))
+with open(os.path.join(gdir, "nan.bin"), "wb") as f:
+    f.write(bytes(nan_data))
+# Files beside the scene's folder that a URI with '..' would reach (refused, not missing).
+with open(os.path.join(OUT, "outside.bin"), "wb") as f:
+    f.write(gltf_data)
+with open(os.path.join(OUT, "outside.png"), "wb") as f:
+    f.write(png_bytes(4, 4, (255, 0, 0)))
+with open(os.path.join(gdir, "short.bin"), "wb") as f:
+    f.write(gltf_data[:100])
+gltf_scenario = {k: v for k, v in scenario.items() if k not in ("waypoints", "scene", "rig")}
+gltf_scenario["rig"] = "../../../../scenes/rigs/default-640x400.yaml"
+gltf_scenario["start"] = {"x": 0, "y": 0, "yaw_deg": 0}
+gltf_scenario["path"] = [{"straight": 3}]
+gltf_scenario["speed"] = {"max": 1.0}
+
+
+def gltf_case(name, fragment, mutate=None, text=None, raw=None, ext="gltf"):
+    scene = "%s.%s" % (name, ext)
+    if raw is not None:
+        with open(os.path.join(gdir, scene), "wb") as f:
+            f.write(raw)
+    elif text is not None:
+        with open(os.path.join(gdir, scene), "w") as f:
+            f.write(text)
+    else:
+        doc = copy.deepcopy(gltf_doc)
+        mutate(doc)
+        with open(os.path.join(gdir, scene), "w") as f:
+            json.dump(doc, f, indent=1)
+    sc = dict(gltf_scenario, scene=scene, name=name)
+    add("gltf-" + name, 2, fragment, "scenario show " + write("gltf", name + ".yaml", yaml.safe_dump(sc, sort_keys=False)))
+
+
+def setter(path, value):
+    return lambda d: set_path(d, path, value)
+
+
+# The valid base scene first (so that a case's failure is its fault's): it must pass.
+gltf_case("valid", "", setter("asset.generator", "scripts/make_bad_corpus.py"))
+cases[-1] = cases[-1][:1] + (0,) + cases[-1][2:]
+gltf_cases = [
+    ("not-json", "not-json.gltf", None, "{ \"asset\": [", None),
+    ("empty-file", "empty-file.gltf", None, "", None),
+    ("binary-garbage", "binary-garbage.glb", None, None, b"glTF\x02\x00\x00\x00\xff\xff\xff\x7f" + b"\x00" * 40),
+    ("truncated-glb", "truncated-glb.glb", None, None, b"glTF\x02\x00\x00\x00\x00\x10\x00\x00JSON"),
+    ("no-asset", "asset", setter("asset", DELETE), None, None),
+    ("version-1", "asset.version", setter("asset.version", "1.0"), None, None),
+    ("buffer-outside", "inside the scene's folder", setter("buffers[0].uri", "../outside.bin"), None, None),
+    ("buffer-absolute", "/etc/passwd", setter("buffers[0].uri", "/etc/passwd"), None, None),
+    ("buffer-missing", "missing.bin", setter("buffers[0].uri", "missing.bin"), None, None),
+    ("buffer-short", "short.bin", setter("buffers[0].uri", "short.bin"), None, None),
+    ("buffer-bad-base64", "buffer", setter("buffers[0].uri", "data:application/octet-stream;base64,@@@@"), None, None),
+    ("buffer-length-huge", "byteLength", setter("buffers[0].byteLength", 10 ** 15), None, None),
+    ("view-past-buffer", "bufferView", setter("bufferViews[4].byteLength", 4000), None, None),
+    ("view-bad-buffer", "buffer", setter("bufferViews[0].buffer", 7), None, None),
+    ("accessor-past-view", "accessor", setter("accessors[0].count", 400), None, None),
+    ("accessor-bad-view", "bufferView", setter("accessors[0].bufferView", 99), None, None),
+    ("accessor-type", "POSITION", setter("accessors[0].type", "VEC2"), None, None),
+    ("accessor-component", "POSITION", setter("accessors[0].componentType", 5121), None, None),
+    ("accessor-count-huge", "count", setter("accessors[0].count", 2 ** 40), None, None),
+    ("index-out-of-range", "index", setter("accessors[2].bufferView", 5), None, None),
+    ("indices-not-whole", "triangles", setter("accessors[2].count", 5), None, None),
+    ("indices-float", "indices", setter("accessors[2].componentType", 5126), None, None),
+    ("position-nan", "finite", setter("buffers[0].uri", "nan.bin"), None, None),
+    ("mode-points", "mode", setter("meshes[0].primitives[0].mode", 0), None, None),
+    ("mode-unknown", "mode", setter("meshes[0].primitives[0].mode", 9), None, None),
+    ("no-position", "POSITION", setter("meshes[0].primitives[0].attributes", {"TEXCOORD_0": 1}), None, None),
+    ("texcoord-1", "texCoord", setter("materials[0].pbrMetallicRoughness.baseColorTexture.texCoord", 1), None, None),
+    ("no-class", "vilivo_class", setter("meshes[1].extras", DELETE), None, None),
+    ("unknown-class", "spaceship", setter("meshes[1].extras.vilivo_class", "spaceship"), None, None),
+    ("class-number", "vilivo_class", setter("meshes[1].extras.vilivo_class", 4), None, None),
+    ("texture-missing", "tex-gone.png", setter("images[0].uri", "tex-gone.png"), None, None),
+    ("texture-outside", "inside the scene's folder", setter("images[0].uri", "../outside.png"), None, None),
+    ("texture-not-image", "not-an-image.png", setter("images[0].uri", "not-an-image.png"), None, None),
+    ("texture-bad-index", "texture", setter("materials[0].pbrMetallicRoughness.baseColorTexture.index", 5), None, None),
+    ("image-bad-index", "image", setter("textures[0].source", 3), None, None),
+    ("material-bad-index", "material", setter("meshes[0].primitives[0].material", 4), None, None),
+    ("node-bad-mesh", "mesh", setter("nodes[1].mesh", 9), None, None),
+    ("node-cycle", "cycle", setter("nodes[1].children", [1]), None, None),
+    ("node-matrix-15", "matrix", setter("nodes[1].matrix", [1] * 15), None, None),
+    ("node-scale-zero", "scale", setter("nodes[1].scale", [0, 0, 0]), None, None),
+    ("node-rotation-nan", "rotation", setter("nodes[1].rotation", [0, 0, 0, "x"]), None, None),
+    ("scene-bad-index", "scene", setter("scene", 4), None, None),
+    ("scene-bad-node", "node", setter("scenes[0].nodes", [0, 12]), None, None),
+    ("no-scenes", "scene", setter("scenes", []), None, None),
+    ("no-scenes-no-nodes", "triangle", lambda d: (d.update({"scenes": [], "nodes": []}), d.pop("scene")), None, None),
+    ("no-ground", "drivable_ground", setter("scenes[0].nodes", [1]), None, None),
+    ("extension-required", "KHR_draco_mesh_compression",
+     setter("extensionsRequired", ["KHR_draco_mesh_compression"]), None, None),
+    ("spot-light", "spot", lambda d: (d.update({"extensionsUsed": ["KHR_lights_punctual"],
+                                                 "extensions": {"KHR_lights_punctual": {"lights": [{"type": "spot", "spot": {}}]}}}),
+                                       d["nodes"].append({"name": "lamp", "extensions": {"KHR_lights_punctual": {"light": 0}}}),
+                                       d["scenes"][0]["nodes"].append(2)), None, None),
+]
+for name, fragment, mutate, text, raw in gltf_cases:
+    ext = "glb" if raw is not None else "gltf"
+    gltf_case(name, fragment, mutate, text, raw, ext)
+
 # ---- rigs: `vilivo calib check FILE` ----
 rig = load("scenes/rigs/default-640x400.yaml")
 rig_mutations = [

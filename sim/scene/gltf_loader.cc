@@ -260,6 +260,9 @@ class Loader {
       fail(binary ? "glb" : "json", "a valid glTF 2.0 file", "tinygltf: " + err);
     }
     warn_ = warn;
+    // glTF 1.0 files parse far enough to look empty or wrong; a 2.x minor version reads as 2.0.
+    const std::string& v = model_.asset.version;
+    if (v.size() < 2 || v[0] != '2' || v[1] != '.') fail("asset.version", "2.0 (glTF 2)", quoted(v));
   }
 
   void checkExtensions() const {
@@ -326,6 +329,8 @@ class Loader {
   }
 
   int defaultSceneIndex() const {
+    if (model_.scenes.empty() && model_.defaultScene >= 0)
+      fail("scene", "an index into scenes (none)", std::to_string(model_.defaultScene));
     if (model_.scenes.empty()) return -1;
     if (model_.defaultScene < 0) return 0;
     if (static_cast<size_t>(model_.defaultScene) >= model_.scenes.size())
