@@ -12,6 +12,7 @@ add_library(vilivo_core
   rig_check.cc
   rig_import.cc
   tum.cc
+  warnings.cc
   yaml_document.cc
 )
 target_include_directories(vilivo_core PUBLIC ${PROJECT_SOURCE_DIR})

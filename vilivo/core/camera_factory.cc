@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "vilivo/core/double_sphere.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/kannala_brandt.h"
 #include "vilivo/core/pinhole.h"
 #include "vilivo/core/radial_poly.h"
+#include "vilivo/core/warnings.h"
 
 namespace vilivo {
 
@@ -68,6 +70,7 @@ std::unique_ptr<CameraModel> makeCameraModel(const std::string& model, int width
   if (!(fov_deg > 0.0 && fov_deg < 360.0))
     throw InputError(where, field_prefix + "fov_deg", "a field of view in (0, 360) degrees",
                      std::to_string(fov_deg));
+  const auto build = [&](double fov_deg) {
   std::unique_ptr<CameraModel> cam;
   if (model == "pinhole") {
     if (!(fov_deg < 180.0))
@@ -103,7 +106,31 @@ std::unique_ptr<CameraModel> makeCameraModel(const std::string& model, int width
     cam = std::make_unique<DoubleSphere>(width, height, fov_deg,
                                          DoubleSphere::Intrinsics{v[0], v[1], v[2], v[3], v[4], v[5]});
   }
-  const std::string problem = cam->validate();
+  return cam;
+  };
+  std::unique_ptr<CameraModel> cam = build(fov_deg);
+  std::string problem = cam->validate();
+  // A lens whose radius stops growing before the requested field of view (a polynomial fitted
+  // to the calibration's angles, extrapolated beyond them): the largest field of view over which
+  // it is monotonic, to 0.1 degree, with a warning; an error when that is under 60 % of the request.
+  if (!problem.empty() && problem.find("monotonic") != std::string::npos) {
+    double good = 0.0, bad = fov_deg;
+    for (int i = 0; i < 40 && bad - good > 0.05; ++i) {
+      const double mid = 0.5 * (good + bad);
+      (build(mid)->validate().empty() ? good : bad) = mid;
+    }
+    const double clamped = std::floor(good * 10.0) / 10.0;
+    if (clamped >= 0.6 * fov_deg) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "%s: %sfov_deg: the lens's image radius stops growing at %.1f deg off axis; field of "
+                    "view clamped from %.1f to %.1f deg",
+                    where.c_str(), field_prefix.c_str(), 0.5 * bad, fov_deg, clamped);
+      warn(buf);
+      cam = build(clamped);
+      problem = cam->validate();
+    }
+  }
   if (!problem.empty()) throw InputError(where, field_prefix + "intrinsics", problem);
   return cam;
 }

@@ -21,7 +21,7 @@ add_library(vilivo_frontend
 target_include_directories(vilivo_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_frontend
   PUBLIC vilivo_core Eigen3::Eigen opencv_core opencv_features2d
-  PRIVATE opencv_imgproc opencv_dnn nlohmann_json::nlohmann_json yaml-cpp)
+  PRIVATE opencv_imgproc opencv_calib3d opencv_dnn nlohmann_json::nlohmann_json yaml-cpp)
 # The AVX-512 file (vilivo/core/avx512.h): its VILIVO_AVX512_BEGIN region must not reach the files
 # a unity build would put after it; GCC 12's avx512fintrin.h trips -Wmaybe-uninitialized on its own
 # _mm512_undefined_* (GCC bug 105593). Integer code only: no contraction to worry about.

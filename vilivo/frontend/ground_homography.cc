@@ -2,7 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <opencv2/calib3d.hpp>
+
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -12,6 +15,7 @@
 #include "vilivo/core/camera_factory.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/warnings.h"
 #include "vilivo/core/yaml_document.h"
 #include "vilivo/frontend/surround_view.h"
 
@@ -63,7 +67,7 @@ Eigen::Isometry3d extrinsicsFromGroundHomography(const Eigen::Matrix3d& K_u,
   const Eigen::Vector3d m1 = M.col(0), m2 = M.col(1), m3 = M.col(2);
   const double n1 = m1.norm(), n2 = m2.norm();
   const double ratio = n1 / n2, cosang = m1.dot(m2) / (n1 * n2);
-  if (std::abs(ratio - 1.0) > 0.01 || std::abs(cosang) > 0.01) {
+  if (std::abs(ratio - 1.0) > kMaxHomographySkew || std::abs(cosang) > kMaxHomographySkew) {
     char buf[160];
     std::snprintf(buf, sizeof buf,
                   "columns of K_u^-1 H^-1 with norm ratio %.4f and cosine %.4f", ratio, cosang);
@@ -104,7 +108,90 @@ Eigen::Isometry3d extrinsicsFromGroundHomography(const Eigen::Matrix3d& K_u,
   throw InputError(where, field, "a camera above the ground plane", "a camera on the ground");
 }
 
-Rig rigFromGroundHomographies(const GroundHomographyCalibration& calib, const std::string& where) {
+GroundPoseFit fitExtrinsicsToGroundHomography(const CameraModel& lens, const Eigen::Matrix3d& K_u,
+                                              const Eigen::Matrix3d& H, const std::string& where,
+                                              const std::string& camera, double max_range_m) {
+  GroundPoseFit fit;
+  const Eigen::Isometry3d start = extrinsicsFromGroundHomography(K_u, H, where, camera);
+  {
+    const Eigen::Matrix3d M = K_u.inverse() * H.inverse();
+    fit.norm_ratio = M.col(0).norm() / M.col(1).norm();
+    fit.cosine = M.col(0).dot(M.col(1)) / (M.col(0).norm() * M.col(1).norm());
+  }
+  // The homography's ground points: a grid of undistorted pixels over the lens's image size whose
+  // rays the lens sees and which meet the ground (by the starting pose) within range.
+  const Eigen::Matrix3d K_inv = K_u.inverse();
+  const Eigen::Vector3d c_B = start.translation();
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  std::vector<Eigen::Vector3d> rays_C;
+  const int steps = 48;
+  for (int j = 0; j <= steps; ++j)
+    for (int i = 0; i <= steps; ++i) {
+      const Eigen::Vector3d u((lens.width() - 1.0) * i / steps, (lens.height() - 1.0) * j / steps, 1.0);
+      const Eigen::Vector3d ray_C = K_inv * u;
+      Eigen::Vector2d px;
+      if (!lens.project(ray_C, &px) || !lens.isValidPixel(px)) continue;
+      if (!((start.linear() * ray_C).z() < 0.0)) continue;  // above the horizon
+      const Eigen::Vector3d g = H * u;
+      if (!(std::abs(g.z()) > 1e-12)) continue;
+      const Eigen::Vector2d p_B = g.head<2>() / g.z();
+      if (!p_B.allFinite() || (p_B - c_B.head<2>()).norm() > max_range_m) continue;
+      object.emplace_back(p_B.x(), p_B.y(), 0.0);
+      image.emplace_back(u.x(), u.y());
+      rays_C.push_back(ray_C);
+    }
+  const std::string field = fieldOf(camera);
+  if (object.size() < 20)
+    throw InputError(where, field, "a homography that maps at least 20 of the lens's pixels onto the ground within " +
+                                       std::to_string(static_cast<int>(max_range_m)) + " m of the camera",
+                     std::to_string(object.size()));
+  // Levenberg-Marquardt from the decomposition (T_C_B as Rodrigues vector and translation).
+  const Eigen::Isometry3d start_C_B = start.inverse();
+  cv::Mat K(3, 3, CV_64F), R(3, 3, CV_64F), rvec, tvec(3, 1, CV_64F);
+  for (int r = 0; r < 3; ++r) {
+    for (int q = 0; q < 3; ++q) {
+      K.at<double>(r, q) = K_u(r, q);
+      R.at<double>(r, q) = start_C_B.linear()(r, q);
+    }
+    tvec.at<double>(r) = start_C_B.translation()(r);
+  }
+  cv::Rodrigues(R, rvec);
+  cv::solvePnP(object, image, K, cv::noArray(), rvec, tvec, /*useExtrinsicGuess=*/true, cv::SOLVEPNP_ITERATIVE);
+  cv::Rodrigues(rvec, R);
+  Eigen::Isometry3d T_C_B = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int q = 0; q < 3; ++q) T_C_B.linear()(r, q) = R.at<double>(r, q);
+    T_C_B.translation()(r) = tvec.at<double>(r);
+  }
+  fit.T_B_C = T_C_B.inverse();
+  fit.points = object.size();
+  // The residuals: on the ground (the pose's ray against H's point) and in the image.
+  double sum_ground = 0.0, sum_image = 0.0;
+  const Eigen::Vector3d c = fit.T_B_C.translation();
+  for (size_t k = 0; k < object.size(); ++k) {
+    const Eigen::Vector2d p_B(object[k].x, object[k].y);
+    const Eigen::Vector3d d = fit.T_B_C.linear() * rays_C[k];
+    double e = max_range_m * 10.0;  // a ray that no longer meets the ground: far off
+    if (d.z() < 0.0) e = (c.head<2>() + (-c.z() / d.z()) * d.head<2>() - p_B).norm();
+    sum_ground += e * e;
+    fit.ground_max_m = std::max(fit.ground_max_m, e);
+    const Eigen::Vector3d q = K_u * (T_C_B * Eigen::Vector3d(p_B.x(), p_B.y(), 0.0));
+    sum_image += (q.head<2>() / q.z() - Eigen::Vector2d(image[k].x, image[k].y)).squaredNorm();
+  }
+  fit.ground_rms_m = std::sqrt(sum_ground / object.size());
+  fit.image_rms_px = std::sqrt(sum_image / object.size());
+  if (!(fit.ground_rms_m <= kGroundFitMaxM) || !(fit.T_B_C.translation().z() > 0.0)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "a ground residual of %.1f cm RMS (camera %.3f m above the ground)",
+                  100.0 * fit.ground_rms_m, fit.T_B_C.translation().z());
+    throw InputError(where, field, "a homography some camera pose explains (residual under 1 m)", buf);
+  }
+  return fit;
+}
+
+Rig rigFromGroundHomographies(const GroundHomographyCalibration& calib, const std::string& where,
+                              std::vector<GroundPoseFit>* fits) {
   Rig rig;
   rig.name = calib.name;
   rig.vehicle = calib.vehicle;
@@ -112,7 +199,19 @@ Rig rigFromGroundHomographies(const GroundHomographyCalibration& calib, const st
     RigCamera rc;
     rc.name = c.name;
     rc.model = c.model;
-    rc.T_B_C = extrinsicsFromGroundHomography(c.K_u, c.H_ground_from_undistorted, where, c.name);
+    const GroundPoseFit fit =
+        fitExtrinsicsToGroundHomography(*c.model, c.K_u, c.H_ground_from_undistorted, where, c.name);
+    rc.T_B_C = fit.T_B_C;
+    if (fit.ground_rms_m > kGroundFitWarnM) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "%s: %s: the nearest camera pose explains the homography to %.1f cm RMS on the ground "
+                    "(max %.1f cm, over %zu points; bound %.0f cm): the surround view will be off by about that",
+                    where.c_str(), fieldOf(c.name).c_str(), 100.0 * fit.ground_rms_m, 100.0 * fit.ground_max_m,
+                    fit.points, 100.0 * kGroundFitWarnM);
+      warn(buf);
+    }
+    if (fits) fits->push_back(fit);
     rig.cameras.push_back(rc);
   }
   requireSurroundCameras(rig, where);
@@ -201,8 +300,7 @@ GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& 
       intr[kv.first.as<std::string>()] =
           number(kv.second, where, p + "intrinsics." + kv.first.as<std::string>());
     gc.model = makeCameraModel(c["model"].as<std::string>(), static_cast<int>(w), static_cast<int>(h),
-                               number(c["fov_deg"], where, p + "fov_deg"), intr, at(where, c),
-                               p + "intrinsics.");
+                               number(c["fov_deg"], where, p + "fov_deg"), intr, at(where, c), p);
     const YAML::Node u = c["undistorted"];
     const std::set<std::string> ukeys{"fx", "fy", "cx", "cy"};
     checkKeys(u, ukeys, ukeys, where, p + "undistorted.");

@@ -8,6 +8,7 @@
 #include "vilivo/core/counter_rng.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/se3.h"
+#include "vilivo/core/warnings.h"
 #include "vilivo/frontend/surround_view.h"
 
 namespace vilivo {
@@ -135,8 +136,12 @@ TEST(GroundHomographyTest, BadHomographiesAreInputErrors) {
   S.row(2) = S.row(0);
   std::string e = expectError([&] { extrinsicsFromGroundHomography(K, S, "calib.yaml", "front"); });
   EXPECT_TRUE(has(e, "calib.yaml") && has(e, "cameras[front]") && has(e, "invertible")) << e;
-  // A homography that does not map the ground plane: stretched along one image axis.
-  Eigen::Matrix3d D = H * Eigen::Vector3d(1.0, 1.3, 1.0).asDiagonal();
+  // A homography that does not map the ground plane: sheared and stretched far beyond any
+  // calibration's error (a few % is fitted, HomographiesOffOrthogonalAreFittedWithTheirResidual).
+  Eigen::Matrix3d shear = Eigen::Matrix3d::Identity();
+  shear(0, 1) = 0.6;
+  shear(1, 1) = 1.8;
+  Eigen::Matrix3d D = H * shear;
   e = expectError([&] { extrinsicsFromGroundHomography(K, D, "calib.yaml", "front"); });
   EXPECT_TRUE(has(e, "cameras[front].H_ground_from_undistorted") && has(e, "ground plane")) << e;
   // Not finite.
@@ -151,6 +156,51 @@ TEST(GroundHomographyTest, BadHomographiesAreInputErrors) {
     extrinsicsFromGroundHomography(K, groundHomography(K, high), "calib.yaml", "front");
   });
   EXPECT_TRUE(has(e, "10 m")) << e;
+}
+
+// Homographies off orthogonal by a few % (a workshop calibration's: issue 22 measured norm ratios
+// 0.96-1.015 and cosines up to 0.03) are fitted, not refused: the nearest pose, with its ground
+// residual, and a warning above kGroundFitWarnM. The exact homography's fit has no residual.
+TEST(GroundHomographyTest, HomographiesOffOrthogonalAreFittedWithTheirResidual) {
+  const Rig rig = loadRig("scenes/rigs/default-640x400.yaml");
+  for (const RigCamera& c : rig.cameras) {
+    const Eigen::Matrix3d K = undistortedK(*c.model);
+    const Eigen::Matrix3d H = groundHomography(K, c.T_B_C);
+    const GroundPoseFit exact = fitExtrinsicsToGroundHomography(*c.model, K, H, "calib.yaml", c.name);
+    expectSamePose(exact.T_B_C, c.T_B_C, 1e-9, 1e-7, c.name);
+    EXPECT_LT(exact.ground_rms_m, 1e-9) << c.name;
+    EXPECT_GT(exact.points, 200u) << c.name;
+    // 3 % along one undistorted axis and a 2 % shear.
+    Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+    A(1, 1) = 1.03;
+    A(0, 1) = 0.02;
+    const GroundPoseFit off = fitExtrinsicsToGroundHomography(*c.model, K, H * A, "calib.yaml", c.name);
+    const double dt = (off.T_B_C.translation() - c.T_B_C.translation()).norm();
+    const double dr = rotationAngle(off.T_B_C.linear().transpose() * c.T_B_C.linear()) * kDeg;
+    std::printf("%s: ratio %.4f cosine %.4f: %zu points, ground %.2f cm RMS (max %.2f), image %.2f px, pose %.1f mm %.3f deg\n",
+                c.name.c_str(), off.norm_ratio, off.cosine, off.points, 100 * off.ground_rms_m, 100 * off.ground_max_m,
+                off.image_rms_px, dt * 1e3, dr);
+    EXPECT_GT(std::abs(off.norm_ratio - 1.0) + std::abs(off.cosine), 0.01) << c.name;
+    EXPECT_GT(off.ground_rms_m, 1e-3) << c.name;
+    EXPECT_LT(off.ground_rms_m, kGroundFitMaxM) << c.name;
+    EXPECT_LT(dt, 0.1) << c.name;
+    EXPECT_LT(dr, 3.0) << c.name;
+  }
+  // Through a calibration: one warning per camera whose residual is above the bound, naming it.
+  GroundHomographyCalibration calib = calibrationOf(rig);
+  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+  A(1, 1) = 1.05;
+  for (GroundHomographyCamera& c : calib.cameras) c.H_ground_from_undistorted = c.H_ground_from_undistorted * A;
+  std::vector<std::string> warnings;
+  std::vector<GroundPoseFit> fits;
+  const auto previous = setWarningSink([&](const std::string& w) { warnings.push_back(w); });
+  rigFromGroundHomographies(calib, "calib.yaml", &fits);
+  setWarningSink(previous);
+  ASSERT_EQ(fits.size(), calib.cameras.size());
+  size_t above = 0;
+  for (const GroundPoseFit& f : fits) above += f.ground_rms_m > kGroundFitWarnM;
+  EXPECT_EQ(warnings.size(), above);
+  for (const std::string& w : warnings) EXPECT_TRUE(has(w, "calib.yaml") && has(w, "cm RMS")) << w;
 }
 
 TEST(GroundHomographyTest, CalibrationWithoutACameraIsAnInputError) {
