@@ -11,6 +11,9 @@
 #include "vilivo/core/rig_check.h"
 #include "vilivo/core/rig_import.h"
 #include "vilivo/core/se3.h"
+#include "vilivo/core/file_io.h"
+#include "vilivo/frontend/ground_homography.h"
+#include "vilivo/frontend/opencv_fisheye_import.h"
 
 namespace vilivo::cli {
 
@@ -56,6 +59,12 @@ void printRig(const Rig& rig, const std::string& path, const RigCheckReport& rep
               100.0 * report.coverage_one, 100.0 * report.coverage_two);
 }
 
+// A rig file, or a ground-homography calibration (its extrinsics fitted, ground_homography.h).
+Rig loadRigOrHomographies(const std::string& path) {
+  if (readRigFile(path).find("H_ground_from_undistorted") != std::string::npos) return loadSurroundCalibration(path);
+  return loadRig(path);
+}
+
 }  // namespace
 
 void addCalibCommands(CLI::App& app, Action* action) {
@@ -67,7 +76,7 @@ void addCalibCommands(CLI::App& app, Action* action) {
   show->add_option("RIG", *rig_path, "Rig YAML file (docs/rig-format.md)")->required();
   show->callback([=] {
     *action = [=] {
-      const Rig rig = loadRig(*rig_path);
+      const Rig rig = loadRigOrHomographies(*rig_path);
       printRig(rig, *rig_path, checkRig(rig));
       return 0;
     };
@@ -83,7 +92,7 @@ void addCalibCommands(CLI::App& app, Action* action) {
       ->check(CLI::Range(0.0, 100.0));
   check->callback([=] {
     *action = [=] {
-      const Rig rig = loadRig(*rig_path);
+      const Rig rig = loadRigOrHomographies(*rig_path);
       const RigCheckReport report = checkRig(rig, *min_coverage / 100.0);
       for (const std::string& p : report.problems)
         std::cerr << *rig_path << ": " << p << "\n";
@@ -99,6 +108,8 @@ void addCalibCommands(CLI::App& app, Action* action) {
   struct ImportArgs {
     std::vector<std::string> woodscape;
     std::string kalibr;
+    std::vector<std::string> opencv_fisheye;
+    std::string layout, homography_out;
     std::string vehicle_from;
     std::string name = "imported";
     std::vector<std::string> names;
@@ -108,13 +119,23 @@ void addCalibCommands(CLI::App& app, Action* action) {
   };
   auto args = std::make_shared<ImportArgs>();
   CLI::App* import = calib->add_subcommand(
-      "import", "Make a rig file from WoodScape per-camera JSON files or a Kalibr camchain");
+      "import", "Make a rig file from WoodScape per-camera JSON files, a Kalibr camchain, or the OpenCV-fisheye "
+                "files and bird's-eye layout of the common surround-view tools (docs/real-data.md)");
   auto* ws = import->add_option("--woodscape", args->woodscape, "WoodScape calibration JSON files");
   auto* kb = import->add_option("--kalibr", args->kalibr, "Kalibr camchain YAML");
+  auto* ocv = import->add_option("--opencv-fisheye", args->opencv_fisheye,
+                                 "CAMERA=FILE,...: OpenCV FileStorage files (camera_matrix, dist_coeffs, resolution, "
+                                 "project_matrix, scale_xy, shift_xy), e.g. front=front.yaml,rear=back.yaml")
+                  ->delimiter(',');
+  auto* layout = import->add_option("--layout", args->layout,
+                                    "With --opencv-fisheye: the bird's-eye layout YAML the project matrices map into");
+  import->add_option("--homography-out", args->homography_out,
+                     "With --opencv-fisheye: also write the ground-homography calibration (docs/frontend.md)");
   ws->excludes(kb);
+  ocv->excludes(ws)->excludes(kb)->needs(layout);
   import->add_option("--vehicle-from", args->vehicle_from,
-                     "Rig file whose vehicle block the new rig takes")
-      ->required();
+                     "Rig file whose vehicle block the new rig takes (with --opencv-fisheye, the layout's own vehicle "
+                     "block serves)");
   import->add_option("--name", args->name, "Name of the new rig");
   import->add_option("--names", args->names, "Kalibr: camera names in camchain order")
       ->delimiter(',');
@@ -125,12 +146,45 @@ void addCalibCommands(CLI::App& app, Action* action) {
   import->add_option("-o,--output", args->output, "Rig YAML to write")->required();
   import->callback([=] {
     *action = [=] {
-      if (args->woodscape.empty() && args->kalibr.empty())
-        throw InputError("", "--woodscape or --kalibr", "one calibration source", "none");
+      if (args->woodscape.empty() && args->kalibr.empty() && args->opencv_fisheye.empty())
+        throw InputError("", "--woodscape, --kalibr or --opencv-fisheye", "one calibration source", "none");
       Rig rig;
       rig.name = args->name;
-      rig.vehicle = loadRig(args->vehicle_from).vehicle;
-      if (!args->woodscape.empty()) {
+      if (!args->vehicle_from.empty()) rig.vehicle = loadRig(args->vehicle_from).vehicle;
+      else if (args->opencv_fisheye.empty())
+        throw InputError("", "--vehicle-from", "a rig file whose vehicle block the new rig takes", "none");
+      if (!args->opencv_fisheye.empty()) {
+        std::vector<std::pair<std::string, std::string>> files;
+        for (const std::string& f : args->opencv_fisheye) {
+          const size_t eq = f.find('=');
+          if (eq == std::string::npos || eq == 0 || eq + 1 == f.size())
+            throw InputError("", "--opencv-fisheye", "CAMERA=FILE pairs", "'" + f + "'");
+          files.emplace_back(f.substr(0, eq), f.substr(eq + 1));
+        }
+        const BirdsEyeLayout layout = parseBirdsEyeLayout(readFile(args->layout), args->layout);
+        if (args->vehicle_from.empty()) {
+          if (!layout.vehicle)
+            throw InputError(args->layout, "vehicle", "the car's dimensions (a rig file's vehicle block), or --vehicle-from");
+          rig.vehicle = *layout.vehicle;
+        }
+        const GroundHomographyCalibration calib =
+            importOpenCvFisheyeSurround(files, layout, args->layout, rig.vehicle, args->fov_deg, args->name);
+        std::vector<GroundPoseFit> fits;
+        rig = rigFromGroundHomographies(calib, args->layout, &fits);
+        rig.name = args->name;
+        for (size_t i = 0; i < fits.size(); ++i) {
+          const GroundPoseFit& f = fits[i];
+          const Eigen::Vector3d t = f.T_B_C.translation();
+          std::printf("%-6s fov %.1f deg, at (%.3f, %.3f, %.3f) m; homography columns ratio %.4f cosine %.4f; "
+                      "nearest pose explains it to %.1f cm RMS on the ground (max %.1f cm, %zu points), %.2f px\n",
+                      calib.cameras[i].name.c_str(), calib.cameras[i].model->fovDeg(), t.x(), t.y(), t.z(),
+                      f.norm_ratio, f.cosine, 100 * f.ground_rms_m, 100 * f.ground_max_m, f.points, f.image_rms_px);
+        }
+        if (!args->homography_out.empty()) {
+          writeFileAtomic(args->homography_out, formatGroundHomographyCalibration(calib));
+          std::printf("wrote %s\n", args->homography_out.c_str());
+        }
+      } else if (!args->woodscape.empty()) {
         for (const auto& f : args->woodscape) rig.cameras.push_back(importWoodScapeCamera(f, args->fov_deg));
       } else {
         const auto& q = args->T_B_I;

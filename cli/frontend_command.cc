@@ -1,9 +1,12 @@
 // vilivo frontend DATASET --frame N -o DIR: the front end's stages on one frame, as pictures
-// (surround view, mask overlay, scan points, features) and numbers, for docs and the dashboard.
+// (surround view, mask overlay, scan points, features) and numbers, for docs and the dashboard;
+// vilivo surround-view --rig RIG IMAGE...: the same for any images of the rig's cameras.
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <filesystem>
 #include <vector>
 
@@ -36,12 +39,85 @@ void writePng(const std::string& path, const cv::Mat& img) {
 }
 
 struct FrontendArgs {
-  std::string dataset, output, calibration, segmenter = "ground-truth", model;
+  std::string dataset, output, calibration, segmenter, model;
   size_t frame = 0;
   uint64_t seed = 0;
   bool seed_given = false;
   bool no_verify = false;
 };
+
+// One frame's images through the front end, written to `out` as pictures and numbers. `labels`
+// may be empty (the onnx segmenter needs none); `exact` (the simulator's free space) and
+// `true_pose` (x, y, yaw) may be absent.
+struct FrameInput {
+  std::string source;  // what the frame came from, for the report
+  size_t frame = 0;
+  double timestamp = 0.0;
+  std::vector<cv::Mat> rgb, labels;
+  cv::Mat exact;
+  std::optional<Eigen::Vector3d> true_pose;
+};
+
+int inspectFrame(const Rig& rig, const FrameInput& f, const SegmenterOptions& so, const std::string& output) {
+  const SurroundView view(rig);
+  SegmentationInput in;
+  in.frame = f.frame;
+  in.surround_view = view.render(f.rgb);
+  in.labels = f.labels;
+  const fs::path out(output);
+  writePng((out / "surround_view.png").string(), in.surround_view);
+  if (so.name == "none") {
+    std::printf("wrote %s/surround_view.png\n", output.c_str());
+    return 0;
+  }
+  const std::unique_ptr<FreeSpaceSegmenter> made = makeSegmenter(so, view);
+  const FreeSpaceSegmenter& segmenter = *made;
+  const cv::Mat mask = segmenter.segment(in);
+
+  const VirtualLidar lidar(view.grid());
+  const VirtualLidar::Result vl = lidar.process(mask, f.timestamp);
+  LaserScan scan = vl.scan;
+  const GroundFeatures features = GroundFeatureExtractor(view.grid()).extract(in.surround_view, mask);
+
+  nlohmann::json report;
+  report["source"] = f.source;
+  report["frame"] = f.frame;
+  report["timestamp"] = f.timestamp;
+  report["segmenter"] = segmenter.name();
+  report["scan_valid_rays"] = scan.validCount();
+  report["contour_points"] = vl.contour_px.size();
+  report["features"] = features.features.size();
+  LaserScan exact_scan;
+  if (!f.exact.empty()) {
+    exact_scan = lidar.scan(f.exact, scan.timestamp);
+    const ScanComparison c = compareScans(scan, exact_scan);
+    report["iou"] = freeSpaceIoU(mask, f.exact);
+    report["exact_scan_valid_rays"] = exact_scan.validCount();
+    report["range_error"] = {{"both_valid", c.both_valid},
+                             {"only_scan", c.only_scan},
+                             {"only_exact", c.only_reference},
+                             {"median_m", c.median_abs_error},
+                             {"mean_m", c.mean_abs_error},
+                             {"p90_m", c.p90_abs_error}};
+  }
+  if (f.true_pose) scan.true_pose = *f.true_pose;
+
+  writePng((out / "mask.png").string(), mask);
+  writePng((out / "mask_overlay.png").string(), drawMaskOverlay(in.surround_view, mask, f.exact));
+  writePng((out / "scan.png").string(), drawScan(view.grid(), mask, scan, f.exact.empty() ? nullptr : &exact_scan));
+  writePng((out / "features.png").string(), drawFeatures(in.surround_view, features));
+  writeFileAtomic((out / "scan.json").string(), toCsmJson(scan) + "\n");
+  writeFileAtomic((out / "frontend.json").string(), report.dump(2) + "\n");
+
+  std::printf("%s frame %zu (%s segmenter): %zu scan rays, %zu features", f.source.c_str(), f.frame,
+              segmenter.name().c_str(), scan.validCount(), features.features.size());
+  if (!f.exact.empty())
+    std::printf(", IoU %.3f, range error median %.3f m (p90 %.3f m) vs the exact scan", report["iou"].get<double>(),
+                report["range_error"]["median_m"].get<double>(), report["range_error"]["p90_m"].get<double>());
+  std::printf("\nwrote %s/{surround_view,mask,mask_overlay,scan,features}.png, scan.json, frontend.json\n",
+              output.c_str());
+  return 0;
+}
 
 int runFrontend(const FrontendArgs& a) {
   // An inspection tool: a dataset still being written (no manifest yet) is fine.
@@ -55,7 +131,10 @@ int runFrontend(const FrontendArgs& a) {
     throw InputError(a.dataset, "--frame",
                      "a frame below " + std::to_string(dataset.frameCount()), std::to_string(a.frame));
 
-  std::vector<cv::Mat> rgb, labels;
+  FrameInput f;
+  f.source = a.dataset;
+  f.frame = a.frame;
+  f.timestamp = dataset.timestamp(a.frame);
   bool have_labels = true;
   for (const RigCamera& c : rig.cameras) {
     const cv::Mat img = dataset.rgb(c.name, a.frame);  // names the file when missing or corrupt
@@ -64,7 +143,7 @@ int runFrontend(const FrontendArgs& a) {
                        std::to_string(c.model->width()) + "x" + std::to_string(c.model->height()) +
                            " pixels (the calibration's resolution)",
                        std::to_string(img.cols) + "x" + std::to_string(img.rows));
-    rgb.push_back(img);
+    f.rgb.push_back(img);
     const cv::Mat l = have_labels ? dataset.label(c.name, a.frame) : cv::Mat();
     if (l.empty()) {
       have_labels = false;
@@ -72,81 +151,79 @@ int runFrontend(const FrontendArgs& a) {
     }
     if (l.size() != img.size())
       throw InputError(a.dataset, "camera " + c.name, "label images of the camera's size");
-    labels.push_back(l);
+    f.labels.push_back(l);
   }
-  if (!have_labels && a.segmenter != "onnx")
+  // Without labels (a real recording), the onnx network is the only segmenter that can run.
+  const std::string segmenter = a.segmenter.empty() ? (have_labels ? "ground-truth" : "onnx") : a.segmenter;
+  if (!have_labels) f.labels.clear();
+  if (!have_labels && segmenter != "onnx" && segmenter != "none")
     throw InputError(a.dataset, "--segmenter",
-                     "label images (cameras/<name>/label/) for the " + a.segmenter +
-                         " segmenter; this dataset has none",
+                     "label images (cameras/<name>/label/) for the " + segmenter +
+                         " segmenter; this dataset has none (onnx needs none)",
                      "");
-
-  const SurroundView view(rig);
-  SegmenterOptions so;
-  so.name = a.segmenter;
-  so.noise = eval::datasetNoise(a.dataset, SegmentationNoiseParams{});
-  if (a.seed_given) so.noise.seed = a.seed;
-  so.onnx_model = a.model;
-  const std::unique_ptr<FreeSpaceSegmenter> made = makeSegmenter(so, view);
-  const FreeSpaceSegmenter& segmenter = *made;
-
-  SegmentationInput in;
-  in.frame = a.frame;
-  in.surround_view = view.render(rgb);
-  in.labels = labels;
-  const cv::Mat mask = segmenter.segment(in);
-  const cv::Mat exact = dataset.freeSpace(a.frame);
-
-  const VirtualLidar lidar(view.grid());
-  const VirtualLidar::Result vl = lidar.process(mask, dataset.timestamp(a.frame));
-  LaserScan scan = vl.scan;
-  const GroundFeatures features = GroundFeatureExtractor(view.grid()).extract(in.surround_view, mask);
-
-  nlohmann::json report;
-  report["dataset"] = a.dataset;
-  report["frame"] = a.frame;
-  report["timestamp"] = dataset.timestamp(a.frame);
-  report["segmenter"] = segmenter.name();
-  report["scan_valid_rays"] = scan.validCount();
-  report["contour_points"] = vl.contour_px.size();
-  report["features"] = features.features.size();
-  LaserScan exact_scan;
-  if (!exact.empty()) {
-    exact_scan = lidar.scan(exact, scan.timestamp);
-    const ScanComparison c = compareScans(scan, exact_scan);
-    report["iou"] = freeSpaceIoU(mask, exact);
-    report["exact_scan_valid_rays"] = exact_scan.validCount();
-    report["range_error"] = {{"both_valid", c.both_valid},
-                             {"only_scan", c.only_scan},
-                             {"only_exact", c.only_reference},
-                             {"median_m", c.median_abs_error},
-                             {"mean_m", c.mean_abs_error},
-                             {"p90_m", c.p90_abs_error}};
-  }
+  f.exact = dataset.freeSpace(a.frame);
   const Trajectory& gt = dataset.groundTruth();
   if (a.frame < gt.size()) {
     const Eigen::Isometry3d& T = gt[a.frame].T_W_B;
-    scan.true_pose = Eigen::Vector3d(T.translation().x(), T.translation().y(), yawOf(T.linear()));
+    f.true_pose = Eigen::Vector3d(T.translation().x(), T.translation().y(), yawOf(T.linear()));
   }
+  SegmenterOptions so;
+  so.name = segmenter;
+  so.noise = eval::datasetNoise(a.dataset, SegmentationNoiseParams{});
+  if (a.seed_given) so.noise.seed = a.seed;
+  so.onnx_model = a.model;
+  return inspectFrame(rig, f, so, a.output);
+}
 
-  const fs::path out(a.output);
-  writePng((out / "surround_view.png").string(), in.surround_view);
-  writePng((out / "mask.png").string(), mask);
-  writePng((out / "mask_overlay.png").string(), drawMaskOverlay(in.surround_view, mask, exact));
-  writePng((out / "scan.png").string(),
-           drawScan(view.grid(), mask, scan, exact.empty() ? nullptr : &exact_scan));
-  writePng((out / "features.png").string(), drawFeatures(in.surround_view, features));
-  writeFileAtomic((out / "scan.json").string(), toCsmJson(scan) + "\n");
-  writeFileAtomic((out / "frontend.json").string(), report.dump(2) + "\n");
+struct SurroundViewArgs {
+  std::string rig, output, segmenter = "onnx", model;
+  std::vector<std::string> images;
+};
 
-  std::printf("%s frame %zu (%s segmenter): %zu scan rays, %zu features", a.dataset.c_str(),
-              a.frame, segmenter.name().c_str(), scan.validCount(), features.features.size());
-  if (!exact.empty())
-    std::printf(", IoU %.3f, range error median %.3f m (p90 %.3f m) vs the exact scan",
-                report["iou"].get<double>(), report["range_error"]["median_m"].get<double>(),
-                report["range_error"]["p90_m"].get<double>());
-  std::printf("\nwrote %s/{surround_view,mask,mask_overlay,scan,features}.png, scan.json, "
-              "frontend.json\n", a.output.c_str());
-  return 0;
+// Any images of the rig's cameras: CAMERA=FILE each, or FILE in rig order. An image of another
+// size than its camera's, with the same aspect ratio, takes the lens scaled to it.
+int runSurroundView(const SurroundViewArgs& a) {
+  Rig rig = loadSurroundCalibration(a.rig);
+  std::vector<std::string> files(rig.cameras.size());
+  const bool named = !a.images.empty() && a.images[0].find('=') != std::string::npos;
+  if (!named && a.images.size() != rig.cameras.size())
+    throw InputError(a.rig, "IMAGES", std::to_string(rig.cameras.size()) + " images, one per camera in rig order (or CAMERA=FILE each)",
+                     std::to_string(a.images.size()));
+  for (size_t i = 0; i < a.images.size(); ++i) {
+    if (!named) {
+      files[i] = a.images[i];
+      continue;
+    }
+    const size_t eq = a.images[i].find('=');
+    if (eq == std::string::npos) throw InputError("", "IMAGES", "CAMERA=FILE for every image", "'" + a.images[i] + "'");
+    const std::string name = a.images[i].substr(0, eq);
+    size_t k = 0;
+    while (k < rig.cameras.size() && rig.cameras[k].name != name) ++k;
+    if (k == rig.cameras.size()) throw InputError(a.rig, "cameras", "a camera named '" + name + "'", "none");
+    files[k] = a.images[i].substr(eq + 1);
+  }
+  FrameInput f;
+  f.source = a.rig;
+  for (size_t k = 0; k < rig.cameras.size(); ++k) {
+    RigCamera& c = rig.cameras[k];
+    if (files[k].empty()) throw InputError("", "IMAGES", "an image for camera '" + c.name + "'", "none");
+    const cv::Mat img = cv::imread(files[k], cv::IMREAD_COLOR);
+    if (img.empty()) throw InputError(files[k], "", "a readable image (PNG or JPEG)", "missing or unreadable");
+    if (img.cols != c.model->width() || img.rows != c.model->height()) {
+      const double s = static_cast<double>(img.cols) / c.model->width();
+      if (std::abs(s * c.model->height() - img.rows) > 0.5)
+        throw InputError(files[k], "camera " + c.name,
+                         std::to_string(c.model->width()) + "x" + std::to_string(c.model->height()) +
+                             " pixels or a scale of it (the calibration's resolution)",
+                         std::to_string(img.cols) + "x" + std::to_string(img.rows));
+      c.model = c.model->scaled(s);
+    }
+    f.rgb.push_back(img);
+  }
+  SegmenterOptions so;
+  so.name = a.segmenter;
+  so.onnx_model = a.model;
+  return inspectFrame(rig, f, so, a.output);
 }
 
 }  // namespace
@@ -160,7 +237,8 @@ void addFrontendCommands(CLI::App& app, Action* action) {
   fe->add_option("--frame", a->frame, "Frame index")->required();
   fe->add_option("-o,--output", a->output, "Output folder")->required();
   addNoVerifyOption(fe, &a->no_verify);
-  fe->add_option("--segmenter", a->segmenter, "ground-truth (default), noisy or onnx")
+  fe->add_option("--segmenter", a->segmenter,
+                 "ground-truth (the default with label images), noisy or onnx (the default without them)")
       ->check(CLI::IsMember(segmenterNames()));
   fe->add_option("--model", a->model, "ONNX model for --segmenter onnx (default: the shipped one)");
   CLI::Option* seed = fe->add_option("--seed", a->seed, "Seed of the noisy segmenter (default: the dataset's scenario seed)");
@@ -170,6 +248,23 @@ void addFrontendCommands(CLI::App& app, Action* action) {
   fe->callback([=] {
     a->seed_given = seed->count() > 0;
     *action = [=] { return runFrontend(*a); };
+  });
+
+  auto sv = std::make_shared<SurroundViewArgs>();
+  CLI::App* svc = app.add_subcommand(
+      "surround-view", "The surround view of any images of a rig's cameras, no dataset needed; with a segmenter "
+                       "(onnx by default) also the free-space mask, the virtual LiDAR scan and the ORB features");
+  svc->add_option("IMAGES", sv->images, "One image per camera, in rig order, or CAMERA=FILE each")->required();
+  svc->add_option("--rig", sv->rig, "A rig file or a ground-homography calibration")->required();
+  svc->add_option("-o,--output", sv->output, "Output folder")->required();
+  svc->add_option("--segmenter", sv->segmenter, "onnx (default) or none (the surround view only)")
+      ->check(CLI::IsMember({"onnx", "none"}));
+  svc->add_option("--model", sv->model, "ONNX model (default: the shipped one)");
+  svc->callback([=] {
+    *action = [=] {
+      requireWritableFolder(sv->output);
+      return runSurroundView(*sv);
+    };
   });
 }
 

@@ -70,7 +70,8 @@ std::string CameraModel::validate() const {
     if (!project(Eigen::Vector3d::UnitZ(), &centre)) return "a lens that sees along its optical axis";
     double last_radius = 0.0;
     for (int i = 1; i <= kAngleSteps; ++i) {
-      const double theta = theta_max * i / kAngleSteps;
+      // The last step a hair inside the edge: atan2 of the direction may round past theta_max.
+      const double theta = theta_max * i / kAngleSteps * (i == kAngleSteps ? 1.0 - 1e-12 : 1.0);
       const Eigen::Vector3d d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
                               std::cos(theta));
       Eigen::Vector2d px;

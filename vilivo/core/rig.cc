@@ -1,4 +1,5 @@
 #include "vilivo/core/rig.h"
+#include "vilivo/core/rig_yaml.h"
 
 #include <filesystem>
 
@@ -99,30 +100,6 @@ double positive(const YAML::Node& map, const std::string& key, const std::string
   return v;
 }
 
-VehicleParams parseVehicle(const YAML::Node& n, const std::string& where) {
-  if (!n.IsMap()) throw InputError(at(where, n), "vehicle", "a map of vehicle dimensions");
-  checkKeys(n, {"wheelbase", "track", "length", "width", "rear_overhang", "max_steering_angle_deg"},
-            where, "vehicle");
-  VehicleParams v;
-  v.wheelbase = positive(n, "wheelbase", where, "vehicle.");
-  v.track = positive(n, "track", where, "vehicle.");
-  v.length = positive(n, "length", where, "vehicle.");
-  v.width = positive(n, "width", where, "vehicle.");
-  v.rear_overhang = number(required(n, "rear_overhang", where, "vehicle."), where,
-                           "vehicle.rear_overhang");
-  v.max_steering_angle_deg = positive(n, "max_steering_angle_deg", where, "vehicle.");
-  if (v.rear_overhang < 0.0 || v.rear_overhang + v.wheelbase > v.length)
-    throw InputError(at(where, n["rear_overhang"]), "vehicle.rear_overhang",
-                     "0 <= rear_overhang and rear_overhang + wheelbase <= length",
-                     std::to_string(v.rear_overhang));
-  if (v.track > v.width)
-    throw InputError(at(where, n["track"]), "vehicle.track", "a track no wider than the vehicle",
-                     std::to_string(v.track) + " > width " + std::to_string(v.width));
-  if (!(v.max_steering_angle_deg < 90.0))
-    throw InputError(at(where, n["max_steering_angle_deg"]), "vehicle.max_steering_angle_deg",
-                     "an angle below 90 degrees", std::to_string(v.max_steering_angle_deg));
-  return v;
-}
 
 RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& where) {
   if (!n.IsMap())
@@ -188,6 +165,31 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
 
 }  // namespace
 
+VehicleParams parseVehicle(const YAML::Node& n, const std::string& where) {
+  if (!n.IsMap()) throw InputError(at(where, n), "vehicle", "a map of vehicle dimensions");
+  checkKeys(n, {"wheelbase", "track", "length", "width", "rear_overhang", "max_steering_angle_deg"},
+            where, "vehicle");
+  VehicleParams v;
+  v.wheelbase = positive(n, "wheelbase", where, "vehicle.");
+  v.track = positive(n, "track", where, "vehicle.");
+  v.length = positive(n, "length", where, "vehicle.");
+  v.width = positive(n, "width", where, "vehicle.");
+  v.rear_overhang = number(required(n, "rear_overhang", where, "vehicle."), where,
+                           "vehicle.rear_overhang");
+  v.max_steering_angle_deg = positive(n, "max_steering_angle_deg", where, "vehicle.");
+  if (v.rear_overhang < 0.0 || v.rear_overhang + v.wheelbase > v.length)
+    throw InputError(at(where, n["rear_overhang"]), "vehicle.rear_overhang",
+                     "0 <= rear_overhang and rear_overhang + wheelbase <= length",
+                     std::to_string(v.rear_overhang));
+  if (v.track > v.width)
+    throw InputError(at(where, n["track"]), "vehicle.track", "a track no wider than the vehicle",
+                     std::to_string(v.track) + " > width " + std::to_string(v.width));
+  if (!(v.max_steering_angle_deg < 90.0))
+    throw InputError(at(where, n["max_steering_angle_deg"]), "vehicle.max_steering_angle_deg",
+                     "an angle below 90 degrees", std::to_string(v.max_steering_angle_deg));
+  return v;
+}
+
 Rig parseRig(const std::string& yaml_text, const std::string& where) {
   const YAML::Node root = loadYamlDocument(yaml_text, where);
   if (!root.IsMap()) throw InputError(where, "", "a YAML map with name, vehicle and cameras");
@@ -220,15 +222,17 @@ Rig parseRig(const std::string& yaml_text, const std::string& where) {
   return rig;
 }
 
-Rig loadRig(const std::string& path) {
+std::string readRigFile(const std::string& path) {
   // A rig is a few kilobytes; a file of megabytes is not one (and YAML would take long to say so).
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > kMaxRigFileBytes)
     throw InputError(path, "", "a rig file of at most " + std::to_string(kMaxRigFileBytes / 1024) + " KiB",
                      std::to_string(size / 1024) + " KiB");
-  return parseRig(readFile(path), path);
+  return readFile(path);
 }
+
+Rig loadRig(const std::string& path) { return parseRig(readRigFile(path), path); }
 
 std::string formatRig(const Rig& rig) {
   YAML::Emitter out;

@@ -56,6 +56,8 @@ struct Rig {
 // model, impossible vehicle dimensions or two cameras with one name.
 Rig parseRig(const std::string& yaml_text, const std::string& where);
 Rig loadRig(const std::string& path);
+// A calibration file's text, refused (InputError) beyond kMaxRigFileBytes before it is read.
+std::string readRigFile(const std::string& path);
 
 std::string formatRig(const Rig& rig);
 void saveRig(const std::string& path, const Rig& rig);  // atomic

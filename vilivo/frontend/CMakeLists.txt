@@ -12,6 +12,7 @@ add_library(vilivo_frontend
   laser_scan.cc
   noisy_segmenter.cc
   onnx_segmenter.cc
+  opencv_fisheye_import.cc
   run_components.cc
   segmenters.cc
   surround_view.cc

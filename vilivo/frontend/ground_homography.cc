@@ -278,6 +278,9 @@ GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& 
 
   const YAML::Node cams = root["cameras"];
   if (!cams.IsSequence()) throw InputError(at(where, cams), "cameras", "a list of cameras");
+  if (cams.size() > kMaxRigCameras)
+    throw InputError(at(where, cams), "cameras", "at most " + std::to_string(kMaxRigCameras) + " cameras",
+                     std::to_string(cams.size()));
   std::set<std::string> names;
   for (const YAML::Node& c : cams) {
     const std::set<std::string> ckeys{"name", "model", "resolution", "fov_deg", "intrinsics",
@@ -352,7 +355,7 @@ std::string formatGroundHomographyCalibration(const GroundHomographyCalibration&
 }
 
 Rig loadSurroundCalibration(const std::string& path) {
-  const std::string text = readFile(path);
+  const std::string text = readRigFile(path);
   Rig rig;
   if (text.find("H_ground_from_undistorted") != std::string::npos)
     rig = rigFromGroundHomographies(parseGroundHomographyCalibration(text, path), path);
