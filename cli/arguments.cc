@@ -11,6 +11,9 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
 
 #include "eval/experiment/scenario_noise.h"
 #include "sim/trajectory/scenario.h"
@@ -102,6 +105,48 @@ bool missingImagesBeyondLimit(size_t missing, size_t images, bool allow) {
                "be trusted; --allow-missing accepts it\n",
                allow ? "warning" : "error", missing, images, 100.0 * missing / images, 100.0 * kMaxMissingImageShare);
   return !allow;
+}
+
+// Any images of the rig's cameras: CAMERA=FILE each, or FILE in rig order. An image of another
+// size than its camera's, with the same aspect ratio, takes the lens scaled to it.
+std::vector<cv::Mat> readRigImages(Rig* rig_out, const std::vector<std::string>& images, const std::string& where) {
+  Rig& rig = *rig_out;
+  std::vector<std::string> files(rig.cameras.size());
+  const bool named = !images.empty() && images[0].find('=') != std::string::npos;
+  if (!named && images.size() != rig.cameras.size())
+    throw InputError(where, "IMAGES", std::to_string(rig.cameras.size()) + " images, one per camera in rig order (or CAMERA=FILE each)",
+                     std::to_string(images.size()));
+  for (size_t i = 0; i < images.size(); ++i) {
+    if (!named) {
+      files[i] = images[i];
+      continue;
+    }
+    const size_t eq = images[i].find('=');
+    if (eq == std::string::npos) throw InputError("", "IMAGES", "CAMERA=FILE for every image", "'" + images[i] + "'");
+    const std::string name = images[i].substr(0, eq);
+    size_t k = 0;
+    while (k < rig.cameras.size() && rig.cameras[k].name != name) ++k;
+    if (k == rig.cameras.size()) throw InputError(where, "cameras", "a camera named '" + name + "'", "none");
+    files[k] = images[i].substr(eq + 1);
+  }
+  std::vector<cv::Mat> out;
+  for (size_t k = 0; k < rig.cameras.size(); ++k) {
+    RigCamera& c = rig.cameras[k];
+    if (files[k].empty()) throw InputError("", "IMAGES", "an image for camera '" + c.name + "'", "none");
+    const cv::Mat img = cv::imread(files[k], cv::IMREAD_COLOR);
+    if (img.empty()) throw InputError(files[k], "", "a readable image (PNG or JPEG)", "missing or unreadable");
+    if (img.cols != c.model->width() || img.rows != c.model->height()) {
+      const double s = static_cast<double>(img.cols) / c.model->width();
+      if (std::abs(s * c.model->height() - img.rows) > 0.5)
+        throw InputError(files[k], "camera " + c.name,
+                         std::to_string(c.model->width()) + "x" + std::to_string(c.model->height()) +
+                             " pixels or a scale of it (the calibration's resolution)",
+                         std::to_string(img.cols) + "x" + std::to_string(img.rows));
+      c.model = c.model->scaled(s);
+    }
+    out.push_back(img);
+  }
+  return out;
 }
 
 }  // namespace vilivo::cli

@@ -2,7 +2,10 @@
 #pragma once
 
 #include <cstddef>
+#include <opencv2/core.hpp>
+
 #include <string>
+#include <vector>
 
 #include "vilivo/core/rig.h"
 #include "vilivo/frontend/noisy_segmenter.h"
@@ -38,6 +41,11 @@ void parseResolution(const std::string& s, int* width, int* height);
 // InputError naming the folder and -o otherwise (a read-only or full disk fails here, not after
 // the run).
 void requireWritableFolder(const std::string& dir);
+
+// The images of a rig's cameras from the command line: CAMERA=FILE each, or FILE in rig order.
+// An image of another size than its camera's but the same aspect ratio takes the lens scaled to it
+// (rig_out's camera changed). Throws InputError naming the file or the camera.
+std::vector<cv::Mat> readRigImages(Rig* rig_out, const std::vector<std::string>& images, const std::string& where);
 
 // More than this share of the camera images missing or unreadable, and a run is not to be trusted.
 inline constexpr double kMaxMissingImageShare = 0.01;

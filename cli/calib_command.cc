@@ -14,6 +14,11 @@
 #include "vilivo/core/file_io.h"
 #include "vilivo/frontend/ground_homography.h"
 #include "vilivo/frontend/opencv_fisheye_import.h"
+#include "vilivo/frontend/surround_view.h"
+#include "vilivo/frontend/surround_view_check.h"
+#include "cli/arguments.h"
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 namespace vilivo::cli {
 
@@ -101,6 +106,60 @@ void addCalibCommands(CLI::App& app, Action* action) {
                   "by >= 2: %.1f %%\n",
                   rig_path->c_str(), rig.cameras.size(), 100.0 * report.coverage_one,
                   100.0 * report.coverage_two);
+      return 0;
+    };
+  });
+
+  struct MeasureArgs {
+    std::string rig, output, pictures;
+    std::vector<std::string> images;
+    double square_m = 0.4;
+  };
+  auto ma = std::make_shared<MeasureArgs>();
+  CLI::App* measure = calib->add_subcommand(
+      "measure", "Measure a calibration on images of a checkerboard on the floor: the squares' size in each camera's "
+                 "part of the surround view and the offsets at the seams (vilivo/frontend/surround_view_check.h)");
+  measure->add_option("IMAGES", ma->images, "One image per camera, in rig order, or CAMERA=FILE each")->required();
+  measure->add_option("--rig", ma->rig, "A rig file or a ground-homography calibration")->required();
+  measure->add_option("--square-m", ma->square_m, "The checker squares' side in metres (default 0.4)")
+      ->check(CLI::Range(0.05, 5.0));
+  measure->add_option("-o,--output", ma->output, "Also write the measurement as JSON");
+  measure->add_option("--pictures", ma->pictures,
+                      "Folder for each camera's own bird's-eye view with the corners it found (<camera>.png)");
+  measure->callback([=] {
+    *action = [=] {
+      Rig rig = loadRigOrHomographies(ma->rig);
+      requireSurroundCameras(rig, ma->rig);
+      const std::vector<cv::Mat> images = readRigImages(&rig, ma->images, ma->rig);
+      const SurroundView view(rig);
+      SurroundViewCheckOptions o;
+      o.square_m = ma->square_m;
+      o.pictures = !ma->pictures.empty();
+      if (o.pictures) requireWritableFolder(ma->pictures);
+      const SurroundViewCheck r = checkSurroundView(view, images, o);
+      for (size_t c = 0; c < r.pictures.size(); ++c) {
+        std::vector<uint8_t> png;
+        cv::imencode(".png", r.pictures[c], png);
+        writeFileAtomic(ma->pictures + "/" + view.cameraName(c) + ".png", std::string(png.begin(), png.end()));
+      }
+      nlohmann::json j;
+      std::printf("%-6s %8s %6s %10s %8s %8s %8s\n", "camera", "corners", "pairs", "square cm", "error", "x cm", "y cm");
+      for (const BandSquares& b : r.bands) {
+        const double err = b.pairs ? 100.0 * (b.square_m / o.square_m - 1.0) : 0.0;
+        std::printf("%-6s %8zu %6zu %10.2f %7.1f%% %8.2f %8.2f\n", b.camera.c_str(), b.corners, b.pairs,
+                    100.0 * b.square_m, err, 100.0 * b.square_x_m, 100.0 * b.square_y_m);
+        j["bands"].push_back({{"camera", b.camera}, {"corners", b.corners}, {"pairs", b.pairs}, {"square_m", b.square_m},
+                              {"square_x_m", b.square_x_m}, {"square_y_m", b.square_y_m}});
+      }
+      std::printf("%-12s %8s %12s %9s\n", "seam", "matches", "median cm", "max cm");
+      for (const SeamOffset& s : r.seams) {
+        std::printf("%-12s %8zu %12.1f %9.1f\n", (s.camera_a + "-" + s.camera_b).c_str(), s.matches, 100.0 * s.median_m,
+                    100.0 * s.max_m);
+        j["seams"].push_back({{"cameras", {s.camera_a, s.camera_b}}, {"matches", s.matches}, {"median_m", s.median_m}, {"max_m", s.max_m}});
+      }
+      j["square_m"] = o.square_m;
+      j["m_per_px"] = view.grid().metresPerPixel();
+      if (!ma->output.empty()) writeFileAtomic(ma->output, j.dump(2) + "\n");
       return 0;
     };
   });

@@ -180,46 +180,11 @@ struct SurroundViewArgs {
   std::vector<std::string> images;
 };
 
-// Any images of the rig's cameras: CAMERA=FILE each, or FILE in rig order. An image of another
-// size than its camera's, with the same aspect ratio, takes the lens scaled to it.
 int runSurroundView(const SurroundViewArgs& a) {
   Rig rig = loadSurroundCalibration(a.rig);
-  std::vector<std::string> files(rig.cameras.size());
-  const bool named = !a.images.empty() && a.images[0].find('=') != std::string::npos;
-  if (!named && a.images.size() != rig.cameras.size())
-    throw InputError(a.rig, "IMAGES", std::to_string(rig.cameras.size()) + " images, one per camera in rig order (or CAMERA=FILE each)",
-                     std::to_string(a.images.size()));
-  for (size_t i = 0; i < a.images.size(); ++i) {
-    if (!named) {
-      files[i] = a.images[i];
-      continue;
-    }
-    const size_t eq = a.images[i].find('=');
-    if (eq == std::string::npos) throw InputError("", "IMAGES", "CAMERA=FILE for every image", "'" + a.images[i] + "'");
-    const std::string name = a.images[i].substr(0, eq);
-    size_t k = 0;
-    while (k < rig.cameras.size() && rig.cameras[k].name != name) ++k;
-    if (k == rig.cameras.size()) throw InputError(a.rig, "cameras", "a camera named '" + name + "'", "none");
-    files[k] = a.images[i].substr(eq + 1);
-  }
   FrameInput f;
   f.source = a.rig;
-  for (size_t k = 0; k < rig.cameras.size(); ++k) {
-    RigCamera& c = rig.cameras[k];
-    if (files[k].empty()) throw InputError("", "IMAGES", "an image for camera '" + c.name + "'", "none");
-    const cv::Mat img = cv::imread(files[k], cv::IMREAD_COLOR);
-    if (img.empty()) throw InputError(files[k], "", "a readable image (PNG or JPEG)", "missing or unreadable");
-    if (img.cols != c.model->width() || img.rows != c.model->height()) {
-      const double s = static_cast<double>(img.cols) / c.model->width();
-      if (std::abs(s * c.model->height() - img.rows) > 0.5)
-        throw InputError(files[k], "camera " + c.name,
-                         std::to_string(c.model->width()) + "x" + std::to_string(c.model->height()) +
-                             " pixels or a scale of it (the calibration's resolution)",
-                         std::to_string(img.cols) + "x" + std::to_string(img.rows));
-      c.model = c.model->scaled(s);
-    }
-    f.rgb.push_back(img);
-  }
+  f.rgb = readRigImages(&rig, a.images, a.rig);
   SegmenterOptions so;
   so.name = a.segmenter;
   so.onnx_model = a.model;

@@ -13,6 +13,13 @@ if(TARGET vilivo_frontend_cli_test)
   target_compile_definitions(vilivo_frontend_cli_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
   add_dependencies(vilivo_frontend_cli_test vilivo_cli)
 endif()
+# Real images and a surround-view tool's calibration from ../shared (issue 22; skipped without it).
+vilivo_add_test(vilivo_real_data_test SOURCES real_data_test.cc LIBS vilivo_core nlohmann_json::nlohmann_json LABEL cli)
+if(TARGET vilivo_real_data_test)
+  target_compile_definitions(vilivo_real_data_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
+  target_include_directories(vilivo_real_data_test PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(vilivo_real_data_test vilivo_cli)
+endif()
 # End to end (issue 8): rendered sequences through the odometry, every mode, and determinism.
 find_package(TBB REQUIRED)
 vilivo_add_test(vilivo_e2e_test SOURCES e2e_test.cc LIBS vilivo_experiment vilivo_sim TBB::tbb LABEL e2e)

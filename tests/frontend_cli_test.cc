@@ -141,7 +141,7 @@ TEST_F(FrontendCliTest, BadCalibrationsNameTheFileAndCamera) {
   for (const RigCamera& rc : rig.cameras) {
     Eigen::Matrix3d K;
     K << 160, 0, 320, 0, 160, 200, 0, 0, 1;
-    c.cameras.push_back({rc.name, rc.model, K, groundHomography(K, rc.T_B_C)});
+    c.cameras.push_back({rc.name, rc.model, K, groundHomography(K, rc.T_B_C), {}});
   }
   const std::string good_path = dir() + "/homographies.yaml";
   writeFileAtomic(good_path, formatGroundHomographyCalibration(c));

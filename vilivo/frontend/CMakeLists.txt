@@ -17,6 +17,7 @@ add_library(vilivo_frontend
   segmenters.cc
   surround_view.cc
   surround_view_avx512.cc
+  surround_view_check.cc
   virtual_lidar.cc
 )
 target_include_directories(vilivo_frontend PUBLIC ${PROJECT_SOURCE_DIR})

@@ -110,7 +110,21 @@ Eigen::Isometry3d extrinsicsFromGroundHomography(const Eigen::Matrix3d& K_u,
 
 GroundPoseFit fitExtrinsicsToGroundHomography(const CameraModel& lens, const Eigen::Matrix3d& K_u,
                                               const Eigen::Matrix3d& H, const std::string& where,
-                                              const std::string& camera, double max_range_m) {
+                                              const std::string& camera, double max_range_m,
+                                              const std::vector<Eigen::Vector2d>& region) {
+  // Inside a convex polygon of either winding: the same side of every edge.
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    if (region.size() < 3) return true;
+    int sign = 0;
+    for (size_t i = 0; i < region.size(); ++i) {
+      const Eigen::Vector2d a = region[i], b = region[(i + 1) % region.size()];
+      const double cross = (b - a).x() * (p - a).y() - (b - a).y() * (p - a).x();
+      const int s = cross > 0 ? 1 : cross < 0 ? -1 : 0;
+      if (s != 0 && sign != 0 && s != sign) return false;
+      if (s != 0) sign = s;
+    }
+    return true;
+  };
   GroundPoseFit fit;
   const Eigen::Isometry3d start = extrinsicsFromGroundHomography(K_u, H, where, camera);
   {
@@ -136,7 +150,7 @@ GroundPoseFit fitExtrinsicsToGroundHomography(const CameraModel& lens, const Eig
       const Eigen::Vector3d g = H * u;
       if (!(std::abs(g.z()) > 1e-12)) continue;
       const Eigen::Vector2d p_B = g.head<2>() / g.z();
-      if (!p_B.allFinite() || (p_B - c_B.head<2>()).norm() > max_range_m) continue;
+      if (!p_B.allFinite() || (p_B - c_B.head<2>()).norm() > max_range_m || !inside(p_B)) continue;
       object.emplace_back(p_B.x(), p_B.y(), 0.0);
       image.emplace_back(u.x(), u.y());
       rays_C.push_back(ray_C);
@@ -200,7 +214,8 @@ Rig rigFromGroundHomographies(const GroundHomographyCalibration& calib, const st
     rc.name = c.name;
     rc.model = c.model;
     const GroundPoseFit fit =
-        fitExtrinsicsToGroundHomography(*c.model, c.K_u, c.H_ground_from_undistorted, where, c.name);
+        fitExtrinsicsToGroundHomography(*c.model, c.K_u, c.H_ground_from_undistorted, where, c.name, 8.0,
+                                        c.ground_region_B);
     rc.T_B_C = fit.T_B_C;
     if (fit.ground_rms_m > kGroundFitWarnM) {
       char buf[256];
@@ -284,11 +299,13 @@ GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& 
   std::set<std::string> names;
   for (const YAML::Node& c : cams) {
     const std::set<std::string> ckeys{"name", "model", "resolution", "fov_deg", "intrinsics",
-                                      "undistorted", "H_ground_from_undistorted"};
+                                      "undistorted", "H_ground_from_undistorted", "ground_region_B"};
     GroundHomographyCamera gc;
     gc.name = c.IsMap() && c["name"] && c["name"].IsScalar() ? c["name"].as<std::string>() : "";
     const std::string p = "cameras[" + gc.name + "].";
-    checkKeys(c, ckeys, ckeys, where, p);
+    std::set<std::string> required = ckeys;
+    required.erase("ground_region_B");
+    checkKeys(c, ckeys, required, where, p);
     if (!names.insert(gc.name).second)
       throw InputError(at(where, c), p + "name", "a unique camera name", "a second '" + gc.name + "'");
     const YAML::Node res = c["resolution"];
@@ -320,6 +337,15 @@ GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& 
         throw InputError(at(where, H[r]), hf, "3 rows of 3 numbers");
       for (int k = 0; k < 3; ++k) gc.H_ground_from_undistorted(r, k) = number(H[r][k], where, hf);
     }
+    if (const YAML::Node region = c["ground_region_B"]) {
+      const std::string rf = p + "ground_region_B";
+      if (!region.IsSequence() || region.size() < 3 || region.size() > 64)
+        throw InputError(at(where, region), rf, "a convex polygon of 3 to 64 [x, y] points in metres");
+      for (const YAML::Node& pt : region) {
+        if (!pt.IsSequence() || pt.size() != 2) throw InputError(at(where, pt), rf, "[x, y] points");
+        gc.ground_region_B.emplace_back(number(pt[0], where, rf), number(pt[1], where, rf));
+      }
+    }
     calib.cameras.push_back(gc);
   }
   return calib;
@@ -350,6 +376,10 @@ std::string formatGroundHomographyCalibration(const GroundHomographyCalibration&
     for (int r = 0; r < 3; ++r)
       os << "      - [" << c.H_ground_from_undistorted(r, 0) << ", "
          << c.H_ground_from_undistorted(r, 1) << ", " << c.H_ground_from_undistorted(r, 2) << "]\n";
+    if (!c.ground_region_B.empty()) {
+      os << "    ground_region_B:\n";
+      for (const Eigen::Vector2d& q : c.ground_region_B) os << "      - [" << q.x() << ", " << q.y() << "]\n";
+    }
   }
   return os.str();
 }

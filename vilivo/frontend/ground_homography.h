@@ -32,6 +32,10 @@ struct GroundHomographyCamera {
   std::shared_ptr<const CameraModel> model;                 // the fisheye lens
   Eigen::Matrix3d K_u = Eigen::Matrix3d::Identity();        // the undistorted pinhole camera
   Eigen::Matrix3d H_ground_from_undistorted = Eigen::Matrix3d::Identity();
+  // Where on the ground the homography was made for (a convex polygon in B, metres; empty: within
+  // the fit's range of the camera). A surround-view tool's homography maps into one camera's band
+  // of its layout; beyond it, H is an extrapolation that the extrinsics fit should not follow.
+  std::vector<Eigen::Vector2d> ground_region_B;
 };
 
 struct GroundHomographyCalibration {
@@ -73,11 +77,13 @@ inline constexpr double kGroundFitMaxM = 1.0;
 // T_B_C fitted to H: the decomposition, then the pose that best reprojects (least squares in the
 // undistorted image, cv::solvePnP's Levenberg-Marquardt) the ground points H gives for a grid of
 // undistorted pixels that the lens sees and that lie on the ground within max_range_m of the
-// camera. Throws InputError as extrinsicsFromGroundHomography, for fewer than 20 such points, and
+// camera (and inside ground_region_B, a convex polygon, when it is given). Throws InputError as
+// extrinsicsFromGroundHomography, for fewer than 20 such points, and
 // for a ground residual beyond kGroundFitMaxM.
 GroundPoseFit fitExtrinsicsToGroundHomography(const CameraModel& lens, const Eigen::Matrix3d& K_u,
                                               const Eigen::Matrix3d& H, const std::string& where,
-                                              const std::string& camera, double max_range_m = 8.0);
+                                              const std::string& camera, double max_range_m = 8.0,
+                                              const std::vector<Eigen::Vector2d>& ground_region_B = {});
 
 // The rig of a calibration: the lenses, and T_B_C fitted to each homography (each fit in `fits`
 // when given, in camera order; a residual above kGroundFitWarnM is a warning, vilivo/core/warnings.h).

@@ -29,7 +29,7 @@ GroundHomographyCalibration calibrationOf(const Rig& rig) {
   c.vehicle = rig.vehicle;
   for (const RigCamera& rc : rig.cameras) {
     const Eigen::Matrix3d K = undistortedK(*rc.model);
-    c.cameras.push_back({rc.name, rc.model, K, groundHomography(K, rc.T_B_C)});
+    c.cameras.push_back({rc.name, rc.model, K, groundHomography(K, rc.T_B_C), {}});
   }
   return c;
 }

@@ -223,6 +223,14 @@ GroundHomographyCalibration importOpenCvFisheyeSurround(const std::vector<std::p
     gc.K_u = c.K_u;
     gc.H_ground_from_undistorted = G * layoutFromProjected(*placed) * c.P;
     if (std::abs(gc.H_ground_from_undistorted(2, 2)) > 1e-12) gc.H_ground_from_undistorted /= gc.H_ground_from_undistorted(2, 2);
+    // The camera's band of the layout: its projected image's corners on the ground.
+    const Eigen::Matrix3d GL = G * layoutFromProjected(*placed);
+    for (const auto& [x, y] : std::vector<std::pair<double, double>>{
+             {-0.5, -0.5}, {placed->width_px - 0.5, -0.5}, {placed->width_px - 0.5, placed->height_px - 0.5},
+             {-0.5, placed->height_px - 0.5}}) {
+      const Eigen::Vector3d q = GL * Eigen::Vector3d(x, y, 1.0);
+      gc.ground_region_B.push_back(q.head<2>() / q.z());
+    }
     calib.cameras.push_back(gc);
   }
   return calib;
