@@ -142,7 +142,7 @@ std::vector<cv::Mat> readRigImages(Rig* rig_out, const std::vector<std::string>&
                          std::to_string(c.model->width()) + "x" + std::to_string(c.model->height()) +
                              " pixels or a scale of it (the calibration's resolution)",
                          std::to_string(img.cols) + "x" + std::to_string(img.rows));
-      c.model = c.model->scaled(s);
+      c = c.scaled(s);
     }
     out.push_back(img);
   }

@@ -13,7 +13,9 @@
 #include "vilivo/core/se3.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/frontend/ground_homography.h"
+#include "vilivo/frontend/body_mask.h"
 #include "vilivo/frontend/opencv_fisheye_import.h"
+#include <opencv2/imgproc.hpp>
 #include "vilivo/frontend/surround_view.h"
 #include "vilivo/frontend/surround_view_check.h"
 #include "cli/arguments.h"
@@ -160,6 +162,59 @@ void addCalibCommands(CLI::App& app, Action* action) {
       j["square_m"] = o.square_m;
       j["m_per_px"] = view.grid().metresPerPixel();
       if (!ma->output.empty()) writeFileAtomic(ma->output, j.dump(2) + "\n");
+      return 0;
+    };
+  });
+
+  struct MaskArgs {
+    std::string rig, output, pictures;
+    std::vector<std::string> images;
+    double margin_m = 0.3, body_height_m = 1.5;
+  };
+  auto mk = std::make_shared<MaskArgs>();
+  CLI::App* mask = calib->add_subcommand(
+      "mask", "Give each camera of a rig a mask of the vehicle's own body (body_mask_px), from the vehicle's box: "
+              "rays that meet the ground within the footprint widened by a margin, or meet the box on the way down "
+              "(vilivo/frontend/body_mask.h); with images, draws the masks on them to check");
+  mask->add_option("IMAGES", mk->images, "Images to draw the masks on (one per camera in rig order, or CAMERA=FILE)");
+  mask->add_option("--rig", mk->rig, "A rig file or a ground-homography calibration")->required();
+  mask->add_option("--margin-m", mk->margin_m, "The footprint widened by this on every side (default 0.3)")
+      ->check(CLI::Range(0.0, 3.0));
+  mask->add_option("--body-height-m", mk->body_height_m, "The vehicle box's height (default 1.5)")
+      ->check(CLI::Range(0.1, 5.0));
+  mask->add_option("--pictures", mk->pictures, "Folder for the images with their masks drawn (<camera>.png)");
+  mask->add_option("-o,--output", mk->output, "Rig YAML to write, with the masks")->required();
+  mask->callback([=] {
+    *action = [=] {
+      Rig rig = loadRigOrHomographies(mk->rig);
+      BodyMaskOptions o;
+      o.margin_m = mk->margin_m;
+      o.body_height_m = mk->body_height_m;
+      for (RigCamera& c : rig.cameras) {
+        c.body_mask_px = bodyMaskFromVehicle(c, rig.vehicle, o);
+        std::printf("%-6s body mask: %zu points\n", c.name.c_str(), c.body_mask_px.size());
+      }
+      saveRig(mk->output, rig);
+      if (!mk->images.empty()) {
+        if (mk->pictures.empty()) throw InputError("", "--pictures", "a folder for the pictures when images are given");
+        requireWritableFolder(mk->pictures);
+        Rig drawn = rig;
+        const std::vector<cv::Mat> images = readRigImages(&drawn, mk->images, mk->rig);
+        for (size_t k = 0; k < drawn.cameras.size(); ++k) {
+          cv::Mat img = images[k].clone(), shade = images[k].clone();
+          std::vector<cv::Point> poly;
+          for (const Eigen::Vector2d& p : drawn.cameras[k].body_mask_px) poly.emplace_back(cvRound(p.x()), cvRound(p.y()));
+          if (!poly.empty()) {
+            cv::fillPoly(shade, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255, 0, 255));
+            cv::addWeighted(img, 0.5, shade, 0.5, 0.0, img);
+            cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true, cv::Scalar(255, 0, 255), 2);
+          }
+          std::vector<uint8_t> png;
+          cv::imencode(".png", img, png);
+          writeFileAtomic(mk->pictures + "/" + drawn.cameras[k].name + ".png", std::string(png.begin(), png.end()));
+        }
+      }
+      std::printf("wrote %s\n", mk->output.c_str());
       return 0;
     };
   });

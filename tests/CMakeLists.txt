@@ -14,7 +14,7 @@ if(TARGET vilivo_frontend_cli_test)
   add_dependencies(vilivo_frontend_cli_test vilivo_cli)
 endif()
 # Real images and a surround-view tool's calibration from ../shared (issue 22; skipped without it).
-vilivo_add_test(vilivo_real_data_test SOURCES real_data_test.cc LIBS vilivo_core nlohmann_json::nlohmann_json LABEL cli)
+vilivo_add_test(vilivo_real_data_test SOURCES real_data_test.cc LIBS vilivo_core opencv_imgcodecs nlohmann_json::nlohmann_json LABEL cli)
 if(TARGET vilivo_real_data_test)
   target_compile_definitions(vilivo_real_data_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
   target_include_directories(vilivo_real_data_test PRIVATE ${PROJECT_SOURCE_DIR})

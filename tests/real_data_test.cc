@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <filesystem>
 
 #include "tests/cli_run.h"
+#include "vilivo/core/bev_grid.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/rig.h"
 
 namespace vilivo {
 namespace {
@@ -104,6 +107,42 @@ TEST_F(RealSurroundView, SurroundViewOfAnyImages) {
   const std::string bad = cli_testing::runCli("surround-view --rig " + (dir / "rig.yaml").string() + " " + kData +
                                               "/images/front.png -o " + out.string()).output;
   EXPECT_NE(bad.find("4 images"), std::string::npos) << bad;
+}
+
+// The car's body masked: `calib mask` gives each camera the pixels that see the vehicle, and
+// the surround view leaves the ground beside the footprint unobserved (black) instead of showing
+// bumpers, doors and sills there. Measured on a ring 5-20 cm beyond the footprint: 100 % black
+// with the masks; without them 0.5 % (the body blended in as if it were ground).
+TEST_F(RealSurroundView, TheCarBodyIsMasked) {
+  ASSERT_EQ(import().exit_code, 0);
+  const cli_testing::CliRun m = cli_testing::runCli("calib mask --rig " + (dir / "rig.yaml").string() + " -o " +
+                                                    (dir / "masked.yaml").string());
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  const Rig rig = loadRig((dir / "masked.yaml").string());
+  for (const RigCamera& c : rig.cameras) EXPECT_GE(c.body_mask_px.size(), 3u) << c.name;
+  const auto ringBlack = [&](const std::string& rig_file, const std::string& out) {
+    const cli_testing::CliRun r = cli_testing::runCli("surround-view --segmenter none --rig " + rig_file + " " +
+                                                      images() + " -o " + out);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    const cv::Mat bev = cv::imread(out + "/surround_view.png", cv::IMREAD_COLOR);
+    const BevGrid grid(rig.vehicle.footprintCentre());
+    const double hl = 0.5 * rig.vehicle.length, hw = 0.5 * rig.vehicle.width;
+    size_t n = 0, black = 0;
+    for (int v = 0; v < bev.rows; ++v)
+      for (int u = 0; u < bev.cols; ++u) {
+        const Eigen::Vector2d p = grid.pixelToBase(Eigen::Vector2d(u, v)) - rig.vehicle.footprintCentre();
+        const double beyond = std::max(std::abs(p.x()) - hl, std::abs(p.y()) - hw);
+        if (beyond < 0.05 || beyond > 0.2) continue;
+        ++n;
+        black += bev.at<cv::Vec3b>(v, u) == cv::Vec3b(0, 0, 0);
+      }
+    return static_cast<double>(black) / static_cast<double>(n);
+  };
+  const double masked = ringBlack((dir / "masked.yaml").string(), (dir / "masked").string());
+  const double bare = ringBlack((dir / "rig.yaml").string(), (dir / "bare").string());
+  std::printf("ring beside the footprint unobserved: %.1f %% with the masks, %.1f %% without\n", 100 * masked, 100 * bare);
+  EXPECT_GT(masked, 0.9);
+  EXPECT_LT(bare, 0.2);
 }
 
 }  // namespace

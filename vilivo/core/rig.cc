@@ -22,6 +22,29 @@ namespace vilivo {
 
 double VehicleParams::maxSteeringAngle() const { return max_steering_angle_deg * M_PI / 180.0; }
 
+bool RigCamera::inBodyMask(const Eigen::Vector2d& px) const {
+  // Even-odd rule: a ray to the right crosses the polygon's edges an odd number of times.
+  bool inside = false;
+  const size_t n = body_mask_px.size();
+  for (size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Eigen::Vector2d& a = body_mask_px[i];
+    const Eigen::Vector2d& b = body_mask_px[j];
+    if ((a.y() > px.y()) != (b.y() > px.y()) &&
+        px.x() < (b.x() - a.x()) * (px.y() - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
+RigCamera RigCamera::scaled(double s) const {
+  RigCamera out = *this;
+  out.model = model->scaled(s);
+  // The pixel-centre convention of CameraModel::scaled: (x + 0.5) * s' - 0.5, s' the width ratio.
+  const double sx = static_cast<double>(out.model->width()) / model->width();
+  for (Eigen::Vector2d& p : out.body_mask_px) p = (p.array() + 0.5) * sx - 0.5;
+  return out;
+}
+
 const RigCamera* Rig::find(const std::string& camera_name) const {
   for (const auto& c : cameras)
     if (c.name == camera_name) return &c;
@@ -30,7 +53,7 @@ const RigCamera* Rig::find(const std::string& camera_name) const {
 
 Rig Rig::scaled(double s) const {
   Rig out = *this;
-  for (auto& c : out.cameras) c.model = c.model->scaled(s);
+  for (auto& c : out.cameras) c = c.scaled(s);
   return out;
 }
 
@@ -113,7 +136,7 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
   // The name becomes the dataset's cameras/<name>/ folders.
   checkPathComponent(cam.name, at(where, n), "cameras[" + std::to_string(index) + "].name");
   const std::string prefix = "cameras[" + cam.name + "].";
-  checkKeys(n, {"name", "model", "resolution", "fov_deg", "intrinsics", "T_B_C"}, where,
+  checkKeys(n, {"name", "model", "resolution", "fov_deg", "intrinsics", "T_B_C", "body_mask_px"}, where,
             "cameras[" + cam.name + "]");
   const YAML::Node model = required(n, "model", where, prefix);
   const std::vector<double> res = numbers(required(n, "resolution", where, prefix), 2, where,
@@ -160,6 +183,19 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
   if (Eigen::Vector3d(t[0], t[1], t[2]).norm() > 100.0)
     throw InputError(at(where, T["translation"]), prefix + "T_B_C.translation", "within 100 m of B");
   cam.T_B_C = makeIsometry(quat, Eigen::Vector3d(t[0], t[1], t[2]));
+  if (const YAML::Node mask = n["body_mask_px"]) {
+    const std::string field = prefix + "body_mask_px";
+    if (!mask.IsSequence() || mask.size() < 3 || mask.size() > 1024)
+      throw InputError(at(where, mask), field, "a polygon of 3 to 1024 [x, y] image points");
+    const double w = cam.model->width(), h = cam.model->height();
+    for (size_t i = 0; i < mask.size(); ++i) {
+      const std::vector<double> p = numbers(mask[i], 2, where, field + "[" + std::to_string(i) + "]");
+      if (p[0] < -0.5 * w || p[0] > 1.5 * w || p[1] < -0.5 * h || p[1] > 1.5 * h)
+        throw InputError(at(where, mask[i]), field + "[" + std::to_string(i) + "]",
+                         "a point on or near the image (pixels)", std::to_string(p[0]) + ", " + std::to_string(p[1]));
+      cam.body_mask_px.emplace_back(p[0], p[1]);
+    }
+  }
   return cam;
 }
 
@@ -268,6 +304,12 @@ std::string formatRig(const Rig& rig) {
     out << YAML::Key << "translation" << YAML::Value << YAML::Flow << YAML::BeginSeq << t.x()
         << t.y() << t.z() << YAML::EndSeq;
     out << YAML::EndMap;
+    if (!c.body_mask_px.empty()) {
+      out << YAML::Key << "body_mask_px" << YAML::Value << YAML::BeginSeq;
+      for (const Eigen::Vector2d& p : c.body_mask_px)
+        out << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << YAML::EndSeq;
+      out << YAML::EndSeq;
+    }
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;

@@ -37,6 +37,16 @@ struct RigCamera {
   std::string name;
   std::shared_ptr<const CameraModel> model;
   Eigen::Isometry3d T_B_C = Eigen::Isometry3d::Identity();
+  // Where the camera sees the vehicle's own body (bumper, doors, mirror housing): a polygon in
+  // image pixels (x right, y down), empty when it sees none. Pixels inside are not ground: the
+  // surround view takes no colour from them, so neither the segmenter nor the features see the
+  // body. `vilivo calib mask` makes one from the vehicle's box.
+  std::vector<Eigen::Vector2d> body_mask_px;
+
+  // True when px lies inside body_mask_px.
+  bool inBodyMask(const Eigen::Vector2d& px) const;
+  // The camera for images scaled by s (CameraModel::scaled), its body mask with it.
+  RigCamera scaled(double s) const;
 };
 
 struct Rig {

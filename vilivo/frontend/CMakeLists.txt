@@ -2,6 +2,7 @@
 # It takes images, calibration and odometry as from a real car: no dependency on sim/.
 add_library(vilivo_frontend
   banded_distance.cc
+  body_mask.cc
   exact_grey.cc
   exact_resize.cc
   free_space_segmenter.cc

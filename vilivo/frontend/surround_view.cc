@@ -84,6 +84,8 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         if (!(px.x() >= 0.0 && px.y() >= 0.0 && px.x() <= m.width() - 1.0 &&
               px.y() <= m.height() - 1.0))
           continue;
+        // The vehicle's own body, not the ground.
+        if (!rig.cameras[ci].body_mask_px.empty() && rig.cameras[ci].inBodyMask(px)) continue;
         // Ground resolution: |det| of d px / d (x, y) on the ground, pixels^2 per m^2.
         Eigen::Matrix<double, 3, 2> G;
         G.col(0) = T_C_B[ci].linear().col(0);

@@ -14,7 +14,7 @@ cameras:
 vehicle:
   wheelbase: 2.7
   track: 1.55
-  length: 4.7
+  length: 4.65
   width: 1.85
-  rear_overhang: 1.0
+  rear_overhang: 0.75
   max_steering_angle_deg: 35
