@@ -27,7 +27,7 @@ namespace vilivo::cli {
 
 void addExperimentCommands(CLI::App& app, Action* action) {
   struct Args {
-    std::string input, output, name, run, commit, segmenter = "noisy", frames, resolution, renderer, model;
+    std::string input, output, name, run, commit, segmenter, frames, resolution, renderer, model;
     std::vector<std::string> modes = {"scan", "feature", "fused", "odometry"};
     uint64_t seed = 0;
     int threads = 0;
@@ -50,7 +50,8 @@ void addExperimentCommands(CLI::App& app, Action* action) {
   c->add_option("--name", a->name, "Scenario folder name (default: the scenario's name)");
   c->add_option("--run", a->run, "Run folder name (default: <UTC time>-<commit>)");
   c->add_option("--commit", a->commit, "Commit recorded in run.json (default: $VILIVO_COMMIT, else 'unknown')");
-  c->add_option("--segmenter", a->segmenter, "ground-truth, noisy (default) or onnx")
+  c->add_option("--segmenter", a->segmenter,
+                "ground-truth, noisy (the default with label images) or onnx (the default for a recording)")
       ->check(CLI::IsMember(segmenterNames()));
   c->add_option("--model", a->model, "ONNX model for --segmenter onnx (default: the shipped one)");
   CLI::Option* seed = c->add_option(
@@ -74,7 +75,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       o.results_dir = a->output;
       o.modes = a->modes;
       o.source = a->input;
-      o.odometry.segmenter = a->segmenter;
+      o.odometry.segmenter = a->segmenter.empty() ? "noisy" : a->segmenter;
       o.odometry.onnx_model = a->model;
       o.odometry.tracker.use_ransac = !a->no_ransac;
       o.odometry.tracker.use_local_ba = !a->no_ba;
@@ -96,7 +97,15 @@ void addExperimentCommands(CLI::App& app, Action* action) {
           throw InputError(a->input, "--resolution", "a scenario file (a dataset's images have their size)");
         if (!a->renderer.empty())
           throw InputError(a->input, "--renderer", "a scenario file (a dataset is rendered already)");
-        source = std::make_unique<DatasetReader>(a->input, /*allow_incomplete=*/false, /*verify=*/!a->no_verify);
+        auto dataset = std::make_unique<DatasetReader>(a->input, /*allow_incomplete=*/false, /*verify=*/!a->no_verify);
+        // Without label images (a recording), the network is the segmenter that can run.
+        if (!dataset->hasLabels()) {
+          if (a->segmenter.empty()) o.odometry.segmenter = "onnx";
+          if (o.odometry.segmenter != "onnx")
+            throw InputError(a->input, "--segmenter", "onnx for a dataset without label images (a recording)",
+                             o.odometry.segmenter);
+        }
+        source = std::move(dataset);
         o.odometry.noise = eval::datasetNoise(a->input, o.odometry.noise);
         name = std::filesystem::path(a->input).lexically_normal().filename().string();
         if (name.empty()) name = std::filesystem::path(a->input).lexically_normal().parent_path().filename().string();

@@ -20,7 +20,7 @@ namespace vilivo::cli {
 
 void addRunCommands(CLI::App& app, Action* action) {
   struct RunArgs {
-    std::string dataset, output, mode = "fused", segmenter = "noisy", frames, model, noise_preset;
+    std::string dataset, output, mode = "fused", segmenter, frames, model, noise_preset;
     bool no_ransac = false, no_ba = false, no_odometry_check = false;
     std::string fusion = "information";
     bool allow_missing = false;
@@ -33,7 +33,8 @@ void addRunCommands(CLI::App& app, Action* action) {
   run->add_option("DATASET", a->dataset, "Dataset folder (docs/dataset-format.md)")->required();
   run->add_option("--mode", a->mode, "scan, feature, fused, or odometry (CAN dead reckoning alone)")
       ->check(CLI::IsMember(odometryModeNames()));
-  run->add_option("--segmenter", a->segmenter, "ground-truth, noisy (default) or onnx")
+  run->add_option("--segmenter", a->segmenter,
+                  "ground-truth, noisy (the default with label images) or onnx (the default without: a recording)")
       ->check(CLI::IsMember(segmenterNames()));
   run->add_option("--model", a->model, "ONNX model for --segmenter onnx (default: the shipped one)");
   CLI::Option* seed = run->add_option(
@@ -53,7 +54,6 @@ void addRunCommands(CLI::App& app, Action* action) {
       o.tracker.use_local_ba = !a->no_ba;
       o.tracker.use_odometry_check = !a->no_odometry_check;
       o.tracker.fusion.weighting = fusionWeightingFromName(a->fusion);
-      o.segmenter = a->segmenter;
       o.onnx_model = a->model;
       o.noise = eval::datasetNoise(a->dataset, o.noise);
       if (seed->count() > 0) o.noise.seed = a->seed;
@@ -61,6 +61,11 @@ void addRunCommands(CLI::App& app, Action* action) {
       if (!a->frames.empty()) parseFrames(a->frames, &o.first_frame, &o.end_frame);
       requireWritableFolder(a->output);
       const DatasetReader dataset(a->dataset, /*allow_incomplete=*/false, /*verify=*/!a->no_verify);
+      // Without label images (a recording), the network is the segmenter that can run.
+      o.segmenter = !a->segmenter.empty() ? a->segmenter : dataset.hasLabels() ? "noisy" : "onnx";
+      if (!dataset.hasLabels() && o.segmenter != "onnx")
+        throw InputError(a->dataset, "--segmenter", "onnx for a dataset without label images (a recording)",
+                         o.segmenter);
       const size_t total = std::min(o.end_frame, dataset.frameCount()) - std::min(o.first_frame, dataset.frameCount());
       ProgressBar bar("frames", total);
       const OdometryRun r =
@@ -75,7 +80,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       const size_t images = r.frames.size() * dataset.rig().cameras.size();
       std::printf("%s: %zu poses, %zu keyframes, %zu odometry fallbacks (mode %s, segmenter %s)\n",
                   a->output.c_str(), r.trajectory.size(), r.keyframes.size(), fallbacks,
-                  a->mode.c_str(), a->segmenter.c_str());
+                  a->mode.c_str(), o.segmenter.c_str());
       if (!r.frames.empty()) {
         std::vector<double> total, read;
         for (const PipelineFrame& f : r.frames) {

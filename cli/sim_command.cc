@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -20,6 +21,8 @@
 #include "vilivo/core/file_io.h"
 #include "vilivo/dataset/dataset_verify.h"
 #include "vilivo/dataset/euroc_export.h"
+#include "vilivo/dataset/recording_import.h"
+#include "vilivo/frontend/ground_homography.h"
 
 namespace vilivo::cli {
 
@@ -207,6 +210,44 @@ void addSimCommands(CLI::App& app, Action* action) {
     *action = [=] {
       const DatasetVerification v = verifyDataset(*verify_dir);
       std::printf("%s: %zu files of %zu frames match manifest.json\n", verify_dir->c_str(), v.files, v.frames);
+      return 0;
+    };
+  });
+
+  struct ImportArgs {
+    std::string recording, rig, can, output, time_unit = "auto";
+    double max_skew_ms = 20.0;
+  };
+  auto ia = std::make_shared<ImportArgs>();
+  CLI::App* imp = dataset->add_subcommand(
+      "import", "A recording (a folder of timestamped images per camera and a CAN CSV, docs/real-data.md) into the "
+                "dataset format, so that `vilivo run` takes it");
+  imp->add_option("RECORDING", ia->recording, "Recording folder: RECORDING/<camera>/<time>.png|jpg")->required();
+  imp->add_option("--rig", ia->rig, "The car's rig file (or a ground-homography calibration)")->required();
+  imp->add_option("--can", ia->can, "CAN CSV: time, wheel_speed, steering_angle[_deg] and/or yaw_rate[_deg_s]")->required();
+  imp->add_option("--time-unit", ia->time_unit, "Unit of the image file names' times: auto (default), s or ns")
+      ->check(CLI::IsMember({"auto", "s", "ns"}));
+  imp->add_option("--max-skew-ms", ia->max_skew_ms, "Most a camera's capture may differ from the frame's (default 20)")
+      ->check(CLI::Range(0.0, 1000.0));
+  imp->add_option("-o,--output", ia->output, "Dataset folder to write")->required();
+  imp->callback([=] {
+    *action = [=] {
+      requireWritableFolder(ia->output);
+      for (const auto& e : std::filesystem::directory_iterator(ia->output)) {
+        const std::string n = e.path().filename().string();
+        if (n != "cameras" && n != "calibration" && n != "frames.csv" && n != "odometry.csv" && n != "manifest.json")
+          throw InputError(ia->output, "-o", "an empty folder or an earlier import's", "'" + n + "' in it");
+      }
+      RecordingImportOptions o;
+      o.can_csv = ia->can;
+      o.time_unit = ia->time_unit == "s" ? TimeUnit::kSeconds : ia->time_unit == "ns" ? TimeUnit::kNanoseconds : TimeUnit::kAuto;
+      o.max_skew_s = ia->max_skew_ms * 1e-3;
+      const RecordingImportReport r = importRecording(ia->recording, loadSurroundCalibration(ia->rig), o, ia->output);
+      std::printf("%s: %zu frames (%zu dropped: a camera without a capture within %.0f ms; largest skew kept %.1f ms), "
+                  "%zu CAN messages%s%s\n",
+                  ia->output.c_str(), r.frames, r.dropped, ia->max_skew_ms, 1e3 * r.max_skew_s, r.can_messages,
+                  r.steering_from_yaw_rate ? "; steering angle derived from the yaw rate (bicycle model)" : "",
+                  std::abs(r.scale - 1.0) > 1e-9 ? "; rig scaled to the images" : "");
       return 0;
     };
   });

@@ -20,6 +20,13 @@ if(TARGET vilivo_real_data_test)
   target_include_directories(vilivo_real_data_test PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(vilivo_real_data_test vilivo_cli)
 endif()
+# A recording imported into the dataset format and run (issue 22).
+vilivo_add_test(vilivo_dataset_import_test SOURCES dataset_import_test.cc LIBS vilivo_core LABEL cli)
+if(TARGET vilivo_dataset_import_test)
+  target_compile_definitions(vilivo_dataset_import_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
+  target_include_directories(vilivo_dataset_import_test PRIVATE ${PROJECT_SOURCE_DIR})
+  add_dependencies(vilivo_dataset_import_test vilivo_cli)
+endif()
 # End to end (issue 8): rendered sequences through the odometry, every mode, and determinism.
 find_package(TBB REQUIRED)
 vilivo_add_test(vilivo_e2e_test SOURCES e2e_test.cc LIBS vilivo_experiment vilivo_sim TBB::tbb LABEL e2e)

@@ -111,8 +111,8 @@ TEST_F(RealSurroundView, SurroundViewOfAnyImages) {
 
 // The car's body masked: `calib mask` gives each camera the pixels that see the vehicle, and
 // the surround view leaves the ground beside the footprint unobserved (black) instead of showing
-// bumpers, doors and sills there. Measured on a ring 5-20 cm beyond the footprint: 100 % black
-// with the masks; without them 0.5 % (the body blended in as if it were ground).
+// bumpers, doors and sills there. Measured on a ring 5-20 cm beyond the footprint: 96.4 % black
+// with the masks; without them 0.0 % (the body blended in as if it were ground).
 TEST_F(RealSurroundView, TheCarBodyIsMasked) {
   ASSERT_EQ(import().exit_code, 0);
   const cli_testing::CliRun m = cli_testing::runCli("calib mask --rig " + (dir / "rig.yaml").string() + " -o " +

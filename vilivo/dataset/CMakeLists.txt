@@ -12,6 +12,7 @@ add_library(vilivo_dataset
   euroc_export.cc
   png_decoder.cc
   png_encoder.cc
+  recording_import.cc
   run_deflate.cc
 )
 target_include_directories(vilivo_dataset PUBLIC ${PROJECT_SOURCE_DIR})

@@ -64,6 +64,12 @@ bool staysInside(const std::string& rel) {
 Manifest checkManifest(const nlohmann::json& j, const std::string& where) {
   Manifest m;
   m.header = checkManifestHeader(j, where);
+  for (const auto& [key, flag] : {std::pair<const char*, bool*>{"labels", &m.labels}, {"free_space", &m.free_space},
+                                  {"ground_truth", &m.ground_truth}}) {
+    if (!j.contains(key)) continue;
+    if (!j[key].is_boolean()) throw InputError(where, key, "true or false", j[key].dump());
+    *flag = j[key].get<bool>();
+  }
   if (!j.contains("cameras") || !j["cameras"].is_array() || j["cameras"].empty())
     throw InputError(where, "cameras", "a list of camera names");
   for (const auto& c : j["cameras"]) {
@@ -80,18 +86,19 @@ Manifest checkManifest(const nlohmann::json& j, const std::string& where) {
       throw InputError(where, "files." + it.key(), "a SHA-256 of 64 lowercase hex digits", it.value().dump());
     m.files.emplace(it.key(), it.value().get<std::string>());
   }
-  const size_t per_frame = 2 * m.cameras.size() + 1;
+  const size_t per_frame = (m.labels ? 2 : 1) * m.cameras.size() + (m.free_space ? 1 : 0);
   if (m.header.frames > m.files.size() / per_frame)  // before the list below is made of it
     throw InputError(where, "files", "every file of the dataset listed (" + std::to_string(per_frame) + " a frame)",
                      std::to_string(m.files.size()) + " files for " + std::to_string(m.header.frames) + " frames");
-  std::vector<std::string> expected = {"calibration/rig.yaml", "frames.csv", "odometry.csv", "groundtruth.tum"};
+  std::vector<std::string> expected = {"calibration/rig.yaml", "frames.csv", "odometry.csv"};
+  if (m.ground_truth) expected.push_back("groundtruth.tum");
   for (size_t f = 0; f < m.header.frames; ++f) {
     const std::string stem = frameStem(f);
     for (const std::string& c : m.cameras) {
       expected.push_back("cameras/" + c + "/rgb/" + stem + "." + m.header.rgb_format);
-      expected.push_back("cameras/" + c + "/label/" + stem + ".png");
+      if (m.labels) expected.push_back("cameras/" + c + "/label/" + stem + ".png");
     }
-    expected.push_back("free_space/" + stem + ".png");
+    if (m.free_space) expected.push_back("free_space/" + stem + ".png");
   }
   for (const std::string& e : expected)
     if (!m.files.count(e)) throw InputError(where, "files", "every file of the dataset listed", "'" + e + "' missing");
@@ -115,11 +122,13 @@ DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete, bool
     throw InputError(manifest_path, "", "a complete dataset (manifest.json is written last)",
                      "no manifest: an interrupted render? run `vilivo sim` again to resume it");
   size_t manifest_frames = 0;
+  bool manifest_labels = true;
   std::vector<std::string> manifest_cameras;
   if (have_manifest) {
     Manifest m = checkManifest(readManifestJson(manifest_path), manifest_path);
     manifest_frames = m.header.frames;
     manifest_cameras = std::move(m.cameras);
+    manifest_labels = m.labels;
     rgb_extension_ = "." + m.header.rgb_format;
     if (verify) hashes_ = std::move(m.files);
   }
@@ -151,6 +160,8 @@ DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete, bool
     checkFileHash("groundtruth.tum");
     ground_truth_ = readTum(gt_path);
   }
+  has_labels_ = manifest_labels && !rig_.cameras.empty() &&
+                fs::is_directory(fs::path(dir) / "cameras" / rig_.cameras[0].name / "label");
   if (!have_manifest && !rig_.cameras.empty()) {
     const fs::path jpg = fs::path(dir) / "cameras" / rig_.cameras[0].name / "rgb" / (frameStem(0) + ".jpg");
     if (fs::exists(jpg)) rgb_extension_ = ".jpg";

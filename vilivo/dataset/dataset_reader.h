@@ -48,6 +48,8 @@ class DatasetReader final : public FrameSource {
   cv::Mat freeSpace(size_t frame) const;                         // CV_8UC1, 384 x 384
 
   std::string rgbPath(const std::string& camera, size_t frame) const;
+  // Whether the dataset has label images (a rendered one; a recording has none).
+  bool hasLabels() const { return has_labels_; }
   // The RGB image's file, its hash checked (for exports that copy it as it is).
   std::string rgbBytes(const std::string& camera, size_t frame) const;
 
@@ -58,6 +60,7 @@ class DatasetReader final : public FrameSource {
   std::vector<CanSample> odometry_;
   Trajectory ground_truth_;
   std::string rgb_extension_ = ".png";
+  bool has_labels_ = false;
   std::map<std::string, std::string> hashes_;  // the manifest's files, when verifying
 
   std::string rgbFile(const std::string& camera, size_t frame) const;  // relative to dir_

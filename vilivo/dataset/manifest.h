@@ -24,6 +24,10 @@ ManifestHeader checkManifestHeader(const nlohmann::json& m, const std::string& w
 // The whole manifest: the header, the camera names and every file with its SHA-256.
 struct Manifest {
   ManifestHeader header;
+  // What the dataset has beside images, CAN and calibration: a recording of a real car has no
+  // label images, no exact free space and often no ground truth (`labels`, `free_space`,
+  // `ground_truth`: false in its manifest; absent means true, as the simulator writes).
+  bool labels = true, free_space = true, ground_truth = true;
   std::vector<std::string> cameras;
   std::map<std::string, std::string> files;  // relative path -> SHA-256, 64 lower-case hex digits
 };
