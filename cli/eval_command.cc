@@ -10,6 +10,9 @@
 #include "cli/commands.h"
 #include "eval/dashboard.h"
 #include "eval/evaluation.h"
+#include "vilivo/core/rig.h"
+#include "eval/alignment.h"
+#include "eval/association.h"
 #include "eval/metrics_json.h"
 #include "eval/regression.h"
 #include "vilivo/core/error.h"
@@ -97,6 +100,29 @@ std::string firstNonFinite(const nlohmann::json& j, const std::string& at) {
 
 }  // namespace
 
+// A scale-free estimator's scale drift: sim3 fitted on the first and on the last third of the
+// matched poses alone.
+void printScaleDrift(const Trajectory& gt, const Trajectory& est, const eval::EvalOptions& o) {
+  const std::vector<eval::Match> m = eval::associate(est, gt, o.max_time_difference, o.time_offset);
+  const size_t third = m.size() / 3;
+  if (third < 3) return;
+  double scale[2] = {0.0, 0.0};
+  for (int part = 0; part < 2; ++part) {
+    std::vector<Eigen::Isometry3d> e, g;
+    for (size_t k = part == 0 ? 0 : m.size() - third; k < (part == 0 ? third : m.size()); ++k) {
+      e.push_back(est[m[k].est].T_W_B);
+      g.push_back(gt[m[k].gt].T_W_B);
+    }
+    try {
+      scale[part] = eval::alignTrajectory(e, g, eval::AlignmentType::kSim3, -1).alignment.scale;
+    } catch (const InputError&) {
+      return;  // a third that does not spread: no scale to say
+    }
+  }
+  std::printf("scale drift: sim3 scale %.4f on the first third of the poses, %.4f on the last (ratio %.3f)\n",
+              scale[0], scale[1], scale[1] / scale[0]);
+}
+
 void addEvalCommands(CLI::App& app, Action* action) {
   struct EvalArgs {
     std::string gt, est, output;
@@ -106,6 +132,7 @@ void addEvalCommands(CLI::App& app, Action* action) {
     double max_time_diff = eval::kDefaultMaxTimeDifference;
     double offset = 0.0;
     bool no_samples = false;
+    std::string est_frame = "body", rig, camera;
     BaselineArgs baseline;
   };
   auto a = std::make_shared<EvalArgs>();
@@ -126,6 +153,12 @@ void addEvalCommands(CLI::App& app, Action* action) {
   lengths->excludes(percents);
   ev->add_option("--max-time-diff", a->max_time_diff, "Association window in seconds (default 0.02)");
   ev->add_option("--offset", a->offset, "Time offset added to the ground-truth stamps (s)");
+  ev->add_option("--est-frame", a->est_frame,
+                 "What the estimate's poses are of: body (the vehicle, T_W_B: default) or camera (a camera-only "
+                 "estimator's T_W_C: the ground truth is moved to --camera of --rig, T_W_B T_B_C)")
+      ->check(CLI::IsMember({"body", "camera"}));
+  ev->add_option("--rig", a->rig, "With --est-frame camera: the rig file (a dataset's calibration/rig.yaml)");
+  ev->add_option("--camera", a->camera, "With --est-frame camera: the camera's name in the rig");
   ev->add_option("-o,--output", a->output, "Metrics JSON to write (docs/eval-metrics.md)");
   ev->add_flag("--no-samples", a->no_samples, "Leave the per-pose and per-segment samples out of the JSON");
   addBaselineOptions(ev, a->baseline);
@@ -150,8 +183,23 @@ void addEvalCommands(CLI::App& app, Action* action) {
       std::unique_ptr<eval::Baseline> baseline;
       if (!a->baseline.file.empty())
         baseline = std::make_unique<eval::Baseline>(loadBaselineArgs(a->baseline));
-      const eval::EvalResult r = eval::evaluate(readTum(a->gt), readTum(a->est), o);
+      Trajectory gt = readTum(a->gt);
+      const Trajectory est = readTum(a->est);
+      if (a->est_frame == "camera") {
+        if (a->rig.empty() || a->camera.empty())
+          throw InputError("", "--est-frame camera", "--rig RIG and --camera NAME (whose poses the estimate holds)");
+        const Rig rig = loadRig(a->rig);
+        const RigCamera* cam = rig.find(a->camera);
+        if (!cam) throw InputError(a->rig, "--camera", "a camera of the rig", "'" + a->camera + "'");
+        for (auto& p : gt) p.T_W_B = p.T_W_B * cam->T_B_C;
+        std::printf("ground truth moved to camera %s (T_W_B T_B_C): the metrics compare camera trajectories\n",
+                    a->camera.c_str());
+      } else if (!a->rig.empty() || !a->camera.empty()) {
+        throw InputError("", "--rig/--camera", "--est-frame camera with them");
+      }
+      const eval::EvalResult r = eval::evaluate(gt, est, o);
       printResult(r);
+      if (o.alignment == eval::AlignmentType::kSim3) printScaleDrift(gt, est, o);
       eval::MetricsJsonOptions jo;
       jo.samples = !a->no_samples;
       const nlohmann::json j = eval::metricsToJson(r, jo);

@@ -258,6 +258,7 @@ void addSimCommands(CLI::App& app, Action* action) {
   struct ExportArgs {
     std::string dataset, camera, output;
     bool no_verify = false;
+    long long epoch_ns = EurocExportOptions{}.epoch_ns;
   };
   auto ea = std::make_shared<ExportArgs>();
   CLI::App* euroc = exp->add_subcommand("euroc", "One camera in the EuRoC layout with a Kalibr camchain");
@@ -265,17 +266,26 @@ void addSimCommands(CLI::App& app, Action* action) {
   euroc->add_option("--camera", ea->camera, "Camera name (front, rear, left, right)")->required();
   euroc->add_option("-o,--output", ea->output, "Output folder")->required();
   addNoVerifyOption(euroc, &ea->no_verify);
+  euroc->add_option("--epoch-ns", ea->epoch_ns,
+                    "Added to every time, in ns (default 1600000000000000000: 2020-09-13; 0 keeps the dataset's)")
+      ->check(CLI::Range(0LL, 4000000000LL * 1000000000LL));
   euroc->callback([=] {
     *action = [=] {
       const DatasetReader d(ea->dataset, /*allow_incomplete=*/false, /*verify=*/!ea->no_verify);
       requireWritableFolder(ea->output);
-      const EurocExportReport r = exportEuroc(d, ea->camera, ea->output);
+      EurocExportOptions eo;
+      eo.epoch_ns = ea->epoch_ns;
+      const EurocExportReport r = exportEuroc(d, ea->camera, ea->output, eo);
       std::printf("%s: %zu frames of camera %s as %s", ea->output.c_str(), r.frames, ea->camera.c_str(),
                   r.camera_model.c_str());
       if (r.fitted)
         std::printf(" (Kannala-Brandt fitted to the radial_poly lens: rms %.3f px, max %.3f px over the field of view)",
                     r.fit_rms_px, r.fit_max_px);
       std::printf("\n");
+      if (r.orbslam3_settings)
+        std::printf("%s/orbslam3.yaml, timestamps.txt: ORB-SLAM3's settings and times; mask.png: the circle of %.1f px "
+                    "a KB8 model can use (theta <= 90 deg); groundtruth_camera.tum: the camera's poses T_W_C\n",
+                    ea->output.c_str(), r.kb8_radius_px);
       return 0;
     };
   });

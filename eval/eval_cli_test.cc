@@ -9,6 +9,8 @@
 
 #include "eval/testing.h"
 #include "vilivo/core/file_io.h"
+#include "vilivo/core/rig.h"
+#include "vilivo/core/tum.h"
 
 #ifndef VILIVO_CLI
 #error "VILIVO_CLI must name the vilivo program"
@@ -62,6 +64,29 @@ TEST_F(EvalCli, WritesTheMetricsFile) {
   EXPECT_EQ(j["schema"], "vilivo-eval-metrics/1");
   EXPECT_EQ(j["relative_error"].size(), 5u);
   EXPECT_TRUE(j["warnings"].empty());
+}
+
+// A camera-only estimator's trajectory (the camera's poses, scaled as a monocular one is):
+// --est-frame camera moves the ground truth to the camera, sim3 takes the scale out, and the
+// scale drift of a scale that changes along the run is said.
+TEST_F(EvalCli, CameraTrajectoriesAreComparedWithTheCamerasGroundTruth) {
+  const Rig rig = loadRig("scenes/rigs/default-640x400.yaml");
+  const Eigen::Isometry3d T_B_C = rig.find("front")->T_B_C;
+  const Trajectory gt = readTum((dir_ / "gt.tum").string());
+  Trajectory cam = gt;
+  for (std::size_t k = 0; k < cam.size(); ++k) {
+    cam[k].T_W_B = cam[k].T_W_B * T_B_C;
+    cam[k].T_W_B.translation() *= 0.2 * (1.0 + 0.5 * double(k) / double(cam.size()));  // scale 0.2, drifting
+  }
+  writeTum((dir_ / "cam.tum").string(), cam);
+  std::string out;
+  ASSERT_EQ(run(eval("cam.tum", "--align sim3 --est-frame camera --rig scenes/rigs/default-640x400.yaml --camera front"),
+                &out), 0) << out;
+  EXPECT_NE(out.find("ground truth moved to camera front"), std::string::npos) << out;
+  EXPECT_NE(out.find("scale drift"), std::string::npos) << out;
+  // Without the rig it is refused, naming what is missing.
+  EXPECT_EQ(run(eval("cam.tum", "--est-frame camera"), &out), 2) << out;
+  EXPECT_NE(out.find("--rig"), std::string::npos) << out;
 }
 
 TEST_F(EvalCli, TooLongLengthIsAWarningInTheJson) {

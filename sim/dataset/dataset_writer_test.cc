@@ -153,8 +153,28 @@ TEST_F(DatasetWriterTest, EurocExportWritesEveryFrameAsPngWithItsCalibration) {
   ASSERT_FALSE(exported.empty()) << name;
   EXPECT_EQ(cv::norm(exported, d.rgb("left", 2), cv::NORM_INF), 0.0);
   for (const char* f : {"mav0/cam0/sensor.yaml", "camchain.yaml", "groundtruth.tum",
-                        "mav0/state_groundtruth_estimate0/data.csv"})
+                        "mav0/state_groundtruth_estimate0/data.csv", "groundtruth_camera.tum", "orbslam3.yaml",
+                        "timestamps.txt", "mask.png"})
     EXPECT_TRUE(fs::exists(dir_ / "euroc" / f)) << f;
+  // Times from the epoch, in ns in the image names and seconds in the TUM files.
+  const long long epoch = EurocExportOptions{}.epoch_ns;
+  EXPECT_EQ(std::stoll(name.substr(0, name.find('.'))), epoch + std::llround(d.timestamp(2) * 1e9));
+  const Trajectory gt = readTum((dir_ / "euroc" / "groundtruth.tum").string());
+  const Trajectory gt_cam = readTum((dir_ / "euroc" / "groundtruth_camera.tum").string());
+  ASSERT_EQ(gt.size(), gt_cam.size());
+  EXPECT_NEAR(gt[0].timestamp, 1.6e9 + d.groundTruth()[0].timestamp, 1e-6);
+  // The camera's poses are the vehicle's composed with T_B_C.
+  const Eigen::Isometry3d T_W_C = gt[3].T_W_B * d.rig().find("left")->T_B_C;
+  EXPECT_LT((gt_cam[3].T_W_B.translation() - T_W_C.translation()).norm(), 1e-6);
+  // ORB-SLAM3's settings: the fitted KB8 lens, the BGR order, the usable circle.
+  const std::string orb = readFile((dir_ / "euroc" / "orbslam3.yaml").string());
+  EXPECT_NE(orb.find("Camera.type: \"KannalaBrandt8\""), std::string::npos) << orb;
+  EXPECT_NE(orb.find("Camera1.k4:"), std::string::npos) << orb;
+  EXPECT_NE(orb.find("Camera.RGB: 0"), std::string::npos) << orb;
+  EXPECT_GT(report.kb8_radius_px, 0.2 * d.rig().find("left")->model->width());
+  const cv::Mat mask = cv::imread((dir_ / "euroc" / "mask.png").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(mask.type(), CV_8UC1);
+  EXPECT_EQ(mask.at<uint8_t>(mask.rows / 2, mask.cols / 2), 255);
 }
 
 TEST_F(DatasetWriterTest, SplitRendersAreByteIdenticalAndAnotherDatasetIsRefused) {

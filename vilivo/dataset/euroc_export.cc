@@ -57,15 +57,25 @@ KannalaBrandtFit fitKannalaBrandt(const RadialPoly& lens) {
 
 namespace {
 
-std::string ns(double t) {
+std::string ns(double t, long long epoch_ns) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%lld", static_cast<long long>(std::llround(t * 1e9)));
+  std::snprintf(buf, sizeof buf, "%lld", epoch_ns + static_cast<long long>(std::llround(t * 1e9)));
   return buf;
+}
+
+// A trajectory with the epoch added (seconds; TUM files keep 9 decimals).
+Trajectory shifted(const Trajectory& t, long long epoch_ns) {
+  Trajectory out = t;
+  const double epoch_s = static_cast<double>(epoch_ns) * 1e-9;
+  for (auto& p : out) p.timestamp += epoch_s;
+  return out;
 }
 
 }  // namespace
 
-EurocExportReport exportEuroc(const DatasetReader& dataset, const std::string& camera, const std::string& out_dir) {
+EurocExportReport exportEuroc(const DatasetReader& dataset, const std::string& camera, const std::string& out_dir,
+                              const EurocExportOptions& options) {
+  const long long epoch = options.epoch_ns;
   const RigCamera* cam = dataset.rig().find(camera);
   if (!cam) {
     std::string names;
@@ -92,7 +102,7 @@ EurocExportReport exportEuroc(const DatasetReader& dataset, const std::string& c
 
   std::string csv = "#timestamp [ns],filename\n";
   for (size_t f = 0; f < dataset.frameCount(); ++f) {
-    const std::string name = ns(dataset.timestamp(f)) + ".png";
+    const std::string name = ns(dataset.timestamp(f), epoch) + ".png";
     const std::string dst = (cam0 / "data" / name).string();
     if (fs::path(dataset.rgbPath(camera, f)).extension() == ".png") {
       writeFileAtomic(dst, dataset.rgbBytes(camera, f));
@@ -100,7 +110,7 @@ EurocExportReport exportEuroc(const DatasetReader& dataset, const std::string& c
       const std::vector<uint8_t> buf = encodePng(dataset.rgb(camera, f));
       writeFileAtomic(dst, std::string(buf.begin(), buf.end()));
     }
-    csv += ns(dataset.timestamp(f)) + "," + name + "\n";
+    csv += ns(dataset.timestamp(f), epoch) + "," + name + "\n";
   }
   writeFileAtomic((cam0 / "data.csv").string(), csv);
   report.frames = dataset.frameCount();
@@ -163,11 +173,65 @@ EurocExportReport exportEuroc(const DatasetReader& dataset, const std::string& c
       const Eigen::Quaterniond q(gt[i].T_W_B.linear());
       char line[512];
       std::snprintf(line, sizeof line, "%s,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,0,0,0,0,0,0\n",
-                    ns(gt[i].timestamp).c_str(), t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(), v.x(), v.y(), v.z());
+                    ns(gt[i].timestamp, epoch).c_str(), t.x(), t.y(), t.z(), q.w(), q.x(), q.y(), q.z(), v.x(), v.y(), v.z());
       g += line;
     }
     writeFileAtomic((root / "mav0" / "state_groundtruth_estimate0" / "data.csv").string(), g);
-    writeTum((root / "groundtruth.tum").string(), gt);
+    writeTum((root / "groundtruth.tum").string(), shifted(gt, epoch));
+    Trajectory camera_gt = shifted(gt, epoch);
+    for (auto& p : camera_gt) p.T_W_B = p.T_W_B * exported.T_B_C;  // T_W_C, in the same field
+    writeTum((root / "groundtruth_camera.tum").string(), camera_gt);
+  }
+  // The times mono_euroc reads, ORB-SLAM3's settings, and the image circle a KB8 model can use.
+  std::string stamps;
+  for (size_t f = 0; f < dataset.frameCount(); ++f) stamps += ns(dataset.timestamp(f), epoch) + "\n";
+  writeFileAtomic((root / "timestamps.txt").string(), stamps);
+  const double fx = k["fx"], fy = k["fy"], cx = k["cx"], cy = k["cy"];
+  double g90 = 0.0;
+  if (m == "kannala_brandt") {
+    const auto& kb = static_cast<const KannalaBrandt&>(*exported.model);
+    g90 = kb.g(0.5 * M_PI);
+  } else if (m == "pinhole") {
+    g90 = 1e9;  // a pinhole sees less than 90 deg: its whole image
+  }
+  if (g90 > 0.0) {
+    report.kb8_radius_px = m == "kannala_brandt" ? fx * g90 : 0.0;
+    cv::Mat mask(exported.model->height(), exported.model->width(), CV_8UC1, cv::Scalar(0));
+    for (int v = 0; v < mask.rows; ++v)
+      for (int u = 0; u < mask.cols; ++u) {
+        const double du = (u - cx) / (fx * g90), dv = (v - cy) / (fy * g90);
+        if (du * du + dv * dv <= 1.0) mask.at<uint8_t>(v, u) = 255;
+      }
+    const std::vector<uint8_t> png = encodePng(mask);
+    writeFileAtomic((root / "mask.png").string(), std::string(png.begin(), png.end()));
+    std::string o = "%YAML:1.0\n# ORB-SLAM3 settings for camera " + camera + " of " + dataset.dir() +
+                    " (vilivo export euroc). Run: mono_euroc ORBvoc.txt orbslam3.yaml " + root.string() +
+                    " timestamps.txt\nFile.version: \"1.0\"\n";
+    char b2[2048];
+    if (m == "kannala_brandt") {
+      std::snprintf(b2, sizeof b2,
+                    "Camera.type: \"KannalaBrandt8\"\nCamera1.fx: %.9f\nCamera1.fy: %.9f\nCamera1.cx: %.9f\nCamera1.cy: %.9f\n"
+                    "Camera1.k1: %.12g\nCamera1.k2: %.12g\nCamera1.k3: %.12g\nCamera1.k4: %.12g\n",
+                    fx, fy, cx, cy, k["k1"], k["k2"], k["k3"], k["k4"]);
+    } else {
+      std::snprintf(b2, sizeof b2,
+                    "Camera.type: \"PinHole\"\nCamera1.fx: %.9f\nCamera1.fy: %.9f\nCamera1.cx: %.9f\nCamera1.cy: %.9f\n"
+                    "Camera1.k1: 0.0\nCamera1.k2: 0.0\nCamera1.p1: 0.0\nCamera1.p2: 0.0\n",
+                    fx, fy, cx, cy);
+    }
+    o += b2;
+    std::snprintf(b2, sizeof b2,
+                  "Camera.width: %d\nCamera.height: %d\nCamera.fps: %.6g\n# The images are read as OpenCV's BGR.\n"
+                  "Camera.RGB: 0\n# KB8 clamps theta at 90 deg: the usable circle has a radius of %.1f px (mask.png).\n"
+                  "ORBextractor.nFeatures: 1500\nORBextractor.scaleFactor: 1.2\nORBextractor.nLevels: 8\n"
+                  "ORBextractor.iniThFAST: 20\nORBextractor.minThFAST: 7\n"
+                  "Viewer.KeyFrameSize: 0.05\nViewer.KeyFrameLineWidth: 1.0\nViewer.GraphLineWidth: 0.9\n"
+                  "Viewer.PointSize: 2.0\nViewer.CameraSize: 0.08\nViewer.CameraLineWidth: 3.0\n"
+                  "Viewer.ViewpointX: 0.0\nViewer.ViewpointY: -0.7\nViewer.ViewpointZ: -1.8\nViewer.ViewpointF: 500.0\n",
+                  exported.model->width(), exported.model->height(), rate, report.kb8_radius_px);
+    o += b2;
+    writeFileAtomic((root / "orbslam3.yaml").string(), o);
+    report.orbslam3_settings = true;
   }
   if (!dataset.odometry().empty())
     writeFileAtomic((root / "mav0" / "odometry0" / "data.csv").string(), formatOdometryCsv(dataset.odometry()));
