@@ -20,6 +20,9 @@ if(TARGET vilivo_real_data_test)
   target_include_directories(vilivo_real_data_test PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(vilivo_real_data_test vilivo_cli)
 endif()
+# A workshop calibration on rendered images of a checkerboard cloth (issue 22).
+vilivo_add_test(vilivo_calibration_cloth_test SOURCES calibration_cloth_test.cc
+  LIBS vilivo_frontend vilivo_sim opencv_calib3d opencv_imgproc opencv_imgcodecs)
 # A recording imported into the dataset format and run (issue 22).
 vilivo_add_test(vilivo_dataset_import_test SOURCES dataset_import_test.cc LIBS vilivo_core LABEL cli)
 if(TARGET vilivo_dataset_import_test)

@@ -24,12 +24,7 @@ cv::Mat singleCameraView(const SurroundView& view, size_t camera, const cv::Mat&
   return out;
 }
 
-namespace {
-
-// X-junctions of a checkerboard in a grey bird's-eye view, where `where` is set.
-std::vector<cv::Point2f> checkerCorners(const cv::Mat& grey, const cv::Mat& where, double square_px,
-                                        double min_contrast) {
-  const int d = std::max(2, static_cast<int>(std::lround(0.3 * square_px)));
+std::vector<cv::Point2f> checkerCorners(const cv::Mat& grey, const cv::Mat& where, int d, double min_contrast) {
   cv::Mat blurred;
   cv::GaussianBlur(grey, blurred, cv::Size(3, 3), 0.8);
   cv::Mat score(grey.size(), CV_32F, cv::Scalar(0));
@@ -63,6 +58,8 @@ std::vector<cv::Point2f> checkerCorners(const cv::Mat& grey, const cv::Mat& wher
   return corners;
 }
 
+namespace {
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -86,7 +83,8 @@ SurroundViewCheck checkSurroundView(const SurroundView& view, const std::vector<
     // Where the camera sees the ground at all (a tap of its own), shrunk past the feather.
     cv::Mat any = grey > 0;
     cv::erode(any, seen[c], cv::Mat(), cv::Point(-1, -1), static_cast<int>(std::ceil(0.5 * square_px)));
-    corners[c] = checkerCorners(grey, seen[c], square_px, o.min_contrast);
+    corners[c] = checkerCorners(grey, seen[c], std::max(2, static_cast<int>(std::lround(0.3 * square_px))),
+                                o.min_contrast);
     if (o.pictures) {
       cv::Mat img = own.clone();
       for (const cv::Point2f& p : corners[c])

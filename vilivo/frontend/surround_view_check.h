@@ -55,6 +55,11 @@ struct SurroundViewCheck {
 SurroundViewCheck checkSurroundView(const SurroundView& view, const std::vector<cv::Mat>& images,
                                     const SurroundViewCheckOptions& options = {});
 
+// X-junctions of a checkerboard in a grey image (CV_8UC1) where `where` (CV_8UC1) is set: the four
+// diagonal samples at `d` pixels agree in pairs and the pairs differ by min_contrast grey levels;
+// local maxima, refined by cv::cornerSubPix. d about a third of a square's side in pixels.
+std::vector<cv::Point2f> checkerCorners(const cv::Mat& grey, const cv::Mat& where, int d, double min_contrast);
+
 // One camera's own bird's-eye view (CV_8UC3, black where it sees nothing), and where it dominates
 // (CV_8UC1, 255 where its blend weight is at least one half).
 cv::Mat singleCameraView(const SurroundView& view, size_t camera, const cv::Mat& image, cv::Mat* dominant = nullptr);
