@@ -297,7 +297,7 @@ gltf_cases = [
     ("buffer-missing", "missing.bin", setter("buffers[0].uri", "missing.bin"), None, None),
     ("buffer-short", "short.bin", setter("buffers[0].uri", "short.bin"), None, None),
     ("buffer-bad-base64", "buffer", setter("buffers[0].uri", "data:application/octet-stream;base64,@@@@"), None, None),
-    ("buffer-length-huge", "byteLength", setter("buffers[0].byteLength", 10 ** 15), None, None),
+    ("buffer-length-huge", "requestedBytes", setter("buffers[0].byteLength", 10 ** 15), None, None),
     ("view-past-buffer", "bufferView", setter("bufferViews[4].byteLength", 4000), None, None),
     ("view-bad-buffer", "buffer", setter("bufferViews[0].buffer", 7), None, None),
     ("accessor-past-view", "accessor", setter("accessors[0].count", 400), None, None),
@@ -306,7 +306,7 @@ gltf_cases = [
     ("accessor-component", "POSITION", setter("accessors[0].componentType", 5121), None, None),
     ("accessor-count-huge", "count", setter("accessors[0].count", 2 ** 40), None, None),
     ("index-out-of-range", "index", setter("accessors[2].bufferView", 5), None, None),
-    ("indices-not-whole", "triangles", setter("accessors[2].count", 5), None, None),
+    ("indices-not-whole", "TRIANGLES", setter("accessors[2].count", 5), None, None),
     ("indices-float", "indices", setter("accessors[2].componentType", 5126), None, None),
     ("position-nan", "finite", setter("buffers[0].uri", "nan.bin"), None, None),
     ("mode-points", "mode", setter("meshes[0].primitives[0].mode", 0), None, None),
@@ -331,7 +331,7 @@ gltf_cases = [
     ("scene-bad-node", "node", setter("scenes[0].nodes", [0, 12]), None, None),
     ("no-scenes", "scene", setter("scenes", []), None, None),
     ("no-scenes-no-nodes", "triangle", lambda d: (d.update({"scenes": [], "nodes": []}), d.pop("scene")), None, None),
-    ("no-ground", "drivable_ground", setter("scenes[0].nodes", [1]), None, None),
+    ("no-ground", "drivable ground", setter("scenes[0].nodes", [1]), None, None),
     ("extension-required", "KHR_draco_mesh_compression",
      setter("extensionsRequired", ["KHR_draco_mesh_compression"]), None, None),
     ("spot-light", "spot", lambda d: (d.update({"extensionsUsed": ["KHR_lights_punctual"],
@@ -346,6 +346,9 @@ for name, fragment, mutate, text, raw in gltf_cases:
 # ---- rigs: `vilivo calib check FILE` ----
 rig = load("scenes/rigs/default-640x400.yaml")
 rig_mutations = [
+    ("cameras[0].body_mask_px", [[0, 0], [10, 0]]), ("cameras[0].body_mask_px", "bumper"),
+    ("cameras[0].body_mask_px", [[0, 0], [1e6, 0], [0, 10]]), ("cameras[0].body_mask_px", [[0, 0], [10, 0], ["a", 5]]),
+    ("cameras[0].body_mask_px", [[0, 0], [10, 0], [5]]),
     ("vehicle.wheelbase", 0), ("vehicle.wheelbase", -2.85), ("vehicle.wheelbase", "long"),
     ("vehicle.track", 0), ("vehicle.length", -1), ("vehicle.width", 0), ("vehicle.rear_overhang", -1),
     ("vehicle.max_steering_angle_deg", 0), ("vehicle.max_steering_angle_deg", 95),
@@ -435,6 +438,122 @@ for i, (path, value) in enumerate(csm_mutations):
 for name, text in [("csm-overflow.json", '{"nrays": 1, "theta": [77777e777777777777], "readings": [1], "valid": [1]}'),
                    ("csm-notjson.json", "{nrays: 3"), ("csm-list.json", "[1, 2, 3]\n"), ("csm-empty.json", "")]:
     add(name, 2, name, "scan-match %s %s" % (ref, write("csm", name, text)))
+
+# ---- surround-view tool calibrations: `vilivo calib import --opencv-fisheye ... --layout` ----
+layout = {
+    "m_per_px": 0.01, "size_px": [1200, 1600], "car_px": {"left": 500, "right": 700, "top": 550, "bottom": 1050},
+    "cameras": {
+        "front": {"projected_size_px": [1200, 550], "placement": "as_is", "offset_px": [0, 0]},
+        "rear": {"projected_size_px": [1200, 550], "placement": "rotate_180", "offset_px": [0, 1050]},
+        "left": {"projected_size_px": [1600, 500], "placement": "transpose_flip_rows", "offset_px": [0, 0]},
+        "right": {"projected_size_px": [1600, 500], "placement": "transpose_flip_columns", "offset_px": [700, 0]},
+    },
+    "vehicle": {"wheelbase": 2.7, "track": 1.55, "length": 4.65, "width": 1.85, "rear_overhang": 0.75,
+                "max_steering_angle_deg": 35},
+}
+write("layout", "good.yaml", yaml.safe_dump(layout, sort_keys=False))
+
+
+def opencv_yaml(k=(300.0, 0.0, 480.0, 0.0, 320.0, 330.0, 0.0, 0.0, 1.0), d=(-0.04, 0.02, -0.02, 0.008),
+                res=(960, 640), p=(-0.7, -2.5, 700.0, -0.3, -2.5, 640.0, -0.0006, -0.0045, 1.0),
+                scale=(0.7, 0.8), shift=(-150.0, -100.0), drop=None, text=None):
+    if text is not None:
+        return text
+    def mat(name, rows, cols, dt, data):
+        if name == drop:
+            return ""
+        return "%s: !!opencv-matrix\n   rows: %d\n   cols: %d\n   dt: %s\n   data: [ %s ]\n" % (
+            name, rows, cols, dt, ", ".join(repr(float(x)) if dt != "i" else str(int(x)) for x in data))
+    return ("%YAML:1.0\n---\n" + mat("camera_matrix", 3, 3, "d", k) + mat("dist_coeffs", 4, 1, "d", d) +
+            mat("resolution", 2, 1, "i", res) + mat("project_matrix", 3, 3, "d", p) + mat("scale_xy", 2, 1, "f", scale) +
+            mat("shift_xy", 2, 1, "f", shift))
+
+
+for cam in ("front", "rear", "left", "right"):
+    write("opencv", cam + ".yaml", opencv_yaml())
+others = "rear={bad}/opencv/rear.yaml,left={bad}/opencv/left.yaml,right={bad}/opencv/right.yaml"
+
+
+def import_args(front, layout_file):
+    return "calib import --opencv-fisheye front=%s,%s --layout %s -o {out}/rig.yaml" % (front, others, layout_file)
+
+
+layout_mutations = [
+    ("m_per_px", 0), ("m_per_px", "cm"), ("size_px", [1200]), ("size_px", [1200, -5]), ("size_px", [1200.5, 1600]),
+    ("car_px.left", 800), ("car_px.top", 5000), ("car_px", DELETE), ("car_px.middle", 3),
+    ("cameras", {}), ("cameras.front.placement", "mirror"), ("cameras.front.placement", DELETE),
+    ("cameras.front.offset_px", [0]), ("cameras.front.projected_size_px", "big"), ("cameras.front.extra", 1),
+    ("cameras.front", DELETE), ("vehicle.wheelbase", -1), ("vehicle", DELETE), ("unknown", 1),
+]
+for i, (path, value) in enumerate(layout_mutations):
+    doc = copy.deepcopy(layout)
+    set_path(doc, path, value)
+    field = {"car_px.middle": "car_px.middle", "cameras.front.extra": "cameras.front.extra",
+             "cameras.front": "cameras.front", "vehicle": "vehicle", "car_px": "car_px"}.get(path, path)
+    if path == "car_px.left":
+        field = "car_px"
+    name = "layout-%03d.yaml" % i
+    add(name, 2, field.split(".")[0] if path in ("size_px",) else field,
+        import_args("{bad}/opencv/front.yaml", write("layout", name, yaml.safe_dump(doc, sort_keys=False))))
+opencv_cases = [
+    ("no-camera-matrix", "camera_matrix", dict(drop="camera_matrix")),
+    ("no-project-matrix", "project_matrix", dict(drop="project_matrix")),
+    ("no-shift", "shift_xy", dict(drop="shift_xy")),
+    ("skew", "camera_matrix", dict(k=(300.0, 2.0, 480.0, 0.0, 320.0, 330.0, 0.0, 0.0, 1.0))),
+    ("negative-focal", "camera_matrix", dict(k=(-300.0, 0.0, 480.0, 0.0, 320.0, 330.0, 0.0, 0.0, 1.0))),
+    ("five-coefficients", "dist_coeffs", dict(d=(0.1, 0.0, 0.0, 0.0, 0.0))),
+    ("resolution-huge", "resolution", dict(res=(96000, 64000))),
+    ("singular-projection", "project_matrix", dict(p=(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 0.0, 0.0))),
+    ("zero-scale", "scale_xy", dict(scale=(0.0, 0.8))),
+    ("not-yaml", "not-yaml.yaml", dict(text="camera_matrix: [unclosed\n")),
+    ("empty", "empty.yaml", dict(text="")),
+]
+for name, fragment, kw in opencv_cases:
+    add("opencv-" + name, 2, fragment,
+        import_args(write("opencv", name + ".yaml", opencv_yaml(**kw)), "{bad}/layout/good.yaml"))
+add("opencv-missing-file", 2, "no-such.yaml", import_args("{bad}/opencv/no-such.yaml", "{bad}/layout/good.yaml"))
+add("opencv-pair-without-camera", 2, "--opencv-fisheye",
+    "calib import --opencv-fisheye {bad}/opencv/front.yaml --layout {bad}/layout/good.yaml -o {out}/rig.yaml")
+add("opencv-no-placement", 2, "cameras.spare",
+    "calib import --opencv-fisheye spare={bad}/opencv/front.yaml --layout {bad}/layout/good.yaml -o {out}/rig.yaml")
+
+# ---- recordings: `vilivo dataset import RECORDING --rig RIG --can CAN -o OUT` ----
+def grey_png(w, h):
+    rows = b"".join(b"\0" + b"\x40" * w for _ in range(h))
+
+    def chunk(tag, data):
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b""))
+
+
+rec = os.path.join(OUT, "recording")
+for cam in ("front", "rear", "left", "right"):
+    os.makedirs(os.path.join(rec, cam), exist_ok=True)
+    for t in ("1700000000.000", "1700000000.100"):
+        with open(os.path.join(rec, cam, t + ".png"), "wb") as f:
+            f.write(grey_png(640, 400))
+rig_file = "scenes/rigs/default-640x400.yaml"
+can_cases = [
+    ("can-no-speed", "wheel_speed", "time,speed,yaw_rate\n1700000000,1,0\n"),
+    ("can-no-steering", "steering_angle", "time,wheel_speed\n1700000000,1\n"),
+    ("can-no-time", "time", "t,wheel_speed,yaw_rate\n1700000000,1,0\n"),
+    ("can-text", "wheel_speed", "time,wheel_speed,yaw_rate\n1700000000,fast,0\n"),
+    ("can-nan", "yaw_rate", "time,wheel_speed,yaw_rate\n1700000000,1,nan\n"),
+    ("can-backwards", "time", "time,wheel_speed,yaw_rate\n1700000000.2,1,0\n1700000000.1,1,0\n"),
+    ("can-short", "time", "time,wheel_speed,yaw_rate\n1699999999,1,0\n1699999999.5,1,0\n"),
+    ("can-empty", "can-empty.csv", ""),
+    ("can-header-only", "CAN messages", "time,wheel_speed,yaw_rate\n"),
+    ("can-huge-speed", "wheel_speed", "time,wheel_speed,yaw_rate\n1699999999,1e300,0\n1700000001,1,0\n"),
+]
+for name, fragment, text in can_cases:
+    path = write("recording", name + ".csv", text)
+    add(name, 2, fragment, "dataset import {bad}/recording --rig %s --can %s -o {out}/ds" % (rig_file, path))
+add("recording-missing", 2, "no-such-recording",
+    "dataset import {bad}/no-such-recording --rig %s --can {bad}/recording/can-no-speed.csv -o {out}/ds" % rig_file)
+add("recording-no-camera-folder", 2, "front",
+    "dataset import {bad}/tum --rig %s --can {bad}/recording/can-no-speed.csv -o {out}/ds" % rig_file)
 
 # ---- command lines ----
 lot = "tests/data/e2e/lot-10s.yaml"

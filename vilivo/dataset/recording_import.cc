@@ -120,6 +120,15 @@ std::vector<CanSample> readCan(const std::string& path, double wheelbase, bool* 
       if (std::abs(s.wheel_speed) > 0.3) held_steer = std::atan(s.yaw_rate * wheelbase / s.wheel_speed);
       s.steering_angle = held_steer;
     }
+    // The dataset's physical limits (dataset_files.h), with this file's line.
+    const std::string at = path + ":" + std::to_string(line_no);
+    if (!(std::abs(s.wheel_speed) <= kMaxWheelSpeed))
+      throw InputError(at, "wheel_speed", "a speed within " + std::to_string(static_cast<int>(kMaxWheelSpeed)) + " m/s",
+                       "'" + line + "'");
+    if (!(std::abs(s.steering_angle) <= kMaxSteeringAngle))
+      throw InputError(at, "steering_angle", "an angle within 1.5 rad", "'" + line + "'");
+    if (!(std::abs(s.yaw_rate) <= kMaxYawRate))
+      throw InputError(at, "yaw_rate", "a rate within 10 rad/s", "'" + line + "'");
     if (!can.empty() && !(s.timestamp > can.back().timestamp))
       throw InputError(path + ":" + std::to_string(line_no), "time", "times that increase", "'" + line + "'");
     can.push_back(s);

@@ -1,6 +1,6 @@
 name: default-640x400
 vehicle:
-  wheelbase: long
+  wheelbase: 2.85
   track: 1.6
   length: 4.8
   width: 1.85
@@ -31,6 +31,13 @@ cameras:
     - 3.75
     - 0.0
     - 0.66
+  body_mask_px:
+  - - 0
+    - 0
+  - - 1000000.0
+    - 0
+  - - 0
+    - 10
 - name: rear
   model: radial_poly
   resolution:

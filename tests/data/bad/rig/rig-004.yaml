@@ -2,7 +2,7 @@ name: default-640x400
 vehicle:
   wheelbase: 2.85
   track: 1.6
-  length: -1
+  length: 4.8
   width: 1.85
   rear_overhang: 1.05
   max_steering_angle_deg: 35.0
@@ -31,6 +31,12 @@ cameras:
     - 3.75
     - 0.0
     - 0.66
+  body_mask_px:
+  - - 0
+    - 0
+  - - 10
+    - 0
+  - - 5
 - name: rear
   model: radial_poly
   resolution:

@@ -5,9 +5,9 @@ vehicle:
   length: 4.8
   width: 1.85
   rear_overhang: 1.05
-  max_steering_angle_deg: 35.0
+  max_steering_angle_deg: 95
 cameras:
-- name: ../x
+- name: front
   model: radial_poly
   resolution:
   - 640

@@ -1,4 +1,6 @@
-name: default-640x400
+name:
+- 1
+- 2
 vehicle:
   wheelbase: 2.85
   track: 1.6
@@ -8,7 +10,7 @@ vehicle:
   max_steering_angle_deg: 35.0
 cameras:
 - name: front
-  model: pinhole_magic
+  model: radial_poly
   resolution:
   - 640
   - 400

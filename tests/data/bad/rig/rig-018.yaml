@@ -7,7 +7,8 @@ vehicle:
   rear_overhang: 1.05
   max_steering_angle_deg: 35.0
 cameras:
-- name: front
+- name: ../x
+  model: radial_poly
   resolution:
   - 640
   - 400

@@ -7,10 +7,10 @@ vehicle:
   rear_overhang: 1.05
   max_steering_angle_deg: 35.0
 cameras:
-- name: front
+- name: a/b
   model: radial_poly
   resolution:
-  - 0
+  - 640
   - 400
   fov_deg: 190.0
   intrinsics:

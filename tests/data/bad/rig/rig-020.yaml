@@ -7,10 +7,11 @@ vehicle:
   rear_overhang: 1.05
   max_steering_angle_deg: 35.0
 cameras:
-- name: front
+- name: ''
   model: radial_poly
   resolution:
   - 640
+  - 400
   fov_deg: 190.0
   intrinsics:
     k1: 169.8745

@@ -10,7 +10,7 @@ cameras:
 - name: front
   model: radial_poly
   resolution:
-  - -640
+  - 640
   - 400
   fov_deg: 190.0
   intrinsics:
@@ -31,7 +31,7 @@ cameras:
     - 3.75
     - 0.0
     - 0.66
-- name: rear
+- name: front
   model: radial_poly
   resolution:
   - 640

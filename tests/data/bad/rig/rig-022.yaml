@@ -8,10 +8,10 @@ vehicle:
   max_steering_angle_deg: 35.0
 cameras:
 - name: front
-  model: radial_poly
+  model: pinhole_magic
   resolution:
-  - 640000
-  - 400000
+  - 640
+  - 400
   fov_deg: 190.0
   intrinsics:
     k1: 169.8745

@@ -8,8 +8,9 @@ vehicle:
   max_steering_angle_deg: 35.0
 cameras:
 - name: front
-  model: radial_poly
-  resolution: 640x400
+  resolution:
+  - 640
+  - 400
   fov_deg: 190.0
   intrinsics:
     k1: 169.8745

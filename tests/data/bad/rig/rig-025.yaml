@@ -11,8 +11,7 @@ cameras:
   model: radial_poly
   resolution:
   - 640
-  - 400
-  fov_deg: 400
+  fov_deg: 190.0
   intrinsics:
     k1: 169.8745
     k2: -15.994

@@ -10,9 +10,9 @@ cameras:
 - name: front
   model: radial_poly
   resolution:
-  - 640
+  - -640
   - 400
-  fov_deg: -190
+  fov_deg: 190.0
   intrinsics:
     k1: 169.8745
     k2: -15.994

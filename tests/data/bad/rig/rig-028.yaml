@@ -9,12 +9,10 @@ vehicle:
 cameras:
 - name: front
   model: radial_poly
-  resolution:
-  - 640
-  - 400
+  resolution: 640x400
   fov_deg: 190.0
   intrinsics:
-    k1: x
+    k1: 169.8745
     k2: -15.994
     k3: 24.1375
     k4: -3.6005

@@ -12,9 +12,9 @@ cameras:
   resolution:
   - 640
   - 400
-  fov_deg: 190.0
+  fov_deg: 0
   intrinsics:
-    k1: 0
+    k1: 169.8745
     k2: -15.994
     k3: 24.1375
     k4: -3.6005

@@ -12,7 +12,7 @@ cameras:
   resolution:
   - 640
   - 400
-  fov_deg: 190.0
+  fov_deg: -190
   intrinsics:
     k1: 169.8745
     k2: -15.994
@@ -20,7 +20,7 @@ cameras:
     k4: -3.6005
     cx_offset: 1.971
     cy_offset: -1.5465
-    aspect_ratio: 0
+    aspect_ratio: 1.0
   T_B_C:
     quaternion_xyzw:
     - -0.589646319519

@@ -13,15 +13,6 @@ cameras:
   - 640
   - 400
   fov_deg: 190.0
-  intrinsics:
-    k1: 169.8745
-    k2: -15.994
-    k3: 24.1375
-    k4: -3.6005
-    cx_offset: 1.971
-    cy_offset: -1.5465
-    aspect_ratio: 1.0
-    unknown: 1
   T_B_C:
     quaternion_xyzw:
     - -0.589646319519

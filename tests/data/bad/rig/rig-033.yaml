@@ -14,13 +14,23 @@ cameras:
   - 400
   fov_deg: 190.0
   intrinsics:
-    k1: 169.8745
+    k1: x
     k2: -15.994
     k3: 24.1375
     k4: -3.6005
     cx_offset: 1.971
     cy_offset: -1.5465
     aspect_ratio: 1.0
+  T_B_C:
+    quaternion_xyzw:
+    - -0.589646319519
+    - 0.589646319519
+    - -0.390278385102
+    - 0.390278385102
+    translation:
+    - 3.75
+    - 0.0
+    - 0.66
 - name: rear
   model: radial_poly
   resolution:

@@ -20,9 +20,13 @@ cameras:
     k4: -3.6005
     cx_offset: 1.971
     cy_offset: -1.5465
-    aspect_ratio: 1.0
+    aspect_ratio: 0
   T_B_C:
-    quaternion_xyzw: up
+    quaternion_xyzw:
+    - -0.589646319519
+    - 0.589646319519
+    - -0.390278385102
+    - 0.390278385102
     translation:
     - 3.75
     - 0.0

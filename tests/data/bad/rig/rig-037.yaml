@@ -21,6 +21,7 @@ cameras:
     cx_offset: 1.971
     cy_offset: -1.5465
     aspect_ratio: 1.0
+    unknown: 1
   T_B_C:
     quaternion_xyzw:
     - -0.589646319519
@@ -28,8 +29,9 @@ cameras:
     - -0.390278385102
     - 0.390278385102
     translation:
-    - 1
-    - 2
+    - 3.75
+    - 0.0
+    - 0.66
 - name: rear
   model: radial_poly
   resolution:

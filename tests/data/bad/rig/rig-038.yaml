@@ -21,16 +21,6 @@ cameras:
     cx_offset: 1.971
     cy_offset: -1.5465
     aspect_ratio: 1.0
-  T_B_C:
-    quaternion_xyzw:
-    - -0.589646319519
-    - 0.589646319519
-    - -0.390278385102
-    - 0.390278385102
-    translation:
-    - a
-    - 0
-    - 0
 - name: rear
   model: radial_poly
   resolution:

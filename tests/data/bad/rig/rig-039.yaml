@@ -23,14 +23,14 @@ cameras:
     aspect_ratio: 1.0
   T_B_C:
     quaternion_xyzw:
-    - -0.589646319519
-    - 0.589646319519
-    - -0.390278385102
-    - 0.390278385102
+    - 0
+    - 0
+    - 0
+    - 0
     translation:
-    - 1.0e+300
-    - 0
-    - 0
+    - 3.75
+    - 0.0
+    - 0.66
 - name: rear
   model: radial_poly
   resolution:

@@ -23,15 +23,13 @@ cameras:
     aspect_ratio: 1.0
   T_B_C:
     quaternion_xyzw:
-    - -0.589646319519
-    - 0.589646319519
-    - -0.390278385102
-    - 0.390278385102
+    - 0
+    - 0
+    - 1
     translation:
     - 3.75
     - 0.0
     - 0.66
-  unknown_key: 3
 - name: rear
   model: radial_poly
   resolution:

@@ -1,6 +1,6 @@
 name: default-640x400
 vehicle:
-  wheelbase: .nan
+  wheelbase: 2.85
   track: 1.6
   length: 4.8
   width: 1.85
@@ -22,11 +22,7 @@ cameras:
     cy_offset: -1.5465
     aspect_ratio: 1.0
   T_B_C:
-    quaternion_xyzw:
-    - -0.589646319519
-    - 0.589646319519
-    - -0.390278385102
-    - 0.390278385102
+    quaternion_xyzw: up
     translation:
     - 3.75
     - 0.0

@@ -1,8 +1,6 @@
 name: default-640x400
 vehicle:
-  wheelbase:
-  - 1
-  - 2
+  wheelbase: 2.85
   track: 1.6
   length: 4.8
   width: 1.85
@@ -30,9 +28,8 @@ cameras:
     - -0.390278385102
     - 0.390278385102
     translation:
-    - 3.75
-    - 0.0
-    - 0.66
+    - 1
+    - 2
 - name: rear
   model: radial_poly
   resolution:

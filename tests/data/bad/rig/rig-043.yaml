@@ -1,7 +1,7 @@
 name: default-640x400
 vehicle:
   wheelbase: 2.85
-  track: .nan
+  track: 1.6
   length: 4.8
   width: 1.85
   rear_overhang: 1.05
@@ -28,9 +28,9 @@ cameras:
     - -0.390278385102
     - 0.390278385102
     translation:
-    - 3.75
-    - 0.0
-    - 0.66
+    - a
+    - 0
+    - 0
 - name: rear
   model: radial_poly
   resolution:

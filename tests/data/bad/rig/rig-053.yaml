@@ -3,7 +3,9 @@ vehicle:
   wheelbase: 2.85
   track: 1.6
   length: 4.8
-  width: 1.85
+  width:
+  - 1
+  - 2
   rear_overhang: 1.05
   max_steering_angle_deg: 35.0
 cameras:
@@ -12,7 +14,7 @@ cameras:
   resolution:
   - 640
   - 400
-  fov_deg: .nan
+  fov_deg: 190.0
   intrinsics:
     k1: 169.8745
     k2: -15.994

@@ -4,7 +4,7 @@ vehicle:
   track: 1.6
   length: 4.8
   width: 1.85
-  rear_overhang: 1.05
+  rear_overhang: .nan
   max_steering_angle_deg: 35.0
 cameras:
 - name: front
@@ -12,9 +12,7 @@ cameras:
   resolution:
   - 640
   - 400
-  fov_deg:
-  - 1
-  - 2
+  fov_deg: 190.0
   intrinsics:
     k1: 169.8745
     k2: -15.994

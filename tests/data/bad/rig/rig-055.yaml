@@ -4,7 +4,9 @@ vehicle:
   track: 1.6
   length: 4.8
   width: 1.85
-  rear_overhang: 1.05
+  rear_overhang:
+  - 1
+  - 2
   max_steering_angle_deg: 35.0
 cameras:
 - name: front
@@ -14,7 +16,7 @@ cameras:
   - 400
   fov_deg: 190.0
   intrinsics:
-    k1: .nan
+    k1: 169.8745
     k2: -15.994
     k3: 24.1375
     k4: -3.6005

@@ -5,7 +5,7 @@ vehicle:
   length: 4.8
   width: 1.85
   rear_overhang: 1.05
-  max_steering_angle_deg: 35.0
+  max_steering_angle_deg: .nan
 cameras:
 - name: front
   model: radial_poly
@@ -14,9 +14,7 @@ cameras:
   - 400
   fov_deg: 190.0
   intrinsics:
-    k1:
-    - 1
-    - 2
+    k1: 169.8745
     k2: -15.994
     k3: 24.1375
     k4: -3.6005

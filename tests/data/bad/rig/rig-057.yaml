@@ -5,7 +5,9 @@ vehicle:
   length: 4.8
   width: 1.85
   rear_overhang: 1.05
-  max_steering_angle_deg: 35.0
+  max_steering_angle_deg:
+  - 1
+  - 2
 cameras:
 - name: front
   model: radial_poly
@@ -15,7 +17,7 @@ cameras:
   fov_deg: 190.0
   intrinsics:
     k1: 169.8745
-    k2: .nan
+    k2: -15.994
     k3: 24.1375
     k4: -3.6005
     cx_offset: 1.971

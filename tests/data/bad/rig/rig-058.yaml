@@ -12,12 +12,10 @@ cameras:
   resolution:
   - 640
   - 400
-  fov_deg: 190.0
+  fov_deg: .nan
   intrinsics:
     k1: 169.8745
-    k2:
-    - 1
-    - 2
+    k2: -15.994
     k3: 24.1375
     k4: -3.6005
     cx_offset: 1.971
