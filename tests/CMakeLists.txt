@@ -41,4 +41,7 @@ if(TARGET vilivo_bad_input_test)
   target_compile_definitions(vilivo_bad_input_test PRIVATE VILIVO_CLI="$<TARGET_FILE:vilivo_cli>")
   target_include_directories(vilivo_bad_input_test PRIVATE ${PROJECT_SOURCE_DIR})
   add_dependencies(vilivo_bad_input_test vilivo_cli)
+  # ctest learns the cases when the binary is built (gtest_discover_tests): a changed cases.tsv
+  # rebuilds it, so that no new case goes unrun.
+  set_source_files_properties(bad_input_test.cc PROPERTIES OBJECT_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/cases.tsv)
 endif()
