@@ -43,5 +43,5 @@ if(TARGET vilivo_bad_input_test)
   add_dependencies(vilivo_bad_input_test vilivo_cli)
   # ctest learns the cases when the binary is built (gtest_discover_tests): a changed cases.tsv
   # rebuilds it, so that no new case goes unrun.
-  set_source_files_properties(bad_input_test.cc PROPERTIES OBJECT_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/cases.tsv)
+  set_property(TARGET vilivo_bad_input_test APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/cases.tsv)
 endif()
