@@ -8,7 +8,9 @@
 # The text parsers a user hands files to, each on seeds made here from committed files (corpora in
 # build-fuzz/corpus-<target>): rig YAML and TUM (vilivo/core/text_inputs_fuzz, first byte picks
 # the parser), scenario YAML (sim/trajectory/scenario_fuzz), CSM JSON scans
-# (vilivo/frontend/laser_scan_fuzz) and the dataset manifest (vilivo/dataset/manifest_fuzz).
+# (vilivo/frontend/laser_scan_fuzz), the dataset manifest (vilivo/dataset/manifest_fuzz), the
+# surround-view tools' calibrations and the homography file (vilivo/frontend/calibration_fuzz) and a
+# recording's CAN log (vilivo/dataset/recording_can_fuzz).
 # Usage: scripts/fuzz.sh   (env: FUZZ_SECONDS, FUZZ_JOBS; a longer documented run: FUZZ_SECONDS=600)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +23,8 @@ if [ ! -f "$dir/CMakeCache.txt" ]; then
   cmake -S . -B "$dir" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" \
     -DVILIVO_BUILD_FUZZERS=ON -DVILIVO_BUILD_TESTS=OFF -DVILIVO_BUILD_BENCHMARKS=OFF >/dev/null
 fi
-targets=(gltf_loader_fuzz png_decoder_fuzz text_inputs_fuzz scenario_fuzz laser_scan_fuzz manifest_fuzz)
+targets=(gltf_loader_fuzz png_decoder_fuzz text_inputs_fuzz scenario_fuzz laser_scan_fuzz manifest_fuzz calibration_fuzz
+  recording_can_fuzz)
 cmake --build "$dir" --target "${targets[@]}" -j "${FUZZ_JOBS:-$(nproc)}"
 
 corpus="$dir/corpus"
@@ -50,7 +53,7 @@ run_text() {
   "$bin" "$dir/corpus-$target" -max_total_time="${FUZZ_SECONDS:-20}" -max_len=16384 \
     -rss_limit_mb=2048 -timeout=10 -artifact_prefix="$dir/$target-" -print_final_stats=1
 }
-mkdir -p "$dir"/corpus-{text_inputs_fuzz,scenario_fuzz,laser_scan_fuzz,manifest_fuzz}
+mkdir -p "$dir"/corpus-{text_inputs_fuzz,scenario_fuzz,laser_scan_fuzz,manifest_fuzz,calibration_fuzz,recording_can_fuzz}
 for f in scenes/rigs/*.yaml; do { printf '\0'; cat "$f"; } > "$dir/corpus-text_inputs_fuzz/rig-$(basename "$f")"; done
 { printf '\1'; printf '# timestamp tx ty tz qx qy qz qw\n0.0 0 0 0 0 0 0 1\n0.04 0.01 0 0 0 0 0.0005 1\n'; } \
   > "$dir/corpus-text_inputs_fuzz/trajectory.tum"
@@ -59,4 +62,14 @@ printf '%s\n' '{"nrays": 3, "min_theta": -0.1, "max_theta": 0.1, "theta": [-0.1,
   > "$dir/corpus-laser_scan_fuzz/scan.json"
 printf '%s\n' '{"format": "vilivo-dataset", "version": 1, "frames": 3, "rgb_format": "png", "scene_sha256": "00", "files": {}}' \
   > "$dir/corpus-manifest_fuzz/manifest.json"
-for t in text_inputs_fuzz scenario_fuzz laser_scan_fuzz manifest_fuzz; do run_text "$t"; done
+# The surround-view tools' calibrations (first byte: 0 layout, 1 OpenCV FileStorage, 2 homography
+# file) and a recording's CAN logs, from the corpus's files.
+for f in tests/data/bad/layout/good.yaml tests/data/real-surround-view/layout.yaml; do
+  { printf '\0'; cat "$f"; } > "$dir/corpus-calibration_fuzz/layout-$(basename "$(dirname "$f")")-$(basename "$f")"
+done
+for f in tests/data/bad/opencv/front.yaml tests/data/bad/opencv/skew.yaml; do
+  { printf '\1'; cat "$f"; } > "$dir/corpus-calibration_fuzz/opencv-$(basename "$f")"
+done
+printf 'time,wheel_speed,yaw_rate_deg_s\n1700000000.0,1.5,2.0\n1700000000.1,1.5,2.5\n' > "$dir/corpus-recording_can_fuzz/can.csv"
+printf 'timestamp,wheel_speed,steering_angle,yaw_rate\n0,0.5,0.01,0.002\n0.04,0.5,0.01,0.002\n' > "$dir/corpus-recording_can_fuzz/can4.csv"
+for t in text_inputs_fuzz scenario_fuzz laser_scan_fuzz manifest_fuzz calibration_fuzz recording_can_fuzz; do run_text "$t"; done

@@ -25,3 +25,4 @@ vilivo_add_test(vilivo_dataset_test
   LIBS vilivo_dataset opencv_core opencv_imgcodecs ZLIB::ZLIB)
 vilivo_add_fuzzer(png_decoder_fuzz SOURCES png_decoder_fuzz.cc LIBS vilivo_dataset opencv_core opencv_imgcodecs ZLIB::ZLIB)
 vilivo_add_fuzzer(manifest_fuzz SOURCES manifest_fuzz.cc LIBS vilivo_dataset nlohmann_json::nlohmann_json)
+vilivo_add_fuzzer(recording_can_fuzz SOURCES recording_can_fuzz.cc LIBS vilivo_dataset)

@@ -73,8 +73,11 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-std::vector<CanSample> readCan(const std::string& path, double wheelbase, bool* from_yaw) {
-  std::stringstream in(readFile(path));
+}  // namespace
+
+std::vector<CanSample> parseRecordingCan(const std::string& text, const std::string& path, double wheelbase,
+                                         bool* from_yaw) {
+  std::stringstream in(text);
   std::string line;
   if (!std::getline(in, line)) throw InputError(path, "", "a header line naming the columns", "an empty file");
   const std::vector<std::string> header = split(line);
@@ -136,8 +139,6 @@ std::vector<CanSample> readCan(const std::string& path, double wheelbase, bool* 
   if (can.empty()) throw InputError(path, "", "CAN messages after the header", "none");
   return can;
 }
-
-}  // namespace
 
 RecordingImportReport importRecording(const std::string& dir, const Rig& rig_in, const RecordingImportOptions& o,
                                       const std::string& out) {
@@ -214,7 +215,8 @@ RecordingImportReport importRecording(const std::string& dir, const Rig& rig_in,
   if (std::abs(scale - 1.0) > 1e-9) rig = rig.scaled(scale);
   report.scale = scale;
   // The CAN log, which must cover the frames.
-  const std::vector<CanSample> can = readCan(o.can_csv, rig.vehicle.wheelbase, &report.steering_from_yaw_rate);
+  const std::vector<CanSample> can =
+      parseRecordingCan(readFile(o.can_csv), o.can_csv, rig.vehicle.wheelbase, &report.steering_from_yaw_rate);
   report.can_messages = can.size();
   if (can.front().timestamp > times.front() + 0.1 || can.back().timestamp < times.back() - 0.1)
     throw InputError(o.can_csv, "time", "CAN messages from the first frame to the last (" + std::to_string(times.front()) +

@@ -19,6 +19,9 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
+
+#include "vilivo/core/can_sample.h"
 
 #include "vilivo/core/rig.h"
 
@@ -40,6 +43,11 @@ struct RecordingImportReport {
   double scale = 1.0;         // the images' size against the rig's
   double max_skew_s = 0.0;    // the largest skew among the frames written
 };
+
+// The CAN log's messages (the columns above); `from_yaw_rate` says whether the steering angle was
+// derived from the yaw rate. Throws InputError naming `where`, the line and the column.
+std::vector<CanSample> parseRecordingCan(const std::string& text, const std::string& where, double wheelbase,
+                                         bool* from_yaw_rate);
 
 // Throws InputError naming the folder, the file, the line or the column.
 RecordingImportReport importRecording(const std::string& recording_dir, const Rig& rig,

@@ -162,7 +162,13 @@ cv::Mat matrixOf(const cv::FileStorage& fs, const std::string& key, int rows, in
 }  // namespace
 
 OpenCvFisheyeCalibration readOpenCvFisheyeCalibration(const std::string& path) {
-  const std::string text = readFile(path);  // names the file when it cannot be read
+  // A calibration file is a few kilobytes (the rig files' bound).
+  return parseOpenCvFisheyeCalibration(readRigFile(path), path);
+}
+
+OpenCvFisheyeCalibration parseOpenCvFisheyeCalibration(const std::string& text, const std::string& path) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(path, "", "an OpenCV FileStorage YAML file", "an empty file");
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);

@@ -74,6 +74,8 @@ struct OpenCvFisheyeCalibration {
 // Throws InputError naming the file and the field (a missing or malformed matrix, a skew, a
 // non-positive focal length, a resolution outside 2..kMaxImageSide).
 OpenCvFisheyeCalibration readOpenCvFisheyeCalibration(const std::string& path);
+// The same from the file's text; `where` names it in errors.
+OpenCvFisheyeCalibration parseOpenCvFisheyeCalibration(const std::string& text, const std::string& where);
 
 // The ground-homography calibration of the cameras (name -> file), each placed as the layout
 // says; the lenses as kannala_brandt with the requested field of view (clamped with a warning
