@@ -142,10 +142,19 @@ namespace {
 cv::Mat matrixOf(const cv::FileStorage& fs, const std::string& key, int rows, int cols, const std::string& path) {
   const cv::FileNode n = fs[key];
   if (n.empty()) throw InputError(path, key, "a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix", "nothing");
+  // The shape before the matrix: cv::read allocates rows x cols before it reads the data (a
+  // `rows: 1000000000` asks for gigabytes; the calibration fuzzer's first finding).
+  const std::string shape = std::to_string(rows) + "x" + std::to_string(cols) + " opencv-matrix";
+  if (!n.isMap() || !n["rows"].isInt() || !n["cols"].isInt() || !n["data"].isSeq())
+    throw InputError(path, key, "a " + shape + " (rows, cols, dt, data)");
+  const int r = static_cast<int>(n["rows"]), c = static_cast<int>(n["cols"]);
+  if (r < 1 || c < 1 || r > 16 || c > 16 || r * c != rows * cols || n["data"].size() != static_cast<size_t>(r * c))
+    throw InputError(path, key, "a " + shape, std::to_string(r) + "x" + std::to_string(c) + " with " +
+                                                   std::to_string(n["data"].size()) + " numbers");
   cv::Mat m;
   try {
     n >> m;
-  } catch (const cv::Exception& e) {
+  } catch (const std::exception& e) {
     throw InputError(path, key, "an opencv-matrix", e.what());
   }
   if (m.empty() || m.total() != static_cast<size_t>(rows * cols) || m.channels() != 1)
@@ -170,19 +179,30 @@ OpenCvFisheyeCalibration parseOpenCvFisheyeCalibration(const std::string& text, 
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path, "", "an OpenCV FileStorage YAML file", "an empty file");
   cv::FileStorage fs;
+  // OpenCV's parser throws cv::Exception, and on some malformed files std exceptions of its own
+  // (std::length_error from a string it sizes from the input): all of them are the file's fault.
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, "", "an OpenCV FileStorage YAML file", e.what());
+  } catch (const std::exception& e) {
+    throw InputError(path, "", "an OpenCV FileStorage YAML file", std::string("OpenCV: ") + e.what());
   }
   if (!fs.isOpened()) throw InputError(path, "", "an OpenCV FileStorage YAML file", "unreadable");
   OpenCvFisheyeCalibration c;
-  const cv::Mat K = matrixOf(fs, "camera_matrix", 3, 3, path);
-  const cv::Mat D = matrixOf(fs, "dist_coeffs", 4, 1, path);
-  const cv::Mat res = matrixOf(fs, "resolution", 2, 1, path);
-  const cv::Mat P = matrixOf(fs, "project_matrix", 3, 3, path);
-  const cv::Mat scale = matrixOf(fs, "scale_xy", 2, 1, path);
-  const cv::Mat shift = matrixOf(fs, "shift_xy", 2, 1, path);
+  cv::Mat K, D, res, P, scale, shift;
+  // OpenCV's accessors throw cv::Exception on a document of another shape (a list at the top).
+  try {
+    if (!fs.root().isMap()) throw InputError(path, "", "an OpenCV FileStorage YAML map of matrices");
+    K = matrixOf(fs, "camera_matrix", 3, 3, path);
+    D = matrixOf(fs, "dist_coeffs", 4, 1, path);
+    res = matrixOf(fs, "resolution", 2, 1, path);
+    P = matrixOf(fs, "project_matrix", 3, 3, path);
+    scale = matrixOf(fs, "scale_xy", 2, 1, path);
+    shift = matrixOf(fs, "shift_xy", 2, 1, path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, "", "an OpenCV FileStorage YAML file", std::string("OpenCV: ") + e.what());
+  }
   for (int r = 0; r < 3; ++r)
     for (int q = 0; q < 3; ++q) {
       c.K(r, q) = K.at<double>(r, q);
