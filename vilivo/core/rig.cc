@@ -59,11 +59,7 @@ Rig Rig::scaled(double s) const {
 
 namespace {
 
-// Where a YAML node sits: "file:line".
-std::string at(const std::string& where, const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  return m.line >= 0 ? where + ":" + std::to_string(m.line + 1) : where;
-}
+std::string at(const std::string& where, const YAML::Node& node) { return yamlAt(where, node); }
 
 void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
                const std::string& where, const std::string& field) {
@@ -89,20 +85,7 @@ YAML::Node required(const YAML::Node& map, const std::string& key, const std::st
 }
 
 double number(const YAML::Node& n, const std::string& where, const std::string& field) {
-  if (!n.IsScalar()) throw InputError(at(where, n), field, "a number", "a list or map");
-  const std::string s = n.Scalar();
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || end == s.c_str() || *end != '\0') {
-    // YAML spellings of special values, which strtod does not read.
-    if (s == ".nan" || s == ".NaN" || s == ".NAN")
-      throw InputError(at(where, n), field, "a finite number", "NaN");
-    if (s == ".inf" || s == "-.inf" || s == ".Inf" || s == "-.Inf")
-      throw InputError(at(where, n), field, "a finite number", s);
-    throw InputError(at(where, n), field, "a number", "'" + s + "'");
-  }
-  if (!std::isfinite(v)) throw InputError(at(where, n), field, "a finite number", s);
-  return v;
+  return yamlNumber(n, where, field);
 }
 
 std::vector<double> numbers(const YAML::Node& n, size_t count, const std::string& where,

@@ -238,33 +238,15 @@ Rig rigFromGroundHomographies(const GroundHomographyCalibration& calib, const st
 
 namespace {
 
-std::string at(const std::string& where, const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  return m.line >= 0 ? where + ":" + std::to_string(m.line + 1) : where;
-}
+std::string at(const std::string& where, const YAML::Node& node) { return yamlAt(where, node); }
 
-void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
-               const std::set<std::string>& required, const std::string& where,
-               const std::string& prefix) {
-  if (!map.IsMap()) throw InputError(at(where, map), prefix, "a map");
-  for (const auto& kv : map) {
-    const std::string k = kv.first.as<std::string>();
-    if (!allowed.count(k))
-      throw InputError(at(where, kv.first), prefix + k, "a known key", "unknown key '" + k + "'");
-  }
-  for (const std::string& k : required)
-    if (!map[k]) throw InputError(at(where, map), prefix + k, "a value", "nothing");
+void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::set<std::string>& required,
+               const std::string& where, const std::string& prefix) {
+  checkYamlKeys(map, allowed, required, where, prefix);
 }
 
 double number(const YAML::Node& n, const std::string& where, const std::string& field) {
-  double v = 0.0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(at(where, n), field, "a number", n.IsScalar() ? n.Scalar() : "not a scalar");
-  }
-  if (!std::isfinite(v)) throw InputError(at(where, n), field, "a finite number", n.Scalar());
-  return v;
+  return yamlNumber(n, where, field);
 }
 
 }  // namespace

@@ -16,33 +16,19 @@ namespace vilivo {
 
 namespace {
 
-std::string at(const std::string& where, const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  return m.line >= 0 ? where + ":" + std::to_string(m.line + 1) : where;
-}
+std::string at(const std::string& where, const YAML::Node& node) { return yamlAt(where, node); }
 
 // Every key known, and every key there but the optional ones.
 void checkKeys(const YAML::Node& map, const std::set<std::string>& keys, const std::string& where,
                const std::string& prefix, const std::set<std::string>& optional = {}) {
-  if (!map || !map.IsMap()) throw InputError(at(where, map), prefix.empty() ? "layout" : prefix, "a map");
-  for (const auto& kv : map) {
-    if (!kv.first.IsScalar()) throw InputError(at(where, kv.first), prefix, "scalar keys", "a complex key");
-    const std::string k = kv.first.as<std::string>();
-    if (!keys.count(k)) throw InputError(at(where, kv.first), prefix + k, "a known key", "unknown key '" + k + "'");
-  }
+  std::set<std::string> required;
   for (const std::string& k : keys)
-    if (!optional.count(k) && !map[k]) throw InputError(at(where, map), prefix + k, "a value", "nothing");
+    if (!optional.count(k)) required.insert(k);
+  checkYamlKeys(map, keys, required, where, prefix);
 }
 
 double number(const YAML::Node& n, const std::string& where, const std::string& field) {
-  double v = 0.0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(at(where, n), field, "a number", n.IsScalar() ? n.Scalar() : "not a scalar");
-  }
-  if (!std::isfinite(v)) throw InputError(at(where, n), field, "a finite number", n.Scalar());
-  return v;
+  return yamlNumber(n, where, field);
 }
 
 int pixels(const YAML::Node& n, const std::string& where, const std::string& field, int lo, int hi) {
