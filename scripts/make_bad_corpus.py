@@ -506,15 +506,18 @@ opencv_cases = [
     ("singular-projection", "project_matrix", dict(p=(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 0.0, 0.0))),
     ("zero-scale", "scale_xy", dict(scale=(0.0, 0.8))),
     ("not-yaml", "not-yaml.yaml", dict(text="camera_matrix: [unclosed\n")),
-    # The calibration fuzzer's findings: a matrix of a billion rows (cv::read allocated 8 GB before
-    # reading the data), an empty key (OpenCV's parser threw std::length_error), a list at the top.
+    # The calibration fuzzer's findings with OpenCV's FileStorage parser (replaced since by yaml-cpp):
+    # a matrix of a billion rows (cv::read allocated 8 GB before reading the data), an empty key
+    # (std::length_error), a list at the top (cv::Exception); a hang is in the fuzzer's corpus.
     ("rows-huge", "camera_matrix", dict(text="%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   rows: 1000000000\n"
                                                "   cols: 1\n   dt: d\n   data: [ 1.0 ]\n")),
-    ("empty-key", "OpenCV", dict(text=opencv_yaml().replace("shift_xy: !!opencv-matrix\n   rows: 2\n   cols: 1\n   dt: f\n"
+    ("empty-key", "shift_xy", dict(text=opencv_yaml().replace("shift_xy: !!opencv-matrix\n   rows: 2\n   cols: 1\n   dt: f\n"
                                                              "   data: [ -150.0, -100.0 ]\n",
                                                              "shift_xy: !!opencv-matrix\n   rows: 1\n   cols: 1\n"
                                                              "   : [ -0.04, 0.02, -0.02, 0.008 0 ]\n"))),
     ("top-level-list", "top-level-list.yaml", dict(text="%YAML:1.0\n---\n- 1\n- 2\n")),
+    # OpenCV's parser looped forever on this one (55 bytes); yaml-cpp names the line.
+    ("parser-hang", "parser-hang.yaml", dict(text="%YAML:1.0\n---x:\n    - 700\n 2  - 0\nvehicle:\n  wheels: \n")),
     ("empty", "empty.yaml", dict(text="")),
 ]
 for name, fragment, kw in opencv_cases:

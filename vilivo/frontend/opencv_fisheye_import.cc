@@ -1,6 +1,5 @@
 #include "vilivo/frontend/opencv_fisheye_import.h"
 
-#include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -125,33 +124,23 @@ Eigen::Matrix3d groundFromLayout(const BirdsEyeLayout& l, const VehicleParams& v
 
 namespace {
 
-cv::Mat matrixOf(const cv::FileStorage& fs, const std::string& key, int rows, int cols, const std::string& path) {
-  const cv::FileNode n = fs[key];
-  if (n.empty()) throw InputError(path, key, "a " + std::to_string(rows) + "x" + std::to_string(cols) + " matrix", "nothing");
-  // The shape before the matrix: cv::read allocates rows x cols before it reads the data (a
-  // `rows: 1000000000` asks for gigabytes; the calibration fuzzer's first finding).
-  const std::string shape = std::to_string(rows) + "x" + std::to_string(cols) + " opencv-matrix";
-  if (!n.isMap() || !n["rows"].isInt() || !n["cols"].isInt() || !n["data"].isSeq())
-    throw InputError(path, key, "a " + shape + " (rows, cols, dt, data)");
-  const int r = static_cast<int>(n["rows"]), c = static_cast<int>(n["cols"]);
-  if (r < 1 || c < 1 || r > 16 || c > 16 || r * c != rows * cols || n["data"].size() != static_cast<size_t>(r * c))
-    throw InputError(path, key, "a " + shape, std::to_string(r) + "x" + std::to_string(c) + " with " +
-                                                   std::to_string(n["data"].size()) + " numbers");
-  cv::Mat m;
-  try {
-    n >> m;
-  } catch (const std::exception& e) {
-    throw InputError(path, key, "an opencv-matrix", e.what());
-  }
-  if (m.empty() || m.total() != static_cast<size_t>(rows * cols) || m.channels() != 1)
-    throw InputError(path, key, std::to_string(rows) + "x" + std::to_string(cols) + " numbers",
-                     std::to_string(m.rows) + "x" + std::to_string(m.cols));
-  m.convertTo(m, CV_64F);
-  m = m.reshape(1, rows);
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c)
-      if (!std::isfinite(m.at<double>(r, c))) throw InputError(path, key, "finite numbers");
-  return m;
+// One `!!opencv-matrix` (rows, cols, dt, data) of `rows` x `cols` numbers, row-major.
+std::vector<double> matrixOf(const YAML::Node& root, const std::string& key, int rows, int cols, const std::string& path) {
+  const std::string shape = std::to_string(rows) + "x" + std::to_string(cols) + " opencv-matrix (rows, cols, dt, data)";
+  const YAML::Node n = root[key];
+  if (!n) throw InputError(path, key, "a " + shape, "nothing");
+  if (!n.IsMap()) throw InputError(yamlAt(path, n), key, "a " + shape);
+  for (const char* k : {"rows", "cols", "data"})
+    if (!n[k]) throw InputError(yamlAt(path, n), key + "." + k, "a value", "nothing");
+  const double r = yamlNumber(n["rows"], path, key + ".rows"), c = yamlNumber(n["cols"], path, key + ".cols");
+  const YAML::Node data = n["data"];
+  if (r * c != rows * cols || !data.IsSequence() || data.size() != static_cast<size_t>(rows * cols))
+    throw InputError(yamlAt(path, n), key, "a " + shape,
+                     std::to_string(r) + " x " + std::to_string(c) + " with " +
+                         (data.IsSequence() ? std::to_string(data.size()) + " numbers" : std::string("no list of data")));
+  std::vector<double> out;
+  for (size_t i = 0; i < data.size(); ++i) out.push_back(yamlNumber(data[i], path, key + ".data[" + std::to_string(i) + "]"));
+  return out;
 }
 
 }  // namespace
@@ -161,55 +150,45 @@ OpenCvFisheyeCalibration readOpenCvFisheyeCalibration(const std::string& path) {
   return parseOpenCvFisheyeCalibration(readRigFile(path), path);
 }
 
+// OpenCV writes YAML 1.0 with a `%YAML:1.0` directive and `!!opencv-matrix` tags; yaml-cpp reads
+// the rest as it is (the directive line is dropped). The project's YAML reader, not OpenCV's
+// FileStorage: on malformed files OpenCV's parser looped forever, allocated what `rows` asked for
+// and threw exceptions of its own (the calibration fuzzer's findings); this one names the line.
 OpenCvFisheyeCalibration parseOpenCvFisheyeCalibration(const std::string& text, const std::string& path) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(path, "", "an OpenCV FileStorage YAML file", "an empty file");
-  cv::FileStorage fs;
-  // OpenCV's parser throws cv::Exception, and on some malformed files std exceptions of its own
-  // (std::length_error from a string it sizes from the input): all of them are the file's fault.
-  try {
-    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
-  } catch (const std::exception& e) {
-    throw InputError(path, "", "an OpenCV FileStorage YAML file", std::string("OpenCV: ") + e.what());
-  }
-  if (!fs.isOpened()) throw InputError(path, "", "an OpenCV FileStorage YAML file", "unreadable");
+  std::string yaml = text;
+  if (yaml.rfind("%YAML", 0) == 0) yaml.replace(0, yaml.find('\n') == std::string::npos ? yaml.size() : yaml.find('\n'), "");
+  const YAML::Node root = loadYamlDocument(yaml, path);
+  if (!root.IsMap()) throw InputError(path, "", "an OpenCV FileStorage YAML map of matrices");
   OpenCvFisheyeCalibration c;
-  cv::Mat K, D, res, P, scale, shift;
-  // OpenCV's accessors throw cv::Exception on a document of another shape (a list at the top).
-  try {
-    if (!fs.root().isMap()) throw InputError(path, "", "an OpenCV FileStorage YAML map of matrices");
-    K = matrixOf(fs, "camera_matrix", 3, 3, path);
-    D = matrixOf(fs, "dist_coeffs", 4, 1, path);
-    res = matrixOf(fs, "resolution", 2, 1, path);
-    P = matrixOf(fs, "project_matrix", 3, 3, path);
-    scale = matrixOf(fs, "scale_xy", 2, 1, path);
-    shift = matrixOf(fs, "shift_xy", 2, 1, path);
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw InputError(path, "", "an OpenCV FileStorage YAML file", std::string("OpenCV: ") + e.what());
-  }
+  const std::vector<double> K = matrixOf(root, "camera_matrix", 3, 3, path);
+  const std::vector<double> D = matrixOf(root, "dist_coeffs", 4, 1, path);
+  const std::vector<double> res = matrixOf(root, "resolution", 2, 1, path);
+  const std::vector<double> P = matrixOf(root, "project_matrix", 3, 3, path);
+  const std::vector<double> scale = matrixOf(root, "scale_xy", 2, 1, path);
+  const std::vector<double> shift = matrixOf(root, "shift_xy", 2, 1, path);
   for (int r = 0; r < 3; ++r)
     for (int q = 0; q < 3; ++q) {
-      c.K(r, q) = K.at<double>(r, q);
-      c.P(r, q) = P.at<double>(r, q);
+      c.K(r, q) = K[static_cast<size_t>(3 * r + q)];
+      c.P(r, q) = P[static_cast<size_t>(3 * r + q)];
     }
-  for (int i = 0; i < 4; ++i) c.D(i) = D.at<double>(i);
+  for (int i = 0; i < 4; ++i) c.D(i) = D[static_cast<size_t>(i)];
   if (!(c.K(0, 0) > 0 && c.K(1, 1) > 0) || c.K(1, 0) != 0 || c.K(2, 0) != 0 || c.K(2, 1) != 0 || c.K(2, 2) != 1)
     throw InputError(path, "camera_matrix", "[fx 0 cx; 0 fy cy; 0 0 1] with fx, fy > 0");
   if (c.K(0, 1) != 0) throw InputError(path, "camera_matrix", "no skew (K[0][1] = 0)", std::to_string(c.K(0, 1)));
-  const double w = res.at<double>(0), h = res.at<double>(1);
+  const double w = res[0], h = res[1];
   if (w != std::floor(w) || h != std::floor(h) || w < 2 || h < 2 || w > kMaxImageSide || h > kMaxImageSide)
     throw InputError(path, "resolution", "[width, height], integers 2.." + std::to_string(kMaxImageSide));
   c.width = static_cast<int>(w);
   c.height = static_cast<int>(h);
-  const double sx = scale.at<double>(0), sy = scale.at<double>(1);
+  const double sx = scale[0], sy = scale[1];
   if (!(sx > 0 && sy > 0)) throw InputError(path, "scale_xy", "positive scales");
   c.K_u = c.K;
   c.K_u(0, 0) *= sx;
   c.K_u(1, 1) *= sy;
-  c.K_u(0, 2) += shift.at<double>(0);
-  c.K_u(1, 2) += shift.at<double>(1);
+  c.K_u(0, 2) += shift[0];
+  c.K_u(1, 2) += shift[1];
   if (!(std::abs(c.P.determinant()) > 1e-15)) throw InputError(path, "project_matrix", "an invertible homography");
   return c;
 }
