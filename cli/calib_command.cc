@@ -66,11 +66,6 @@ void printRig(const Rig& rig, const std::string& path, const RigCheckReport& rep
               100.0 * report.coverage_one, 100.0 * report.coverage_two);
 }
 
-// A rig file, or a ground-homography calibration (its extrinsics fitted, ground_homography.h).
-Rig loadRigOrHomographies(const std::string& path) {
-  if (readRigFile(path).find("H_ground_from_undistorted") != std::string::npos) return loadSurroundCalibration(path);
-  return loadRig(path);
-}
 
 }  // namespace
 
@@ -83,7 +78,7 @@ void addCalibCommands(CLI::App& app, Action* action) {
   show->add_option("RIG", *rig_path, "Rig YAML file (docs/rig-format.md)")->required();
   show->callback([=] {
     *action = [=] {
-      const Rig rig = loadRigOrHomographies(*rig_path);
+      const Rig rig = loadCalibration(*rig_path);
       printRig(rig, *rig_path, checkRig(rig));
       return 0;
     };
@@ -99,7 +94,7 @@ void addCalibCommands(CLI::App& app, Action* action) {
       ->check(CLI::Range(0.0, 100.0));
   check->callback([=] {
     *action = [=] {
-      const Rig rig = loadRigOrHomographies(*rig_path);
+      const Rig rig = loadCalibration(*rig_path);
       const RigCheckReport report = checkRig(rig, *min_coverage / 100.0);
       for (const std::string& p : report.problems)
         std::cerr << *rig_path << ": " << p << "\n";
@@ -130,7 +125,7 @@ void addCalibCommands(CLI::App& app, Action* action) {
                       "Folder for each camera's own bird's-eye view with the corners it found (<camera>.png)");
   measure->callback([=] {
     *action = [=] {
-      Rig rig = loadRigOrHomographies(ma->rig);
+      Rig rig = loadCalibration(ma->rig);
       requireSurroundCameras(rig, ma->rig);
       const std::vector<cv::Mat> images = readRigImages(&rig, ma->images, ma->rig);
       const SurroundView view(rig);
@@ -186,7 +181,7 @@ void addCalibCommands(CLI::App& app, Action* action) {
   mask->add_option("-o,--output", mk->output, "Rig YAML to write, with the masks")->required();
   mask->callback([=] {
     *action = [=] {
-      Rig rig = loadRigOrHomographies(mk->rig);
+      Rig rig = loadCalibration(mk->rig);
       BodyMaskOptions o;
       o.margin_m = mk->margin_m;
       o.body_height_m = mk->body_height_m;

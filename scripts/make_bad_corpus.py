@@ -530,22 +530,12 @@ add("opencv-no-placement", 2, "cameras.spare",
     "calib import --opencv-fisheye spare={bad}/opencv/front.yaml --layout {bad}/layout/good.yaml -o {out}/rig.yaml")
 
 # ---- recordings: `vilivo dataset import RECORDING --rig RIG --can CAN -o OUT` ----
-def grey_png(w, h):
-    rows = b"".join(b"\0" + b"\x40" * w for _ in range(h))
-
-    def chunk(tag, data):
-        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
-
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) +
-            chunk(b"IDAT", zlib.compress(rows, 9)) + chunk(b"IEND", b""))
-
-
 rec = os.path.join(OUT, "recording")
 for cam in ("front", "rear", "left", "right"):
     os.makedirs(os.path.join(rec, cam), exist_ok=True)
     for t in ("1700000000.000", "1700000000.100"):
         with open(os.path.join(rec, cam, t + ".png"), "wb") as f:
-            f.write(grey_png(640, 400))
+            f.write(png_bytes(640, 400, (64, 64, 64)))
 rig_file = "scenes/rigs/default-640x400.yaml"
 can_cases = [
     ("can-no-speed", "wheel_speed", "time,speed,yaw_rate\n1700000000,1,0\n"),

@@ -174,6 +174,19 @@ Calibrated calibrate(double click_error_m) {
   return out;
 }
 
+// `calib measure`'s check of a surround view of the cloth, printed.
+SurroundViewCheck measure(const SurroundView& view, const std::vector<cv::Mat>& images) {
+  SurroundViewCheckOptions o;
+  o.min_contrast = 60.0;
+  const SurroundViewCheck m = checkSurroundView(view, images, o);
+  for (const BandSquares& b : m.bands)
+    std::printf("%-6s squares %.2f cm (%zu pairs)\n", b.camera.c_str(), 100 * b.square_m, b.pairs);
+  for (const SeamOffset& s : m.seams)
+    std::printf("%s-%s seam %.2f cm median (%zu corners)\n", s.camera_a.c_str(), s.camera_b.c_str(), 100 * s.median_m,
+                s.matches);
+  return m;
+}
+
 // Measured (2026-12-22): extrinsics 0.6-1.9 mm and 0.013-0.104 deg off, squares within 0.15 %,
 // seams 0.7-1.3 cm; asserted: 1 cm, 0.2 deg, 1 %, 2 cm (issue 22).
 TEST(CalibrationCloth, HomographiesFromRenderedCornersGiveTheExtrinsicsSquaresAndSeams) {
@@ -189,17 +202,12 @@ TEST(CalibrationCloth, HomographiesFromRenderedCornersGiveTheExtrinsicsSquaresAn
     EXPECT_LT(dr, 0.2) << truth.cameras[i].name;
   }
   const SurroundView view(c.rig);
-  SurroundViewCheckOptions o;
-  o.min_contrast = 60.0;
-  const SurroundViewCheck m = checkSurroundView(view, c.images, o);
+  const SurroundViewCheck m = measure(view, c.images);
   for (const BandSquares& b : m.bands) {
-    std::printf("%-6s squares %.2f cm (%zu pairs)\n", b.camera.c_str(), 100 * b.square_m, b.pairs);
     EXPECT_GE(b.pairs, 10u) << b.camera;
     EXPECT_NEAR(b.square_m, kSquare, 0.01 * kSquare) << b.camera;
   }
   for (const SeamOffset& s : m.seams) {
-    std::printf("%s-%s seam %.2f cm median (%zu corners)\n", s.camera_a.c_str(), s.camera_b.c_str(), 100 * s.median_m,
-                s.matches);
     EXPECT_GE(s.matches, 5u) << s.camera_a << "-" << s.camera_b;
     EXPECT_LT(s.median_m, 0.02) << s.camera_a << "-" << s.camera_b;
   }
@@ -218,16 +226,11 @@ TEST(CalibrationCloth, FourClickHomographiesStillGiveAUsableSurroundView) {
                 c.fits[i].norm_ratio, c.fits[i].cosine, 100 * c.fits[i].ground_rms_m);
     EXPECT_GT(std::abs(c.fits[i].norm_ratio - 1.0) + std::abs(c.fits[i].cosine), 1e-3) << "not perturbed";
   }
-  const SurroundView view(c.rig);
-  SurroundViewCheckOptions o;
-  o.min_contrast = 60.0;
-  const SurroundViewCheck m = checkSurroundView(view, c.images, o);
+  const SurroundViewCheck m = measure(SurroundView(c.rig), c.images);
   for (const BandSquares& b : m.bands) {
-    std::printf("%-6s squares %.2f cm (%zu pairs)\n", b.camera.c_str(), 100 * b.square_m, b.pairs);
     EXPECT_NEAR(b.square_m, kSquare, 0.03 * kSquare) << b.camera;
   }
   for (const SeamOffset& s : m.seams) {
-    std::printf("%s-%s seam %.2f cm median\n", s.camera_a.c_str(), s.camera_b.c_str(), 100 * s.median_m);
     EXPECT_LT(s.median_m, 0.12) << s.camera_a << "-" << s.camera_b;
   }
 }

@@ -59,19 +59,17 @@ Rig Rig::scaled(double s) const {
 
 namespace {
 
-std::string at(const std::string& where, const YAML::Node& node) { return yamlAt(where, node); }
-
 void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
                const std::string& where, const std::string& field) {
   for (const auto& kv : map) {
     if (!kv.first.IsScalar())
-      throw InputError(at(where, kv.first), field.empty() ? "(key)" : field, "keys that are names",
+      throw InputError(yamlAt(where, kv.first), field.empty() ? "(key)" : field, "keys that are names",
                        "a list or map as a key");
     const std::string key = kv.first.Scalar();
     if (!allowed.count(key)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(at(where, kv.first), field.empty() ? key : field + "." + key,
+      throw InputError(yamlAt(where, kv.first), field.empty() ? key : field + "." + key,
                        "one of the keys " + list, "unknown key '" + key + "'");
     }
   }
@@ -80,44 +78,41 @@ void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed,
 YAML::Node required(const YAML::Node& map, const std::string& key, const std::string& where,
                     const std::string& field) {
   const YAML::Node n = map[key];
-  if (!n) throw InputError(at(where, map), field + key, "a value", "nothing (missing)");
+  if (!n) throw InputError(yamlAt(where, map), field + key, "a value", "nothing (missing)");
   return n;
 }
 
-double number(const YAML::Node& n, const std::string& where, const std::string& field) {
-  return yamlNumber(n, where, field);
-}
 
 std::vector<double> numbers(const YAML::Node& n, size_t count, const std::string& where,
                             const std::string& field) {
   if (!n.IsSequence() || n.size() != count)
-    throw InputError(at(where, n), field, "a list of " + std::to_string(count) + " numbers");
+    throw InputError(yamlAt(where, n), field, "a list of " + std::to_string(count) + " numbers");
   std::vector<double> v;
   for (size_t i = 0; i < count; ++i)
-    v.push_back(number(n[i], where, field + "[" + std::to_string(i) + "]"));
+    v.push_back(yamlNumber(n[i], where, field + "[" + std::to_string(i) + "]"));
   return v;
 }
 
 double positive(const YAML::Node& map, const std::string& key, const std::string& where,
                 const std::string& prefix) {
   const YAML::Node n = required(map, key, where, prefix);
-  const double v = number(n, where, prefix + key);
-  if (!(v > 0.0)) throw InputError(at(where, n), prefix + key, "a positive number", std::to_string(v));
+  const double v = yamlNumber(n, where, prefix + key);
+  if (!(v > 0.0)) throw InputError(yamlAt(where, n), prefix + key, "a positive number", std::to_string(v));
   return v;
 }
 
 
 RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& where) {
   if (!n.IsMap())
-    throw InputError(at(where, n), "cameras[" + std::to_string(index) + "]", "a map");
+    throw InputError(yamlAt(where, n), "cameras[" + std::to_string(index) + "]", "a map");
   RigCamera cam;
   const YAML::Node name = n["name"];
   if (!name || !name.IsScalar() || name.Scalar().empty())
-    throw InputError(at(where, n), "cameras[" + std::to_string(index) + "].name",
+    throw InputError(yamlAt(where, n), "cameras[" + std::to_string(index) + "].name",
                      "a camera name");
   cam.name = name.Scalar();
   // The name becomes the dataset's cameras/<name>/ folders.
-  checkPathComponent(cam.name, at(where, n), "cameras[" + std::to_string(index) + "].name");
+  checkPathComponent(cam.name, yamlAt(where, n), "cameras[" + std::to_string(index) + "].name");
   const std::string prefix = "cameras[" + cam.name + "].";
   checkKeys(n, {"name", "model", "resolution", "fov_deg", "intrinsics", "T_B_C", "body_mask_px"}, where,
             "cameras[" + cam.name + "]");
@@ -125,30 +120,30 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
   const std::vector<double> res = numbers(required(n, "resolution", where, prefix), 2, where,
                                           prefix + "resolution");
   if (res[0] != std::floor(res[0]) || res[1] != std::floor(res[1]) || res[0] < 1 || res[1] < 1)
-    throw InputError(at(where, n["resolution"]), prefix + "resolution",
+    throw InputError(yamlAt(where, n["resolution"]), prefix + "resolution",
                      "two positive integers [width, height]");
   // Images are allocated from it: the same bound as --resolution.
   if (res[0] > kMaxImageSide || res[1] > kMaxImageSide) {
     char found[64];
     std::snprintf(found, sizeof found, "%.0f x %.0f", res[0], res[1]);  // no cast: the values may be huge
-    throw InputError(at(where, n["resolution"]), prefix + "resolution",
+    throw InputError(yamlAt(where, n["resolution"]), prefix + "resolution",
                      "at most " + std::to_string(kMaxImageSide) + " x " + std::to_string(kMaxImageSide), found);
   }
-  const double fov_deg = number(required(n, "fov_deg", where, prefix), where, prefix + "fov_deg");
+  const double fov_deg = yamlNumber(required(n, "fov_deg", where, prefix), where, prefix + "fov_deg");
   const YAML::Node intr = required(n, "intrinsics", where, prefix);
-  if (!intr.IsMap()) throw InputError(at(where, intr), prefix + "intrinsics", "a map of numbers");
+  if (!intr.IsMap()) throw InputError(yamlAt(where, intr), prefix + "intrinsics", "a map of numbers");
   std::map<std::string, double> k;
   for (const auto& kv : intr) {
     if (!kv.first.IsScalar())
-      throw InputError(at(where, kv.first), prefix + "intrinsics", "names as keys", "a list or map as a key");
-    k[kv.first.Scalar()] = number(kv.second, where, prefix + "intrinsics." + kv.first.Scalar());
+      throw InputError(yamlAt(where, kv.first), prefix + "intrinsics", "names as keys", "a list or map as a key");
+    k[kv.first.Scalar()] = yamlNumber(kv.second, where, prefix + "intrinsics." + kv.first.Scalar());
   }
-  if (!model.IsScalar()) throw InputError(at(where, model), prefix + "model", "a camera model name", "a list or map");
+  if (!model.IsScalar()) throw InputError(yamlAt(where, model), prefix + "model", "a camera model name", "a list or map");
   cam.model = makeCameraModel(model.Scalar(), static_cast<int>(res[0]),
-                              static_cast<int>(res[1]), fov_deg, k, at(where, intr), prefix);
+                              static_cast<int>(res[1]), fov_deg, k, yamlAt(where, intr), prefix);
 
   const YAML::Node T = required(n, "T_B_C", where, prefix);
-  if (!T.IsMap()) throw InputError(at(where, T), prefix + "T_B_C", "a map with quaternion_xyzw and translation");
+  if (!T.IsMap()) throw InputError(yamlAt(where, T), prefix + "T_B_C", "a map with quaternion_xyzw and translation");
   checkKeys(T, {"quaternion_xyzw", "translation"}, where, prefix + "T_B_C");
   const std::vector<double> q = numbers(required(T, "quaternion_xyzw", where, prefix + "T_B_C."), 4,
                                         where, prefix + "T_B_C.quaternion_xyzw");
@@ -158,23 +153,23 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
   if (std::abs(quat.norm() - 1.0) > 1e-4) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "norm %.6f", quat.norm());
-    throw InputError(at(where, T["quaternion_xyzw"]), prefix + "T_B_C.quaternion_xyzw",
+    throw InputError(yamlAt(where, T["quaternion_xyzw"]), prefix + "T_B_C.quaternion_xyzw",
                      "a unit quaternion (norm within 1e-4 of 1)", buf);
   }
   // A camera on a car: within 100 m of B (a typing error in the units is caught here, not as a
   // surround view that sees nothing).
   if (Eigen::Vector3d(t[0], t[1], t[2]).norm() > 100.0)
-    throw InputError(at(where, T["translation"]), prefix + "T_B_C.translation", "within 100 m of B");
+    throw InputError(yamlAt(where, T["translation"]), prefix + "T_B_C.translation", "within 100 m of B");
   cam.T_B_C = makeIsometry(quat, Eigen::Vector3d(t[0], t[1], t[2]));
   if (const YAML::Node mask = n["body_mask_px"]) {
     const std::string field = prefix + "body_mask_px";
     if (!mask.IsSequence() || mask.size() < 3 || mask.size() > 1024)
-      throw InputError(at(where, mask), field, "a polygon of 3 to 1024 [x, y] image points");
+      throw InputError(yamlAt(where, mask), field, "a polygon of 3 to 1024 [x, y] image points");
     const double w = cam.model->width(), h = cam.model->height();
     for (size_t i = 0; i < mask.size(); ++i) {
       const std::vector<double> p = numbers(mask[i], 2, where, field + "[" + std::to_string(i) + "]");
       if (p[0] < -0.5 * w || p[0] > 1.5 * w || p[1] < -0.5 * h || p[1] > 1.5 * h)
-        throw InputError(at(where, mask[i]), field + "[" + std::to_string(i) + "]",
+        throw InputError(yamlAt(where, mask[i]), field + "[" + std::to_string(i) + "]",
                          "a point on or near the image (pixels)", std::to_string(p[0]) + ", " + std::to_string(p[1]));
       cam.body_mask_px.emplace_back(p[0], p[1]);
     }
@@ -185,7 +180,7 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
 }  // namespace
 
 VehicleParams parseVehicle(const YAML::Node& n, const std::string& where) {
-  if (!n.IsMap()) throw InputError(at(where, n), "vehicle", "a map of vehicle dimensions");
+  if (!n.IsMap()) throw InputError(yamlAt(where, n), "vehicle", "a map of vehicle dimensions");
   checkKeys(n, {"wheelbase", "track", "length", "width", "rear_overhang", "max_steering_angle_deg"},
             where, "vehicle");
   VehicleParams v;
@@ -193,18 +188,18 @@ VehicleParams parseVehicle(const YAML::Node& n, const std::string& where) {
   v.track = positive(n, "track", where, "vehicle.");
   v.length = positive(n, "length", where, "vehicle.");
   v.width = positive(n, "width", where, "vehicle.");
-  v.rear_overhang = number(required(n, "rear_overhang", where, "vehicle."), where,
+  v.rear_overhang = yamlNumber(required(n, "rear_overhang", where, "vehicle."), where,
                            "vehicle.rear_overhang");
   v.max_steering_angle_deg = positive(n, "max_steering_angle_deg", where, "vehicle.");
   if (v.rear_overhang < 0.0 || v.rear_overhang + v.wheelbase > v.length)
-    throw InputError(at(where, n["rear_overhang"]), "vehicle.rear_overhang",
+    throw InputError(yamlAt(where, n["rear_overhang"]), "vehicle.rear_overhang",
                      "0 <= rear_overhang and rear_overhang + wheelbase <= length",
                      std::to_string(v.rear_overhang));
   if (v.track > v.width)
-    throw InputError(at(where, n["track"]), "vehicle.track", "a track no wider than the vehicle",
+    throw InputError(yamlAt(where, n["track"]), "vehicle.track", "a track no wider than the vehicle",
                      std::to_string(v.track) + " > width " + std::to_string(v.width));
   if (!(v.max_steering_angle_deg < 90.0))
-    throw InputError(at(where, n["max_steering_angle_deg"]), "vehicle.max_steering_angle_deg",
+    throw InputError(yamlAt(where, n["max_steering_angle_deg"]), "vehicle.max_steering_angle_deg",
                      "an angle below 90 degrees", std::to_string(v.max_steering_angle_deg));
   return v;
 }
@@ -216,21 +211,21 @@ Rig parseRig(const std::string& yaml_text, const std::string& where) {
   try {
     checkKeys(root, {"name", "vehicle", "cameras"}, where, "");
     const YAML::Node name = required(root, "name", where, "");
-    if (!name.IsScalar()) throw InputError(at(where, name), "name", "a rig name", "a list or map");
+    if (!name.IsScalar()) throw InputError(yamlAt(where, name), "name", "a rig name", "a list or map");
     rig.name = name.Scalar();
     rig.vehicle = parseVehicle(required(root, "vehicle", where, ""), where);
     const YAML::Node cams = required(root, "cameras", where, "");
     if (!cams.IsSequence() || cams.size() == 0)
-      throw InputError(at(where, cams), "cameras", "a non-empty list of cameras");
+      throw InputError(yamlAt(where, cams), "cameras", "a non-empty list of cameras");
     // Each camera costs a lens table and a share of the surround view's build.
     if (cams.size() > kMaxRigCameras)
-      throw InputError(at(where, cams), "cameras", "at most " + std::to_string(kMaxRigCameras) + " cameras",
+      throw InputError(yamlAt(where, cams), "cameras", "at most " + std::to_string(kMaxRigCameras) + " cameras",
                        std::to_string(cams.size()));
     std::set<std::string> names;
     for (size_t i = 0; i < cams.size(); ++i) {
       RigCamera c = parseCamera(cams[i], i, where);
       if (!names.insert(c.name).second)
-        throw InputError(at(where, cams[i]), "cameras[" + c.name + "].name",
+        throw InputError(yamlAt(where, cams[i]), "cameras[" + c.name + "].name",
                          "a name used by one camera only", "a second camera '" + c.name + "'");
       rig.cameras.push_back(std::move(c));
     }

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <sstream>
 
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
@@ -133,8 +134,7 @@ DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete, bool
     if (verify) hashes_ = std::move(m.files);
   }
   const std::string rig_path = (fs::path(dir) / "calibration" / "rig.yaml").string();
-  checkFileHash("calibration/rig.yaml");
-  rig_ = loadRig(rig_path);
+  rig_ = parseRig(checkedText("calibration/rig.yaml", readRigFile(rig_path)), rig_path);
   if (have_manifest) {
     std::vector<std::string> names;
     for (const RigCamera& c : rig_.cameras) names.push_back(c.name);
@@ -145,20 +145,16 @@ DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete, bool
     }
   }
   const std::string frames_path = (fs::path(dir) / "frames.csv").string();
-  checkFileHash("frames.csv");
-  timestamps_ = parseFramesCsv(readFile(frames_path), frames_path);
+  timestamps_ = parseFramesCsv(checkedText("frames.csv", readFile(frames_path)), frames_path);
   if (have_manifest && manifest_frames != timestamps_.size())
     throw InputError(manifest_path, "frames", std::to_string(timestamps_.size()) + " (the lines of frames.csv)",
                      std::to_string(manifest_frames));
   const std::string odo_path = (fs::path(dir) / "odometry.csv").string();
-  if (fs::exists(odo_path)) {
-    checkFileHash("odometry.csv");
-    odometry_ = parseOdometryCsv(readFile(odo_path), odo_path);
-  }
+  if (fs::exists(odo_path)) odometry_ = parseOdometryCsv(checkedText("odometry.csv", readFile(odo_path)), odo_path);
   const std::string gt_path = (fs::path(dir) / "groundtruth.tum").string();
   if (fs::exists(gt_path)) {
-    checkFileHash("groundtruth.tum");
-    ground_truth_ = readTum(gt_path);
+    std::istringstream in(checkedText("groundtruth.tum", readFile(gt_path)));
+    ground_truth_ = parseTum(in, gt_path);
   }
   has_labels_ = manifest_labels && !rig_.cameras.empty() &&
                 fs::is_directory(fs::path(dir) / "cameras" / rig_.cameras[0].name / "label");
@@ -176,12 +172,9 @@ void DatasetReader::checkHash(const std::string& rel, const uint8_t* data, size_
                      "a different file (damaged or replaced after the render; `vilivo dataset verify` lists them)");
 }
 
-void DatasetReader::checkFileHash(const std::string& rel) const {
-  if (!hashes_.count(rel)) return;
-  const std::string path = (fs::path(dir_) / rel).string();
-  if (!fs::is_regular_file(path)) return;  // the parser names the missing file
-  const FileBytes bytes(path);
-  checkHash(rel, bytes.data(), bytes.size());
+std::string DatasetReader::checkedText(const std::string& rel, std::string bytes) const {
+  checkHash(rel, reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+  return bytes;
 }
 
 std::string DatasetReader::rgbPath(const std::string& camera, size_t frame) const {
@@ -196,9 +189,7 @@ std::string DatasetReader::rgbBytes(const std::string& camera, size_t frame) con
   const std::string rel = rgbFile(camera, frame);
   const std::string path = (fs::path(dir_) / rel).string();
   if (!fs::exists(path)) throw InputError(path, "", "an image file", "missing");
-  const FileBytes bytes(path);
-  checkHash(rel, bytes.data(), bytes.size());
-  return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  return checkedText(rel, readFile(path));
 }
 
 // The file's pixels as cv::imread(path, flags) gives them; the dataset's own PNGs through the

@@ -68,7 +68,8 @@ class DatasetReader final : public FrameSource {
   cv::Mat decodeImage(const std::string& rel, int flags, int type, int width, int height, const FileBytes& bytes) const;
   // Throw InputError when the manifest lists rel with another hash; files it does not list pass.
   void checkHash(const std::string& rel, const uint8_t* data, size_t size) const;
-  void checkFileHash(const std::string& rel) const;
+  // A file's bytes, read once: checked against the manifest, then handed to its parser.
+  std::string checkedText(const std::string& rel, std::string bytes) const;
 };
 
 // "000042": the file stem of a frame.

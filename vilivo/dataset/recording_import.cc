@@ -242,9 +242,7 @@ RecordingImportReport importRecording(const std::string& dir, const Rig& rig_in,
     }
   put("calibration/rig.yaml", formatRig(rig));
   put("frames.csv", formatFramesCsv(times));
-  put("odometry.csv", formatOdometryCsv(can));
-  // Read back with the dataset's own parsers: the limits hold for imported data too.
-  parseOdometryCsv(formatOdometryCsv(can), o.can_csv);
+  put("odometry.csv", formatOdometryCsv(can));  // within the dataset's limits: parseRecordingCan checked them
   nlohmann::json m;
   m["format"] = kDatasetFormat;
   m["version"] = kDatasetVersion;

@@ -236,47 +236,32 @@ Rig rigFromGroundHomographies(const GroundHomographyCalibration& calib, const st
 // ---------------------------------------------------------------------------------------------
 // The file format.
 
-namespace {
-
-std::string at(const std::string& where, const YAML::Node& node) { return yamlAt(where, node); }
-
-void checkKeys(const YAML::Node& map, const std::set<std::string>& allowed, const std::set<std::string>& required,
-               const std::string& where, const std::string& prefix) {
-  checkYamlKeys(map, allowed, required, where, prefix);
-}
-
-double number(const YAML::Node& n, const std::string& where, const std::string& field) {
-  return yamlNumber(n, where, field);
-}
-
-}  // namespace
-
 GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& text,
                                                              const std::string& where) {
   const YAML::Node root = loadYamlDocument(text, where);
-  checkKeys(root, {"name", "vehicle", "cameras"}, {"vehicle", "cameras"}, where, "");
+  checkYamlKeys(root, {"name", "vehicle", "cameras"}, {"vehicle", "cameras"}, where, "");
   GroundHomographyCalibration calib;
   calib.name = root["name"] ? root["name"].as<std::string>() : "ground-homography";
   const YAML::Node v = root["vehicle"];
   const std::set<std::string> vkeys{"wheelbase", "track", "length", "width", "rear_overhang",
                                     "max_steering_angle_deg"};
-  checkKeys(v, vkeys, vkeys, where, "vehicle.");
+  checkYamlKeys(v, vkeys, vkeys, where, "vehicle.");
   VehicleParams& vp = calib.vehicle;
-  vp.wheelbase = number(v["wheelbase"], where, "vehicle.wheelbase");
-  vp.track = number(v["track"], where, "vehicle.track");
-  vp.length = number(v["length"], where, "vehicle.length");
-  vp.width = number(v["width"], where, "vehicle.width");
-  vp.rear_overhang = number(v["rear_overhang"], where, "vehicle.rear_overhang");
+  vp.wheelbase = yamlNumber(v["wheelbase"], where, "vehicle.wheelbase");
+  vp.track = yamlNumber(v["track"], where, "vehicle.track");
+  vp.length = yamlNumber(v["length"], where, "vehicle.length");
+  vp.width = yamlNumber(v["width"], where, "vehicle.width");
+  vp.rear_overhang = yamlNumber(v["rear_overhang"], where, "vehicle.rear_overhang");
   vp.max_steering_angle_deg =
-      number(v["max_steering_angle_deg"], where, "vehicle.max_steering_angle_deg");
+      yamlNumber(v["max_steering_angle_deg"], where, "vehicle.max_steering_angle_deg");
   if (!(vp.length > 0 && vp.width > 0 && vp.wheelbase > 0 && vp.rear_overhang >= 0 &&
         vp.rear_overhang < vp.length))
-    throw InputError(at(where, v), "vehicle", "positive dimensions, 0 <= rear_overhang < length");
+    throw InputError(yamlAt(where, v), "vehicle", "positive dimensions, 0 <= rear_overhang < length");
 
   const YAML::Node cams = root["cameras"];
-  if (!cams.IsSequence()) throw InputError(at(where, cams), "cameras", "a list of cameras");
+  if (!cams.IsSequence()) throw InputError(yamlAt(where, cams), "cameras", "a list of cameras");
   if (cams.size() > kMaxRigCameras)
-    throw InputError(at(where, cams), "cameras", "at most " + std::to_string(kMaxRigCameras) + " cameras",
+    throw InputError(yamlAt(where, cams), "cameras", "at most " + std::to_string(kMaxRigCameras) + " cameras",
                      std::to_string(cams.size()));
   std::set<std::string> names;
   for (const YAML::Node& c : cams) {
@@ -287,45 +272,45 @@ GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& 
     const std::string p = "cameras[" + gc.name + "].";
     std::set<std::string> required = ckeys;
     required.erase("ground_region_B");
-    checkKeys(c, ckeys, required, where, p);
+    checkYamlKeys(c, ckeys, required, where, p);
     if (!names.insert(gc.name).second)
-      throw InputError(at(where, c), p + "name", "a unique camera name", "a second '" + gc.name + "'");
+      throw InputError(yamlAt(where, c), p + "name", "a unique camera name", "a second '" + gc.name + "'");
     const YAML::Node res = c["resolution"];
     if (!res.IsSequence() || res.size() != 2)
-      throw InputError(at(where, res), p + "resolution", "[width, height]");
-    const double w = number(res[0], where, p + "resolution"), h = number(res[1], where, p + "resolution");
+      throw InputError(yamlAt(where, res), p + "resolution", "[width, height]");
+    const double w = yamlNumber(res[0], where, p + "resolution"), h = yamlNumber(res[1], where, p + "resolution");
     if (w < 2 || h < 2 || w != std::floor(w) || h != std::floor(h))
-      throw InputError(at(where, res), p + "resolution", "two integers >= 2");
+      throw InputError(yamlAt(where, res), p + "resolution", "two integers >= 2");
     std::map<std::string, double> intr;
-    if (!c["intrinsics"].IsMap()) throw InputError(at(where, c["intrinsics"]), p + "intrinsics", "a map");
+    if (!c["intrinsics"].IsMap()) throw InputError(yamlAt(where, c["intrinsics"]), p + "intrinsics", "a map");
     for (const auto& kv : c["intrinsics"])
       intr[kv.first.as<std::string>()] =
-          number(kv.second, where, p + "intrinsics." + kv.first.as<std::string>());
+          yamlNumber(kv.second, where, p + "intrinsics." + kv.first.as<std::string>());
     gc.model = makeCameraModel(c["model"].as<std::string>(), static_cast<int>(w), static_cast<int>(h),
-                               number(c["fov_deg"], where, p + "fov_deg"), intr, at(where, c), p);
+                               yamlNumber(c["fov_deg"], where, p + "fov_deg"), intr, yamlAt(where, c), p);
     const YAML::Node u = c["undistorted"];
     const std::set<std::string> ukeys{"fx", "fy", "cx", "cy"};
-    checkKeys(u, ukeys, ukeys, where, p + "undistorted.");
-    gc.K_u << number(u["fx"], where, p + "undistorted.fx"), 0, number(u["cx"], where, p + "undistorted.cx"),
-        0, number(u["fy"], where, p + "undistorted.fy"), number(u["cy"], where, p + "undistorted.cy"), 0, 0, 1;
+    checkYamlKeys(u, ukeys, ukeys, where, p + "undistorted.");
+    gc.K_u << yamlNumber(u["fx"], where, p + "undistorted.fx"), 0, yamlNumber(u["cx"], where, p + "undistorted.cx"),
+        0, yamlNumber(u["fy"], where, p + "undistorted.fy"), yamlNumber(u["cy"], where, p + "undistorted.cy"), 0, 0, 1;
     if (!(gc.K_u(0, 0) > 0 && gc.K_u(1, 1) > 0))
-      throw InputError(at(where, u), p + "undistorted", "fx > 0 and fy > 0");
+      throw InputError(yamlAt(where, u), p + "undistorted", "fx > 0 and fy > 0");
     const YAML::Node H = c["H_ground_from_undistorted"];
     const std::string hf = p + "H_ground_from_undistorted";
     if (!H.IsSequence() || H.size() != 3)
-      throw InputError(at(where, H), hf, "3 rows of 3 numbers");
+      throw InputError(yamlAt(where, H), hf, "3 rows of 3 numbers");
     for (int r = 0; r < 3; ++r) {
       if (!H[r].IsSequence() || H[r].size() != 3)
-        throw InputError(at(where, H[r]), hf, "3 rows of 3 numbers");
-      for (int k = 0; k < 3; ++k) gc.H_ground_from_undistorted(r, k) = number(H[r][k], where, hf);
+        throw InputError(yamlAt(where, H[r]), hf, "3 rows of 3 numbers");
+      for (int k = 0; k < 3; ++k) gc.H_ground_from_undistorted(r, k) = yamlNumber(H[r][k], where, hf);
     }
     if (const YAML::Node region = c["ground_region_B"]) {
       const std::string rf = p + "ground_region_B";
       if (!region.IsSequence() || region.size() < 3 || region.size() > 64)
-        throw InputError(at(where, region), rf, "a convex polygon of 3 to 64 [x, y] points in metres");
+        throw InputError(yamlAt(where, region), rf, "a convex polygon of 3 to 64 [x, y] points in metres");
       for (const YAML::Node& pt : region) {
-        if (!pt.IsSequence() || pt.size() != 2) throw InputError(at(where, pt), rf, "[x, y] points");
-        gc.ground_region_B.emplace_back(number(pt[0], where, rf), number(pt[1], where, rf));
+        if (!pt.IsSequence() || pt.size() != 2) throw InputError(yamlAt(where, pt), rf, "[x, y] points");
+        gc.ground_region_B.emplace_back(yamlNumber(pt[0], where, rf), yamlNumber(pt[1], where, rf));
       }
     }
     calib.cameras.push_back(gc);
@@ -366,13 +351,15 @@ std::string formatGroundHomographyCalibration(const GroundHomographyCalibration&
   return os.str();
 }
 
-Rig loadSurroundCalibration(const std::string& path) {
+Rig loadCalibration(const std::string& path) {
   const std::string text = readRigFile(path);
-  Rig rig;
   if (text.find("H_ground_from_undistorted") != std::string::npos)
-    rig = rigFromGroundHomographies(parseGroundHomographyCalibration(text, path), path);
-  else
-    rig = parseRig(text, path);
+    return rigFromGroundHomographies(parseGroundHomographyCalibration(text, path), path);
+  return parseRig(text, path);
+}
+
+Rig loadSurroundCalibration(const std::string& path) {
+  Rig rig = loadCalibration(path);
   requireSurroundCameras(rig, path);
   return rig;
 }

@@ -98,7 +98,9 @@ GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& 
 std::string formatGroundHomographyCalibration(const GroundHomographyCalibration& calib);
 
 // A calibration file of either form: a rig file (cameras with T_B_C) or a ground-homography
-// file (cameras with H_ground_from_undistorted). Either way it must have the four cameras.
+// file (cameras with H_ground_from_undistorted, which must have the four surround cameras).
+Rig loadCalibration(const std::string& path);
+// The same, and either way it must have the four cameras.
 Rig loadSurroundCalibration(const std::string& path);
 
 }  // namespace vilivo

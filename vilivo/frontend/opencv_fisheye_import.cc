@@ -15,8 +15,6 @@ namespace vilivo {
 
 namespace {
 
-std::string at(const std::string& where, const YAML::Node& node) { return yamlAt(where, node); }
-
 // Every key known, and every key there but the optional ones.
 void checkKeys(const YAML::Node& map, const std::set<std::string>& keys, const std::string& where,
                const std::string& prefix, const std::set<std::string>& optional = {}) {
@@ -26,20 +24,16 @@ void checkKeys(const YAML::Node& map, const std::set<std::string>& keys, const s
   checkYamlKeys(map, keys, required, where, prefix);
 }
 
-double number(const YAML::Node& n, const std::string& where, const std::string& field) {
-  return yamlNumber(n, where, field);
-}
-
 int pixels(const YAML::Node& n, const std::string& where, const std::string& field, int lo, int hi) {
-  const double v = number(n, where, field);
+  const double v = yamlNumber(n, where, field);
   if (v != std::floor(v) || v < lo || v > hi)
-    throw InputError(at(where, n), field, "an integer in " + std::to_string(lo) + ".." + std::to_string(hi), n.Scalar());
+    throw InputError(yamlAt(where, n), field, "an integer in " + std::to_string(lo) + ".." + std::to_string(hi), n.Scalar());
   return static_cast<int>(v);
 }
 
 Eigen::Vector2d pair(const YAML::Node& n, const std::string& where, const std::string& field) {
-  if (!n.IsSequence() || n.size() != 2) throw InputError(at(where, n), field, "[x, y]");
-  return {number(n[0], where, field + "[0]"), number(n[1], where, field + "[1]")};
+  if (!n.IsSequence() || n.size() != 2) throw InputError(yamlAt(where, n), field, "[x, y]");
+  return {yamlNumber(n[0], where, field + "[0]"), yamlNumber(n[1], where, field + "[1]")};
 }
 
 }  // namespace
@@ -55,11 +49,11 @@ BirdsEyeLayout parseBirdsEyeLayout(const std::string& text, const std::string& w
   checkKeys(root, {"m_per_px", "size_px", "car_px", "cameras", "vehicle"}, where, "", {"vehicle"});
   BirdsEyeLayout l;
   if (root["vehicle"]) l.vehicle = parseVehicle(root["vehicle"], where);
-  l.m_per_px = number(root["m_per_px"], where, "m_per_px");
+  l.m_per_px = yamlNumber(root["m_per_px"], where, "m_per_px");
   if (!(l.m_per_px > 1e-4 && l.m_per_px < 1.0))
-    throw InputError(at(where, root["m_per_px"]), "m_per_px", "a scale between 0.0001 and 1 metre a pixel");
+    throw InputError(yamlAt(where, root["m_per_px"]), "m_per_px", "a scale between 0.0001 and 1 metre a pixel");
   const YAML::Node size = root["size_px"];
-  if (!size.IsSequence() || size.size() != 2) throw InputError(at(where, size), "size_px", "[width, height]");
+  if (!size.IsSequence() || size.size() != 2) throw InputError(yamlAt(where, size), "size_px", "[width, height]");
   l.width_px = pixels(size[0], where, "size_px[0]", 2, 100000);
   l.height_px = pixels(size[1], where, "size_px[1]", 2, 100000);
   const YAML::Node car = root["car_px"];
@@ -69,17 +63,17 @@ BirdsEyeLayout parseBirdsEyeLayout(const std::string& text, const std::string& w
   l.car_top = pixels(car["top"], where, "car_px.top", 0, l.height_px);
   l.car_bottom = pixels(car["bottom"], where, "car_px.bottom", 0, l.height_px);
   if (!(l.car_left < l.car_right && l.car_top < l.car_bottom))
-    throw InputError(at(where, car), "car_px", "left < right and top < bottom");
+    throw InputError(yamlAt(where, car), "car_px", "left < right and top < bottom");
   const YAML::Node cams = root["cameras"];
-  if (!cams.IsMap() || cams.size() == 0) throw InputError(at(where, cams), "cameras", "a map of camera names");
+  if (!cams.IsMap() || cams.size() == 0) throw InputError(yamlAt(where, cams), "cameras", "a map of camera names");
   for (const auto& kv : cams) {
-    if (!kv.first.IsScalar()) throw InputError(at(where, kv.first), "cameras", "camera names as keys");
+    if (!kv.first.IsScalar()) throw InputError(yamlAt(where, kv.first), "cameras", "camera names as keys");
     BirdsEyeLayout::Camera c;
     c.name = kv.first.as<std::string>();
     const std::string p = "cameras." + c.name + ".";
     checkKeys(kv.second, {"projected_size_px", "placement", "offset_px"}, where, p);
     const YAML::Node ps = kv.second["projected_size_px"];
-    if (!ps.IsSequence() || ps.size() != 2) throw InputError(at(where, ps), p + "projected_size_px", "[width, height]");
+    if (!ps.IsSequence() || ps.size() != 2) throw InputError(yamlAt(where, ps), p + "projected_size_px", "[width, height]");
     c.width_px = pixels(ps[0], where, p + "projected_size_px[0]", 2, 100000);
     c.height_px = pixels(ps[1], where, p + "projected_size_px[1]", 2, 100000);
     const YAML::Node pl = kv.second["placement"];
@@ -89,7 +83,7 @@ BirdsEyeLayout parseBirdsEyeLayout(const std::string& text, const std::string& w
     else if (placement == "transpose_flip_rows") c.placement = LayoutPlacement::kTransposeFlipRows;
     else if (placement == "transpose_flip_columns") c.placement = LayoutPlacement::kTransposeFlipColumns;
     else
-      throw InputError(at(where, pl), p + "placement",
+      throw InputError(yamlAt(where, pl), p + "placement",
                        "as_is, rotate_180, transpose_flip_rows or transpose_flip_columns", "'" + placement + "'");
     c.offset_px = pair(kv.second["offset_px"], where, p + "offset_px");
     l.cameras.push_back(c);
@@ -212,10 +206,10 @@ GroundHomographyCalibration importOpenCvFisheyeSurround(const std::vector<std::p
                                 {"k1", c.D(0)}, {"k2", c.D(1)}, {"k3", c.D(2)}, {"k4", c.D(3)}},
                                path, "");
     gc.K_u = c.K_u;
-    gc.H_ground_from_undistorted = G * layoutFromProjected(*placed) * c.P;
+    const Eigen::Matrix3d GL = G * layoutFromProjected(*placed);  // projected pixel -> ground
+    gc.H_ground_from_undistorted = GL * c.P;
     if (std::abs(gc.H_ground_from_undistorted(2, 2)) > 1e-12) gc.H_ground_from_undistorted /= gc.H_ground_from_undistorted(2, 2);
     // The camera's band of the layout: its projected image's corners on the ground.
-    const Eigen::Matrix3d GL = G * layoutFromProjected(*placed);
     for (const auto& [x, y] : std::vector<std::pair<double, double>>{
              {-0.5, -0.5}, {placed->width_px - 0.5, -0.5}, {placed->width_px - 0.5, placed->height_px - 0.5},
              {-0.5, placed->height_px - 0.5}}) {
