@@ -65,6 +65,15 @@ void addNoVerifyOption(CLI::App* command, bool* no_verify) {
                     "purpose; `vilivo dataset verify` lists what differs)");
 }
 
+std::string segmenterForDataset(const std::string& requested, bool has_labels, const std::string& with_labels,
+                                const std::string& where) {
+  const std::string name = !requested.empty() ? requested : has_labels ? with_labels : "onnx";
+  if (!has_labels && name != "onnx")
+    throw InputError(where, "--segmenter",
+                     "onnx for a dataset without label images (a recording: no cameras/<name>/label/), not " + name);
+  return name;
+}
+
 void addNoisePresetOption(CLI::App* command, std::string* preset) {
   command
       ->add_option("--noise-preset", *preset,

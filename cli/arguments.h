@@ -29,6 +29,12 @@ SegmentationNoiseParams withNoisePreset(const SegmentationNoiseParams& noise, co
 // dataset edited on purpose; `vilivo dataset verify` says what differs).
 void addNoVerifyOption(CLI::App* command, bool* no_verify);
 
+// The segmenter for a dataset: `requested`, or when it is empty `with_labels` where the dataset
+// has label images and onnx where it has none (a recording). Throws InputError naming `where`
+// and --segmenter when a segmenter that reads labels is asked for a dataset without them.
+std::string segmenterForDataset(const std::string& requested, bool has_labels, const std::string& with_labels,
+                                const std::string& where);
+
 // "A:B" (B exclusive; either side may be empty) into [first, end); `end` keeps its value when B
 // is empty. Throws InputError naming --frames.
 void parseFrames(const std::string& s, size_t* first, size_t* end);

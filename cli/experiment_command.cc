@@ -98,13 +98,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         if (!a->renderer.empty())
           throw InputError(a->input, "--renderer", "a scenario file (a dataset is rendered already)");
         auto dataset = std::make_unique<DatasetReader>(a->input, /*allow_incomplete=*/false, /*verify=*/!a->no_verify);
-        // Without label images (a recording), the network is the segmenter that can run.
-        if (!dataset->hasLabels()) {
-          if (a->segmenter.empty()) o.odometry.segmenter = "onnx";
-          if (o.odometry.segmenter != "onnx")
-            throw InputError(a->input, "--segmenter", "onnx for a dataset without label images (a recording)",
-                             o.odometry.segmenter);
-        }
+        o.odometry.segmenter = segmenterForDataset(a->segmenter, dataset->hasLabels(), "noisy", a->input);
         source = std::move(dataset);
         o.odometry.noise = eval::datasetNoise(a->input, o.odometry.noise);
         name = std::filesystem::path(a->input).lexically_normal().filename().string();

@@ -153,14 +153,8 @@ int runFrontend(const FrontendArgs& a) {
       throw InputError(a.dataset, "camera " + c.name, "label images of the camera's size");
     f.labels.push_back(l);
   }
-  // Without labels (a real recording), the onnx network is the only segmenter that can run.
-  const std::string segmenter = a.segmenter.empty() ? (have_labels ? "ground-truth" : "onnx") : a.segmenter;
+  const std::string segmenter = segmenterForDataset(a.segmenter, have_labels, "ground-truth", a.dataset);
   if (!have_labels) f.labels.clear();
-  if (!have_labels && segmenter != "onnx" && segmenter != "none")
-    throw InputError(a.dataset, "--segmenter",
-                     "label images (cameras/<name>/label/) for the " + segmenter +
-                         " segmenter; this dataset has none (onnx needs none)",
-                     "");
   f.exact = dataset.freeSpace(a.frame);
   const Trajectory& gt = dataset.groundTruth();
   if (a.frame < gt.size()) {

@@ -61,11 +61,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       if (!a->frames.empty()) parseFrames(a->frames, &o.first_frame, &o.end_frame);
       requireWritableFolder(a->output);
       const DatasetReader dataset(a->dataset, /*allow_incomplete=*/false, /*verify=*/!a->no_verify);
-      // Without label images (a recording), the network is the segmenter that can run.
-      o.segmenter = !a->segmenter.empty() ? a->segmenter : dataset.hasLabels() ? "noisy" : "onnx";
-      if (!dataset.hasLabels() && o.segmenter != "onnx")
-        throw InputError(a->dataset, "--segmenter", "onnx for a dataset without label images (a recording)",
-                         o.segmenter);
+      o.segmenter = segmenterForDataset(a->segmenter, dataset.hasLabels(), "noisy", a->dataset);
       const size_t total = std::min(o.end_frame, dataset.frameCount()) - std::min(o.first_frame, dataset.frameCount());
       ProgressBar bar("frames", total);
       const OdometryRun r =
