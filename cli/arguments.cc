@@ -65,6 +65,30 @@ void addNoVerifyOption(CLI::App* command, bool* no_verify) {
                     "purpose; `vilivo dataset verify` lists what differs)");
 }
 
+void addSurroundViewOptions(CLI::App* command, SurroundViewChoice* choice) {
+  command->add_option("--ground-mapping", choice->ground_mapping,
+                      "How a ground point finds its fisheye pixel: extrinsics (T_B_C, the default) or homography (the "
+                      "ground homographies a floor calibration gave, kept in the rig)")
+      ->check(CLI::IsMember({"extrinsics", "homography"}));
+  command->add_option("--seam-blend", choice->seam_blend,
+                      "band (the best camera, cross-faded with its neighbour over --seam-band-m at a seam; the "
+                      "default) or resolution (the two best cameras wherever both see, by their ground resolution)")
+      ->check(CLI::IsMember({"band", "resolution"}));
+  command->add_option("--seam-band-m", choice->seam_band_m, "Width of the cross-fade across a seam (default 0.4; 0: a hard seam)")
+      ->check(CLI::Range(0.0, 5.0));
+}
+
+SurroundViewOptions surroundViewOptions(const SurroundViewChoice& choice, const Rig& rig, const std::string& where) {
+  SurroundViewOptions o;
+  o.seam = choice.seam_blend == "resolution" ? SeamBlend::kResolution : SeamBlend::kBand;
+  o.seam_band_m = choice.seam_band_m;
+  if (choice.ground_mapping == "homography") {
+    requireGroundHomographies(rig, where);
+    o.ground_mapping = GroundMapping::kHomography;
+  }
+  return o;
+}
+
 std::string segmenterForDataset(const std::string& requested, bool has_labels, const std::string& with_labels,
                                 const std::string& where) {
   const std::string name = !requested.empty() ? requested : has_labels ? with_labels : "onnx";

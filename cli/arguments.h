@@ -9,6 +9,7 @@
 
 #include "vilivo/core/rig.h"
 #include "vilivo/frontend/noisy_segmenter.h"
+#include "vilivo/frontend/surround_view.h"
 
 namespace CLI {
 class App;
@@ -28,6 +29,18 @@ SegmentationNoiseParams withNoisePreset(const SegmentationNoiseParams& noise, co
 // --no-verify: read a dataset without checking its files against the manifest's SHA-256 (for a
 // dataset edited on purpose; `vilivo dataset verify` says what differs).
 void addNoVerifyOption(CLI::App* command, bool* no_verify);
+
+// How the surround view is made, from the command line: --ground-mapping extrinsics|homography,
+// --seam-blend band|resolution, --seam-band-m M (vilivo/frontend/surround_view.h).
+struct SurroundViewChoice {
+  std::string ground_mapping = "extrinsics";
+  std::string seam_blend = "band";
+  double seam_band_m = SurroundViewOptions{}.seam_band_m;
+};
+void addSurroundViewOptions(CLI::App* command, SurroundViewChoice* choice);
+// The options chosen, for `rig`; throws InputError naming `where` (the rig's file) and the camera
+// without a ground homography when --ground-mapping homography was asked for.
+SurroundViewOptions surroundViewOptions(const SurroundViewChoice& choice, const Rig& rig, const std::string& where);
 
 // The segmenter for a dataset: `requested`, or when it is empty `with_labels` where the dataset
 // has label images and onnx where it has none (a recording). Throws InputError naming `where`

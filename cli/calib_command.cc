@@ -111,6 +111,8 @@ void addCalibCommands(CLI::App& app, Action* action) {
     std::string rig, output, pictures;
     std::vector<std::string> images;
     double square_m = 0.4;
+    double seam_window_m = SurroundViewCheckOptions{}.seam_window_m;
+    SurroundViewChoice surround_view;
   };
   auto ma = std::make_shared<MeasureArgs>();
   CLI::App* measure = calib->add_subcommand(
@@ -120,6 +122,11 @@ void addCalibCommands(CLI::App& app, Action* action) {
   measure->add_option("--rig", ma->rig, "A rig file or a ground-homography calibration")->required();
   measure->add_option("--square-m", ma->square_m, "The checker squares' side in metres (default 0.4)")
       ->check(CLI::Range(0.05, 5.0));
+  measure->add_option("--seam-window-m", ma->seam_window_m,
+                      "Corners this near a seam (where two cameras' parts of the view touch) measure its offset "
+                      "(default 2.0)")
+      ->check(CLI::Range(0.1, 20.0));
+  addSurroundViewOptions(measure, &ma->surround_view);
   measure->add_option("-o,--output", ma->output, "Also write the measurement as JSON");
   measure->add_option("--pictures", ma->pictures,
                       "Folder for each camera's own bird's-eye view with the corners it found (<camera>.png)");
@@ -128,9 +135,10 @@ void addCalibCommands(CLI::App& app, Action* action) {
       Rig rig = loadCalibration(ma->rig);
       requireSurroundCameras(rig, ma->rig);
       const std::vector<cv::Mat> images = readRigImages(&rig, ma->images, ma->rig);
-      const SurroundView view(rig);
+      const SurroundView view(rig, surroundViewOptions(ma->surround_view, rig, ma->rig));
       SurroundViewCheckOptions o;
       o.square_m = ma->square_m;
+      o.seam_window_m = ma->seam_window_m;
       o.pictures = !ma->pictures.empty();
       if (o.pictures) requireWritableFolder(ma->pictures);
       const SurroundViewCheck r = checkSurroundView(view, images, o);

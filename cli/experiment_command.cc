@@ -35,6 +35,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
     std::string fusion = "information", noise_preset;
     bool allow_missing = false;
     bool no_verify = false;
+    SurroundViewChoice surround_view;
   };
   auto a = std::make_shared<Args>();
   CLI::App* c = app.add_subcommand(
@@ -63,6 +64,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
   addFusionOptions(c, &a->fusion, &a->allow_missing);
   addNoVerifyOption(c, &a->no_verify);
   addNoisePresetOption(c, &a->noise_preset);
+  addSurroundViewOptions(c, &a->surround_view);
   c->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   c->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   c->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
@@ -115,6 +117,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         o.renderer = sim::rendererBackendName(backend);
         source = std::make_unique<sim::RenderedSequence>(s, w, h, backend);
       }
+      o.odometry.surround_view = surroundViewOptions(a->surround_view, source->rig(), a->input);
       if (seed->count() > 0) o.odometry.noise.seed = a->seed;
       o.odometry.noise = withNoisePreset(o.odometry.noise, a->noise_preset);
       o.scenario_name = a->name.empty() ? name : a->name;

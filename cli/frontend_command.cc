@@ -44,6 +44,7 @@ struct FrontendArgs {
   uint64_t seed = 0;
   bool seed_given = false;
   bool no_verify = false;
+  SurroundViewChoice surround_view;
 };
 
 // One frame's images through the front end, written to `out` as pictures and numbers. `labels`
@@ -58,8 +59,9 @@ struct FrameInput {
   std::optional<Eigen::Vector3d> true_pose;
 };
 
-int inspectFrame(const Rig& rig, const FrameInput& f, const SegmenterOptions& so, const std::string& output) {
-  const SurroundView view(rig);
+int inspectFrame(const Rig& rig, const SurroundViewOptions& svo, const FrameInput& f, const SegmenterOptions& so,
+                 const std::string& output) {
+  const SurroundView view(rig, svo);
   SegmentationInput in;
   in.frame = f.frame;
   in.surround_view = view.render(f.rgb);
@@ -166,12 +168,13 @@ int runFrontend(const FrontendArgs& a) {
   so.noise = eval::datasetNoise(a.dataset, SegmentationNoiseParams{});
   if (a.seed_given) so.noise.seed = a.seed;
   so.onnx_model = a.model;
-  return inspectFrame(rig, f, so, a.output);
+  return inspectFrame(rig, surroundViewOptions(a.surround_view, rig, rig_path), f, so, a.output);
 }
 
 struct SurroundViewArgs {
   std::string rig, output, segmenter = "onnx", model;
   std::vector<std::string> images;
+  SurroundViewChoice surround_view;
 };
 
 int runSurroundView(const SurroundViewArgs& a) {
@@ -182,7 +185,7 @@ int runSurroundView(const SurroundViewArgs& a) {
   SegmenterOptions so;
   so.name = a.segmenter;
   so.onnx_model = a.model;
-  return inspectFrame(rig, f, so, a.output);
+  return inspectFrame(rig, surroundViewOptions(a.surround_view, rig, a.rig), f, so, a.output);
 }
 
 }  // namespace
@@ -204,6 +207,7 @@ void addFrontendCommands(CLI::App& app, Action* action) {
   fe->add_option("--calibration", a->calibration,
                  "A rig file or a ground-homography calibration (docs/frontend.md) instead of "
                  "the dataset's calibration/rig.yaml");
+  addSurroundViewOptions(fe, &a->surround_view);
   fe->callback([=] {
     a->seed_given = seed->count() > 0;
     *action = [=] { return runFrontend(*a); };
@@ -219,6 +223,7 @@ void addFrontendCommands(CLI::App& app, Action* action) {
   svc->add_option("--segmenter", sv->segmenter, "onnx (default) or none (the surround view only)")
       ->check(CLI::IsMember({"onnx", "none"}));
   svc->add_option("--model", sv->model, "ONNX model (default: the shipped one)");
+  addSurroundViewOptions(svc, &sv->surround_view);
   svc->callback([=] {
     *action = [=] {
       requireWritableFolder(sv->output);

@@ -26,6 +26,7 @@ void addRunCommands(CLI::App& app, Action* action) {
     bool allow_missing = false;
     bool no_verify = false;
     uint64_t seed = 0;
+    SurroundViewChoice surround_view;
   };
   auto a = std::make_shared<RunArgs>();
   CLI::App* run = app.add_subcommand(
@@ -43,6 +44,7 @@ void addRunCommands(CLI::App& app, Action* action) {
   addFusionOptions(run, &a->fusion, &a->allow_missing);
   addNoVerifyOption(run, &a->no_verify);
   addNoisePresetOption(run, &a->noise_preset);
+  addSurroundViewOptions(run, &a->surround_view);
   run->add_flag("--no-ransac", a->no_ransac, "Ablation: keep every correspondence");
   run->add_flag("--no-ba", a->no_ba, "Ablation: no local bundle adjustment");
   run->add_flag("--no-odometry-check", a->no_odometry_check, "Ablation: never fall back to odometry");
@@ -62,6 +64,7 @@ void addRunCommands(CLI::App& app, Action* action) {
       requireWritableFolder(a->output);
       const DatasetReader dataset(a->dataset, /*allow_incomplete=*/false, /*verify=*/!a->no_verify);
       o.segmenter = segmenterForDataset(a->segmenter, dataset.hasLabels(), "noisy", a->dataset);
+      o.surround_view = surroundViewOptions(a->surround_view, dataset.rig(), a->dataset + "/calibration/rig.yaml");
       const size_t total = std::min(o.end_frame, dataset.frameCount()) - std::min(o.first_frame, dataset.frameCount());
       ProgressBar bar("frames", total);
       const OdometryRun r =

@@ -372,6 +372,18 @@ numeric_rig = ["vehicle.wheelbase", "vehicle.track", "vehicle.length", "vehicle.
 for path in numeric_rig:
     for value in (float("nan"), [1, 2]):
         rig_mutations.append((path, value))
+# A floor calibration's ground homography kept in the rig (docs/rig-format.md), broken.
+K_u = {"fx": 320.0, "fy": 320.0, "cx": 320.0, "cy": 200.0}
+H_ok = [[-0.002, 0.0003, 1.9], [0.0001, 0.0046, -2.2], [0.0, 0.0012, 1.0]]
+rig_mutations += [
+    ("cameras[0].ground_homography", "flat"),
+    ("cameras[0].ground_homography", {"undistorted": K_u}),
+    ("cameras[0].ground_homography", {"undistorted": K_u, "H_ground_from_undistorted": [[1, 0, 0], [0, 1, 0], [0, 0, 0]]}),
+    ("cameras[0].ground_homography", {"undistorted": K_u, "H_ground_from_undistorted": H_ok[:2]}),
+    ("cameras[0].ground_homography", {"undistorted": dict(K_u, fx=0), "H_ground_from_undistorted": H_ok}),
+    ("cameras[0].ground_homography", {"undistorted": K_u, "H_ground_from_undistorted": H_ok, "scale": 2}),
+    ("cameras[0].ground_homography", {"undistorted": K_u, "H_ground_from_undistorted": [[1, 0, "x"]] + H_ok[1:]}),
+]
 for i, (path, value) in enumerate(rig_mutations):
     doc = copy.deepcopy(rig)
     set_path(doc, path, value)

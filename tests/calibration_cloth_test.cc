@@ -212,6 +212,16 @@ TEST(CalibrationCloth, HomographiesFromRenderedCornersGiveTheExtrinsicsSquaresAn
     EXPECT_LT(s.median_m, 0.02) << s.camera_a << "-" << s.camera_b;
   }
   if (const char* dir = std::getenv("VILIVO_CLOTH_PICTURES")) cv::imwrite(std::string(dir) + "/cloth_surround_view.png", view.render(c.images));
+
+  // The same from the fitted homographies themselves (the rig keeps them).
+  SurroundViewOptions by_h;
+  by_h.ground_mapping = GroundMapping::kHomography;
+  const SurroundViewCheck mh = measure(SurroundView(c.rig, by_h), c.images);
+  for (const BandSquares& b : mh.bands) EXPECT_NEAR(b.square_m, kSquare, 0.01 * kSquare) << b.camera;
+  for (const SeamOffset& s : mh.seams) {
+    EXPECT_GE(s.matches, 5u) << s.camera_a << "-" << s.camera_b;
+    EXPECT_LT(s.median_m, 0.02) << s.camera_a << "-" << s.camera_b;
+  }
 }
 
 // Homographies as the surround-view tools make them, from four points each clicked 1.5 cm off in

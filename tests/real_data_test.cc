@@ -62,17 +62,22 @@ TEST_F(RealSurroundView, ImportMakesARigAndSaysWhatItAssumed) {
   }
 }
 
+// Squares and seams of the real cloth as `calib measure` gives them.
+nlohmann::json measure(const std::string& rig, const std::string& images, const std::string& extra,
+                       const fs::path& dir) {
+  const cli_testing::CliRun r = cli_testing::runCli("calib measure --rig " + rig + " " + extra +
+                                                    " " + images + " -o " + (dir / "measure.json").string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  std::printf("%s", r.output.c_str());
+  return nlohmann::json::parse(readFile((dir / "measure.json").string()));
+}
+
 // The surround view of the real cloth: its 40 cm squares within 3 % in every camera's part of the
 // view, the corners of neighbouring cameras at most 5 cm apart (median over the four seams; each
-// seam under 7 cm). Measured (2026-12-22): squares -0.1 to -1.5 %, seams 3.5-5.9 cm, median 4.7.
+// seam under 7 cm). Measured (2026-12-22): squares -0.1 to -1.5 %, seams 3.5-5.9 cm, median 4.2.
 TEST_F(RealSurroundView, SquaresAndSeamsOfTheImportedCalibration) {
   ASSERT_EQ(import().exit_code, 0);
-  const cli_testing::CliRun r =
-      cli_testing::runCli("calib measure --rig " + (dir / "rig.yaml").string() + " " + images() + " -o " +
-                          (dir / "measure.json").string());
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  std::printf("%s", r.output.c_str());
-  const nlohmann::json m = nlohmann::json::parse(readFile((dir / "measure.json").string()));
+  const nlohmann::json m = measure((dir / "rig.yaml").string(), images(), "", dir);
   ASSERT_EQ(m["bands"].size(), 4u);
   for (const auto& b : m["bands"]) {
     EXPECT_GE(b["pairs"].get<int>(), 5) << b.dump();
@@ -87,6 +92,25 @@ TEST_F(RealSurroundView, SquaresAndSeamsOfTheImportedCalibration) {
   }
   std::sort(medians.begin(), medians.end());
   EXPECT_LE(0.5 * (medians[1] + medians[2]), 0.05);
+}
+
+// The surround view straight from the workshop's homographies (kept in the imported rig): the tool's
+// own mapping, closer than the nearest rigid poses where those explain a homography to 3-5 cm:
+// squares within 1 %, every seam at most 5 cm median. Measured (2026-12-22): squares -0.9 to 0.0 %,
+// seams 3.7-4.1 cm.
+TEST_F(RealSurroundView, SurroundViewFromTheHomographies) {
+  ASSERT_EQ(import().exit_code, 0);
+  const nlohmann::json m = measure((dir / "rig.yaml").string(), images(), "--ground-mapping homography", dir);
+  ASSERT_EQ(m["bands"].size(), 4u);
+  for (const auto& b : m["bands"]) {
+    EXPECT_GE(b["pairs"].get<int>(), 5) << b.dump();
+    EXPECT_NEAR(b["square_m"].get<double>(), 0.4, 0.4 * 0.01) << b.dump();
+  }
+  ASSERT_EQ(m["seams"].size(), 4u);
+  for (const auto& s : m["seams"]) {
+    EXPECT_GE(s["matches"].get<int>(), 10) << s.dump();
+    EXPECT_LE(s["median_m"].get<double>(), 0.05) << s.dump();
+  }
 }
 
 // Two commands from the files to the front end's outputs: the surround view, the onnx network's

@@ -102,6 +102,33 @@ double positive(const YAML::Node& map, const std::string& key, const std::string
 }
 
 
+}  // namespace
+
+GroundHomography parseGroundHomographyFields(const YAML::Node& n, const std::string& where,
+                                             const std::string& prefix) {
+  GroundHomography g;
+  const YAML::Node u = n["undistorted"];
+  const std::set<std::string> ukeys{"fx", "fy", "cx", "cy"};
+  checkYamlKeys(u, ukeys, ukeys, where, prefix + "undistorted.");
+  const auto number = [&](const char* key) { return yamlNumber(u[key], where, prefix + "undistorted." + key); };
+  g.K_u << number("fx"), 0, number("cx"), 0, number("fy"), number("cy"), 0, 0, 1;
+  if (!(g.K_u(0, 0) > 0 && g.K_u(1, 1) > 0))
+    throw InputError(yamlAt(where, u), prefix + "undistorted", "fx > 0 and fy > 0");
+  const YAML::Node H = n["H_ground_from_undistorted"];
+  const std::string hf = prefix + "H_ground_from_undistorted";
+  if (!H.IsSequence() || H.size() != 3) throw InputError(yamlAt(where, H), hf, "3 rows of 3 numbers");
+  for (int r = 0; r < 3; ++r) {
+    if (!H[r].IsSequence() || H[r].size() != 3) throw InputError(yamlAt(where, H[r]), hf, "3 rows of 3 numbers");
+    for (int k = 0; k < 3; ++k) g.H_ground_from_undistorted(r, k) = yamlNumber(H[r][k], where, hf);
+  }
+  const double det = g.H_ground_from_undistorted.determinant();
+  if (!(std::abs(det) > 1e-300) || !std::isfinite(det))
+    throw InputError(yamlAt(where, H), hf, "an invertible homography", "a singular matrix");
+  return g;
+}
+
+namespace {
+
 RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& where) {
   if (!n.IsMap())
     throw InputError(yamlAt(where, n), "cameras[" + std::to_string(index) + "]", "a map");
@@ -114,7 +141,8 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
   // The name becomes the dataset's cameras/<name>/ folders.
   checkPathComponent(cam.name, yamlAt(where, n), "cameras[" + std::to_string(index) + "].name");
   const std::string prefix = "cameras[" + cam.name + "].";
-  checkKeys(n, {"name", "model", "resolution", "fov_deg", "intrinsics", "T_B_C", "body_mask_px"}, where,
+  checkKeys(n, {"name", "model", "resolution", "fov_deg", "intrinsics", "T_B_C", "body_mask_px", "ground_homography"},
+            where,
             "cameras[" + cam.name + "]");
   const YAML::Node model = required(n, "model", where, prefix);
   const std::vector<double> res = numbers(required(n, "resolution", where, prefix), 2, where,
@@ -173,6 +201,11 @@ RigCamera parseCamera(const YAML::Node& n, size_t index, const std::string& wher
                          "a point on or near the image (pixels)", std::to_string(p[0]) + ", " + std::to_string(p[1]));
       cam.body_mask_px.emplace_back(p[0], p[1]);
     }
+  }
+  if (const YAML::Node gh = n["ground_homography"]) {
+    const std::set<std::string> keys{"undistorted", "H_ground_from_undistorted"};
+    checkYamlKeys(gh, keys, keys, where, prefix + "ground_homography.");
+    cam.ground_homography = parseGroundHomographyFields(gh, where, prefix + "ground_homography.");
   }
   return cam;
 }
@@ -287,6 +320,18 @@ std::string formatRig(const Rig& rig) {
       for (const Eigen::Vector2d& p : c.body_mask_px)
         out << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << YAML::EndSeq;
       out << YAML::EndSeq;
+    }
+    if (c.ground_homography) {
+      const Eigen::Matrix3d& K = c.ground_homography->K_u;
+      const Eigen::Matrix3d& H = c.ground_homography->H_ground_from_undistorted;
+      out << YAML::Key << "ground_homography" << YAML::Value << YAML::BeginMap;
+      out << YAML::Key << "undistorted" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "fx"
+          << YAML::Value << K(0, 0) << YAML::Key << "fy" << YAML::Value << K(1, 1) << YAML::Key << "cx"
+          << YAML::Value << K(0, 2) << YAML::Key << "cy" << YAML::Value << K(1, 2) << YAML::EndMap;
+      out << YAML::Key << "H_ground_from_undistorted" << YAML::Value << YAML::BeginSeq;
+      for (int r = 0; r < 3; ++r)
+        out << YAML::Flow << YAML::BeginSeq << H(r, 0) << H(r, 1) << H(r, 2) << YAML::EndSeq;
+      out << YAML::EndSeq << YAML::EndMap;
     }
     out << YAML::EndMap;
   }

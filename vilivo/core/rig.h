@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,15 @@ inline constexpr int kMaxImageSide = 8192;
 inline constexpr size_t kMaxRigCameras = 64;
 inline constexpr size_t kMaxRigFileBytes = 1 << 20;
 
+// A workshop calibration's mapping of the ground into one camera (vilivo/frontend/ground_homography.h):
+// an undistorted pinhole camera K_u with the axes of C, and the homography H from its pixels
+// (u, v, 1) to ground points (x_B, y_B, 1), up to scale. Kept beside the extrinsics fitted to it,
+// for a surround view made as the calibration tool makes it (GroundMapping::kHomography).
+struct GroundHomography {
+  Eigen::Matrix3d K_u = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d H_ground_from_undistorted = Eigen::Matrix3d::Identity();
+};
+
 struct RigCamera {
   std::string name;
   std::shared_ptr<const CameraModel> model;
@@ -42,6 +52,9 @@ struct RigCamera {
   // surround view takes no colour from them, so neither the segmenter nor the features see the
   // body. `vilivo calib mask` makes one from the vehicle's box.
   std::vector<Eigen::Vector2d> body_mask_px;
+  // The ground homography of a calibration made on the floor, when the rig came from one. Maps
+  // ground points to bearings, so an image scale leaves it as it is.
+  std::optional<GroundHomography> ground_homography;
 
   // True when px lies inside body_mask_px.
   bool inBodyMask(const Eigen::Vector2d& px) const;

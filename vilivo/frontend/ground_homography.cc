@@ -1,4 +1,5 @@
 #include "vilivo/frontend/ground_homography.h"
+#include "vilivo/core/rig_yaml.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -217,11 +218,13 @@ Rig rigFromGroundHomographies(const GroundHomographyCalibration& calib, const st
         fitExtrinsicsToGroundHomography(*c.model, c.K_u, c.H_ground_from_undistorted, where, c.name, 8.0,
                                         c.ground_region_B);
     rc.T_B_C = fit.T_B_C;
+    rc.ground_homography = GroundHomography{c.K_u, c.H_ground_from_undistorted};
     if (fit.ground_rms_m > kGroundFitWarnM) {
-      char buf[256];
+      char buf[512];
       std::snprintf(buf, sizeof buf,
                     "%s: %s: the nearest camera pose explains the homography to %.1f cm RMS on the ground "
-                    "(max %.1f cm, over %zu points; bound %.0f cm): the surround view will be off by about that",
+                    "(max %.1f cm, over %zu points; bound %.0f cm): the surround view from the extrinsics will be "
+                    "off by about that (--ground-mapping homography maps the ground through the homography itself)",
                     where.c_str(), fieldOf(c.name).c_str(), 100.0 * fit.ground_rms_m, 100.0 * fit.ground_max_m,
                     fit.points, 100.0 * kGroundFitWarnM);
       warn(buf);
@@ -288,22 +291,9 @@ GroundHomographyCalibration parseGroundHomographyCalibration(const std::string& 
           yamlNumber(kv.second, where, p + "intrinsics." + kv.first.as<std::string>());
     gc.model = makeCameraModel(c["model"].as<std::string>(), static_cast<int>(w), static_cast<int>(h),
                                yamlNumber(c["fov_deg"], where, p + "fov_deg"), intr, yamlAt(where, c), p);
-    const YAML::Node u = c["undistorted"];
-    const std::set<std::string> ukeys{"fx", "fy", "cx", "cy"};
-    checkYamlKeys(u, ukeys, ukeys, where, p + "undistorted.");
-    gc.K_u << yamlNumber(u["fx"], where, p + "undistorted.fx"), 0, yamlNumber(u["cx"], where, p + "undistorted.cx"),
-        0, yamlNumber(u["fy"], where, p + "undistorted.fy"), yamlNumber(u["cy"], where, p + "undistorted.cy"), 0, 0, 1;
-    if (!(gc.K_u(0, 0) > 0 && gc.K_u(1, 1) > 0))
-      throw InputError(yamlAt(where, u), p + "undistorted", "fx > 0 and fy > 0");
-    const YAML::Node H = c["H_ground_from_undistorted"];
-    const std::string hf = p + "H_ground_from_undistorted";
-    if (!H.IsSequence() || H.size() != 3)
-      throw InputError(yamlAt(where, H), hf, "3 rows of 3 numbers");
-    for (int r = 0; r < 3; ++r) {
-      if (!H[r].IsSequence() || H[r].size() != 3)
-        throw InputError(yamlAt(where, H[r]), hf, "3 rows of 3 numbers");
-      for (int k = 0; k < 3; ++k) gc.H_ground_from_undistorted(r, k) = yamlNumber(H[r][k], where, hf);
-    }
+    const GroundHomography g = parseGroundHomographyFields(c, where, p);
+    gc.K_u = g.K_u;
+    gc.H_ground_from_undistorted = g.H_ground_from_undistorted;
     if (const YAML::Node region = c["ground_region_B"]) {
       const std::string rf = p + "ground_region_B";
       if (!region.IsSequence() || region.size() < 3 || region.size() > 64)
@@ -353,7 +343,11 @@ std::string formatGroundHomographyCalibration(const GroundHomographyCalibration&
 
 Rig loadCalibration(const std::string& path) {
   const std::string text = readRigFile(path);
-  if (text.find("H_ground_from_undistorted") != std::string::npos)
+  // A ground-homography file's cameras have H_ground_from_undistorted of their own; a rig file's
+  // have T_B_C (and maybe a ground_homography block).
+  const YAML::Node root = loadYamlDocument(text, path);
+  const YAML::Node cams = root.IsMap() ? root["cameras"] : YAML::Node();
+  if (cams.IsSequence() && cams.size() > 0 && cams[0].IsMap() && cams[0]["H_ground_from_undistorted"])
     return rigFromGroundHomographies(parseGroundHomographyCalibration(text, path), path);
   return parseRig(text, path);
 }

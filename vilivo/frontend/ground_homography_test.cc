@@ -114,6 +114,63 @@ TEST(GroundHomographyTest, FileRoundTripBuildsTheSameSurroundView) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// The rig made from homographies keeps them (and a rig file carries them); a surround view that
+// maps the ground through exact homographies has the table of the one through the extrinsics,
+// whatever scale the homographies were written in, and one through homographies 2 cm off on the
+// ground moves its camera's view by those 2 cm.
+TEST(GroundHomographyTest, SurroundViewFromTheHomographies) {
+  const Rig rig = loadRig("scenes/rigs/default-640x400.yaml");
+  GroundHomographyCalibration calib = calibrationOf(rig);
+  calib.cameras[1].H_ground_from_undistorted *= -3.5;  // a homography is defined up to scale and sign
+  const Rig from_h = rigFromGroundHomographies(calib, "calib.yaml");
+  for (const RigCamera& c : from_h.cameras) ASSERT_TRUE(c.ground_homography) << c.name;
+  const Rig back = parseRig(formatRig(from_h), "rig.yaml");
+  for (size_t i = 0; i < back.cameras.size(); ++i) {
+    ASSERT_TRUE(back.cameras[i].ground_homography);
+    EXPECT_LT((back.cameras[i].ground_homography->H_ground_from_undistorted -
+               from_h.cameras[i].ground_homography->H_ground_from_undistorted).norm(), 1e-9);
+    EXPECT_LT((back.cameras[i].ground_homography->K_u - from_h.cameras[i].ground_homography->K_u).norm(), 1e-9);
+  }
+  SurroundViewOptions by_h;
+  by_h.ground_mapping = GroundMapping::kHomography;
+  const SurroundView a(rig), b(back, by_h);
+  double worst = 0.0;
+  size_t compared = 0;
+  for (int v = 0; v < 384; v += 5)
+    for (int u = 0; u < 384; u += 5) {
+      const auto ta = a.views(u, v), tb = b.views(u, v);
+      ASSERT_EQ(ta.size(), tb.size()) << u << "," << v;
+      for (size_t i = 0; i < ta.size(); ++i) {
+        EXPECT_EQ(ta[i].camera, tb[i].camera);
+        worst = std::max(worst, (ta[i].px - tb[i].px).norm());
+        ++compared;
+      }
+    }
+  EXPECT_GT(compared, 4000u);
+  EXPECT_LT(worst, 1e-6);
+
+  // The front camera's homography moved 2 cm along x on the ground.
+  Rig shifted = back;
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  S(0, 2) = 0.02;
+  shifted.cameras[0].ground_homography->H_ground_from_undistorted =
+      S * shifted.cameras[0].ground_homography->H_ground_from_undistorted;
+  const SurroundView c(shifted, by_h);
+  // Ground point g now takes the front pixel that sees g - 2 cm along x.
+  size_t checked = 0;
+  for (int v = 0; v < 384; v += 7)
+    for (int u = 0; u < 384; u += 7)
+      for (const auto& t : c.views(u, v)) {
+        if (t.camera != 0) continue;
+        const Eigen::Vector2d g = c.grid().pixelToBase(Eigen::Vector2d(u, v));
+        Eigen::Vector2d px;
+        ASSERT_TRUE(rig.cameras[0].model->project(rig.cameras[0].T_B_C.inverse() * Eigen::Vector3d(g.x() - 0.02, g.y(), 0.0), &px));
+        EXPECT_LT((px - t.px).norm(), 1e-6) << u << "," << v;
+        ++checked;
+      }
+  EXPECT_GT(checked, 300u);
+}
+
 std::string expectError(const std::function<void()>& f) {
   try {
     f();

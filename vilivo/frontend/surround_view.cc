@@ -1,5 +1,7 @@
 #include "vilivo/frontend/surround_view.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <emmintrin.h>
 #include <xmmintrin.h>
 
@@ -31,6 +33,15 @@ void requireSurroundCameras(const Rig& rig, const std::string& where) {
                        std::string("no camera '") + name + "'");
 }
 
+void requireGroundHomographies(const Rig& rig, const std::string& where) {
+  for (const RigCamera& c : rig.cameras)
+    if (!c.ground_homography)
+      throw InputError(where, "cameras[" + c.name + "].ground_homography",
+                       "a ground homography per camera (a rig made from a ground-homography calibration) for "
+                       "the surround view from homographies",
+                       "none");
+}
+
 SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
     : grid_(rig.vehicle.footprintCentre(), options.size, options.extent_m),
       options_(options),
@@ -39,44 +50,64 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
     VILIVO_CHECK_MSG(rig.find(name), "the surround view needs a camera named " << name);
   static_assert(kCameraShift + kCameraBits == 32 && kSlots == kMaxCamerasPerPixel);
   VILIVO_CHECK(rig.cameras.size() <= (1u << kCameraBits));
+  VILIVO_CHECK(options.seam_band_m >= 0.0 && options.feather_px > 0.0);
   for (const RigCamera& c : rig.cameras) {
     cameras_.push_back({c.name, c.model->width(), c.model->height()});
     VILIVO_CHECK_MSG(static_cast<uint64_t>(c.model->width()) * c.model->height() < (1ULL << kOffsetBits),
                      "camera " << c.name << ": the surround view takes images of fewer than 2^24 pixels");
+    VILIVO_CHECK_MSG(options.ground_mapping != GroundMapping::kHomography || c.ground_homography,
+                     "camera " << c.name << ": the surround view from homographies needs one per camera");
   }
 
   const int N = grid_.size();
-  tap_count_.assign(static_cast<size_t>(N) * N, 0);
-  first_tap_.assign(static_cast<size_t>(N) * N + 1, 0);
+  const size_t n_px = static_cast<size_t>(N) * N;
+  tap_count_.assign(n_px, 0);
+  first_tap_.assign(n_px + 1, 0);
   // Empty slots: zero weights and rank on camera 0's first pixel (a valid address to read).
-  slot_code_.assign(static_cast<size_t>(N) * N * kSlots, 0);
+  slot_code_.assign(n_px * kSlots, 0);
   slot_weight_.assign(slot_code_.size() * 4, 0);
   observed_ = cv::Mat(N, N, CV_8UC1, cv::Scalar(kMaskFree));
 
-  std::vector<Eigen::Isometry3d> T_C_B;
-  for (const RigCamera& c : rig.cameras) T_C_B.push_back(c.T_B_C.inverse());
+  // Per camera, the map from a ground point (x, y, 1) in B to a point on its ray in C: T_C_B's
+  // first two columns and translation, or K_u^-1 H^-1 (the sign that puts the ground in front).
+  std::vector<Eigen::Matrix3d> M_C_g;
+  for (const RigCamera& c : rig.cameras) {
+    const Eigen::Isometry3d T_C_B = c.T_B_C.inverse();
+    Eigen::Matrix3d M;
+    M << T_C_B.linear().col(0), T_C_B.linear().col(1), T_C_B.translation();
+    if (options.ground_mapping == GroundMapping::kHomography) {
+      const Eigen::Matrix3d H = c.ground_homography->K_u.inverse() *
+                                c.ground_homography->H_ground_from_undistorted.inverse();
+      // A ground point in front of the camera by its extrinsics: below it, or 2 m ahead of it.
+      Eigen::Vector2d ahead = c.T_B_C.linear().col(2).head<2>();
+      if (ahead.norm() > 1e-6) ahead = 2.0 * ahead.normalized();
+      const Eigen::Vector3d g(c.T_B_C.translation().x() + ahead.x(), c.T_B_C.translation().y() + ahead.y(), 1.0);
+      M = (H * g).z() >= 0.0 ? H : Eigen::Matrix3d(-H);
+    }
+    M_C_g.push_back(M);
+  }
 
+  // Every camera that sees each pixel's ground point: the fisheye pixel, its weight (ground
+  // resolution squared times the feather squared) and its feather.
   struct Candidate {
     int camera;
     Eigen::Vector2d px;
     double weight;
+    double feather;
   };
-  std::vector<Candidate> cand;
+  std::vector<Candidate> all;
+  std::vector<uint32_t> first_candidate(n_px + 1, 0);
+  cv::Mat best(N, N, CV_8UC1, cv::Scalar(0xFF));  // the camera of the largest weight
   for (int v = 0; v < N; ++v) {
     for (int u = 0; u < N; ++u) {
       const size_t p = static_cast<size_t>(v) * N + u;
-      first_tap_[p] = static_cast<uint32_t>(taps_.size());
-      if (inFootprint(u, v)) {
-        tap_count_[p] = kFootprint;
-        observed_.at<uint8_t>(v, u) = kMaskUnobserved;
-        continue;
-      }
+      first_candidate[p] = static_cast<uint32_t>(all.size());
+      if (inFootprint(u, v)) continue;
       const Eigen::Vector2d g = grid_.pixelToBase(Eigen::Vector2d(u, v));
-      const Eigen::Vector3d p_B(g.x(), g.y(), 0.0);
-      cand.clear();
+      const size_t begin = all.size();
       for (size_t ci = 0; ci < rig.cameras.size(); ++ci) {
         const CameraModel& m = *rig.cameras[ci].model;
-        const Eigen::Vector3d p_C = T_C_B[ci] * p_B;
+        const Eigen::Vector3d p_C = M_C_g[ci] * Eigen::Vector3d(g.x(), g.y(), 1.0);
         Eigen::Vector2d px;
         CameraModel::Jacobian23 J;
         if (!m.project(p_C, &px, &J)) continue;
@@ -87,10 +118,7 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         // The vehicle's own body, not the ground.
         if (!rig.cameras[ci].body_mask_px.empty() && rig.cameras[ci].inBodyMask(px)) continue;
         // Ground resolution: |det| of d px / d (x, y) on the ground, pixels^2 per m^2.
-        Eigen::Matrix<double, 3, 2> G;
-        G.col(0) = T_C_B[ci].linear().col(0);
-        G.col(1) = T_C_B[ci].linear().col(1);
-        const double res2 = std::abs((J * G).determinant());
+        const double res2 = std::abs((J * M_C_g[ci].leftCols<2>()).determinant());
         // Distance to the image border and to the lens's edge (along the same azimuth).
         const double d_img = std::min({px.x(), px.y(), m.width() - 1.0 - px.x(),
                                        m.height() - 1.0 - px.y()});
@@ -106,43 +134,113 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         const double f = smoothstep01(d_img / options_.feather_px) *
                          smoothstep01(d_lens / options_.feather_px);
         const double w = res2 * f * f;
-        if (w > 0.0 && std::isfinite(w)) cand.push_back({static_cast<int>(ci), px, w});
+        if (w > 0.0 && std::isfinite(w)) all.push_back({static_cast<int>(ci), px, w, f});
       }
-      std::sort(cand.begin(), cand.end(),
+      std::sort(all.begin() + static_cast<long>(begin), all.end(),
                 [](const Candidate& a, const Candidate& b) { return a.weight > b.weight; });
-      if (cand.size() > kMaxCamerasPerPixel) cand.resize(kMaxCamerasPerPixel);
-      double sum = 0.0;
-      for (const Candidate& c : cand) sum += c.weight;
-      while (cand.size() > 1 && cand.back().weight / sum < options_.min_weight) {
-        sum -= cand.back().weight;
-        cand.pop_back();
-      }
-      if (cand.empty()) {
+      if (all.size() > begin) best.at<uint8_t>(v, u) = static_cast<uint8_t>(all[begin].camera);
+    }
+  }
+  first_candidate.back() = static_cast<uint32_t>(all.size());
+
+  // With a seam band: per camera the signed distance (m) of each pixel to the edge of its region
+  // (where it has the largest weight), positive inside; pixel centres half a pixel either side of
+  // the edge.
+  std::vector<cv::Mat> signed_m;
+  if (options.seam == SeamBlend::kBand)
+    for (size_t ci = 0; ci < rig.cameras.size(); ++ci) {
+      const cv::Mat region = best == static_cast<int>(ci);
+      cv::Mat inside, outside;
+      cv::distanceTransform(region, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+      cv::distanceTransform(~region, outside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+      cv::Mat d = cv::Mat(region.size(), CV_32F);
+      for (int v = 0; v < N; ++v)
+        for (int u = 0; u < N; ++u)
+          d.at<float>(v, u) = static_cast<float>(
+              (region.at<uint8_t>(v, u) ? inside.at<float>(v, u) - 0.5 : 0.5 - outside.at<float>(v, u)) *
+              grid_.metresPerPixel());
+      signed_m.push_back(d);
+    }
+
+  struct BlendTap {
+    int camera;
+    Eigen::Vector2d px;
+    double weight;
+  };
+  std::vector<BlendTap> blend;
+  for (int v = 0; v < N; ++v) {
+    for (int u = 0; u < N; ++u) {
+      const size_t p = static_cast<size_t>(v) * N + u;
+      first_tap_[p] = static_cast<uint32_t>(taps_.size());
+      if (inFootprint(u, v)) {
+        tap_count_[p] = kFootprint;
         observed_.at<uint8_t>(v, u) = kMaskUnobserved;
         continue;
       }
-      tap_count_[p] = static_cast<uint8_t>(cand.size());
+      const Candidate* const cand = all.data() + first_candidate[p];
+      const size_t n_cand = first_candidate[p + 1] - first_candidate[p];
+      if (n_cand == 0) {
+        observed_.at<uint8_t>(v, u) = kMaskUnobserved;
+        continue;
+      }
+      blend.clear();
+      if (options.seam == SeamBlend::kBand) {
+        // Each camera by its place against its region's edge, 1 inside beyond half the band, 1/2
+        // on the edge, 0 outside beyond half the band (a smoothstep), times its feather (so that
+        // it also fades where its image ends); the two largest, normalised. Both sides of a seam
+        // compute the same two weights, so there is no step across it.
+        const double half_band = 0.5 * options.seam_band_m;
+        double raw[kMaxCamerasPerPixel] = {0.0, 0.0};
+        size_t pick[kMaxCamerasPerPixel] = {0, 0};
+        for (size_t k = 0; k < n_cand; ++k) {
+          const double s_m = signed_m[static_cast<size_t>(cand[k].camera)].at<float>(v, u);
+          const double w = half_band > 0.0 ? smoothstep01(0.5 + 0.5 * s_m / half_band) * cand[k].feather
+                                           : (s_m > 0.0 ? 1.0 : 0.0);
+          if (w > raw[0]) {
+            raw[1] = raw[0], pick[1] = pick[0];
+            raw[0] = w, pick[0] = k;
+          } else if (w > raw[1]) {
+            raw[1] = w, pick[1] = k;
+          }
+        }
+        const double sum = raw[0] + raw[1];
+        if (!(raw[1] > 0.0) || raw[1] / sum < options.min_weight) {
+          blend.push_back({cand[pick[0]].camera, cand[pick[0]].px, 1.0});
+        } else {
+          blend.push_back({cand[pick[0]].camera, cand[pick[0]].px, raw[0] / sum});
+          blend.push_back({cand[pick[1]].camera, cand[pick[1]].px, raw[1] / sum});
+        }
+      } else {
+        // The resolution-weighted cross-fade: the two largest weights, normalised.
+        const size_t n = std::min<size_t>(n_cand, kMaxCamerasPerPixel);
+        double sum = 0.0;
+        for (size_t k = 0; k < n; ++k) sum += cand[k].weight;
+        size_t kept = n;
+        while (kept > 1 && cand[kept - 1].weight / sum < options.min_weight) sum -= cand[--kept].weight;
+        for (size_t k = 0; k < kept; ++k) blend.push_back({cand[k].camera, cand[k].px, cand[k].weight / sum});
+      }
+      tap_count_[p] = static_cast<uint8_t>(blend.size());
 
       // Fixed-point weights: all 4 * n bilinear-blend weights of the pixel, rounded, with the
       // rounding residue given to the largest so that they sum to exactly 1 << kQ.
-      std::vector<double> wd;
+      double wd[4 * kSlots];
       uint32_t* const code = &slot_code_[p * kSlots];
       uint16_t* const weight = &slot_weight_[p * kSlots * 4];
-      std::vector<long> label_w(cand.size());  // Q15 blend weights
-      std::vector<int> corner(cand.size());    // the nearest of the four pixels: right + 2 * lower
-      for (size_t k = 0; k < cand.size(); ++k) {
-        const Candidate& c = cand[k];
+      long label_w[kSlots];  // Q15 blend weights
+      int corner[kSlots];    // the nearest of the four pixels: right + 2 * lower
+      for (size_t k = 0; k < blend.size(); ++k) {
+        const BlendTap& c = blend[k];
         const CameraInfo& cam = cameras_[c.camera];
-        const double bw = c.weight / sum;
+        const double bw = c.weight;
         int x0 = static_cast<int>(std::floor(c.px.x()));
         int y0 = static_cast<int>(std::floor(c.px.y()));
         x0 = std::min(x0, cam.width - 2);
         y0 = std::min(y0, cam.height - 2);
         const double fx = c.px.x() - x0, fy = c.px.y() - y0;
-        wd.push_back(bw * (1 - fx) * (1 - fy));
-        wd.push_back(bw * fx * (1 - fy));
-        wd.push_back(bw * (1 - fx) * fy);
-        wd.push_back(bw * fx * fy);
+        wd[4 * k] = bw * (1 - fx) * (1 - fy);
+        wd[4 * k + 1] = bw * fx * (1 - fy);
+        wd[4 * k + 2] = bw * (1 - fx) * fy;
+        wd[4 * k + 3] = bw * fx * fy;
         code[k] = static_cast<uint32_t>(static_cast<size_t>(y0) * cam.width + x0) |
                   (static_cast<uint32_t>(c.camera) << kCameraShift);
         // The nearest pixel is one of the four: x0 <= px < x0 + 1 (px = x0 + 1 at the last column).
@@ -151,12 +249,19 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
         VILIVO_CHECK(xn - x0 >= 0 && xn - x0 <= 1 && yn - y0 >= 0 && yn - y0 <= 1);
         corner[k] = (xn - x0) | ((yn - y0) << 1);
         label_w[k] = std::lround(bw * 32768.0);
-        taps_.push_back({c.camera, c.px, bw});
       }
-      std::vector<int> wi(wd.size());
+      // Every camera that sees the pixel: the blended ones first, then the others (weight 0).
+      for (const BlendTap& b : blend) taps_.push_back({b.camera, b.px, b.weight});
+      for (size_t k = 0; k < n_cand; ++k) {
+        bool blended = false;
+        for (const BlendTap& b : blend) blended |= b.camera == cand[k].camera;
+        if (!blended) taps_.push_back({cand[k].camera, cand[k].px, 0.0});
+      }
+      const size_t n_wd = 4 * blend.size();
+      int wi[4 * kSlots];
       int total = 0;
       size_t largest = 0;
-      for (size_t i = 0; i < wd.size(); ++i) {
+      for (size_t i = 0; i < n_wd; ++i) {
         wi[i] = static_cast<int>(std::lround(wd[i] * (1 << kQ)));
         total += wi[i];
         if (wd[i] > wd[largest]) largest = i;
@@ -166,15 +271,15 @@ SurroundView::SurroundView(const Rig& rig, const SurroundViewOptions& options)
       // the two taps' Q15 weights: each tap's rank among them, 2 above the other, 1 level, 0
       // below (2 for a single tap), decides it the same way.
       static_assert(kMaxCamerasPerPixel == 2);
-      for (size_t k = 0; k < cand.size(); ++k) {
-        const long other = cand.size() == 2 ? label_w[1 - k] : 0;
+      for (size_t k = 0; k < blend.size(); ++k) {
+        const long other = blend.size() == 2 ? label_w[1 - k] : 0;
         const uint32_t rank = label_w[k] > other ? 2 : label_w[k] == other ? 1 : 0;
         code[k] |= (rank << kRankShift) | (static_cast<uint32_t>(corner[k]) << kCornerShift);
         // Stored by column: top-left, bottom-left, top-right, bottom-right.
         for (int j = 0; j < 4; ++j) weight[4 * k + j] = static_cast<uint16_t>(wi[4 * k + (j % 2) * 2 + j / 2]);
       }
       // A single tap's empty second slot reads the same pixels, with zero weights and rank.
-      for (size_t k = cand.size(); k < kSlots; ++k) code[k] = code[0] & ~(3u << kRankShift);
+      for (size_t k = blend.size(); k < kSlots; ++k) code[k] = code[0] & ~(3u << kRankShift);
     }
   }
   first_tap_.back() = static_cast<uint32_t>(taps_.size());
@@ -187,6 +292,12 @@ bool SurroundView::inFootprint(int u, int v) const {
 }
 
 std::vector<SurroundView::Tap> SurroundView::taps(int u, int v) const {
+  std::vector<Tap> t = views(u, v);
+  t.erase(std::find_if(t.begin(), t.end(), [](const Tap& x) { return x.weight == 0.0; }), t.end());
+  return t;
+}
+
+std::vector<SurroundView::Tap> SurroundView::views(int u, int v) const {
   VILIVO_CHECK(u >= 0 && v >= 0 && u < size() && v < size());
   const size_t p = static_cast<size_t>(v) * size() + u;
   return std::vector<Tap>(taps_.begin() + first_tap_[p], taps_.begin() + first_tap_[p + 1]);

@@ -1,14 +1,19 @@
 // The surround view: the four fisheye images warped onto the ground plane as one bird's-eye image
 // (the paper's "undistort all images ... and warp to generate the surround-view image").
 //
-// A lookup table is built once from the rig (lenses and T_B_C). For every bird's-eye pixel (the
-// BevGrid of the rig: 384 x 384 px, 15.3 m, centred on the footprint) it holds the ground point
-// z = 0 in B, the cameras that see it (at most two, the best by weight), the fisheye pixel in each
-// and the blending weights. A camera's weight is its ground resolution squared (pixels per metre,
-// from the projection's Jacobian) times a feather that falls to zero at the image border and at
-// the edge of the lens's field of view, so that a seam is a smooth cross-fade and the sharper
-// view dominates. The vehicle's footprint is masked. Per frame the table is applied as a
-// fixed-point bilinear remap with the weights folded in (one pass, no per-frame trigonometry).
+// A lookup table is built once from the rig. For every bird's-eye pixel (the BevGrid of the rig:
+// 384 x 384 px, 15.3 m, centred on the footprint) it holds the ground point z = 0 in B, the
+// cameras that see it, the fisheye pixel in each and the blending weights of at most two. A
+// ground point reaches a camera through its extrinsics T_B_C, or through the ground homography
+// the rig keeps for it (a workshop calibration's own mapping, GroundMapping::kHomography). A
+// camera's weight is its ground resolution squared (pixels per metre, from the projection's
+// Jacobian) times a feather that falls to zero at the image border and at the edge of the lens's
+// field of view. Each pixel takes its colour from the camera of the largest weight; across a seam
+// between two cameras' regions the two are cross-faded over a narrow band (seam_band_m, 0.4 m by
+// default), so that a line the two cameras place a few centimetres apart is not drawn twice over
+// metres of ground (SeamBlend::kResolution is the wide, weight-proportional cross-fade of old).
+// The vehicle's footprint is masked. Per frame the table is applied as a fixed-point bilinear
+// remap with the weights folded in (one pass, no per-frame trigonometry).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -35,6 +40,21 @@ inline const std::array<const char*, 4> kSurroundCameras = {"front", "rear", "le
 // Throws InputError(where, "cameras", ...) naming the first of front, rear, left and right that
 // the rig lacks.
 void requireSurroundCameras(const Rig& rig, const std::string& where);
+// Throws InputError(where, "cameras[<name>].ground_homography", ...) for the first camera without
+// a ground homography (a rig made from a ground-homography calibration keeps them).
+void requireGroundHomographies(const Rig& rig, const std::string& where);
+
+// How a ground point finds its fisheye pixel.
+enum class GroundMapping {
+  kExtrinsics,  // through T_B_C and the lens
+  kHomography,  // through the camera's ground homography (RigCamera::ground_homography) and the lens
+};
+
+// How neighbouring cameras are blended.
+enum class SeamBlend {
+  kBand,        // the best camera alone, cross-faded with its neighbour over seam_band_m at a seam
+  kResolution,  // the two best cameras wherever both see, in proportion to their weights
+};
 
 struct SurroundViewOptions {
   int size = BevGrid::kPaperSize;
@@ -44,6 +64,10 @@ struct SurroundViewOptions {
   double feather_px = 24.0;
   // Cameras with a normalised weight below this are dropped from a pixel (then renormalised).
   double min_weight = 0.02;
+  SeamBlend seam = SeamBlend::kBand;
+  // The width of the cross-fade across a seam, metres (0: a hard seam).
+  double seam_band_m = 0.4;
+  GroundMapping ground_mapping = GroundMapping::kExtrinsics;
   cv::Vec3b footprint_colour{40, 40, 40};   // BGR
   cv::Vec3b unobserved_colour{0, 0, 0};     // BGR, ground that no camera sees
   // The images' walk in AVX-512 where the CPU has it (vilivo/core/avx512.h); false keeps to the
@@ -62,7 +86,8 @@ class SurroundView final {
     double weight = 0.0;      // blending weight; the taps of a pixel sum to 1
   };
 
-  // Needs front, rear, left and right (VILIVO_CHECK; loaders call requireSurroundCameras()).
+  // Needs front, rear, left and right (VILIVO_CHECK; loaders call requireSurroundCameras()), and
+  // with GroundMapping::kHomography a ground homography for every camera (requireGroundHomographies()).
   // Uses every camera of the rig, in rig order.
   explicit SurroundView(const Rig& rig, const SurroundViewOptions& options = {});
 
@@ -95,9 +120,12 @@ class SurroundView final {
 
   // CV_8UC1: kMaskUnobserved on the footprint and on ground no camera sees, kMaskFree elsewhere.
   const cv::Mat& observedMask() const { return observed_; }
-  // The taps of one bird's-eye pixel (u = column, v = row), as the table stores them (weights
-  // before fixed-point rounding). Empty on the footprint and on unseen ground.
+  // The taps of one bird's-eye pixel (u = column, v = row) that the blend uses, the largest weight
+  // first (weights before fixed-point rounding, summing to 1). Empty on the footprint and on
+  // unseen ground.
   std::vector<Tap> taps(int u, int v) const;
+  // Every camera that sees the pixel's ground point: taps(), then the others with weight 0.
+  std::vector<Tap> views(int u, int v) const;
   bool inFootprint(int u, int v) const;
 
  private:
@@ -146,7 +174,7 @@ class SurroundView final {
   std::vector<uint8_t> tap_count_;   // per bird's-eye pixel, row-major
   std::vector<uint32_t> slot_code_;    // kSlots per pixel, row-major
   std::vector<uint16_t> slot_weight_;  // 4 per slot
-  std::vector<Tap> taps_;              // in pixel order
+  std::vector<Tap> taps_;              // views(), in pixel order
   std::vector<uint32_t> first_tap_;  // per pixel, index of its first tap; size + 1 entries
   cv::Mat observed_;
 };

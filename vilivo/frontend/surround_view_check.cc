@@ -13,7 +13,7 @@ cv::Mat singleCameraView(const SurroundView& view, size_t camera, const cv::Mat&
   if (dominant) *dominant = cv::Mat::zeros(n, n, CV_8UC1);
   for (int v = 0; v < n; ++v)
     for (int u = 0; u < n; ++u)
-      for (const SurroundView::Tap& t : view.taps(u, v)) {
+      for (const SurroundView::Tap& t : view.views(u, v)) {
         if (t.camera != static_cast<int>(camera)) continue;
         map_x.at<float>(v, u) = static_cast<float>(t.px.x());
         map_y.at<float>(v, u) = static_cast<float>(t.px.y());
@@ -74,11 +74,11 @@ SurroundViewCheck checkSurroundView(const SurroundView& view, const std::vector<
   const double square_px = o.square_m / m_per_px;
   const size_t cams = view.cameraCount();
   std::vector<std::vector<cv::Point2f>> corners(cams);
-  std::vector<cv::Mat> seen(cams);
+  std::vector<cv::Mat> seen(cams), dominant(cams);
   SurroundViewCheck r;
   for (size_t c = 0; c < cams; ++c) {
-    cv::Mat dominant, grey;
-    const cv::Mat own = singleCameraView(view, c, images[c], &dominant);
+    cv::Mat grey;
+    const cv::Mat own = singleCameraView(view, c, images[c], &dominant[c]);
     cv::cvtColor(own, grey, cv::COLOR_BGR2GRAY);
     // Where the camera sees the ground at all (a tap of its own), shrunk past the feather.
     cv::Mat any = grey > 0;
@@ -88,7 +88,7 @@ SurroundViewCheck checkSurroundView(const SurroundView& view, const std::vector<
     if (o.pictures) {
       cv::Mat img = own.clone();
       for (const cv::Point2f& p : corners[c])
-        cv::circle(img, p, 2, dominant.at<uint8_t>(cvRound(p.y), cvRound(p.x)) ? cv::Scalar(0, 0, 255) : cv::Scalar(255, 0, 0),
+        cv::circle(img, p, 2, dominant[c].at<uint8_t>(cvRound(p.y), cvRound(p.x)) ? cv::Scalar(0, 0, 255) : cv::Scalar(255, 0, 0),
                    -1);
       r.pictures.push_back(img);
     }
@@ -98,7 +98,7 @@ SurroundViewCheck checkSurroundView(const SurroundView& view, const std::vector<
     // offsets within 20 % of a square of (1, 0) or (0, 1) squares.
     std::vector<double> along_x, along_y;
     for (const cv::Point2f& p : corners[c]) {
-      if (!dominant.at<uint8_t>(cvRound(p.y), cvRound(p.x))) continue;
+      if (!dominant[c].at<uint8_t>(cvRound(p.y), cvRound(p.x))) continue;
       ++b.corners;
       for (const cv::Point2f& q : corners[c]) {
         const double du = q.x - p.x, dv = q.y - p.y;
@@ -129,9 +129,20 @@ SurroundViewCheck checkSurroundView(const SurroundView& view, const std::vector<
     SeamOffset s;
     s.camera_a = a_name;
     s.camera_b = b_name;
+    // The seam: where the two cameras' regions touch; the distance of every pixel to it.
+    cv::Mat grown_a, grown_b, to_seam;
+    cv::dilate(dominant[static_cast<size_t>(a)], grown_a, cv::Mat());
+    cv::dilate(dominant[static_cast<size_t>(b)], grown_b, cv::Mat());
+    const cv::Mat seam = grown_a & grown_b;
+    if (cv::countNonZero(seam) == 0) {
+      r.seams.push_back(s);
+      continue;
+    }
+    cv::distanceTransform(seam == 0, to_seam, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     std::vector<double> d;
     for (const cv::Point2f& p : corners[static_cast<size_t>(a)]) {
       if (!seen[static_cast<size_t>(b)].at<uint8_t>(cvRound(p.y), cvRound(p.x))) continue;
+      if (to_seam.at<float>(cvRound(p.y), cvRound(p.x)) * m_per_px > o.seam_window_m) continue;
       double best = 1e9;
       for (const cv::Point2f& q : corners[static_cast<size_t>(b)]) best = std::min(best, std::hypot(p.x - q.x, p.y - q.y) * 1.0);
       if (best < 0.5 * square_px) d.push_back(best * m_per_px);

@@ -8,7 +8,9 @@
 // pairs and the pairs differ by a contrast threshold, refined to sub-pixel (cv::cornerSubPix).
 // A band's square size is the median distance between corners one square apart along B's x or y
 // (within 20 % of a square); a seam's offset the median distance between corners of the two cameras that
-// match within half a square where both cameras see the ground.
+// match within half a square where both cameras see the ground within seam_window_m of the seam
+// (where the two cameras' regions of the view touch, the line that a straight line crosses from
+// one camera's colours into the other's).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -24,6 +26,7 @@ namespace vilivo {
 struct SurroundViewCheckOptions {
   double square_m = 0.4;       // the pattern's square side
   double min_contrast = 40.0;  // grey levels between the two diagonal pairs of an X-junction
+  double seam_window_m = 2.0;  // corners this near a seam measure its offset
   bool pictures = false;       // also draw each camera's own view with its corners
 };
 

@@ -48,9 +48,9 @@ std::vector<cv::Mat> syntheticImages(const Rig& rig) {
   return out;
 }
 
-// Every tap points at the fisheye pixel whose ray meets the ground at the pixel's ground point
+// Every view points at the fisheye pixel whose ray meets the ground at the pixel's ground point
 // (checked with the models' unprojection, the inverse of what built the table), at most two
-// cameras a pixel, weights summing to one; the footprint and nothing else near it is masked.
+// cameras blended a pixel, weights summing to one; the footprint and nothing else near it is masked.
 TEST(SurroundViewTest, TableMatchesTheGroundGeometry) {
   const Rig& rig = smallRig();
   const SurroundView sv(rig);
@@ -69,12 +69,14 @@ TEST(SurroundViewTest, TableMatchesTheGroundGeometry) {
       EXPECT_EQ(sv.observedMask().at<uint8_t>(v, u), taps.empty() ? kMaskUnobserved : kMaskFree);
       if (taps.empty()) continue;
       ++observed;
-      overlaps += taps.size() == 2;
+      const auto views = sv.views(u, v);
+      overlaps += views.size() >= 2;
       ASSERT_LE(taps.size(), 2u);
+      ASSERT_GE(views.size(), taps.size());
       double sum = 0.0;
-      for (const auto& t : taps) {
-        sum += t.weight;
-        if ((u * 7 + v * 13) % 29) continue;  // unproject a sample of the taps
+      for (const auto& t : taps) sum += t.weight;
+      for (const auto& t : views) {
+        if ((u * 7 + v * 13) % 29) continue;  // unproject a sample of the views
         const RigCamera& c = rig.cameras[t.camera];
         Eigen::Vector3d b;
         ASSERT_TRUE(c.model->unproject(t.px, &b));
@@ -90,6 +92,76 @@ TEST(SurroundViewTest, TableMatchesTheGroundGeometry) {
   // four corners.
   EXPECT_GT(static_cast<double>(observed) / outside_footprint, 0.99);
   EXPECT_GT(overlaps, 10000u);
+}
+
+// Pixels that blend two cameras: how many, and how far the farthest is from a pixel that the
+// second camera has to itself.
+struct SeamBands {
+  size_t blended = 0;
+  double farthest_m = 0.0;
+  double largest_step = 0.0;  // of a camera's weight between neighbouring pixels along a row
+};
+SeamBands seamBands(const SurroundView& sv) {
+  const int n = sv.size();
+  cv::Mat best(n, n, CV_32S, cv::Scalar(-1));
+  for (int v = 0; v < n; ++v)
+    for (int u = 0; u < n; ++u)
+      if (const auto t = sv.taps(u, v); !t.empty()) best.at<int>(v, u) = t[0].camera;
+  SeamBands r;
+  for (int v = 0; v < n; ++v)
+    for (int u = 0; u < n; ++u) {
+      const auto t = sv.taps(u, v);
+      if (u + 1 < n) {
+        const auto t1 = sv.taps(u + 1, v);
+        if (!t.empty() && !t1.empty())
+          for (size_t c = 0; c < sv.cameraCount(); ++c) {
+            double w0 = 0, w1 = 0;
+            for (const auto& x : t) w0 += x.camera == static_cast<int>(c) ? x.weight : 0;
+            for (const auto& x : t1) w1 += x.camera == static_cast<int>(c) ? x.weight : 0;
+            if (w0 > 0 && w1 > 0) r.largest_step = std::max(r.largest_step, std::abs(w0 - w1));
+          }
+      }
+      if (t.size() < 2) continue;
+      ++r.blended;
+      EXPECT_LE(t[1].weight, t[0].weight);
+      double nearest = 1e9;  // pixels to one where the second camera is the best
+      for (int dv = -12; dv <= 12; ++dv)
+        for (int du = -12; du <= 12; ++du) {
+          const int x = u + du, y = v + dv;
+          if (x >= 0 && y >= 0 && x < n && y < n && best.at<int>(y, x) == t[1].camera)
+            nearest = std::min(nearest, std::hypot(du, dv));
+        }
+      // (13 pixels: none within the 12 searched)
+      r.farthest_m = std::max(r.farthest_m, std::min(nearest, 13.0) * sv.grid().metresPerPixel());
+    }
+  return r;
+}
+
+// A seam is a narrow band: a camera is blended in only within half the band of where it is the
+// best camera, its weight fades without steps, and the band is far smaller than the cross-fade
+// in proportion to the cameras' weights (which spreads over metres, doubling every line a small
+// calibration error moves); a band of 0 is a hard seam.
+TEST(SurroundViewTest, SeamsAreNarrowBands) {
+  const Rig& rig = smallRig();
+  SurroundViewOptions o;
+  ASSERT_EQ(o.seam, SeamBlend::kBand);
+  ASSERT_DOUBLE_EQ(o.seam_band_m, 0.4);
+  const SeamBands band = seamBands(SurroundView(rig, o));
+  EXPECT_GT(band.blended, 500u) << "the four seams cross-fade";
+  EXPECT_LE(band.farthest_m, 0.5 * o.seam_band_m + 1.5 * 0.04);
+  // 0.15 at most on a seam of two cameras (a smoothstep over 10 pixels); a little more where
+  // three cameras meet and the second is handed from one to the other.
+  EXPECT_LT(band.largest_step, 0.25);
+  o.seam = SeamBlend::kResolution;
+  const SeamBands wide = seamBands(SurroundView(rig, o));
+  EXPECT_GT(wide.blended, 4 * band.blended);
+  EXPECT_GT(wide.farthest_m, 0.5);
+  std::printf("seam bands: %zu pixels blended, %.2f m at most from the other camera's region, steps <= %.3f; "
+              "the resolution-weighted blend: %zu, %.2f m, %.3f\n",
+              band.blended, band.farthest_m, band.largest_step, wide.blended, wide.farthest_m, wide.largest_step);
+  o.seam = SeamBlend::kBand;
+  o.seam_band_m = 0.0;
+  EXPECT_EQ(seamBands(SurroundView(rig, o)).blended, 0u);
 }
 
 // A constant image stays exactly constant (the fixed-point weights of a pixel sum to exactly

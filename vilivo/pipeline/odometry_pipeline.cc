@@ -83,7 +83,7 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
     any_tracker = true;
   }
 
-  const SurroundView view(rig);
+  const SurroundView view(rig, options.surround_view);
   SegmenterOptions so;
   so.name = options.segmenter;
   so.noise = options.noise;

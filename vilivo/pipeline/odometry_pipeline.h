@@ -13,6 +13,7 @@
 #include "vilivo/dataset/frame_source.h"
 #include "vilivo/frontend/ground_features.h"
 #include "vilivo/frontend/noisy_segmenter.h"
+#include "vilivo/frontend/surround_view.h"
 #include "vilivo/frontend/virtual_lidar.h"
 
 namespace vilivo {
@@ -29,6 +30,9 @@ struct OdometryOptions {
   std::string segmenter = "noisy";
   SegmentationNoiseParams noise;
   std::string onnx_model;
+  // How the bird's-eye view is made (with GroundMapping::kHomography, the rig must have its
+  // homographies: requireGroundHomographies).
+  SurroundViewOptions surround_view;
   VirtualLidarParams lidar;
   GroundFeatureParams features;
   size_t first_frame = 0;
