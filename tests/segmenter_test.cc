@@ -107,9 +107,10 @@ TEST(ShippedModelTest, TheFittedNoisePresetIsTheNetworksErrors) {
       eval::modelErrors(sim::SegmentationNoise::fromPreset("harsh"), s.seed, {truths}, opt);
   std::printf("%s", eval::segmentationErrorsTable({{"network", net}, {"fitted", fitted}, {"harsh", harsh}}, opt).c_str());
   ASSERT_EQ(net.frames, 60u);
-  // Measured (2026-12-22, 320x200): spread network 2.98 / fitted 3.01 / harsh 4.32 px; spatial
-  // correlation at 8 px 0.574 / 0.561 / 0.817; lag-1 correlation 0.811 / 0.799 / 0.904; false
-  // obstacles 14.6 / 8.2 / 1.1 a frame at a mean range of 8.02 / 8.01 / 5.72 m.
+  // Measured (2026-12-22, 320x200, the narrow-band surround views and the preset refit on them):
+  // spread network 2.10 / fitted 1.96 / harsh 4.32 px; spatial correlation at 8 px 0.478 / 0.479 /
+  // 0.817; lag-1 correlation 0.773 / 0.806 / 0.904; false obstacles 12.5 / 6.8 / 1.1 a frame at a
+  // mean range of 7.95 / 8.07 / 5.72 m.
   EXPECT_NEAR(fitted.displacement_spread_px, net.displacement_spread_px, 0.35 * net.displacement_spread_px);
   EXPECT_NEAR(fitted.spatial_correlation[1], net.spatial_correlation[1], 0.15);  // 8 px
   EXPECT_GT(harsh.spatial_correlation[1], net.spatial_correlation[1] + 0.15);

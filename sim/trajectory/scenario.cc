@@ -480,19 +480,19 @@ SegmentationNoise SegmentationNoise::fromPreset(const std::string& name, const s
   if (name == "fitted") {
     // `vilivo segmenter fit` of the shipped network on frames 0-799 of outdoor-park, indoor-park,
     // outdoor-navi, indoor-navi and fig8-feature-poor at 320x200, 8 rounds from harsh
-    // (docs/segmenters.md, "The noise model's fit"), rounded.
-    g.boundary_displacement_px = 1.29;
-    g.boundary_range_exponent = 1.87;
-    g.boundary_correlation_px = 14.3;
-    g.boundary_period_frames = 21;
-    g.boundary_static_share = 0.41;
-    g.boundary_erosion_limit = 0.53;
-    g.flicker = 0.23;
-    g.false_obstacle_blobs = 16.6;
-    g.blob_radius_px = 10.5;
-    g.blob_range_exponent = 6.5;
+    // (docs/segmenters.md, "The noise model's fit"), on the surround views with narrow seam bands.
+    g.boundary_displacement_px = 1.18;
+    g.boundary_range_exponent = 1.30;
+    g.boundary_correlation_px = 11.0;
+    g.boundary_period_frames = 18;
+    g.boundary_static_share = 0.33;
+    g.boundary_erosion_limit = 0.58;
+    g.flicker = 0.35;
+    g.false_obstacle_blobs = 13.64;
+    g.blob_radius_px = 9.42;
+    g.blob_range_exponent = 6.61;
     g.missed_thin_width_px = 4.0;
-    g.missed_thin_probability = 0.79;
+    g.missed_thin_probability = 0.90;
   } else if (name == "harsh") {
     g.boundary_displacement_px = 3.0;
     g.boundary_correlation_px = 40.0;
