@@ -56,7 +56,9 @@ void addExperimentCommands(CLI::App& app, Action* action) {
       ->check(CLI::IsMember(segmenterNames()));
   c->add_option("--model", a->model, "ONNX model for --segmenter onnx (default: the shipped one)");
   CLI::Option* seed = c->add_option(
-      "--seed", a->seed, "Seed of the noisy segmenter (default: the scenario's seed)");
+      "--seed", a->seed,
+      "The seed: for a scenario its own seed (the CAN, sensor and segmentation noise, as if the scenario said it); "
+      "for a dataset the noisy segmenter's (default: the scenario's seed)");
   c->add_option("--frames", a->frames, "A:B, the frames to process (end exclusive)");
   c->add_option("--resolution", a->resolution, "Image size WxH for a scenario (the rig scaled, same aspect)");
   c->add_option("--renderer", a->renderer, "Renderer backend for a scenario: embree (default) or osmesa");
@@ -109,6 +111,7 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         int w = 0, h = 0;
         parseResolution(a->resolution, &w, &h);
         scenario = std::make_unique<sim::Scenario>(sim::loadScenario(a->input));
+        if (seed->count() > 0) scenario->seed = a->seed;  // before anything is drawn from it
         const sim::Scenario& s = *scenario;
         name = s.name;
         o.odometry.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);

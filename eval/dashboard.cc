@@ -129,6 +129,59 @@ std::vector<const RunRecord*> ResultsTree::latest() const {
   return out;
 }
 
+std::string seedGroupOf(const std::string& run_id) {
+  const size_t dot = run_id.rfind(".s");
+  if (dot == std::string::npos || dot == 0 || dot + 2 == run_id.size()) return run_id;
+  for (size_t i = dot + 2; i < run_id.size(); ++i)
+    if (run_id[i] < '0' || run_id[i] > '9') return run_id;
+  return run_id.substr(0, dot);
+}
+
+namespace {
+
+RunGroup makeGroup(std::vector<const RunRecord*> members) {
+  RunGroup g;
+  g.name = seedGroupOf(members.front()->run_id);
+  g.members = std::move(members);
+  g.latest = g.members.front();
+  for (const RunRecord* r : g.members)
+    if (std::tie(r->time, r->run_id) > std::tie(g.latest->time, g.latest->run_id)) g.latest = r;
+  std::map<std::string, std::vector<double>> by_metric;
+  for (const RunRecord* r : g.members)
+    for (const auto& [k, v] : r->values) by_metric[k].push_back(v);
+  for (const auto& [k, vs] : by_metric) {
+    const Spread sp = spreadOf(vs);
+    g.values[k] = sp.mean;
+    if (sp.n >= 2) g.spreads[k] = sp;
+  }
+  return g;
+}
+
+}  // namespace
+
+std::vector<RunGroup> ResultsTree::groups(const std::string& entry) const {
+  std::map<std::string, std::vector<const RunRecord*>> by_name;
+  for (const RunRecord& r : runs)
+    if (r.entry() == entry) by_name[seedGroupOf(r.run_id)].push_back(&r);
+  std::vector<RunGroup> out;
+  for (auto& [name, members] : by_name) out.push_back(makeGroup(members));
+  std::sort(out.begin(), out.end(), [](const RunGroup& a, const RunGroup& b) {
+    return std::tie(a.latest->time, a.latest->run_id) < std::tie(b.latest->time, b.latest->run_id);
+  });
+  return out;
+}
+
+std::vector<RunGroup> ResultsTree::latestGroups() const {
+  std::vector<RunGroup> out;
+  for (const RunRecord* r : latest()) {
+    std::vector<const RunRecord*> members;
+    for (const RunRecord& x : runs)
+      if (x.entry() == r->entry() && seedGroupOf(x.run_id) == seedGroupOf(r->run_id)) members.push_back(&x);
+    out.push_back(makeGroup(members));
+  }
+  return out;
+}
+
 ResultsTree scanResults(const std::string& root) {
   if (!fs::is_directory(root))
     throw InputError(root, "results", "a folder holding scenario/mode/run folders", "not a folder");
@@ -211,12 +264,15 @@ Baseline baselineFromResults(const ResultsTree& tree, const Tolerance& tolerance
                              const std::vector<std::string>& metrics) {
   Baseline b;
   b.tolerance = tolerance;
-  for (const RunRecord* r : tree.latest()) {
-    if (!r->has_metrics) continue;
-    MetricValues& e = b.entries[r->entry()];
+  for (const RunGroup& g : tree.latestGroups()) {
+    if (g.values.empty()) continue;
+    const std::string entry = g.latest->entry();
+    MetricValues& e = b.entries[entry];
     for (const std::string& k : metrics.empty() ? defaultRegressionMetrics() : metrics) {
-      const auto it = r->values.find(k);
-      if (it != r->values.end()) e[k] = it->second;
+      const auto it = g.values.find(k);
+      if (it == g.values.end()) continue;
+      e[k] = it->second;
+      if (const auto sp = g.spreads.find(k); sp != g.spreads.end()) b.spreads[entry][k] = sp->second;
     }
   }
   return b;
@@ -275,18 +331,26 @@ std::map<std::string, fs::path> makePlots(const ResultsTree& tree, const Dashboa
     for (const auto& [time, commit] : keys) run_labels.push_back(commit.substr(0, 8) + "\n" + time.substr(0, 10));
     json trend = json::array();
     for (const RunRecord* latest : runs) {
-      json xi = json::array(), y_ate = json::array(), y_re = json::array();
-      for (const RunRecord& r : tree.runs) {
-        if (r.entry() != latest->entry() || !r.has_metrics) continue;
-        xi.push_back(std::lower_bound(keys.begin(), keys.end(), std::make_pair(r.time, r.commit)) - keys.begin());
-        auto get = [&](const char* k) {
-          const auto it = r.values.find(k);
-          return it == r.values.end() ? json(nullptr) : json(it->second);
+      // One point per run, or per seed group at its newest member, with its 95 % interval.
+      json xi = json::array(), y_ate = json::array(), y_re = json::array(), e_ate = json::array(),
+           e_re = json::array();
+      for (const RunGroup& g : tree.groups(latest->entry())) {
+        if (g.values.empty()) continue;
+        xi.push_back(std::lower_bound(keys.begin(), keys.end(), std::make_pair(g.latest->time, g.latest->commit)) -
+                     keys.begin());
+        auto get = [&](const char* k, json* y, json* e) {
+          const auto it = g.values.find(k);
+          y->push_back(it == g.values.end() ? json(nullptr) : json(it->second));
+          const auto sp = g.spreads.find(k);
+          e->push_back(sp == g.spreads.end() ? json(nullptr)
+                                             : json(studentT975(sp->second.n - 1) * sp->second.std /
+                                                    std::sqrt(static_cast<double>(sp->second.n))));
         };
-        y_ate.push_back(get("summary.ate_trans_m_rmse"));
-        y_re.push_back(get("summary.re_trans_perc_mean"));
+        get("summary.ate_trans_m_rmse", &y_ate, &e_ate);
+        get("summary.re_trans_perc_mean", &y_re, &e_re);
       }
-      trend.push_back({{"label", latest->mode}, {"xi", xi}, {"ate", y_ate}, {"re", y_re}});
+      trend.push_back({{"label", latest->mode}, {"xi", xi}, {"ate", y_ate}, {"re", y_re}, {"ate_err", e_ate},
+                       {"re_err", e_re}});
     }
     if (!keys.empty())
       figures.push_back({{"id", "trend_" + s}, {"kind", "trend"}, {"runs", run_labels},
@@ -352,7 +416,9 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
        "small{color:#666}\n</style></head>\n<body>\n";
   h << "<h1>" << htmlEscape(o.title) << "</h1>\n<p><small>generated " << now << " by vilivo dashboard; "
     << tree.runs.size() << " runs";
-  if (o.baseline) h << "; baseline checks: value &le; baseline &times; (1 + relative) + absolute";
+  if (o.baseline)
+    h << "; baseline checks: value &le; baseline &times; (1 + relative) + absolute, or for a baseline over "
+         "seeds, mean &le; baseline mean + the 95 % interval of the difference + absolute (docs/dashboard.md)";
   h << "</small></p>\n";
 
   // The table: the latest run of each scenario/mode.
@@ -360,33 +426,50 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
        "<th>time</th><th>segmenter</th><th>seg. IoU</th>";
   for (const auto& [k, head] : tableColumns()) h << "<th>" << htmlEscape(head) << "</th>";
   h << "<th>status</th></tr></thead>\n<tbody>\n";
-  for (const RunRecord* r : tree.latest()) {
+  for (const RunGroup& g : tree.latestGroups()) {
+    const RunRecord* r = g.latest;
+    const bool seeds = g.seeds() >= 2;
     std::vector<MetricCheck> checks;
     bool has_entry = false;
     if (o.baseline) {
       has_entry = o.baseline->entries.count(r->entry()) > 0;
-      checks = checkAgainstBaseline(*o.baseline, r->entry(), r->values);
+      checks = seeds ? checkAgainstBaseline(*o.baseline, r->entry(), g.values, &g.spreads)
+                     : checkAgainstBaseline(*o.baseline, r->entry(), r->values);
     }
     const bool fail = anyRegression(checks);
     const std::string status = !has_entry ? "nobaseline" : fail ? "fail" : "pass";
     sum.checks.insert(sum.checks.end(), checks.begin(), checks.end());
     h << "<tr class=\"result-row " << status << "\" data-scenario=\"" << htmlEscape(r->scenario)
-      << "\" data-mode=\"" << htmlEscape(r->mode) << "\" data-status=\"" << status << "\">"
+      << "\" data-mode=\"" << htmlEscape(r->mode) << "\" data-status=\"" << status << "\" data-seeds=\""
+      << g.seeds() << "\">"
       << "<td class=\"name\">" << htmlEscape(r->scenario) << "</td><td class=\"name\">"
-      << htmlEscape(r->mode) << "</td><td class=\"name\">" << htmlEscape(r->run_id)
+      << htmlEscape(r->mode) << "</td><td class=\"name\">"
+      << htmlEscape(seeds ? g.name : r->run_id)
+      << (seeds ? " <small>(" + std::to_string(g.seeds()) + " seeds: mean &plusmn; 95 % interval)</small>" : "")
       << (r->metrics_computed ? " <small>(evaluated here)</small>" : "") << "</td><td class=\"name\">"
       << htmlEscape(r->commit.substr(0, 12)) << "</td><td class=\"name\">" << htmlEscape(r->time) << "</td>"
       << "<td class=\"name\">" << (r->segmenter.empty() ? std::string("&ndash;") : htmlEscape(r->segmenter))
       << "</td><td>" << (r->segmentation_iou < 0.0 ? std::string("&ndash;") : fmt(r->segmentation_iou)) << "</td>";
+    const MetricValues& shown = seeds ? g.values : r->values;
     for (const auto& [k, head] : tableColumns()) {
-      const auto v = r->values.find(k);
+      const auto v = shown.find(k);
       const MetricCheck* c = nullptr;
       for (const MetricCheck& x : checks)
         if (x.metric == k) c = &x;
       const bool bad = c && c->status != MetricCheck::Status::kPass;
       h << "<td" << (bad ? " class=\"bad\"" : "") << ">"
-        << (v == r->values.end() ? std::string("&ndash;") : fmt(v->second));
-      if (c) h << " <small>&le; " << fmt(c->limit) << "</small>";
+        << (v == shown.end() ? std::string("&ndash;") : fmt(v->second));
+      if (const auto sp = g.spreads.find(k); seeds && sp != g.spreads.end())
+        h << " <small>&plusmn; "
+          << fmt(studentT975(sp->second.n - 1) * sp->second.std / std::sqrt(static_cast<double>(sp->second.n)))
+          << "</small>";
+      if (c) {
+        h << " <small>&le; " << fmt(c->limit);
+        if (c->by_spread)
+          h << " (" << (c->value >= c->baseline ? "+" : "") << fmt(c->value - c->baseline) << " against &plusmn;"
+            << fmt(c->interval) << ")";
+        h << "</small>";
+      }
       h << "</td>";
     }
     std::string status_text = !has_entry ? "no baseline" : fail ? "FAIL" : "pass";

@@ -31,11 +31,29 @@ struct RunRecord {
   std::string entry() const { return scenario + "/" + mode; }
 };
 
+// The seeds of one configuration: runs of a scenario/mode whose names differ only in a trailing
+// ".s<seed>" (as the workflow names them, docs/workflow.md). The group's name is the run id
+// without it; a run without such a suffix is a group of its own.
+std::string seedGroupOf(const std::string& run_id);
+
+struct RunGroup {
+  std::string name;                       // seedGroupOf() of its runs
+  const RunRecord* latest = nullptr;      // the newest member
+  std::vector<const RunRecord*> members;  // every run of the group (with or without metrics)
+  MetricValues values;                    // the means over the members with metrics
+  MetricSpreads spreads;                  // the same with their spread, where >= 2 seeds have it
+  size_t seeds() const { return members.size(); }
+};
+
 struct ResultsTree {
   std::vector<RunRecord> runs;  // sorted by scenario, mode, time, run id
   std::vector<std::string> warnings;
   // The latest run of each scenario/mode, in table order.
   std::vector<const RunRecord*> latest() const;
+  // The group of each scenario/mode's latest run, in table order.
+  std::vector<RunGroup> latestGroups() const;
+  // Every group of one scenario/mode, oldest first (by its newest member).
+  std::vector<RunGroup> groups(const std::string& entry) const;
 };
 
 // Scans `root`. Throws InputError when it is not a folder or a run.json / metrics.json is
@@ -43,7 +61,8 @@ struct ResultsTree {
 ResultsTree scanResults(const std::string& root);
 
 // A baseline from the latest run of each scenario/mode: the given metrics (default:
-// defaultRegressionMetrics()) with the given default tolerance.
+// defaultRegressionMetrics()) with the given default tolerance; from the means and spreads of its
+// seeds where the latest run is one of a seed group.
 Baseline baselineFromResults(const ResultsTree& tree, const Tolerance& tolerance,
                              const std::vector<std::string>& metrics = {});
 

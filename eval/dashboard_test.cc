@@ -106,5 +106,50 @@ TEST_F(Dashboard, ARunWithNothingToScoreIsAWarning) {
   EXPECT_TRUE(warned);
 }
 
+// Runs named <config>.s<seed> are one configuration's seeds: the table shows their mean with its
+// interval, --write-baseline keeps the spread, and the gate flags a shift beyond it, not one within.
+TEST(DashboardSeeds, SeedGroupsAreMeansWithIntervalsAndGateOnTheSpread) {
+  EXPECT_EQ(seedGroupOf("noisy.fitted.information.s12"), "noisy.fitted.information");
+  EXPECT_EQ(seedGroupOf("run.s"), "run.s");
+  EXPECT_EQ(seedGroupOf("run.sx1"), "run.sx1");
+  EXPECT_EQ(seedGroupOf("20250101T000000Z-aaaa"), "20250101T000000Z-aaaa");
+  const fs::path root = testing::freshDir("dashboard-seeds");
+  const double drifts[] = {0.0010, 0.0012, 0.0014};
+  for (int k = 0; k < 3; ++k)
+    testing::makeRun(root, "lot", "feature-only", "base.s" + std::to_string(k + 1), "aaaa111",
+                     "2025-01-01T00:00:0" + std::to_string(k) + "Z", drifts[k]);
+  ResultsTree t = scanResults(root.string());
+  auto groups = t.latestGroups();
+  ASSERT_EQ(groups.size(), 1u);
+  EXPECT_EQ(groups[0].name, "base");
+  EXPECT_EQ(groups[0].seeds(), 3u);
+  const Spread re = groups[0].spreads.at("summary.re_trans_perc_mean");
+  EXPECT_EQ(re.n, 3u);
+  EXPECT_GT(re.std, 0.0);
+  const Baseline b = baselineFromResults(t, Tolerance{0.0, 0.0});
+  ASSERT_EQ(b.spreads.at("lot/feature-only").count("summary.re_trans_perc_mean"), 1u);
+  // A new configuration of three seeds within the spread: pass; shifted well beyond it: fail.
+  const auto gate = [&](const std::string& name, double shift) {
+    for (int k = 0; k < 3; ++k)
+      testing::makeRun(root, "lot", "feature-only", name + ".s" + std::to_string(k + 1), "bbbb222",
+                       "2025-01-0" + std::to_string(name == "near" ? 2 : 3) + "T00:00:0" + std::to_string(k) + "Z",
+                       drifts[k] + shift);
+    DashboardOptions o;
+    o.output = (root / (name + ".html")).string();
+    o.baseline = &b;
+    o.plots = false;
+    const DashboardSummary s = writeDashboard(scanResults(root.string()), o);
+    return std::make_pair(s.regression, readFile(o.output));
+  };
+  const auto [near_regressed, near_html] = gate("near", 0.00005);
+  EXPECT_FALSE(near_regressed);
+  EXPECT_NE(near_html.find("3 seeds: mean"), std::string::npos);
+  EXPECT_NE(near_html.find("data-seeds=\"3\""), std::string::npos);
+  const auto [far_regressed, far_html] = gate("far", 0.002);
+  EXPECT_TRUE(far_regressed);
+  EXPECT_NE(far_html.find("against &plusmn;"), std::string::npos) << "the page says by how much";
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace vilivo::eval

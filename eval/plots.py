@@ -9,7 +9,8 @@ Run with Debian's interpreter, /usr/bin/python3 (a pyenv python3 on PATH may lac
         trajectories     series: {"label", "tum", "style"?: "gt", "alignment"?: metrics alignment}
         re_boxplot       series: {"label", "metrics": metrics.json with samples}
         error_over_time  series: {"label", "metrics": metrics.json with samples}
-        trend            "runs": [run labels]; series: {"label", "xi": [run indices], "ate": [...], "re": [...]}
+        trend            "runs": [run labels]; series: {"label", "xi": [run indices], "ate": [...], "re": [...],
+                         optional "ate_err", "re_err": [95 % half-widths or null] drawn as error bars}
 
   /usr/bin/python3 eval/plots.py --metrics M.json [--gt GT.tum --est EST.tum] --out DIR
       The plots of one `vilivo eval` result: DIR/trajectories.png, re_boxplot.png,
@@ -159,6 +160,10 @@ def fig_trend(fig, series, title, runs):
         for ax, key in ((ax1, "ate"), (ax2, "re")):
             y = np.array([np.nan if v is None else v for v in s[key]], dtype=float)
             ax.plot(s["xi"], y, "o-", color=c, label=s["label"])
+            err = s.get(key + "_err")
+            if err and any(e is not None for e in err):
+                e = np.array([0.0 if v is None else v for v in err], dtype=float)
+                ax.errorbar(s["xi"], y, yerr=e, fmt="none", ecolor=c, capsize=3, alpha=0.8)
     for ax in (ax1, ax2):
         ax.set_xticks(range(len(runs)))
         ax.set_xticklabels(runs, fontsize=7)

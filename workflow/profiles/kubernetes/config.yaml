@@ -1,0 +1,16 @@
+# A Kubernetes cluster, through Snakemake's own Kubernetes executor (`--kubernetes`): each cell a
+# pod of the project's image (workflow/Dockerfile, built and pushed as docs/workflow.md says), the
+# files exchanged through an S3 bucket (Snakemake's default remote provider; credentials from the
+# usual AWS_* environment). `snakemake --profile workflow/profiles/kubernetes paper`. Set the
+# namespace, image and bucket for your cluster.
+snakefile: workflow/Snakefile
+kubernetes: vilivo
+container-image: registry.example.org/vilivo:latest
+default-remote-provider: S3
+default-remote-prefix: vilivo-results/workflow
+jobs: 64
+default-resources:
+  - mem_mb=3000
+rerun-incomplete: true
+keep-going: true
+latency-wait: 60
