@@ -26,6 +26,9 @@ PACKAGES=(
   # --- added for issue 7 (eval dashboard) ---
   chromium                 # headless browser test of the dashboard page (skips when absent)
   python3-pil              # reading images in the training and results scripts
+  # --- added for issue 24 (experiments at scale) ---
+  snakemake                # the experiment workflow (workflow/Snakefile; its Slurm and Kubernetes executors)
+  python3-kubernetes python3-boto3   # what the Kubernetes profile's executor and S3 remote import
 )
 if [ "${1:-}" = "--training" ]; then
   PACKAGES+=(python3-torch)  # trains the ONNX free-space segmenter (not needed to run it)

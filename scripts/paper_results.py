@@ -495,10 +495,34 @@ def table1(runs, scenarios):
     return lines + [""]
 
 
-def accuracy_table(runs, scenarios):
+def load_table(path):
+    """{(scenario, mode folder): metrics} of the workflow's merged table (vilivo-table/1)."""
+    t = read_json(path)
+    if t.get("schema") != "vilivo-table/1":
+        raise InputError("%s: schema: expected vilivo-table/1" % path)
+    return {(r["scenario"], r["mode"]): r for r in t["rows"]}
+
+
+def with_interval(row, key, digits, fallback):
+    """mean ± 95 % half-width over the seeds of a merged-table row, else the single run's value."""
+    if row is None or key not in row["metrics"]:
+        return fallback
+    m = row["metrics"][key]
+    if m.get("ci95_half") is None:
+        return fmt(m["mean"], digits)
+    return "%s ± %s" % (fmt(m["mean"], digits), fmt(m["ci95_half"], digits))
+
+
+def accuracy_table(runs, scenarios, table=None):
+    seeds = ""
+    if table:
+        ns = sorted({len(r["seeds"]) for r in table.values()})
+        seeds = (" With the workflow's seeds (%s a configuration): RE and ATE are the mean over the seeds ± the "
+                 "95 %% confidence interval of the mean (Student's t); fallbacks, keyframes and times are the "
+                 "first seed's." % "/".join(str(n) for n in ns))
     lines = ["## Accuracy per scenario and mode", "",
              "RE means are averaged over the RE lengths (`summary` of metrics.json); ATE after the "
-             "metrics' alignment. Fallbacks: frames whose pose came from the odometry check.", "",
+             "metrics' alignment. Fallbacks: frames whose pose came from the odometry check." + seeds, "",
              "| scenario | mode | RE trans. mean (%) | RE rot. mean (deg/m) | ATE trans. RMSE (m) | "
              "ATE rot. RMSE (deg) | odometry fallbacks | keyframes | median ms/frame |",
              "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
@@ -515,9 +539,12 @@ def accuracy_table(runs, scenarios):
             if r.fallback_fraction is not None:
                 fb += " (%.1f %%)" % (100 * r.fallback_fraction)
             ms = "—" if m == ODOM or i.get("frame_ms_median") is None else "%.1f" % i["frame_ms_median"]
+            row = table.get((s, m)) if table else None
             lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-                s, m, fmt(r.summary("re_trans_perc_mean"), 3), fmt(r.summary("re_rot_deg_per_m_mean"), 4),
-                fmt(r.summary("ate_trans_m_rmse"), 3), fmt(r.summary("ate_rot_deg_rmse"), 2), fb,
+                s, m, with_interval(row, "re_trans_perc_mean", 3, fmt(r.summary("re_trans_perc_mean"), 3)),
+                with_interval(row, "re_rot_deg_per_m_mean", 4, fmt(r.summary("re_rot_deg_per_m_mean"), 4)),
+                with_interval(row, "ate_trans_m_rmse", 3, fmt(r.summary("ate_trans_m_rmse"), 3)),
+                with_interval(row, "ate_rot_deg_rmse", 2, fmt(r.summary("ate_rot_deg_rmse"), 2)), fb,
                 i.get("keyframes", "—"), ms))
     return lines + [""]
 
@@ -571,7 +598,9 @@ def main(argv):
     ap.add_argument("results", help="results tree RESULTS/<scenario>/<mode>/<run>/")
     ap.add_argument("-o", "--output", required=True, help="markdown page to write")
     ap.add_argument("--figures", help="folder for the PNGs (default: 'results' beside the page)")
-    ap.add_argument("--run", help="run name to use in every scenario/mode (default: the latest)")
+    ap.add_argument("--run", help="run name to use in every scenario/mode (default: the latest); a comma "
+                    "list names a configuration's seeds, the first for the figures")
+    ap.add_argument("--table", help="the workflow's merged table (table.json): means and intervals over seeds")
     ap.add_argument("--discussion", help="markdown included verbatim under 'Discussion' if it exists")
     ap.add_argument("--title", default="ViLiVO: the paper's evaluation, reproduced in simulation")
     ap.add_argument("--wall-time", type=float, help="wall time of the whole reproduction, seconds")
@@ -580,7 +609,9 @@ def main(argv):
     outdir = os.path.dirname(os.path.abspath(args.output))
     figdir = args.figures or os.path.join(os.path.dirname(args.output) or ".", "results")
     try:
-        runs, scenarios, notes = load_tree(args.results, args.run)
+        first_run = args.run.split(",")[0] if args.run else None
+        runs, scenarios, notes = load_tree(args.results, first_run)
+        table = load_table(args.table) if args.table else None
     except InputError as e:
         print("paper_results.py: %s" % e, file=sys.stderr)
         return 2
@@ -596,7 +627,7 @@ def main(argv):
         lines += ["- missing modes: %s" % "; ".join(partial)] if partial else []
         lines += ["- %s" % n for n in notes] + [""]
     lines += table1(runs, scenarios)
-    lines += accuracy_table(runs, scenarios)
+    lines += accuracy_table(runs, scenarios, table)
     lines += figures_section(runs, figdir, outdir)
     lines += ["## Findings of the paper, checked", ""] + findings(runs) + [""]
     if args.discussion:

@@ -45,3 +45,10 @@ if(TARGET vilivo_bad_input_test)
   # rebuilds it, so that no new case goes unrun.
   set_property(TARGET vilivo_bad_input_test APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/data/bad/cases.tsv)
 endif()
+# The Snakemake workflow (issue 24): the ci study end to end, and the cluster profiles checked.
+add_test(NAME Workflow.TheCiStudyEndToEnd
+         COMMAND bash ${PROJECT_SOURCE_DIR}/workflow/test_workflow.sh $<TARGET_FILE:vilivo_cli> all)
+add_test(NAME Workflow.TheClusterProfilesParse
+         COMMAND bash ${PROJECT_SOURCE_DIR}/workflow/test_workflow.sh $<TARGET_FILE:vilivo_cli> profiles)
+set_tests_properties(Workflow.TheCiStudyEndToEnd Workflow.TheClusterProfilesParse PROPERTIES
+  LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -8,6 +8,10 @@ kubernetes: vilivo
 container-image: registry.example.org/vilivo:latest
 default-remote-provider: S3
 default-remote-prefix: vilivo-results/workflow
+# The program and the scenes are the image's (workflow/Dockerfile builds them at /vilivo).
+config:
+  - vilivo=/vilivo/build/bin/vilivo
+  - source_root=/vilivo
 jobs: 64
 default-resources:
   - mem_mb=3000
