@@ -25,17 +25,21 @@ bash scripts/install-deps.sh
 bash scripts/build.sh build
 overrides=$(mktemp "${TMPDIR:-/tmp}/vilivo-paper.XXXXXX.yaml")
 trap 'rm -f "$overrides"' EXIT
+study=""
+[ -n "${VILIVO_PAPER_RESOLUTION+x}" ] && study+="    resolution: \"${VILIVO_PAPER_RESOLUTION}\""$'\n'
+[ -n "${VILIVO_PAPER_FRAMES+x}" ] && study+="    frames: \"${VILIVO_PAPER_FRAMES}\""$'\n'
+axes=""
+[ -n "${VILIVO_PAPER_SCENARIOS:-}" ] && axes+="      scenario: [$(echo $VILIVO_PAPER_SCENARIOS | sed 's/ /, /g')]"$'\n'
+[ -n "${VILIVO_PAPER_SEEDS:-}" ] && axes+="      seed: [$(echo $VILIVO_PAPER_SEEDS | sed 's/ /, /g')]"$'\n'
+[ -n "$axes" ] && study+="    axes:"$'\n'"$axes"
 {
   echo "out: ${VILIVO_PAPER_OUT:-out/workflow}"
   echo "paper_docs: ${VILIVO_PAPER_DOCS:-docs}"
-  echo "studies:"
-  echo "  paper:"
-  [ -n "${VILIVO_PAPER_RESOLUTION+x}" ] && echo "    resolution: \"${VILIVO_PAPER_RESOLUTION}\""
-  [ -n "${VILIVO_PAPER_FRAMES+x}" ] && echo "    frames: \"${VILIVO_PAPER_FRAMES}\""
-  echo "    axes:"
-  [ -n "${VILIVO_PAPER_SCENARIOS:-}" ] && echo "      scenario: [$(echo $VILIVO_PAPER_SCENARIOS | sed 's/ /, /g')]"
-  [ -n "${VILIVO_PAPER_SEEDS:-}" ] && echo "      seed: [$(echo $VILIVO_PAPER_SEEDS | sed 's/ /, /g')]"
-  true
+  if [ -n "$study" ]; then
+    echo "studies:"
+    echo "  paper:"
+    printf '%s' "$study"
+  fi
 } > "$overrides"
 snakemake paper --profile workflow/profiles/local --cores "${VILIVO_PAPER_CORES:-$(nproc)}" --configfile \
   workflow/config/studies.yaml "$overrides"
