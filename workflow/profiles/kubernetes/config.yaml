@@ -16,5 +16,8 @@ jobs: 64
 default-resources:
   - mem_mb=3000
 rerun-incomplete: true
+# A cell reruns when its inputs (the scenario, the vilivo program) are newer or its parameters
+# changed; an edit of the Snakefile's command text alone (Snakemake's "code" trigger) does not.
+rerun-triggers: [mtime, params, input]
 keep-going: true
 latency-wait: 60

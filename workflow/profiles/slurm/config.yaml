@@ -11,5 +11,8 @@ default-resources:
   - mem_mb=3000
   - runtime=120
 rerun-incomplete: true
+# A cell reruns when its inputs (the scenario, the vilivo program) are newer or its parameters
+# changed; an edit of the Snakefile's command text alone (Snakemake's "code" trigger) does not.
+rerun-triggers: [mtime, params, input]
 keep-going: true
 latency-wait: 60
