@@ -31,10 +31,13 @@ std::vector<cv::Mat> noiseImages(const Rig& rig) {
   return out;
 }
 
+// Arg 0: the seam bands (the default); 1: the resolution-weighted cross-fade (two taps on most pixels).
 void BM_SurroundView640x400(benchmark::State& state) {
   cv::setNumThreads(1);
   const Rig& rig = smallRig();
-  const SurroundView sv(rig);
+  SurroundViewOptions o;
+  if (state.range(0) == 1) o.seam = SeamBlend::kResolution;
+  const SurroundView sv(rig, o);
   const std::vector<cv::Mat> images = noiseImages(rig);
   cv::Mat out;
   for (auto _ : state) {
@@ -43,7 +46,7 @@ void BM_SurroundView640x400(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_SurroundView640x400)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SurroundView640x400)->Unit(benchmark::kMillisecond)->Arg(0)->Arg(1);
 
 // The ground-truth segmenter's step: four label images into the bird's-eye free-space mask.
 void BM_LabelsToMask640x400(benchmark::State& state) {
