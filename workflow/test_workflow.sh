@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The workflow end to end (ctest Workflow.*): the `ci` study (2 scenarios x 2 seeds, 40 frames at
 # 320x200) through Snakemake, its merged table and dashboard checked; resumed, nothing runs again;
-# one cell removed and rerun alone gives the same bytes; the Slurm profile's dry run of the paper
-# study and the Kubernetes profile's option check pass.
+# one cell removed and rerun alone gives the same bytes; the Slurm and Kubernetes profiles' dry runs
+# of the paper study pass (Kubernetes against a local empty S3 stub).
 #   workflow/test_workflow.sh VILIVO_BINARY [all|profiles]
 # Exits 77 (skipped) when snakemake is not installed.
 set -euo pipefail
@@ -24,11 +24,20 @@ if [ "$what" = profiles ]; then
   snakemake paper -n --profile workflow/profiles/slurm --config vilivo="$vilivo" out=out > slurm.txt 2>&1 ||
     { cat slurm.txt; fail "the Slurm profile's dry run"; }
   grep -q "cell *18" slurm.txt || { cat slurm.txt; fail "the paper study is not 18 cells"; }
-  # A Kubernetes dry run needs the S3 bucket (the profile's remote provider) and so the network;
-  # parsing the profile checks its keys and the executor's required options.
-  snakemake --profile workflow/profiles/kubernetes --config vilivo="$vilivo" out=out --list > k8s.txt 2>&1 ||
-    { cat k8s.txt; fail "the Kubernetes profile"; }
-  grep -q "^paper" k8s.txt || { cat k8s.txt; fail "the Kubernetes profile lists no paper rule"; }
+  # The Kubernetes profile's dry run: its S3 remote answered by an empty stub endpoint on localhost
+  # (workflow/scripts/s3_stub.py); the program and the scenes from this checkout (the image's
+  # /vilivo paths do not exist here).
+  python3 workflow/scripts/s3_stub.py > s3.port &
+  stub=$!
+  for _ in $(seq 50); do [ -s s3.port ] && break; sleep 0.1; done
+  AWS_ACCESS_KEY_ID=test AWS_SECRET_ACCESS_KEY=test AWS_DEFAULT_REGION=us-east-1 \
+    snakemake paper -n -p --profile workflow/profiles/kubernetes \
+    --config vilivo="$vilivo" source_root=. s3_endpoint="http://127.0.0.1:$(cat s3.port)" > k8s.txt 2>&1 ||
+    { kill $stub; cat k8s.txt; fail "the Kubernetes profile's dry run"; }
+  kill $stub
+  grep -q "cell *18" k8s.txt || { cat k8s.txt; fail "the Kubernetes dry run of the paper study is not 18 cells"; }
+  grep -q "cells/outdoor-park/noisy.fitted.information.s1.json" k8s.txt && grep -q "vilivo-results/workflow/" k8s.txt ||
+    { cat k8s.txt; fail "the Kubernetes dry run does not put the cells in the bucket"; }
   echo "profiles ok"
   exit 0
 fi
