@@ -74,7 +74,7 @@ traj=out/ci/results/indoor-park/feature-only/noisy.fitted.information.s2/traject
 cell=out/ci/cells/indoor-park/noisy.fitted.information.s2.json
 cp "$traj" first.tum
 cp "$cell" first.json
-rm -r "$cell" out/ci/results/indoor-park/*/noisy.fitted.information.s2
+rm -r "$cell" out/ci/trees/indoor-park.noisy.fitted.information.s2
 run --cores 1 "$cell" > run3.txt 2>&1 || { cat run3.txt; fail "the rerun"; }
 grep -q "cell *1" run3.txt || { cat run3.txt; fail "expected one cell to rerun"; }
 cmp -s first.tum "$traj" || fail "the rerun cell's trajectory differs"
