@@ -173,12 +173,9 @@ std::vector<RunGroup> ResultsTree::groups(const std::string& entry) const {
 
 std::vector<RunGroup> ResultsTree::latestGroups() const {
   std::vector<RunGroup> out;
-  for (const RunRecord* r : latest()) {
-    std::vector<const RunRecord*> members;
-    for (const RunRecord& x : runs)
-      if (x.entry() == r->entry() && seedGroupOf(x.run_id) == seedGroupOf(r->run_id)) members.push_back(&x);
-    out.push_back(makeGroup(members));
-  }
+  for (const RunRecord* r : latest())
+    for (RunGroup& g : groups(r->entry()))
+      if (g.name == seedGroupOf(r->run_id)) out.push_back(std::move(g));
   return out;
 }
 
@@ -342,9 +339,7 @@ std::map<std::string, fs::path> makePlots(const ResultsTree& tree, const Dashboa
           const auto it = g.values.find(k);
           y->push_back(it == g.values.end() ? json(nullptr) : json(it->second));
           const auto sp = g.spreads.find(k);
-          e->push_back(sp == g.spreads.end() ? json(nullptr)
-                                             : json(studentT975(sp->second.n - 1) * sp->second.std /
-                                                    std::sqrt(static_cast<double>(sp->second.n))));
+          e->push_back(sp == g.spreads.end() ? json(nullptr) : json(sp->second.ci95Half()));
         };
         get("summary.ate_trans_m_rmse", &y_ate, &e_ate);
         get("summary.re_trans_perc_mean", &y_re, &e_re);
@@ -433,8 +428,7 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
     bool has_entry = false;
     if (o.baseline) {
       has_entry = o.baseline->entries.count(r->entry()) > 0;
-      checks = seeds ? checkAgainstBaseline(*o.baseline, r->entry(), g.values, &g.spreads)
-                     : checkAgainstBaseline(*o.baseline, r->entry(), r->values);
+      checks = checkAgainstBaseline(*o.baseline, r->entry(), g.values, &g.spreads);
     }
     const bool fail = anyRegression(checks);
     const std::string status = !has_entry ? "nobaseline" : fail ? "fail" : "pass";
@@ -450,19 +444,16 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
       << htmlEscape(r->commit.substr(0, 12)) << "</td><td class=\"name\">" << htmlEscape(r->time) << "</td>"
       << "<td class=\"name\">" << (r->segmenter.empty() ? std::string("&ndash;") : htmlEscape(r->segmenter))
       << "</td><td>" << (r->segmentation_iou < 0.0 ? std::string("&ndash;") : fmt(r->segmentation_iou)) << "</td>";
-    const MetricValues& shown = seeds ? g.values : r->values;
     for (const auto& [k, head] : tableColumns()) {
-      const auto v = shown.find(k);
+      const auto v = g.values.find(k);
       const MetricCheck* c = nullptr;
       for (const MetricCheck& x : checks)
         if (x.metric == k) c = &x;
       const bool bad = c && c->status != MetricCheck::Status::kPass;
       h << "<td" << (bad ? " class=\"bad\"" : "") << ">"
-        << (v == shown.end() ? std::string("&ndash;") : fmt(v->second));
-      if (const auto sp = g.spreads.find(k); seeds && sp != g.spreads.end())
-        h << " <small>&plusmn; "
-          << fmt(studentT975(sp->second.n - 1) * sp->second.std / std::sqrt(static_cast<double>(sp->second.n)))
-          << "</small>";
+        << (v == g.values.end() ? std::string("&ndash;") : fmt(v->second));
+      if (const auto sp = g.spreads.find(k); sp != g.spreads.end())
+        h << " <small>&plusmn; " << fmt(sp->second.ci95Half()) << "</small>";
       if (c) {
         h << " <small>&le; " << fmt(c->limit);
         if (c->by_spread)

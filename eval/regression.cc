@@ -149,6 +149,8 @@ double studentT975(size_t df) {
   return df <= 120 ? 2.000 + (1.980 - 2.000) * (static_cast<double>(df) - 60.0) / 60.0 : 1.960;
 }
 
+double Spread::ci95Half() const { return studentT975(n - 1) * std / std::sqrt(static_cast<double>(n)); }
+
 Spread spreadOf(const std::vector<double>& values) {
   Spread s;
   s.n = values.size();

@@ -37,6 +37,8 @@ struct Spread {
   size_t n = 1;
   double mean = 0.0;
   double std = 0.0;
+  // The half-width of the mean's 95 % interval, t(0.975, n - 1) std / sqrt(n) (n >= 2).
+  double ci95Half() const;
 };
 using MetricSpreads = std::map<std::string, Spread>;
 
