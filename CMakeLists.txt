@@ -22,6 +22,15 @@ option(VILIVO_UNITY_BUILD "Compile targets as unity translation units" ON)
 set(CMAKE_UNITY_BUILD ${VILIVO_UNITY_BUILD})
 
 add_compile_options(-Wall -Wextra)
+# The same bytes on every machine (docs/renderer.md, "Determinism"): no product and sum fused into
+# one rounding anywhere. GCC contracts by default in GNU mode and on every target with FMA (AVX2,
+# AVX-512, all of aarch64), in plain code and in vector code alike.
+add_compile_options(-ffp-contract=off)
+# The SIMD targets each Highway kernel is compiled for (vilivo/core/simd.h): on x86 SSE4, AVX2,
+# AVX-512 and the scalar fallback; on Arm NEON, SVE and scalar. Left out, to keep compile time:
+# SSSE3 (between SSE4 and scalar, no CPU of interest lacks SSE4), AVX3_DL, and SVE2 and the
+# fixed-width SVE variants (what they add over SVE no kernel here uses).
+add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX3_DL|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
 if(VILIVO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -41,6 +50,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
+find_package(hwy 1.0 REQUIRED)  # Google Highway: every SIMD kernel, one source for all targets
 
 if(VILIVO_BUILD_TESTS)
   enable_testing()
@@ -50,6 +60,13 @@ endif()
 if(VILIVO_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+
+# vilivo_highway_sources(src...): the Highway kernel files of a target (vilivo/core/simd.h).
+# foreach_target includes such a file again once per SIMD target, which a unity translation unit
+# would repeat for the other files in it: each is compiled on its own.
+function(vilivo_highway_sources)
+  set_source_files_properties(${ARGN} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endfunction()
 
 # vilivo_add_test(NAME SOURCES src.cc... LIBS lib... [LABEL label]): one GoogleTest binary whose
 # tests carry one ctest label: "unit" unless LABEL says otherwise ("cli", "e2e", "browser").

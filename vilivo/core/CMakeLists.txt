@@ -11,13 +11,14 @@ add_library(vilivo_core
   rig.cc
   rig_check.cc
   rig_import.cc
+  simd.cc
   tum.cc
   warnings.cc
   yaml_document.cc
 )
 target_include_directories(vilivo_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_core
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen hwy::hwy
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 vilivo_add_test(vilivo_core_test

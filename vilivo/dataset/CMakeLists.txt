@@ -15,6 +15,7 @@ add_library(vilivo_dataset
   recording_import.cc
   run_deflate.cc
 )
+vilivo_highway_sources(png_decoder.cc run_deflate.cc)
 target_include_directories(vilivo_dataset PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_dataset
   PUBLIC vilivo_core opencv_core

@@ -1,6 +1,12 @@
+// The PNG decoder; the Sub filter of RGB rows, its one SIMD kernel, once for every SIMD target
+// (Highway's foreach_target), byte arithmetic that is the same on each.
 #include "vilivo/dataset/png_decoder.h"
 
-#include <emmintrin.h>
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "vilivo/dataset/png_decoder.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
 #include <libdeflate.h>
 
 #include <algorithm>
@@ -9,7 +15,44 @@
 #include <memory>
 #include <vector>
 
+HWY_BEFORE_NAMESPACE();
+namespace vilivo::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The Sub filter of an RGB row undone four pixels at a time: a prefix sum over the group (the row
+// shifted by one and two pixels, added), plus the previous group's last pixel in every slot.
+// Loads read up to 4 bytes past the group, which the caller's buffer holds; stores write only the
+// group's 12 bytes. One byte at a time without vectors.
+void SubRgb(uint8_t* row, size_t n) {
+  size_t i = 0;
+#if HWY_TARGET != HWY_SCALAR
+  const hn::FixedTag<uint8_t, 16> d;
+  alignas(16) static constexpr uint8_t kLowPixel[16] = {0xFF, 0xFF, 0xFF};
+  const auto low_pixel = hn::Load(d, kLowPixel);
+  auto carry = hn::Zero(d);  // the previous pixel in all four slots
+  for (; i + 12 <= n; i += 12) {
+    auto x = hn::LoadU(d, row + i);
+    x = hn::Add(x, hn::ShiftLeftBytes<3>(d, x));
+    x = hn::Add(x, hn::ShiftLeftBytes<6>(d, x));
+    x = hn::Add(x, carry);
+    uint8_t group[16];
+    hn::StoreU(x, d, group);
+    std::memcpy(row + i, group, 12);
+    const auto last = hn::And(hn::ShiftRightBytes<9>(d, x), low_pixel);
+    carry = hn::Or(hn::Or(last, hn::ShiftLeftBytes<3>(d, last)),
+                   hn::Or(hn::ShiftLeftBytes<6>(d, last), hn::ShiftLeftBytes<9>(d, last)));
+  }
+#endif
+  for (i = std::max<size_t>(i, 3); i < n; ++i) row[i] = static_cast<uint8_t>(row[i] + row[i - 3]);
+}
+
+}  // namespace vilivo::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace vilivo {
+
+HWY_EXPORT(SubRgb);
 
 namespace {
 
@@ -24,29 +67,6 @@ int paeth(int a, int b, int c) {  // left, up, up-left
   return pb <= pc ? b : c;
 }
 
-// The Sub filter of an RGB row undone four pixels at a time (SSE2): a prefix sum over the group
-// (the row shifted by one and two pixels, added), plus the previous group's last pixel in every
-// slot. Loads read up to 4 bytes past the group, which the caller's buffer holds; stores write
-// only the group's 12 bytes.
-void subRgb(uint8_t* row, size_t n) {
-  const __m128i low_pixel = _mm_setr_epi32(0x00FFFFFF, 0, 0, 0);
-  __m128i carry = _mm_setzero_si128();  // the previous pixel in all four slots
-  size_t i = 0;
-  for (; i + 12 <= n; i += 12) {
-    __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + i));
-    x = _mm_add_epi8(x, _mm_slli_si128(x, 3));
-    x = _mm_add_epi8(x, _mm_slli_si128(x, 6));
-    x = _mm_add_epi8(x, carry);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(row + i), x);
-    const uint32_t tail = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_srli_si128(x, 8)));
-    std::memcpy(row + i + 8, &tail, 4);
-    const __m128i last = _mm_and_si128(_mm_srli_si128(x, 9), low_pixel);
-    carry = _mm_or_si128(_mm_or_si128(last, _mm_slli_si128(last, 3)),
-                         _mm_or_si128(_mm_slli_si128(last, 6), _mm_slli_si128(last, 9)));
-  }
-  for (i = std::max<size_t>(i, 3); i < n; ++i) row[i] = static_cast<uint8_t>(row[i] + row[i - 3]);
-}
-
 // Undoes one row's filter in place; prior is the previous row, unfiltered (zeros for the first).
 bool unfilter(uint8_t filter, uint8_t* row, const uint8_t* prior, size_t n, size_t bpp) {
   switch (filter) {
@@ -54,7 +74,7 @@ bool unfilter(uint8_t filter, uint8_t* row, const uint8_t* prior, size_t n, size
       return true;
     case 1:
       if (bpp == 3) {
-        subRgb(row, n);
+        HWY_DYNAMIC_DISPATCH(SubRgb)(row, n);
       } else {
         for (size_t i = bpp; i < n; ++i) row[i] = static_cast<uint8_t>(row[i] + row[i - bpp]);
       }
@@ -169,3 +189,4 @@ bool decodeSimplePng(const uint8_t* data, size_t size, bool colour, cv::Mat* out
 }
 
 }  // namespace vilivo
+#endif  // HWY_ONCE

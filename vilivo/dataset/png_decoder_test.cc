@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vilivo/core/counter_rng.h"
+#include "vilivo/core/simd.h"
 #include "vilivo/dataset/png_encoder.h"
 
 namespace vilivo {
@@ -82,7 +83,9 @@ std::vector<uint8_t> handMadePng(const cv::Mat& image_rgb_or_grey, int filter) {
   return png;
 }
 
-TEST(PngDecoderTest, UndoesEveryRowFilter) {
+TEST(PngDecoderTest, UndoesEveryRowFilterOnEverySimdTarget) {
+  forEachSimdTarget([](const SimdTarget& t) {
+  SCOPED_TRACE(t.name);
   for (const int type : {CV_8UC3, CV_8UC1})
     for (int filter = 0; filter <= 4; ++filter) {
       const cv::Mat rgb = randomImage(cv::Size(19, 11), type, 40 + filter + type, 56);
@@ -97,6 +100,7 @@ TEST(PngDecoderTest, UndoesEveryRowFilter) {
       EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << "filter " << filter << " type " << type;
       expectDecodedLikeOpenCv(png, type == CV_8UC3, "filter " + std::to_string(filter));
     }
+  });
 }
 
 // What it does not take is left to OpenCV: other pixel types, the wrong kind, damage of any sort.

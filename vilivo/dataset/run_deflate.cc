@@ -1,6 +1,12 @@
+// The run-length deflate encoder; its tokenizer, the one SIMD kernel, once for every SIMD target
+// (Highway's foreach_target): the same tokens on each, so the same bytes (they are dataset bytes).
 #include "vilivo/dataset/run_deflate.h"
 
-#include <emmintrin.h>
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "vilivo/dataset/run_deflate.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -9,9 +15,9 @@
 
 #include "vilivo/core/error.h"
 
-namespace vilivo {
-
-namespace {
+#ifndef VILIVO_DATASET_RUN_DEFLATE_ONCE
+#define VILIVO_DATASET_RUN_DEFLATE_ONCE
+namespace vilivo::deflate {
 
 constexpr int kLitLenSymbols = 286;  // 0-255 literals, 256 end of block, 257-285 match lengths
 constexpr int kEndOfBlock = 256;
@@ -20,6 +26,105 @@ constexpr int kMaxCodeLengthBits = 7;  // the longest code of the code-length al
 constexpr size_t kMinRun = 8;         // shorter runs are rare in noise and cost about as much as literals
 constexpr size_t kMaxRun = 258;
 constexpr size_t kMaxStored = 65535;  // bytes in a stored block
+
+constexpr int kLengthBase[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
+                                 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
+constexpr int kLengthExtraBits[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
+                                      2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
+
+// Match length 3..258 -> its symbol, the base length of that symbol and its count of extra bits.
+struct LengthCode {
+  uint16_t symbol, base;
+  uint8_t extra;
+};
+const std::array<LengthCode, kMaxRun + 1>& lengthCodes() {
+  static const std::array<LengthCode, kMaxRun + 1> table = [] {
+    std::array<LengthCode, kMaxRun + 1> t{};
+    for (int length = 3, k = 0; length <= static_cast<int>(kMaxRun); ++length) {
+      while (k < 28 && kLengthBase[k + 1] <= length) ++k;
+      t[length] = {static_cast<uint16_t>(257 + k), static_cast<uint16_t>(kLengthBase[k]),
+                   static_cast<uint8_t>(kLengthExtraBits[k])};
+    }
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace vilivo::deflate
+#endif
+
+HWY_BEFORE_NAMESPACE();
+namespace vilivo::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+using namespace vilivo::deflate;
+
+// Literals, and runs of kMinRun or more copies of the byte before, into `tokens` (a byte, or
+// 0x8000 | run length); the symbols counted into freq (literals into four tables in turn: noise
+// residues repeat the same few values, and one table would make each count wait for the last).
+// With vectors, sixteen bytes at a time where no run starts among them, told from the bytes equal
+// to their predecessor. Returns the number of tokens.
+size_t TokenizeBlock(const uint8_t* data, size_t size, uint16_t* tokens, uint32_t* freq) {
+  uint32_t lit[4][256] = {{0}};
+  std::fill(freq, freq + kLitLenSymbols, 0u);
+  const auto& lc = lengthCodes();
+#if HWY_TARGET != HWY_SCALAR
+  const hn::FixedTag<uint8_t, 16> d;
+  const hn::FixedTag<uint16_t, 8> d16;
+  const hn::FixedTag<uint8_t, 8> d8;
+  constexpr bool kVectors = true;
+#else
+  constexpr bool kVectors = false;
+#endif
+  size_t n = 0;
+  for (size_t i = 0; i < size;) {
+    if (kVectors && i > 0 && i + 32 <= size) {
+#if HWY_TARGET != HWY_SCALAR
+      // Bit j of `same`: byte i + j equals byte i + j - 1; of `run`: so do the seven after it.
+      const auto lo = hn::LoadU(d, data + i), hi = hn::LoadU(d, data + i + 16);
+      uint8_t bits[4];
+      hn::StoreMaskBits(d, hn::Eq(lo, hn::LoadU(d, data + i - 1)), bits);
+      hn::StoreMaskBits(d, hn::Eq(hi, hn::LoadU(d, data + i + 15)), bits + 2);
+      const uint32_t same = uint32_t{bits[0]} | uint32_t{bits[1]} << 8 | uint32_t{bits[2]} << 16 | uint32_t{bits[3]} << 24;
+      uint32_t run = same & (same >> 1);
+      run &= run >> 2;
+      run &= run >> 4;
+      const int literals = (run & 0xffff) ? __builtin_ctz(run) : 16;
+      for (int k = 0; k < literals; ++k) ++lit[k & 3][data[i + k]];
+      hn::StoreU(hn::PromoteTo(d16, hn::LowerHalf(d8, lo)), d16, tokens + n);
+      hn::StoreU(hn::PromoteTo(d16, hn::UpperHalf(d8, lo)), d16, tokens + n + 8);
+      n += literals;  // the tokens stored beyond are overwritten next
+      i += literals;
+      if (literals == 16) continue;
+#endif
+    } else if (!(i > 0 && i + kMinRun <= size && data[i] == data[i - 1] &&
+                 std::memcmp(data + i, data + i - 1, kMinRun) == 0)) {
+      ++lit[0][data[i]];
+      tokens[n++] = data[i++];
+      continue;
+    }
+    // A run of data[i - 1] starts at i.
+    size_t length = kMinRun;
+    while (length < kMaxRun && i + length < size && data[i + length] == data[i - 1]) ++length;
+    tokens[n++] = static_cast<uint16_t>(0x8000 | length);
+    ++freq[lc[length].symbol];
+    i += length;
+  }
+  for (int b = 0; b < 256; ++b) freq[b] = lit[0][b] + lit[1][b] + lit[2][b] + lit[3][b];
+  freq[kEndOfBlock] = 1;
+  return n;
+}
+
+}  // namespace vilivo::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace vilivo {
+
+HWY_EXPORT(TokenizeBlock);
+
+namespace {
+
+using namespace vilivo::deflate;
 
 // Code lengths of a Huffman code for freq[0, n) no longer than max_bits; unused symbols get 0.
 // Huffman's merge (two queues over the symbols sorted by frequency) gives each leaf a depth; the
@@ -95,29 +200,6 @@ void canonicalCodes(const uint8_t* len, int n, uint16_t* code) {
 
 // The length symbols 257..285 (RFC 1951, 3.2.5): the shortest match each codes, and how many
 // extra bits follow it.
-constexpr int kLengthBase[29] = {3,  4,  5,  6,  7,  8,  9,  10, 11,  13,  15,  17,  19,  23, 27,
-                                 31, 35, 43, 51, 59, 67, 83, 99, 115, 131, 163, 195, 227, 258};
-constexpr int kLengthExtraBits[29] = {0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
-                                      2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
-
-// Match length 3..258 -> its symbol, the base length of that symbol and its count of extra bits.
-struct LengthCode {
-  uint16_t symbol, base;
-  uint8_t extra;
-};
-const std::array<LengthCode, kMaxRun + 1>& lengthCodes() {
-  static const std::array<LengthCode, kMaxRun + 1> table = [] {
-    std::array<LengthCode, kMaxRun + 1> t{};
-    for (int length = 3, k = 0; length <= static_cast<int>(kMaxRun); ++length) {
-      while (k < 28 && kLengthBase[k + 1] <= length) ++k;
-      t[length] = {static_cast<uint16_t>(257 + k), static_cast<uint16_t>(kLengthBase[k]),
-                   static_cast<uint8_t>(kLengthExtraBits[k])};
-    }
-    return t;
-  }();
-  return table;
-}
-
 // Bits into *out, least significant first. Each put stores the eight bytes from the cursor
 // (room the caller reserves) and moves the cursor over the whole bytes: no branch, and at most
 // seven bits pending between puts.
@@ -156,7 +238,7 @@ class BlockCoder {
   explicit BlockCoder(size_t max_block) : tokens_(max_block + 16) {}
 
   void code(const uint8_t* data, size_t size, bool last, BitSink* sink) {
-    const size_t n_tokens = tokenize(data, size);
+    const size_t n_tokens = HWY_DYNAMIC_DISPATCH(TokenizeBlock)(data, size, tokens_.data(), freq_);
     uint8_t len[kLitLenSymbols];
     uint16_t code[kLitLenSymbols];
     limitedLengths(freq_, kLitLenSymbols, kMaxCodeBits, len);
@@ -257,52 +339,6 @@ class BlockCoder {
   }
 
  private:
-  // Literals, and runs of kMinRun or more copies of the byte before. Counts the symbols into
-  // freq_ (literals into four tables in turn: noise residues repeat the same few values, and one
-  // table would make each count wait for the last). Sixteen bytes at a time where no run starts
-  // among them, which SSE2 tells from the bytes equal to their predecessor.
-  size_t tokenize(const uint8_t* data, size_t size) {
-    uint32_t lit[4][256] = {{0}};
-    std::fill(std::begin(freq_), std::end(freq_), 0u);
-    const auto& lc = lengthCodes();
-    const __m128i zero = _mm_setzero_si128();
-    size_t n = 0;
-    for (size_t i = 0; i < size;) {
-      if (i > 0 && i + 32 <= size) {
-        // Bit j of `same`: byte i + j equals byte i + j - 1; of `run`: so do the seven after it.
-        const __m128i lo = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i));
-        const __m128i hi = _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i + 16));
-        const uint32_t same =
-            static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(lo, _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i - 1))))) |
-            static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(hi, _mm_loadu_si128(reinterpret_cast<const __m128i*>(data + i + 15))))) << 16;
-        uint32_t run = same & (same >> 1);
-        run &= run >> 2;
-        run &= run >> 4;
-        const int literals = (run & 0xffff) ? __builtin_ctz(run) : 16;
-        for (int k = 0; k < literals; ++k) ++lit[k & 3][data[i + k]];
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(&tokens_[n]), _mm_unpacklo_epi8(lo, zero));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(&tokens_[n + 8]), _mm_unpackhi_epi8(lo, zero));
-        n += literals;  // the tokens stored beyond are overwritten next
-        i += literals;
-        if (literals == 16) continue;
-      } else if (!(i > 0 && i + kMinRun <= size && data[i] == data[i - 1] &&
-                   std::memcmp(data + i, data + i - 1, kMinRun) == 0)) {
-        ++lit[0][data[i]];
-        tokens_[n++] = data[i++];
-        continue;
-      }
-      // A run of data[i - 1] starts at i.
-      size_t length = kMinRun;
-      while (length < kMaxRun && i + length < size && data[i + length] == data[i - 1]) ++length;
-      tokens_[n++] = static_cast<uint16_t>(0x8000 | length);
-      ++freq_[lc[length].symbol];
-      i += length;
-    }
-    for (int b = 0; b < 256; ++b) freq_[b] = lit[0][b] + lit[1][b] + lit[2][b] + lit[3][b];
-    freq_[kEndOfBlock] = 1;
-    return n;
-  }
-
   static void writeStored(const uint8_t* data, size_t size, bool last, BitSink* sink) {
     sink->reserve(size + 5 * (size / kMaxStored + 1));
     size_t done = 0;
@@ -347,3 +383,4 @@ void appendRunDeflate(const uint8_t* data, size_t size, std::vector<uint8_t>* ou
 }
 
 }  // namespace vilivo
+#endif  // HWY_ONCE

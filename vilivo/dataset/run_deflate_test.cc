@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "vilivo/core/counter_rng.h"
+#include "vilivo/core/simd.h"
 
 namespace vilivo {
 namespace {
@@ -88,6 +89,23 @@ TEST(RunDeflateTest, DeterministicAndAsSmallAsZlibsRunLengthStrategy) {
   const std::vector<uint8_t> s = deflated(d);
   EXPECT_EQ(s, deflated(std::vector<uint8_t>(d)));
   EXPECT_LT(static_cast<double>(s.size()), 1.01 * zlibRleSize(d));
+}
+
+// The stream's bytes are dataset bytes: every SIMD target writes the scalar one's, on noise, on
+// runs of every length and on blocks of every remainder.
+TEST(RunDeflateTest, EverySimdTargetWritesTheScalarBytes) {
+  std::vector<uint8_t> runs;
+  for (int length = 1; length < 600; ++length) runs.insert(runs.end(), length, static_cast<uint8_t>(length % 3));
+  const std::vector<std::vector<uint8_t>> inputs = {residues(300001, 1), runs, std::vector<uint8_t>(100000, 42)};
+  std::vector<std::vector<uint8_t>> want;
+  {
+    const ScopedSimdTarget scalar(supportedSimdTargets().back());
+    for (const auto& in : inputs) want.push_back(deflated(in, 1000 + in.size() % 7));
+  }
+  forEachSimdTarget([&](const SimdTarget& t) {
+    for (size_t i = 0; i < inputs.size(); ++i)
+      EXPECT_EQ(deflated(inputs[i], 1000 + inputs[i].size() % 7), want[i]) << t.name << " input " << i;
+  });
 }
 
 }  // namespace

@@ -17,19 +17,16 @@ add_library(vilivo_frontend
   run_components.cc
   segmenters.cc
   surround_view.cc
-  surround_view_avx512.cc
   surround_view_check.cc
+  surround_view_walk.cc
   virtual_lidar.cc
 )
 target_include_directories(vilivo_frontend PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_frontend
   PUBLIC vilivo_core Eigen3::Eigen opencv_core opencv_features2d
   PRIVATE opencv_imgproc opencv_calib3d opencv_dnn nlohmann_json::nlohmann_json yaml-cpp)
-# The AVX-512 file (vilivo/core/avx512.h): its VILIVO_AVX512_BEGIN region must not reach the files
-# a unity build would put after it; GCC 12's avx512fintrin.h trips -Wmaybe-uninitialized on its own
-# _mm512_undefined_* (GCC bug 105593). Integer code only: no contraction to worry about.
-set_source_files_properties(surround_view_avx512.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
-                            COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
+vilivo_highway_sources(banded_distance.cc exact_grey.cc exact_resize.cc masked_orb.cc noisy_segmenter.cc run_components.cc
+                       surround_view_walk.cc)
 # The shipped model's location (defaultOnnxModel()).
 set_source_files_properties(onnx_segmenter.cc PROPERTIES COMPILE_DEFINITIONS VILIVO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

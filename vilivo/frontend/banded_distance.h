@@ -11,9 +11,9 @@
 // stands for "farther than band_px".
 //
 // The transform is separable, as Felzenszwalb and Huttenlocher's: per column the distance to the
-// nearest pixel of each kind, capped at band_px + 1 (two sweeps, 16 columns at a time); per row
-// the minimum of dx^2 + column^2 over |dx| <= band_px (8 pixels at a time). A pixel within the band
-// has its nearest pixel within band_px in both axes, so the capped columns and the window find it.
+// nearest pixel of each kind, capped at band_px + 1 (two sweeps); per row the minimum of
+// dx^2 + column^2 over |dx| <= band_px. A pixel within the band has its nearest pixel within
+// band_px in both axes, so the capped columns and the window find it.
 // The cost grows with the band, not with the distances: about 0.2 ms for a 384 x 384 image and a
 // band of 10 px on this project's 2-core machine, against 1 ms for each of OpenCV's transforms.
 #pragma once
@@ -22,10 +22,9 @@
 
 namespace vilivo {
 
-// binary: CV_8UC1, any size. band_px >= 1. Returns CV_32FC1 of the same size. The rows' windows
-// run 32 pixels at a time in AVX-512 where the CPU has it (vilivo/core/avx512.h), 8 in SSE2
-// elsewhere or with allow_avx512 = false: the same values.
-cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px, bool allow_avx512 = true);
+// binary: CV_8UC1, any size. band_px >= 1. Returns CV_32FC1 of the same size. A vector of
+// columns or pixels at a time on every SIMD target (vilivo/core/simd.h): the same values on each.
+cv::Mat distanceToOtherKind(const cv::Mat& binary, int band_px);
 
 // After the pixels of `binary` inside `changed` were changed: brings `dist`, which was
 // distanceToOtherKind(binary before the change, band_px), up to date, as if computed afresh. A

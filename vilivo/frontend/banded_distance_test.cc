@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "vilivo/core/counter_rng.h"
+#include "vilivo/core/simd.h"
 
 namespace vilivo {
 namespace {
@@ -23,16 +24,16 @@ cv::Mat reference(const cv::Mat& binary) {
   return out;
 }
 
-void expectBandedEqual(const cv::Mat& binary, int band, bool allow_avx512, const std::string& what);
+void expectBandedEqualOn(const cv::Mat& binary, int band, const std::string& what);
 
-// Every pixel within the band has OpenCV's value, to the bit; every other one the far value. Both
-// code paths: AVX-512 (where the CPU has it; otherwise SSE2 twice) and SSE2.
+// Every pixel within the band has OpenCV's value, to the bit; every other one the far value. On
+// every SIMD target.
 void expectBandedEqual(const cv::Mat& binary, int band, const std::string& what) {
-  for (const bool avx512 : {true, false}) expectBandedEqual(binary, band, avx512, what + (avx512 ? "" : " (SSE2)"));
+  forEachSimdTarget([&](const SimdTarget& t) { expectBandedEqualOn(binary, band, what + " (" + t.name + ")"); });
 }
 
-void expectBandedEqual(const cv::Mat& binary, int band, bool allow_avx512, const std::string& what) {
-  const cv::Mat got = distanceToOtherKind(binary, band, allow_avx512), want = reference(binary);
+void expectBandedEqualOn(const cv::Mat& binary, int band, const std::string& what) {
+  const cv::Mat got = distanceToOtherKind(binary, band), want = reference(binary);
   ASSERT_EQ(got.type(), CV_32FC1);
   ASSERT_EQ(got.size(), binary.size());
   const float far = std::sqrt(static_cast<float>(band * band + 1));

@@ -9,8 +9,7 @@
 namespace vilivo {
 
 // bgr: CV_8UC3, any size, continuous or not. grey is reused when it has the size and type.
-// Eight pixels a step in SSSE3 where the CPU has it (and allow_ssse3), one by one otherwise: the
-// same values.
-void bgrToGrey(const cv::Mat& bgr, cv::Mat* grey, bool allow_ssse3 = true);
+// A vector of pixels a step on every SIMD target (vilivo/core/simd.h), the same values on each.
+void bgrToGrey(const cv::Mat& bgr, cv::Mat* grey);
 
 }  // namespace vilivo

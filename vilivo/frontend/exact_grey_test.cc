@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "vilivo/core/simd.h"
+
 namespace vilivo {
 namespace {
 
-// All 2^24 colours, both code paths, against OpenCV.
+// All 2^24 colours, on every SIMD target, against OpenCV.
 TEST(ExactGreyTest, IsCvtColorOnEveryColour) {
   cv::Mat bgr(4096, 4096, CV_8UC3);
   for (int v = 0; v < bgr.rows; ++v)
@@ -16,25 +18,28 @@ TEST(ExactGreyTest, IsCvtColorOnEveryColour) {
     }
   cv::Mat want;
   cv::cvtColor(bgr, want, cv::COLOR_BGR2GRAY);
-  for (const bool ssse3 : {true, false}) {
+  forEachSimdTarget([&](const SimdTarget& t) {
     cv::Mat got;
-    bgrToGrey(bgr, &got, ssse3);
+    bgrToGrey(bgr, &got);
     ASSERT_EQ(got.type(), CV_8UC1);
-    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << (ssse3 ? "SSSE3" : "scalar");
-  }
+    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << t.name;
+  });
 }
 
-// Widths that leave a remainder after the eight-pixel steps, and an image that is not continuous.
+// Widths that leave a remainder after the vector steps, and an image that is not continuous.
 TEST(ExactGreyTest, OddWidthsAndViews) {
   cv::RNG rng(3);
   for (const int width : {1, 7, 8, 9, 23, 385}) {
     cv::Mat big(5, width + 4, CV_8UC3);
     rng.fill(big, cv::RNG::UNIFORM, 0, 256);
     const cv::Mat view = big.colRange(2, 2 + width);
-    cv::Mat want, got(1, 1, CV_8UC1);
+    cv::Mat want;
     cv::cvtColor(view, want, cv::COLOR_BGR2GRAY);
-    bgrToGrey(view, &got);
-    EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << width;
+    forEachSimdTarget([&](const SimdTarget& t) {
+      cv::Mat got(1, 1, CV_8UC1);
+      bgrToGrey(view, &got);
+      EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << width << " " << t.name;
+    });
   }
 }
 

@@ -16,8 +16,7 @@ namespace vilivo {
 // floating point) as the resize itself: a LinearExactResizer keeps them for repeated use.
 class LinearExactResizer final {
  public:
-  // allow_ssse3 = false keeps to the SSE2 code where the CPU has SSSE3 (the same bytes; tests).
-  LinearExactResizer(cv::Size src, cv::Size dst, bool allow_ssse3 = true);
+  LinearExactResizer(cv::Size src, cv::Size dst);
   // src of the constructor's source size, dst allocated at its destination size (CV_8UC1 both;
   // dst may be a submatrix, not src's memory). Gives cv::resize(src, dst, dst.size(), 0, 0,
   // cv::INTER_LINEAR_EXACT).
@@ -34,10 +33,8 @@ class LinearExactResizer final {
  private:
   cv::Size src_, dst_;
   Axis x_, y_;
-  std::vector<int16_t> x_pairs_;  // x_.w0, x_.w1 interleaved
-  bool ssse3_ = false;             // the CPU has SSSE3: the horizontal pass shuffles
   std::vector<int> x_group_base_;  // per 8 columns from x_.first: first source byte, or -1
-  std::vector<uint8_t> x_shuffle_; // per 8 columns: two pshufb masks to (p0, p1) lanes
+  std::vector<uint8_t> x_shuffle_; // per 8 columns: the byte shuffles to p0 and to p1 lanes
 };
 
 }  // namespace vilivo

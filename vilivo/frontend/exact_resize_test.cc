@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "vilivo/core/simd.h"
+
 namespace vilivo {
 namespace {
 
@@ -18,17 +20,17 @@ cv::Mat noise(cv::RNG& rng, cv::Size size, bool binary) {
 void expectLikeOpenCv(const cv::Mat& src, cv::Size to) {
   cv::Mat want, got(to, CV_8UC1);
   cv::resize(src, want, to, 0, 0, cv::INTER_LINEAR_EXACT);
-  for (bool ssse3 : {true, false}) {
+  const LinearExactResizer resizer(src.size(), to);
+  forEachSimdTarget([&](const SimdTarget& t) {
     got.setTo(0);
-    LinearExactResizer(src.size(), to, ssse3).resize(src, got);
+    resizer.resize(src, got);
     ASSERT_EQ(cv::norm(want, got, cv::NORM_INF), 0)
-        << src.cols << "x" << src.rows << " -> " << to.width << "x" << to.height
-        << (ssse3 ? " (SSSE3 where the CPU has it)" : " (SSE2)");
-  }
+        << src.cols << "x" << src.rows << " -> " << to.width << "x" << to.height << " on " << t.name;
+  });
 }
 
 // Down and up, odd and tiny sizes (1 px clamps everything), grey noise and binary masks; the
-// shuffling and the gathering code.
+// shuffling and the gathering code, on every SIMD target.
 TEST(ExactResizeTest, EqualsOpenCvInterLinearExact) {
   cv::RNG rng(11);
   for (int i = 0; i < 1500; ++i) {

@@ -1,5 +1,13 @@
+// Masked ORB; rBRIEF's pattern rotation and comparisons, its SIMD kernel, once for every SIMD
+// target (Highway's foreach_target): the same float products and sums and the same rounding on
+// each, so the same descriptors as cv::ORB's.
 #include "vilivo/frontend/masked_orb.h"
 
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "vilivo/frontend/masked_orb.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -8,14 +16,76 @@
 
 #include "vilivo/core/error.h"
 
-#include <emmintrin.h>
+#ifndef VILIVO_FRONTEND_MASKED_ORB_ONCE
+#define VILIVO_FRONTEND_MASKED_ORB_ONCE
+namespace vilivo::orb {
+constexpr int kPatternPoints = 512;
+constexpr int kDescriptorBytes = kPatternPoints / 16;
+}  // namespace vilivo::orb
+#endif
 
+HWY_BEFORE_NAMESPACE();
+namespace vilivo::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// rBRIEF as cv::ORB computes it: each pattern point rotated by the keypoint's angle in float
+// (x a - y b, x b + y a, no FMA), rounded to the nearest pixel (ties to even, as cvRound),
+// 256 comparisons of pairs, one bit each. A vector of points at a time, then a vector of pairs.
+void DescribeOrb(const float* pattern_x, const float* pattern_y, const uint8_t* center, int step, float a, float b,
+                 uint8_t* desc) {
+  constexpr int kPoints = orb::kPatternPoints;
+  HWY_ALIGN int32_t offset[kPoints];
+  HWY_ALIGN uint8_t value[kPoints];
+#if HWY_TARGET == HWY_SCALAR
+  // Highway's scalar NearestInt adds 1/2 in float, which rounds 0.49999997 up: lrint rounds as
+  // the vector conversions do.
+  for (int i = 0; i < kPoints; ++i) {
+    const float x = pattern_x[i] * a - pattern_y[i] * b, y = pattern_x[i] * b + pattern_y[i] * a;
+    offset[i] = static_cast<int32_t>(std::lrint(y)) * step + static_cast<int32_t>(std::lrint(x));
+  }
+#else
+  const hn::ScalableTag<float> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const auto va = hn::Set(d, a), vb = hn::Set(d, b);
+  const auto vstep = hn::Set(di, step);
+  for (int i = 0; i < kPoints; i += lanes) {  // 512 is a multiple of every vector's lanes
+    const auto px = hn::LoadU(d, pattern_x + i), py = hn::LoadU(d, pattern_y + i);
+    const auto ix = hn::NearestInt(hn::Sub(hn::Mul(px, va), hn::Mul(py, vb)));
+    const auto iy = hn::NearestInt(hn::Add(hn::Mul(px, vb), hn::Mul(py, va)));
+    hn::Store(hn::Add(hn::Mul(iy, vstep), ix), di, offset + i);
+  }
+#endif
+  for (int k = 0; k < kPoints; ++k) value[k] = center[offset[k]];
+  const hn::ScalableTag<uint8_t> d8;
+  const int pairs = static_cast<int>(hn::Lanes(d8));
+  if (pairs >= 8) {  // a vector of pairs gives pairs / 8 whole descriptor bytes
+    for (int i = 0; i < kPoints; i += 2 * pairs) {
+      hn::Vec<decltype(d8)> first, second;
+      hn::LoadInterleaved2(d8, value + i, first, second);
+      hn::StoreMaskBits(d8, hn::Lt(first, second), desc + i / 16);
+    }
+  } else {
+    for (int byte = 0; byte < orb::kDescriptorBytes; ++byte) {
+      uint8_t bits = 0;
+      for (int k = 0; k < 8; ++k) bits |= static_cast<uint8_t>(value[16 * byte + 2 * k] < value[16 * byte + 2 * k + 1]) << k;
+      desc[byte] = bits;
+    }
+  }
+}
+
+}  // namespace vilivo::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace vilivo {
+
+HWY_EXPORT(DescribeOrb);
 namespace {
 
 constexpr float kHarrisK = 0.04f;
 constexpr int kHarrisBlock = 7;
-constexpr int kDescriptorBytes = 32;
+using orb::kDescriptorBytes;
 
 // The smallest rectangle that holds every non-zero pixel of `mask` inside `inner`; empty if none.
 cv::Rect nonZeroBox(const cv::Mat& mask, const cv::Rect& inner) {
@@ -283,38 +353,11 @@ void MaskedOrb::detect(const Plan& plan, const cv::Mat& grey, const cv::Mat& mas
   }
 }
 
-// rBRIEF as cv::ORB computes it: each pattern point rotated by the keypoint's angle in float
-// (x a - y b, x b + y a), rounded to the nearest pixel, 256 comparisons of pairs, one bit each.
+// rBRIEF as cv::ORB computes it (the kernel above).
 void MaskedOrb::describe(const uint8_t* center, int step, float a, float b, uint8_t* desc) const {
-  alignas(16) int offset[512];
-  alignas(16) uint8_t value[512];
-  int i = 0;
-  // Four points at a time: the same float products and sums (no FMA), cvtps2dq rounds to nearest
-  // even as cvRound does; offsets y * step + x through pmaddwd on 16-bit pairs.
-  if (step < 32768) {
-    const __m128 va = _mm_set1_ps(a), vb = _mm_set1_ps(b);
-    const __m128i one_step = _mm_set1_epi32(1 | (step << 16));
-    for (; i < 512; i += 4) {
-      const __m128 px = _mm_load_ps(pattern_x_.data() + i), py = _mm_load_ps(pattern_y_.data() + i);
-      const __m128i ix = _mm_cvtps_epi32(_mm_sub_ps(_mm_mul_ps(px, va), _mm_mul_ps(py, vb)));
-      const __m128i iy = _mm_cvtps_epi32(_mm_add_ps(_mm_mul_ps(px, vb), _mm_mul_ps(py, va)));
-      const __m128i xy = _mm_packs_epi32(ix, iy);
-      const __m128i pairs = _mm_unpacklo_epi16(xy, _mm_srli_si128(xy, 8));
-      _mm_store_si128(reinterpret_cast<__m128i*>(offset + i), _mm_madd_epi16(pairs, one_step));
-    }
-  }
-  for (; i < 512; ++i) {  // rows of 32768 bytes and more
-    const float x = pattern_x_[i] * a - pattern_y_[i] * b, y = pattern_x_[i] * b + pattern_y_[i] * a;
-    offset[i] = cvRound(y) * step + cvRound(x);
-  }
-  for (int k = 0; k < 512; ++k) value[k] = center[offset[k]];
-  // 8 pairs a descriptor byte: the first of each pair in the low byte of a 16-bit lane.
-  const __m128i low = _mm_set1_epi16(0x00FF);
-  for (int byte = 0; byte < kDescriptorBytes; ++byte) {
-    const __m128i t = _mm_load_si128(reinterpret_cast<const __m128i*>(value + 16 * byte));
-    const __m128i less = _mm_cmplt_epi16(_mm_and_si128(t, low), _mm_srli_epi16(t, 8));
-    desc[byte] = static_cast<uint8_t>(_mm_movemask_epi8(_mm_packs_epi16(less, less)) & 0xFF);
-  }
+  VILIVO_CHECK(pattern_x_.size() == orb::kPatternPoints && pattern_y_.size() == orb::kPatternPoints);
+  HWY_DYNAMIC_DISPATCH(DescribeOrb)(pattern_x_.data(), pattern_y_.data(), center, step, a, b, desc);
 }
 
 }  // namespace vilivo
+#endif  // HWY_ONCE

@@ -5,6 +5,7 @@
 
 #include <cstring>
 
+#include "vilivo/core/simd.h"
 #include "vilivo/frontend/ground_features.h"
 
 namespace vilivo {
@@ -67,7 +68,12 @@ OrbParams groundParams() { return GroundFeatureParams{}.orb(); }
 
 TEST(MaskedOrbTest, SameFeaturesAsCvOrbOnTheSurroundView) {
   const cv::Size size(384, 384);
-  for (uint64_t seed = 1; seed <= 6; ++seed) {
+  forEachSimdTarget([&](const SimdTarget& t) {
+    for (uint64_t seed = 1; seed <= 3; ++seed)
+      expectLikeCvOrb(groundParams(), texture(size, seed), freeSpace(size, seed),
+                      "free space " + std::to_string(seed) + " on " + t.name);
+  });
+  for (uint64_t seed = 4; seed <= 6; ++seed) {
     const cv::Mat grey = texture(size, seed);
     expectLikeCvOrb(groundParams(), grey, freeSpace(size, seed), "free space " + std::to_string(seed));
     expectLikeCvOrb(groundParams(), grey, cv::Mat(), "no mask " + std::to_string(seed));

@@ -1,6 +1,12 @@
+// The noisy segmenter; the boundary displacement's row, its SIMD kernel, once for every SIMD
+// target (Highway's foreach_target), comparisons that are the same on each.
 #include "vilivo/frontend/noisy_segmenter.h"
 
-#include <emmintrin.h>
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "vilivo/frontend/noisy_segmenter.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -13,7 +19,41 @@
 #include "vilivo/frontend/banded_distance.h"
 #include "vilivo/frontend/run_components.h"
 
+HWY_BEFORE_NAMESPACE();
+namespace vilivo::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// One row of the boundary displacement: a pixel is free where its signed distance to the
+// boundary (positive in free space), distance - 1/2, exceeds the field. A vector of pixels at a
+// time: the sign flipped on obstacles, the comparisons' masks narrowed to bytes.
+void DisplaceRow(const uint8_t* obstacle, const float* dist, const float* field, int n, uint8_t* out) {
+  static_assert(kMaskFree == 255 && kMaskObstacle == 0);
+  const hn::ScalableTag<float> d;
+  const hn::Rebind<int32_t, decltype(d)> di;
+  const hn::Rebind<uint8_t, decltype(d)> du8;
+  const hn::Rebind<int8_t, decltype(d)> di8;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const auto half = hn::Set(d, 0.5f);
+  int u = 0;
+  for (; u + lanes <= n; u += lanes) {
+    const auto on_obstacle = hn::RebindMask(d, hn::Ne(hn::PromoteTo(di, hn::LoadU(du8, obstacle + u)), hn::Zero(di)));
+    const auto sd = hn::Sub(hn::LoadU(d, dist + u), half);
+    const auto free = hn::Gt(hn::IfThenElse(on_obstacle, hn::Neg(sd), sd), hn::LoadU(d, field + u));
+    hn::StoreU(hn::BitCast(du8, hn::DemoteTo(di8, hn::BitCast(di, hn::VecFromMask(d, free)))), du8, out + u);
+  }
+  for (; u < n; ++u) {
+    const float sd = obstacle[u] ? -(dist[u] - 0.5f) : dist[u] - 0.5f;
+    out[u] = sd > field[u] ? kMaskFree : kMaskObstacle;
+  }
+}
+
+}  // namespace vilivo::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace vilivo {
+
+HWY_EXPORT(DisplaceRow);
 
 namespace {
 
@@ -67,34 +107,6 @@ void addSmoothField(cv::Mat& acc, double spacing, uint64_t seed, uint64_t key, u
     for (int i = 0; i < g; ++i) blend[i] = row_scale * (b0 * z0[i] + b1 * z1[i]);
     addBlendedRow(blend.data(), g, span.data(), w0.data(), w1.data(), inv_norm.data(),
                   acc.ptr<float>(v));
-  }
-}
-
-// One row of the boundary displacement: a pixel is free where its signed distance to the
-// boundary (positive in free space), distance - 1/2, exceeds the field. 16 pixels at a time in
-// SSE2: the sign flipped on obstacles, the comparisons' masks packed to bytes.
-void displaceRow(const uint8_t* obstacle, const float* dist, const float* field, int n, uint8_t* out) {
-  static_assert(kMaskFree == 255 && kMaskObstacle == 0);
-  const __m128 half = _mm_set1_ps(0.5f), sign = _mm_set1_ps(-0.0f);
-  int u = 0;
-  for (; u + 16 <= n; u += 16) {
-    const __m128i o = _mm_loadu_si128(reinterpret_cast<const __m128i*>(obstacle + u));
-    const __m128i o16[2] = {_mm_unpacklo_epi8(o, o), _mm_unpackhi_epi8(o, o)};
-    __m128i free4[4];
-    for (int k = 0; k < 4; ++k) {
-      const __m128i o32 = k % 2 ? _mm_unpackhi_epi16(o16[k / 2], o16[k / 2])
-                                : _mm_unpacklo_epi16(o16[k / 2], o16[k / 2]);
-      const __m128 sd = _mm_xor_ps(_mm_sub_ps(_mm_loadu_ps(dist + u + 4 * k), half),
-                                   _mm_and_ps(_mm_castsi128_ps(o32), sign));
-      free4[k] = _mm_castps_si128(_mm_cmpgt_ps(sd, _mm_loadu_ps(field + u + 4 * k)));
-    }
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + u),
-                     _mm_packs_epi16(_mm_packs_epi32(free4[0], free4[1]),
-                                     _mm_packs_epi32(free4[2], free4[3])));
-  }
-  for (; u < n; ++u) {
-    const float sd = obstacle[u] ? -(dist[u] - 0.5f) : dist[u] - 0.5f;
-    out[u] = sd > field[u] ? kMaskFree : kMaskObstacle;
   }
 }
 
@@ -260,7 +272,7 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
       }
     }
     for (int v = 0; v < n; ++v)
-      displaceRow(obstacle.ptr<uint8_t>(v), dist.ptr<float>(v), d_field.ptr<float>(v), n,
+      HWY_DYNAMIC_DISPATCH(DisplaceRow)(obstacle.ptr<uint8_t>(v), dist.ptr<float>(v), d_field.ptr<float>(v), n,
                   out.ptr<uint8_t>(v));
   } else {
     for (int v = 0; v < n; ++v) {
@@ -309,3 +321,4 @@ cv::Mat NoisySegmenter::corrupt(const cv::Mat& mask, uint64_t frame) const {
 }
 
 }  // namespace vilivo
+#endif  // HWY_ONCE

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "vilivo/core/simd.h"
 #include "vilivo/frontend/surround_view.h"
 
 namespace vilivo {
@@ -55,6 +56,25 @@ TEST(NoisySegmenterTest, SeededAndKeyedByFrame) {
   EXPECT_GT(cv::countNonZero(a5 != c.corrupt(m, 5)), 100);
   EXPECT_GT(cv::countNonZero(a5 != a.corrupt(m, 6)), 0);
   EXPECT_EQ(cv::countNonZero((a5 == kMaskUnobserved) != (m == kMaskUnobserved)), 0);
+}
+
+// Every SIMD target corrupts a mask into the scalar one's bytes (the boundary's row kernel, the
+// banded distance, the components).
+TEST(NoisySegmenterTest, EverySimdTargetGivesTheScalarMask) {
+  const FixedSegmenter base(sceneMask());
+  SegmentationNoiseParams p;
+  p.seed = 42;
+  const NoisySegmenter noisy(base, p);
+  const cv::Mat m = sceneMask();
+  cv::Mat want[3];
+  {
+    const ScopedSimdTarget scalar(supportedSimdTargets().back());
+    for (int f = 0; f < 3; ++f) want[f] = noisy.corrupt(m, 5 + 20 * f);
+  }
+  EXPECT_GT(cv::countNonZero(want[0] != m), 100);
+  forEachSimdTarget([&](const SimdTarget& t) {
+    for (int f = 0; f < 3; ++f) EXPECT_EQ(cv::countNonZero(noisy.corrupt(m, 5 + 20 * f) != want[f]), 0) << t.name;
+  });
 }
 
 // Flicker is small from one frame to the next, the slow field drifts over the period: frames 10

@@ -1,13 +1,47 @@
+// Run-based connected components; a row's matching pixels as bits, its SIMD kernel, once for
+// every SIMD target (Highway's foreach_target).
 #include "vilivo/frontend/run_components.h"
 
-#include <emmintrin.h>
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "vilivo/frontend/run_components.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
 
+#include <hwy/highway.h>
 #include <algorithm>
 #include <cstring>
 
 #include "vilivo/core/error.h"
 
+HWY_BEFORE_NAMESPACE();
+namespace vilivo::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// bits (ceil(cols / 64) words) = the columns of row p equal to value, bit u % 64 of word u / 64.
+// A vector of columns a step with vectors of 8 lanes or more: its mask's bits stored as bytes,
+// which on a little-endian machine are the words' bytes in order.
+void MatchBits(const uint8_t* p, int cols, uint8_t value, uint64_t* bits) {
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the mask bytes are stored into 64-bit words");
+  const int words = (cols + 63) / 64;
+  std::fill(bits, bits + words, uint64_t{0});
+  const hn::ScalableTag<uint8_t> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  int u = 0;
+  if (lanes >= 8) {
+    uint8_t* bytes = reinterpret_cast<uint8_t*>(bits);
+    const auto v = hn::Set(d, value);
+    for (; u + lanes <= cols; u += lanes) hn::StoreMaskBits(d, hn::Eq(hn::LoadU(d, p + u), v), bytes + u / 8);
+  }
+  for (; u < cols; ++u)
+    if (p[u] == value) bits[u >> 6] |= uint64_t{1} << (u & 63);
+}
+
+}  // namespace vilivo::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace vilivo {
+
+HWY_EXPORT(MatchBits);
 
 namespace {
 
@@ -39,19 +73,10 @@ RunComponents::RunComponents(const cv::Mat& image, uint8_t value) : rows_(image.
   const int cols = image.cols, words = (cols + 63) / 64;
   std::vector<uint64_t> bits(words);
   std::vector<int> parent;
-  const __m128i v16 = _mm_set1_epi8(static_cast<char>(value));
   int prev_begin = 0, prev_end = 0;  // the previous row's runs: [prev_begin, prev_end)
   for (int r = 0; r < image.rows; ++r) {
     const uint8_t* p = image.ptr<uint8_t>(r);
-    std::fill(bits.begin(), bits.end(), 0);
-    int u = 0;
-    for (; u + 16 <= cols; u += 16) {
-      const uint64_t m = static_cast<uint16_t>(_mm_movemask_epi8(
-          _mm_cmpeq_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + u)), v16)));
-      bits[u >> 6] |= m << (u & 63);  // u is a multiple of 16: a chunk never straddles words
-    }
-    for (; u < cols; ++u)
-      if (p[u] == value) bits[u >> 6] |= uint64_t{1} << (u & 63);
+    HWY_DYNAMIC_DISPATCH(MatchBits)(p, cols, value, bits.data());
 
     const int row_begin = static_cast<int>(runs_.size());
     int j = prev_begin;
@@ -98,3 +123,4 @@ void RunComponents::fill(const std::vector<uint8_t>& paint, uint8_t fill, cv::Ma
 }
 
 }  // namespace vilivo
+#endif  // HWY_ONCE

@@ -1,6 +1,8 @@
 #include "vilivo/frontend/run_components.h"
 
 #include <gtest/gtest.h>
+
+#include "vilivo/core/simd.h"
 #include <opencv2/imgproc.hpp>
 
 #include <map>
@@ -52,6 +54,8 @@ void expectSameAsOpenCv(const cv::Mat& image, uint8_t value) {
 }
 
 TEST(RunComponentsTest, PartitionIsOpenCvsOnRandomMasks) {
+  forEachSimdTarget([](const SimdTarget& t) {
+  SCOPED_TRACE(t.name);
   cv::RNG rng(12345);
   const cv::Size sizes[] = {{384, 384}, {1, 1}, {1, 70}, {70, 1}, {17, 9}, {64, 5}, {65, 33}, {130, 47}};
   for (const cv::Size size : sizes)
@@ -67,6 +71,7 @@ TEST(RunComponentsTest, PartitionIsOpenCvsOnRandomMasks) {
       expectSameAsOpenCv(grey, 127);  // a value that is rare: scattered single pixels
       expectSameAsOpenCv((blobs < 0.5) & 255, 0);
     }
+  });
 }
 
 TEST(RunComponentsTest, DiagonalContactJoinsAndGapsSeparate) {

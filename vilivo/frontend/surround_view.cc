@@ -2,14 +2,10 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <emmintrin.h>
-#include <xmmintrin.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include "vilivo/core/avx512.h"  // cpuHasAvx512()
 #include "vilivo/core/error.h"
 
 namespace vilivo {
@@ -323,87 +319,6 @@ void continuousInputs(const std::vector<cv::Mat>& in, size_t cameras, std::vecto
 
 }  // namespace
 
-// The one walk over the table behind render() and labelsToMask(): per bird's-eye pixel in
-// [begin, end) its taps, the bilinear blend of the images (kImages) and the blended verdict of the
-// labels (kLabels).
-template <bool kImages, bool kLabels>
-void SurroundView::walk(const Sources& src, size_t begin, size_t end, uint8_t* bgr, uint8_t* mask) const {
-  const uint8_t* count = tap_count_.data();
-  const cv::Vec3b fp = options_.footprint_colour, un = options_.unobserved_colour;
-  const size_t n_px = static_cast<size_t>(size()) * size();
-  constexpr uint32_t kOffsetMask = (1u << kOffsetBits) - 1;
-  // The rounding half once per channel: lane 3 of the left sums is added to lane 0 at the end.
-  const __m128i zero = _mm_setzero_si128(), half = _mm_setr_epi32(1 << (kQ - 1), 1 << (kQ - 1), 1 << (kQ - 1), 0);
-  for (size_t p = begin; p < end; ++p) {
-    const uint8_t n = count[p];
-    if (n == 0 || n == kFootprint) {
-      if constexpr (kImages) {
-        const cv::Vec3b& c = n == 0 ? un : fp;
-        bgr[3 * p] = c[0];
-        bgr[3 * p + 1] = c[1];
-        bgr[3 * p + 2] = c[2];
-      }
-      if constexpr (kLabels) mask[p] = kMaskUnobserved;
-      continue;
-    }
-    // The source pixels of the pixel kPrefetchPixels ahead.
-    if (p + kPrefetchPixels < n_px) {
-      const size_t f = p + kPrefetchPixels;
-      for (int k = 0; k < count[f] && count[f] != kFootprint; ++k) {
-        const uint32_t fc = slot_code_[f * kSlots + k], f_cam = fc >> kCameraShift, f_offset = fc & kOffsetMask;
-        if constexpr (kImages) {
-          const uint8_t* fs = src.image[f_cam] + 3 * static_cast<size_t>(f_offset);
-          _mm_prefetch(reinterpret_cast<const char*>(fs), _MM_HINT_T0);
-          _mm_prefetch(reinterpret_cast<const char*>(fs + src.stride[f_cam]), _MM_HINT_T0);
-        }
-        if constexpr (kLabels) _mm_prefetch(reinterpret_cast<const char*>(src.label[f_cam] + f_offset), _MM_HINT_T0);
-      }
-    }
-    // Per tap, the bilinear sums in 32-bit lanes. The two source rows' six bytes interleaved and
-    // widened, [B0 B0' G0 G0' R0 R0' B1 B1'] and [G1 G1' R1 R1' ...], times the column weights
-    // [l l l r] and [r r r r] (l = top-left, bottom-left; r = top-right, bottom-right) in pairs
-    // (pmaddwd); the sums of all taps of the pixel are added up before the right pixel's B is
-    // moved to lane 0 and its G and R to lanes 1 and 2. The top row is read as 8 bytes (there is
-    // a row below it); the bottom row as the 8 bytes that end with its six, shifted down.
-    __m128i acc_lo = half, acc_hi = zero;
-    uint32_t free_w = 0, all_w = 0;
-    for (uint8_t k = 0; k < n; ++k) {
-      const uint32_t code = slot_code_[p * kSlots + k], cam = code >> kCameraShift, offset = code & kOffsetMask;
-      if constexpr (kImages) {
-        const uint8_t* s = src.image[cam] + 3 * static_cast<size_t>(offset);
-        const __m128i top = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(s));
-        const __m128i bottom =
-            _mm_srli_si128(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(s + src.stride[cam] - 2)), 2);
-        const __m128i rows = _mm_unpacklo_epi8(top, bottom);
-        const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(&slot_weight_[(p * kSlots + k) * 4]));
-        acc_lo = _mm_add_epi32(acc_lo, _mm_madd_epi16(_mm_unpacklo_epi8(rows, zero),
-                                                      _mm_shuffle_epi32(w, _MM_SHUFFLE(1, 0, 0, 0))));
-        acc_hi = _mm_add_epi32(acc_hi, _mm_madd_epi16(_mm_unpackhi_epi8(rows, zero),
-                                                      _mm_shuffle_epi32(w, _MM_SHUFFLE(1, 1, 1, 1))));
-      }
-      if constexpr (kLabels) {
-        const uint32_t rank = (code >> kRankShift) & 3;
-        all_w += rank;
-        free_w += rank & src.free_bits[src.label[cam][offset + src.corner_delta[code >> kCornerShift]]];
-      }
-    }
-    if constexpr (kImages) {
-      // Lanes 0-2: b0 + b1, g0 + g1, r0 + r1 (lane 3 takes the top row's two bytes past the pair).
-      const __m128i acc = _mm_add_epi32(acc_lo, _mm_or_si128(_mm_srli_si128(acc_lo, 12), _mm_slli_si128(acc_hi, 4)));
-      const __m128i v = _mm_srli_epi32(acc, kQ);
-      const uint32_t px = static_cast<uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(_mm_packs_epi32(v, zero), zero)));
-      std::memcpy(bgr + 3 * p, &px, 3);
-    }
-    if constexpr (kLabels)
-      mask[p] = static_cast<uint8_t>(-static_cast<int>(2 * free_w > all_w));  // kMaskFree or kMaskObstacle
-  }
-}
-
-// walkAvx512 (surround_view_avx512.cc) hands groups with a pixel off the ground to walk().
-template void SurroundView::walk<true, true>(const Sources&, size_t, size_t, uint8_t*, uint8_t*) const;
-template void SurroundView::walk<true, false>(const Sources&, size_t, size_t, uint8_t*, uint8_t*) const;
-template void SurroundView::walk<false, true>(const Sources&, size_t, size_t, uint8_t*, uint8_t*) const;
-
 namespace {
 
 cv::Mat* sized(cv::Mat* m, int n, int type) {
@@ -415,40 +330,38 @@ cv::Mat* sized(cv::Mat* m, int n, int type) {
 
 void SurroundView::render(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& labels,
                           const std::array<bool, 256>& free_class, cv::Mat* out, cv::Mat* label_mask) const {
-  Sources src;
+  Walk w;
+  std::vector<cv::Mat> copies;  // of inputs that are not continuous
   const bool with_images = out != nullptr, with_labels = label_mask != nullptr;
   if (with_images) {
-    continuousInputs(images, cameras_.size(), &src.copies, src.image, [&](size_t i, const cv::Mat& im) {
+    continuousInputs(images, cameras_.size(), &copies, w.image, [&](size_t i, const cv::Mat& im) {
       VILIVO_CHECK_MSG(im.type() == CV_8UC3 && im.cols == cameras_[i].width && im.rows == cameras_[i].height,
                        "camera " << cameras_[i].name << ": expected a " << cameras_[i].width << "x"
                                  << cameras_[i].height << " CV_8UC3 image");
     });
-    for (size_t i = 0; i < cameras_.size(); ++i) src.stride[i] = static_cast<size_t>(cameras_[i].width) * 3;
+    for (size_t i = 0; i < cameras_.size(); ++i) w.stride[i] = static_cast<size_t>(cameras_[i].width) * 3;
     sized(out, size(), CV_8UC3);
   }
   if (with_labels) {
-    continuousInputs(labels, cameras_.size(), &src.copies, src.label, [&](size_t i, const cv::Mat& im) {
+    continuousInputs(labels, cameras_.size(), &copies, w.label, [&](size_t i, const cv::Mat& im) {
       VILIVO_CHECK_MSG(im.type() == CV_8UC1 && im.cols == cameras_[i].width && im.rows == cameras_[i].height,
                        "camera " << cameras_[i].name << ": expected a " << cameras_[i].width << "x"
                                  << cameras_[i].height << " CV_8UC1 label image");
     });
-    for (int c = 0; c < 256; ++c) src.free_bits[c] = free_class[c] ? ~0u : 0u;
+    for (int c = 0; c < 256; ++c) w.free_bits[c] = free_class[c] ? ~0u : 0u;
     for (size_t i = 0; i < cameras_.size(); ++i)
-      for (int c = 0; c < 4; ++c) src.corner_delta[4 * i + c] = (c & 1) + (c >> 1) * cameras_[i].width;
+      for (int c = 0; c < 4; ++c) w.corner_delta[4 * i + c] = (c & 1) + (c >> 1) * cameras_[i].width;
     sized(label_mask, size(), CV_8UC1);
   }
-  const size_t n_px = static_cast<size_t>(size()) * size();
-  const bool avx512 = options_.allow_avx512 && cpuHasAvx512() && cameras_.size() <= 8;
-  if (with_images && with_labels) {
-    if (avx512) walkAvx512<true, true>(src, out->data, label_mask->data);
-    else walk<true, true>(src, 0, n_px, out->data, label_mask->data);
-  } else if (with_images) {
-    if (avx512) walkAvx512<true, false>(src, out->data, nullptr);
-    else walk<true, false>(src, 0, n_px, out->data, nullptr);
-  } else if (with_labels) {
-    if (avx512) walkAvx512<false, true>(src, nullptr, label_mask->data);
-    else walk<false, true>(src, 0, n_px, nullptr, label_mask->data);
+  w.tap_count = tap_count_.data();
+  w.slot_code = slot_code_.data();
+  w.slot_weight = slot_weight_.data();
+  w.pixels = static_cast<size_t>(size()) * size();
+  for (int c = 0; c < 3; ++c) {
+    w.footprint_colour[c] = options_.footprint_colour[c];
+    w.unobserved_colour[c] = options_.unobserved_colour[c];
   }
+  internal::walkSurroundView(w, with_images ? out->data : nullptr, with_labels ? label_mask->data : nullptr);
 }
 
 void SurroundView::render(const std::vector<cv::Mat>& images, cv::Mat* out) const {

@@ -26,6 +26,7 @@
 
 #include "vilivo/core/bev_grid.h"
 #include "vilivo/core/rig.h"
+#include "vilivo/frontend/surround_view_walk.h"
 
 namespace vilivo {
 
@@ -70,9 +71,6 @@ struct SurroundViewOptions {
   GroundMapping ground_mapping = GroundMapping::kExtrinsics;
   cv::Vec3b footprint_colour{40, 40, 40};   // BGR
   cv::Vec3b unobserved_colour{0, 0, 0};     // BGR, ground that no camera sees
-  // The images' walk in AVX-512 where the CPU has it (vilivo/core/avx512.h); false keeps to the
-  // SSE2 code. The same bytes either way.
-  bool allow_avx512 = true;
 };
 
 class SurroundView final {
@@ -133,39 +131,16 @@ class SurroundView final {
     std::string name;
     int width = 0, height = 0;
   };
-  // The table: two tap slots per bird's-eye pixel (a pixel with one tap has a second of zero
-  // weight on the same pixels; the footprint and unseen ground have two such), in two arrays.
-  // A slot's `code`, from the top: the camera (4 bits); which of the four pixels is the nearest,
-  // for the labels (2 bits: right + 2 * lower); the tap's rank against the pixel's other tap by
-  // Q15 blend weight, which alone decides the labels' verdict (2 bits: 2 above, 1 level, 0
-  // below; 2 alone, 0 for an empty slot); the pixel offset of the top-left source pixel in a
-  // continuous image (24 bits). Its four bilinear weights, Q14 with the blend folded in (the
-  // weights of a pixel's slots sum to exactly 1 << 14), in column order: top-left, bottom-left,
-  // top-right, bottom-right.
-  static constexpr int kOffsetBits = 24;
-  static constexpr int kRankShift = 24;
-  static constexpr int kCornerShift = 26;
-  static constexpr int kCameraShift = 28;
-  static constexpr int kCameraBits = 4;
-  static constexpr int kSlots = 2;
-  // Pixels ahead whose source pixels the walks ask the cache for.
-  static constexpr size_t kPrefetchPixels = 32;
-  static constexpr int kQ = 14;                // fixed-point bits of the bilinear-blend weights
-  static constexpr uint8_t kFootprint = 0xFF;  // tap_count_ marker
-  // The images and label images of one frame, as the walk reads them.
-  struct Sources {
-    const uint8_t* image[1 << kCameraBits] = {};
-    size_t stride[1 << kCameraBits] = {};  // bytes a row of a camera image
-    const uint8_t* label[1 << kCameraBits] = {};
-    uint32_t free_bits[256] = {};          // all ones for a free class: verdicts summed without a branch
-    // Pixels from a tap's top-left to its nearest, by the code's camera and corner (code >> kCornerShift).
-    uint32_t corner_delta[4 << kCameraBits] = {};
-    std::vector<cv::Mat> copies;           // of inputs that are not continuous
-  };
-  template <bool kImages, bool kLabels>
-  void walk(const Sources& src, size_t begin, size_t end, uint8_t* bgr, uint8_t* mask) const;
-  template <bool kImages, bool kLabels>
-  void walkAvx512(const Sources& src, uint8_t* bgr, uint8_t* mask) const;
+  // The table, as vilivo/frontend/surround_view_walk.h describes it.
+  using Walk = internal::SurroundWalk;
+  static constexpr int kOffsetBits = Walk::kOffsetBits;
+  static constexpr int kRankShift = Walk::kRankShift;
+  static constexpr int kCornerShift = Walk::kCornerShift;
+  static constexpr int kCameraShift = Walk::kCameraShift;
+  static constexpr int kCameraBits = Walk::kCameraBits;
+  static constexpr int kSlots = Walk::kSlots;
+  static constexpr int kQ = Walk::kQ;
+  static constexpr uint8_t kFootprint = Walk::kFootprint;
 
   BevGrid grid_;
   SurroundViewOptions options_;

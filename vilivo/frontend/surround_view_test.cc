@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "vilivo/core/avx512.h"
+#include "vilivo/core/simd.h"
 #include "vilivo/core/error.h"
 #include "vilivo/frontend/free_space_segmenter.h"
 
@@ -310,14 +310,10 @@ TEST(SurroundViewTest, RenderWithLabelsIsRenderAndLabelsToMask) {
   EXPECT_GT(cv::countNonZero(mask == kMaskObstacle), 10000);
 }
 
-// The AVX-512 walk and the SSE2 one give the same images and masks, together and apart (a CPU
-// without AVX-512 runs the SSE2 one only).
-TEST(SurroundViewTest, Avx512AndSse2GiveTheSameBytes) {
-  if (!cpuHasAvx512()) GTEST_SKIP() << "no AVX-512 on this CPU";
+// Every SIMD target's walk gives the scalar one's images and masks, together and apart.
+TEST(SurroundViewTest, EverySimdTargetGivesTheScalarBytes) {
   const Rig& rig = smallRig();
-  SurroundViewOptions sse2;
-  sse2.allow_avx512 = false;
-  const SurroundView fast(rig), slow(rig, sse2);
+  const SurroundView sv(rig);
   std::array<bool, 256> free_class{};
   free_class[1] = free_class[3] = true;
   for (const uint64_t seed : {1, 2, 3}) {
@@ -329,15 +325,26 @@ TEST(SurroundViewTest, Avx512AndSse2GiveTheSameBytes) {
       cv::addWeighted(im, 0.5, noise, 0.5, 0.0, im);
     }
     const std::vector<cv::Mat> labels = randomLabels(rig, seed);
-    cv::Mat bev_fast, mask_fast, bev_slow, mask_slow;
-    fast.render(images, labels, free_class, &bev_fast, &mask_fast);
-    slow.render(images, labels, free_class, &bev_slow, &mask_slow);
-    EXPECT_EQ(cv::norm(bev_fast, bev_slow, cv::NORM_INF), 0.0) << seed;
-    EXPECT_EQ(cv::norm(mask_fast, mask_slow, cv::NORM_INF), 0.0) << seed;
-    EXPECT_EQ(cv::norm(fast.render(images), slow.render(images), cv::NORM_INF), 0.0) << seed;
-    EXPECT_EQ(cv::norm(fast.labelsToMask(labels, free_class), mask_slow, cv::NORM_INF), 0.0) << seed;
-    EXPECT_GT(cv::countNonZero(mask_fast == kMaskFree), 10000);
-    EXPECT_GT(cv::countNonZero(mask_fast == kMaskUnobserved), 1000);  // the footprint's groups
+    cv::Mat bev_scalar, mask_scalar;
+    {
+      const ScopedSimdTarget scalar(supportedSimdTargets().back());
+      ASSERT_EQ(currentSimdTarget().name, "scalar");
+      sv.render(images, labels, free_class, &bev_scalar, &mask_scalar);
+    }
+    EXPECT_GT(cv::countNonZero(mask_scalar == kMaskFree), 10000);
+    EXPECT_GT(cv::countNonZero(mask_scalar == kMaskUnobserved), 1000);  // the footprint
+    int targets = 0;
+    forEachSimdTarget([&](const SimdTarget& t) {
+      SCOPED_TRACE(t.name);
+      ++targets;
+      cv::Mat bev, mask;
+      sv.render(images, labels, free_class, &bev, &mask);
+      EXPECT_EQ(cv::norm(bev, bev_scalar, cv::NORM_INF), 0.0) << seed;
+      EXPECT_EQ(cv::norm(mask, mask_scalar, cv::NORM_INF), 0.0) << seed;
+      EXPECT_EQ(cv::norm(sv.render(images), bev_scalar, cv::NORM_INF), 0.0) << seed;
+      EXPECT_EQ(cv::norm(sv.labelsToMask(labels, free_class), mask_scalar, cv::NORM_INF), 0.0) << seed;
+    });
+    EXPECT_GE(targets, 2);  // a vector target and scalar, on every CPU this builds for
   }
 }
 
