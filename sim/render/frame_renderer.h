@@ -49,9 +49,6 @@ struct RenderOptions {
   // A bird's-eye cell is free when its ground is drivable and nothing stands on it below this
   // height (metres above the ground).
   float free_space_clearance = 2.0f;
-  // embree: shade sixteen pixels at a time in AVX-512 where the CPU has it. Off: SSE2 only. The
-  // bytes are the same either way (a test checks it); off is for that test and for profiling.
-  bool allow_avx512 = true;
 };
 
 struct CameraImages {

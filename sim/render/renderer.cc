@@ -1,29 +1,35 @@
 #include "sim/render/renderer.h"
 
+// The shading's lane arithmetic once for every SIMD target (Highway's foreach_target): each lane
+// the same IEEE operations in the same order on every target, so the same bytes (the kernels
+// below; docs/renderer.md, "Determinism").
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "sim/render/renderer.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
 #include <embree3/rtcore.h>
-#include <immintrin.h>
-#include <pmmintrin.h>
+#include <hwy/cache_control.h>
+#include <hwy/highway.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <xmmintrin.h>
 
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
-#include "vilivo/core/avx512.h"
 #include "sim/render/embree_scene.h"
 #include "sim/render/fisheye_rays.h"
-#include "sim/render/sse.h"
 #include "sim/render/texture.h"
 #include "vilivo/core/bev_grid.h"
 #include "vilivo/core/error.h"
+#include "vilivo/core/simd.h"
 
-namespace vilivo::sim {
-
-namespace {
+#ifndef VILIVO_SIM_RENDERER_ONCE
+#define VILIVO_SIM_RENDERER_ONCE
+namespace vilivo::sim::render {
 
 constexpr int kPacket = 16;         // rays per Embree packet: a 4 x 4 block of pixels
 constexpr int kTileWidth = 16;      // a work item: four packets side by side, 16 x 4 pixels,
@@ -33,20 +39,6 @@ constexpr float kInvPi = 0.318309886f;
 constexpr float kPi = 3.14159265f;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-// Steps with an AVX-512 twin (sixteen lanes at a time) are members marked VILIVO_AVX512
-// (vilivo/core/avx512.h), called only where Impl::avx512.
-
-// sse.h's helpers, sixteen lanes wide. (GCC 12 warns on _mm512_sqrt_ps, bug 105593: the masked
-// square root with every lane set is the same instruction.)
-VILIVO_AVX512 inline __m512 dot3(__m512 a0, __m512 a1, __m512 a2, __m512 b0, __m512 b1, __m512 b2) {
-  return _mm512_add_ps(_mm512_mul_ps(a0, b0), _mm512_add_ps(_mm512_mul_ps(a1, b1), _mm512_mul_ps(a2, b2)));
-}
-VILIVO_AVX512 inline __m512 select(__mmask16 mask, __m512 a, __m512 b) { return _mm512_mask_blend_ps(mask, b, a); }
-VILIVO_AVX512 inline __mmask16 mask16(const bool* b) {
-  const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(b));
-  return _mm_test_epi8_mask(bytes, bytes);
-}
-VILIVO_AVX512 inline __m512 sqrt16(__m512 x) { return _mm512_maskz_sqrt_ps(0xFFFF, x); }
 
 // A textured lane's sampler key, by which texture batches group lanes: texture << 4 | wrap_s << 2
 // | wrap_t.
@@ -57,18 +49,9 @@ int samplerTexture(int key) { return key >> 4; }
 WrapMode samplerWrapS(int key) { return static_cast<WrapMode>((key >> 2) & 3); }
 WrapMode samplerWrapT(int key) { return static_cast<WrapMode>(key & 3); }
 
-// Denormals make traversal slow; Embree wants them flushed in every tracing thread.
-struct FlushDenormals {
-  FlushDenormals() {
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-  }
-};
-
 // The lamps that light a point, found through a horizontal grid of cells a quarter of the
 // largest range wide: each cell lists every lamp whose range reaches into it, as columns
-// (position, squared range, intensity) padded to a multiple of four, tested four at a time in
-// SSE. A garage pixel meets about a dozen candidates and is lit by about nine.
+// (position, squared range, intensity) padded to a multiple of four, tested four at a time. A garage pixel meets about a dozen candidates and is lit by about nine.
 class LampGrid {
  public:
   // The strongest lamps at a point, strongest first, for shadow rays.
@@ -112,88 +95,25 @@ class LampGrid {
       }
   }
 
-  // Adds to *total the irradiance of every lamp whose range covers p and whose light meets the
-  // front of both the shading normal n and the geometric normal ng, and keeps the `keep`
-  // strongest of them (at most 8) in *strongest.
-  void light(const Eigen::Vector3f& p, const Eigen::Vector3f& n, const Eigen::Vector3f& ng, int keep,
-             Eigen::Vector3f* total, Strongest* strongest) const {
-    strongest->count = 0;
-    if (cells_.empty()) return;
-    const float fx = (p.x() - lo_.x()) / cell_, fy = (p.y() - lo_.y()) / cell_;
-    if (!(fx >= 0.0f && fy >= 0.0f && fx < nx_ && fy < ny_)) return;  // beyond every range
-    const Cell& cell = cells_[static_cast<size_t>(static_cast<int>(fy)) * nx_ + static_cast<int>(fx)];
-    const __m128 px = _mm_set1_ps(p.x()), py = _mm_set1_ps(p.y()), pz = _mm_set1_ps(p.z());
-    const __m128 nx = _mm_set1_ps(n.x()), ny = _mm_set1_ps(n.y()), nz = _mm_set1_ps(n.z());
-    const __m128 gx = _mm_set1_ps(ng.x()), gy = _mm_set1_ps(ng.y()), gz = _mm_set1_ps(ng.z());
-    const __m128 zero = _mm_setzero_ps(), tiny = _mm_set1_ps(1e-8f), one = _mm_set1_ps(1.0f);
-    __m128 sum_r = zero, sum_g = zero, sum_b = zero;
-    for (size_t i = cell.first; i < cell.first + cell.count; i += 4) {
-      const __m128 dx = _mm_sub_ps(_mm_load_ps(&x_[i]), px);
-      const __m128 dy = _mm_sub_ps(_mm_load_ps(&y_[i]), py);
-      const __m128 dz = _mm_sub_ps(_mm_load_ps(&z_[i]), pz);
-      const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-      __m128 ok = _mm_and_ps(_mm_cmplt_ps(d2, _mm_load_ps(&r2_[i])), _mm_cmpge_ps(d2, tiny));
-      if (!_mm_movemask_ps(ok)) continue;
-      const __m128 dist = _mm_sqrt_ps(d2);
-      const __m128 inv = _mm_div_ps(one, dist);
-      const __m128 lx = _mm_mul_ps(dx, inv), ly = _mm_mul_ps(dy, inv), lz = _mm_mul_ps(dz, inv);
-      const __m128 c = _mm_add_ps(_mm_add_ps(_mm_mul_ps(nx, lx), _mm_mul_ps(ny, ly)), _mm_mul_ps(nz, lz));
-      const __m128 cg = _mm_add_ps(_mm_add_ps(_mm_mul_ps(gx, lx), _mm_mul_ps(gy, ly)), _mm_mul_ps(gz, lz));
-      ok = _mm_and_ps(ok, _mm_and_ps(_mm_cmpgt_ps(c, zero), _mm_cmpgt_ps(cg, zero)));
-      if (!_mm_movemask_ps(ok)) continue;
-      const __m128 w = _mm_and_ps(ok, _mm_div_ps(c, d2));  // cos / d^2, 0 where unlit
-      sum_r = _mm_add_ps(sum_r, _mm_mul_ps(w, _mm_load_ps(&ir_[i])));
-      sum_g = _mm_add_ps(sum_g, _mm_mul_ps(w, _mm_load_ps(&ig_[i])));
-      sum_b = _mm_add_ps(sum_b, _mm_mul_ps(w, _mm_load_ps(&ib_[i])));
-      if (keep <= 0) continue;
-      // Lanes stronger than the weakest kept (or any, while fewer are kept).
-      const __m128 strength = _mm_mul_ps(w, _mm_load_ps(&isum_[i]));
-      const float floor_strength = strongest->count < keep ? 0.0f : strongest->strength[keep - 1];
-      const int better = _mm_movemask_ps(_mm_and_ps(ok, _mm_cmpgt_ps(strength, _mm_set1_ps(floor_strength))));
-      if (!better) continue;
-      alignas(16) float S[4], W[4], L[3][4], D[4];
-      _mm_store_ps(S, strength);
-      _mm_store_ps(W, w);
-      _mm_store_ps(L[0], lx);
-      _mm_store_ps(L[1], ly);
-      _mm_store_ps(L[2], lz);
-      _mm_store_ps(D, dist);
-      for (int k = 0; k < 4; ++k) {
-        if (!(better & (1 << k))) continue;
-        if (strongest->count == keep && !(S[k] > strongest->strength[keep - 1])) continue;
-        // Insert in strength order (ties: the earlier lamp first); the weakest drops out.
-        int at = std::min(strongest->count, keep - 1);
-        while (at > 0 && strongest->strength[at - 1] < S[k]) {
-          strongest->strength[at] = strongest->strength[at - 1];
-          strongest->irradiance[at] = strongest->irradiance[at - 1];
-          strongest->direction[at] = strongest->direction[at - 1];
-          strongest->distance[at] = strongest->distance[at - 1];
-          --at;
-        }
-        const int lamp = lamp_[i + k];
-        strongest->strength[at] = S[k];
-        strongest->irradiance[at] = W[k] * lamps_[lamp].intensity;
-        strongest->direction[at] = Eigen::Vector3f(L[0][k], L[1][k], L[2][k]);
-        strongest->distance[at] = D[k];
-        strongest->count = std::min(strongest->count + 1, keep);
-      }
-    }
-    *total += Eigen::Vector3f(horizontalSum(sum_r), horizontalSum(sum_g), horizontalSum(sum_b));
-  }
-
- private:
   struct Cell {
     size_t first = 0, count = 0;  // columns, a multiple of four
   };
-  template <typename T>
-  using Aligned = std::vector<T, Eigen::aligned_allocator<T>>;
-
-  static float horizontalSum(__m128 v) {
-    alignas(16) float f[4];
-    _mm_store_ps(f, v);
-    return (f[0] + f[1]) + (f[2] + f[3]);
+  // The cell that holds p, or null beyond every range (the kernels' LampLights sums its lamps).
+  const Cell* cellAt(const float p[3]) const {
+    if (cells_.empty()) return nullptr;
+    const float fx = (p[0] - lo_.x()) / cell_, fy = (p[1] - lo_.y()) / cell_;
+    if (!(fx >= 0.0f && fy >= 0.0f && fx < nx_ && fy < ny_)) return nullptr;
+    return &cells_[static_cast<size_t>(static_cast<int>(fy)) * nx_ + static_cast<int>(fx)];
   }
 
+  // The columns, read by the kernels.
+  template <typename T>
+  using Aligned = std::vector<T, Eigen::aligned_allocator<T>>;
+  const std::vector<PointLight>& lamps_;
+  Aligned<float> x_, y_, z_, r2_, ir_, ig_, ib_, isum_;
+  std::vector<int> lamp_;
+
+ private:
   void push(const PointLight& L, float radius, int lamp) {
     x_.push_back(L.position.x());
     y_.push_back(L.position.y());
@@ -206,19 +126,16 @@ class LampGrid {
     lamp_.push_back(lamp);
   }
 
-  const std::vector<PointLight>& lamps_;
   std::vector<Cell> cells_;
-  Aligned<float> x_, y_, z_, r2_, ir_, ig_, ib_, isum_;
-  std::vector<int> lamp_;
   Eigen::Vector2f lo_ = Eigen::Vector2f::Zero();
   float cell_ = 1.0f;
   int nx_ = 0, ny_ = 0;
 };
 
 // One 4 x 4 block of pixels, traced and shaded together. The shading keeps Embree's layout, one
-// array of 16 lanes per quantity, so that each step is a loop over lanes that the compiler runs
-// four pixels at a time; only what a hit indexes (mesh data, texels, lamps) is gathered lane by
-// lane. Sums of three products are written as Eigen's dot() adds them, x0 + (x1 + x2).
+// array of 16 lanes per quantity, so that each step is a loop over lanes a vector at a time; only
+// what a hit indexes (mesh data, texels, lamps) is gathered lane by lane. Sums of three products
+// are written as Eigen's dot() adds them, x0 + (x1 + x2).
 struct Packet {
   static constexpr int kMaxLights = 1 + 8;  // the sun and the shadowed lamps
   alignas(64) RTCRayHit16 rh;
@@ -250,6 +167,395 @@ struct Packet {
   int n_batches = 0;
 };
 
+}  // namespace vilivo::sim::render
+#endif
+
+HWY_BEFORE_NAMESPACE();
+namespace vilivo::sim::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+using namespace vilivo::sim::render;
+
+// Each step below runs over the packet's 16 lanes a vector at a time (Lanes(D) divides 16 on every
+// target), each lane's IEEE operations those of one lane at a time, in the same order; a sign
+// flip is a multiplication by -1 (exact).
+using D = hn::CappedTag<float, kPacket>;
+using DI = hn::RebindToSigned<D>;
+using V = hn::Vec<D>;
+using VI = hn::Vec<DI>;
+using M = hn::Mask<D>;
+
+// a0 b0 + (a1 b1 + a2 b2): the order of Eigen's dot(), so that lanes match scalar code.
+HWY_INLINE V dot3(V a0, V a1, V a2, V b0, V b1, V b2) {
+  return hn::Add(hn::Mul(a0, b0), hn::Add(hn::Mul(a1, b1), hn::Mul(a2, b2)));
+}
+
+// Lanes i .. i + Lanes(D) - 1 of a bool array as a mask.
+HWY_INLINE M boolMask(const bool* b) {
+  const DI di;
+  const hn::Rebind<uint8_t, DI> d8;
+  static_assert(sizeof(bool) == 1, "bools are bytes");
+  uint8_t bytes[kPacket];
+  std::memcpy(bytes, b, hn::Lanes(di));
+  return hn::RebindMask(D(), hn::Ne(hn::PromoteTo(di, hn::LoadU(d8, bytes)), hn::Zero(di)));
+}
+
+// The primary rays of the block at (bx, by) (r: camera to world), their differentials; returns
+// how many are live. The packet holds initPacket()'s fields for this camera.
+int GenerateRays(const CameraRays& rays, const float r[3][3], int bx, int by, Packet* P) {
+  const D d;
+  const DI di;
+  const CameraRays::Block& B = rays.block(bx / 4, by / 4);
+  // The blocks of a row lie one after the other; the table is far larger than the caches, so
+  // fetch two packets ahead (the hardware prefetcher does not keep up beside the texels).
+  const char* ahead = reinterpret_cast<const char*>(&B + 2);
+  if (bx + 8 < rays.width())
+    for (size_t line = 0; line < sizeof(CameraRays::Block); line += 64) hwy::Prefetch(ahead + line);
+  RTCRayHit16& rh = P->rh;
+  float* dir[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
+  float* ddx[3] = {P->ddx[0], P->ddx[1], P->ddx[2]};
+  float* ddy[3] = {P->ddy[0], P->ddy[1], P->ddy[2]};
+  int active = 0;
+  const VI none = hn::Set(di, static_cast<int>(RTC_INVALID_GEOMETRY_ID));
+  for (int i = 0; i < kPacket; i += static_cast<int>(hn::Lanes(d))) {
+    for (size_t k = 0; k < hn::Lanes(d); ++k) {  // rows of four pixels
+      P->x[i + k] = bx + static_cast<int>((i + k) % 4);
+      P->y[i + k] = by + static_cast<int>((i + k) / 4);
+    }
+    const M valid = boolMask(B.valid + i);
+    hn::StoreU(hn::VecFromMask(di, hn::RebindMask(di, valid)), di, P->valid + i);
+    active += static_cast<int>(hn::CountTrue(d, valid));
+    hn::StoreU(hn::IfThenElse(valid, hn::Set(d, kInf), hn::Set(d, -kInf)), d, rh.ray.tfar + i);  // inactive lanes
+    hn::StoreU(none, di, reinterpret_cast<int*>(rh.hit.geomID) + i);
+    hn::StoreU(none, di, reinterpret_cast<int*>(rh.hit.instID[0]) + i);
+    // Camera to world; invalid lanes hold zero bearings.
+    const auto rotate = [&](const float v[3][kPacket], float* const out[3]) {
+      const V v0 = hn::LoadU(d, v[0] + i), v1 = hn::LoadU(d, v[1] + i), v2 = hn::LoadU(d, v[2] + i);
+      for (int c = 0; c < 3; ++c)
+        hn::StoreU(dot3(hn::Set(d, r[c][0]), hn::Set(d, r[c][1]), hn::Set(d, r[c][2]), v0, v1, v2), d, out[c] + i);
+    };
+    rotate(B.bearing, dir);
+    rotate(B.d_dx, ddx);
+    rotate(B.d_dy, ddy);
+  }
+  return active;
+}
+
+// surface()'s lane arithmetic: the sky where the ray escapes, the normals facing the camera, the
+// hit points and the footprints' texture-space axes (du/dx, dv/dx, du/dy, dv/dy).
+void SurfaceLanes(const Scene& scene, const bool has_normals[kPacket], const float duv_dp[6][kPacket], Packet* P,
+                  float duv[4][kPacket]) {
+  const D d;
+  const RTCRayHit16& rh = P->rh;
+  const V zero = hn::Zero(d), minus = hn::Set(d, -1.0f), plus = hn::Set(d, 1.0f);
+  const auto load = [&](const float* p) { return hn::LoadU(d, p); };
+  for (int i = 0; i < kPacket; i += static_cast<int>(hn::Lanes(d))) {
+    const V dx = load(rh.ray.dir_x + i), dy = load(rh.ray.dir_y + i), dz = load(rh.ray.dir_z + i);
+    const M lit = boolMask(P->lit + i);
+    // The sky, for lanes that see it: sqrt(max(dz, 0)), 0 where dz is not above 0.
+    const V s = hn::Sqrt(hn::IfThenElseZero(hn::Gt(dz, zero), dz));
+    const M below_horizon = hn::Lt(dz, zero);
+    for (int c = 0; c < 3; ++c) {
+      const V h = hn::Set(d, scene.sky_horizon[c]), z = hn::Set(d, scene.sky_zenith[c]);
+      const V sky = hn::IfThenElse(below_horizon, hn::Mul(hn::Set(d, 0.6f), h), hn::Add(h, hn::Mul(s, hn::Sub(z, h))));
+      hn::StoreU(hn::IfThenElse(lit, load(P->radiance[c] + i), sky), d, P->radiance[c] + i);
+    }
+    V gx = load(P->ng[0] + i), gy = load(P->ng[1] + i), gz = load(P->ng[2] + i);
+    const V g_sign = hn::IfThenElse(hn::Gt(dot3(gx, gy, gz, dx, dy, dz), zero), minus, plus);
+    gx = hn::Mul(g_sign, gx);
+    gy = hn::Mul(g_sign, gy);
+    gz = hn::Mul(g_sign, gz);
+    const V mx = load(P->n[0] + i), my = load(P->n[1] + i), mz = load(P->n[2] + i);
+    const V len = hn::Sqrt(dot3(mx, my, mz, mx, my, mz));
+    const M normalised = hn::And(boolMask(has_normals + i), hn::Gt(len, zero));
+    V nx = hn::IfThenElse(normalised, hn::Div(mx, len), gx);
+    V ny = hn::IfThenElse(normalised, hn::Div(my, len), gy);
+    V nz = hn::IfThenElse(normalised, hn::Div(mz, len), gz);
+    const V n_sign = hn::IfThenElse(hn::Lt(dot3(nx, ny, nz, gx, gy, gz), zero), minus, plus);
+    nx = hn::Mul(n_sign, nx);
+    ny = hn::Mul(n_sign, ny);
+    nz = hn::Mul(n_sign, nz);
+    hn::StoreU(nx, d, P->n[0] + i);
+    hn::StoreU(ny, d, P->n[1] + i);
+    hn::StoreU(nz, d, P->n[2] + i);
+    hn::StoreU(gx, d, P->ng[0] + i);
+    hn::StoreU(gy, d, P->ng[1] + i);
+    hn::StoreU(gz, d, P->ng[2] + i);
+    const V t = load(rh.ray.tfar + i);
+    hn::StoreU(hn::Add(load(rh.ray.org_x + i), hn::Mul(t, dx)), d, P->p[0] + i);
+    hn::StoreU(hn::Add(load(rh.ray.org_y + i), hn::Mul(t, dy)), d, P->p[1] + i);
+    hn::StoreU(hn::Add(load(rh.ray.org_z + i), hn::Mul(t, dz)), d, P->p[2] + i);
+    // The footprint's texture-space axes; none where the ray grazes the surface (or dn is NaN).
+    const V dn = dot3(dx, dy, dz, gx, gy, gz);
+    const M grazing = hn::Not(hn::Gt(hn::Abs(dn), hn::Set(d, 1e-6f)));
+    const V ax = load(P->ddx[0] + i), ay = load(P->ddx[1] + i), az = load(P->ddx[2] + i);
+    const V bx = load(P->ddy[0] + i), by = load(P->ddy[1] + i), bz = load(P->ddy[2] + i);
+    const V kx = hn::Div(dot3(ax, ay, az, gx, gy, gz), dn);
+    const V ky = hn::Div(dot3(bx, by, bz, gx, gy, gz), dn);
+    const V px = hn::Mul(t, hn::Sub(ax, hn::Mul(kx, dx)));
+    const V py = hn::Mul(t, hn::Sub(ay, hn::Mul(kx, dy)));
+    const V pz = hn::Mul(t, hn::Sub(az, hn::Mul(kx, dz)));
+    const V qx = hn::Mul(t, hn::Sub(bx, hn::Mul(ky, dx)));
+    const V qy = hn::Mul(t, hn::Sub(by, hn::Mul(ky, dy)));
+    const V qz = hn::Mul(t, hn::Sub(bz, hn::Mul(ky, dz)));
+    const V inf = hn::Set(d, kInf);
+    const V m0 = load(duv_dp[0] + i), m1 = load(duv_dp[1] + i), m2 = load(duv_dp[2] + i);
+    const V m3 = load(duv_dp[3] + i), m4 = load(duv_dp[4] + i), m5 = load(duv_dp[5] + i);
+    hn::StoreU(hn::IfThenElse(grazing, inf, dot3(m0, m1, m2, px, py, pz)), d, duv[0] + i);
+    hn::StoreU(hn::IfThenElse(grazing, inf, dot3(m3, m4, m5, px, py, pz)), d, duv[1] + i);
+    hn::StoreU(hn::IfThenElse(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)), d, duv[2] + i);
+    hn::StoreU(hn::IfThenElse(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)), d, duv[3] + i);
+  }
+}
+
+// light()'s sky, ambient and suns: the sky hemisphere by how much the surface faces up, the
+// ambient term, and the first sun that a lit point faces as light slot 0.
+void SkyAndSuns(const Scene& scene, Packet* P) {
+  const D d;
+  const DI di;
+  const V one = hn::Set(d, 1.0f), half = hn::Set(d, 0.5f), zero = hn::Zero(d);
+  for (int i = 0; i < kPacket; i += static_cast<int>(hn::Lanes(d))) {
+    const V up = hn::Mul(half, hn::Add(one, hn::LoadU(d, P->n[2] + i)));
+    const V down_half = hn::Mul(hn::Sub(one, up), half);
+    for (int c = 0; c < 3; ++c)
+      hn::StoreU(hn::Add(hn::Set(d, scene.ambient[c]),
+                        hn::Mul(hn::Set(d, kPi), hn::Add(hn::Mul(up, hn::Set(d, scene.sky_zenith[c])),
+                                                         hn::Mul(down_half, hn::Set(d, scene.sky_horizon[c]))))),
+                d, P->irradiance[c] + i);
+    VI lights = hn::Zero(di);
+    V e[3] = {zero, zero, zero}, dir[3] = {zero, zero, zero}, dist = zero;
+    const M surface = boolMask(P->lit + i);
+    const V n[3] = {hn::LoadU(d, P->n[0] + i), hn::LoadU(d, P->n[1] + i), hn::LoadU(d, P->n[2] + i)};
+    const V ng[3] = {hn::LoadU(d, P->ng[0] + i), hn::LoadU(d, P->ng[1] + i), hn::LoadU(d, P->ng[2] + i)};
+    for (const DirectionalLight& sun : scene.suns) {
+      const V l[3] = {hn::Set(d, sun.direction_to_light.x()), hn::Set(d, sun.direction_to_light.y()),
+                      hn::Set(d, sun.direction_to_light.z())};
+      const V c = dot3(n[0], n[1], n[2], l[0], l[1], l[2]);
+      const V cg = dot3(ng[0], ng[1], ng[2], l[0], l[1], l[2]);
+      const M lit = hn::And(hn::And(surface, hn::RebindMask(d, hn::Eq(lights, hn::Zero(di)))),
+                            hn::And(hn::Gt(c, zero), hn::Gt(cg, zero)));
+      for (int k = 0; k < 3; ++k) {
+        e[k] = hn::IfThenElse(lit, hn::Mul(c, hn::Set(d, sun.irradiance[k])), e[k]);
+        dir[k] = hn::IfThenElse(lit, l[k], dir[k]);
+      }
+      dist = hn::IfThenElse(lit, hn::Set(d, kInf), dist);
+      lights = hn::IfThenElse(hn::RebindMask(di, lit), hn::Set(di, 1), lights);
+    }
+    for (int k = 0; k < 3; ++k) {
+      hn::StoreU(e[k], d, P->light_e[0][k] + i);
+      hn::StoreU(dir[k], d, P->light_dir[0][k] + i);
+    }
+    hn::StoreU(dist, d, P->light_dist[0] + i);
+    hn::StoreU(lights, di, P->lights + i);
+  }
+}
+
+// The lamps at a point (LampGrid's columns of its cell, four at a time): adds to *total the
+// irradiance of every lamp whose range covers p and whose light meets the front of both the
+// shading normal n and the geometric normal ng, and keeps the `keep` strongest of them in
+// *strongest. Lamp j of the cell is summed in lane j % 4 and the four lanes added (s0 + s1) +
+// (s2 + s3) at the end, on every target; without vectors, lamp by lamp into the four sums.
+HWY_INLINE void lampsAt(const LampGrid& grid, const LampGrid::Cell& cell, const float p[3], const float n[3],
+                        const float ng[3], int keep, float total[3], LampGrid::Strongest* strongest) {
+  strongest->count = 0;
+  // Keeps lamp `lamp` of strength S (a lane that is lit and stronger than the weakest kept),
+  // in strength order (ties: the earlier lamp first); the weakest drops out.
+  const auto insert = [&](int lamp, float S, float W, const float L[3], float dist) {
+    if (strongest->count == keep && !(S > strongest->strength[keep - 1])) return;
+    int at = std::min(strongest->count, keep - 1);
+    while (at > 0 && strongest->strength[at - 1] < S) {
+      strongest->strength[at] = strongest->strength[at - 1];
+      strongest->irradiance[at] = strongest->irradiance[at - 1];
+      strongest->direction[at] = strongest->direction[at - 1];
+      strongest->distance[at] = strongest->distance[at - 1];
+      --at;
+    }
+    strongest->strength[at] = S;
+    strongest->irradiance[at] = W * grid.lamps_[lamp].intensity;
+    strongest->direction[at] = Eigen::Vector3f(L[0], L[1], L[2]);
+    strongest->distance[at] = dist;
+    strongest->count = std::min(strongest->count + 1, keep);
+  };
+  float sums[3][4] = {};
+#if HWY_TARGET == HWY_SCALAR
+  for (size_t i = cell.first; i < cell.first + cell.count; ++i) {
+    const int lane = static_cast<int>((i - cell.first) % 4);
+    const float dx = grid.x_[i] - p[0], dy = grid.y_[i] - p[1], dz = grid.z_[i] - p[2];
+    const float d2 = (dx * dx + dy * dy) + dz * dz;
+    if (!(d2 < grid.r2_[i] && d2 >= 1e-8f)) continue;
+    const float dist = std::sqrt(d2);
+    const float inv = 1.0f / dist;
+    const float L[3] = {dx * inv, dy * inv, dz * inv};
+    const float c = (n[0] * L[0] + n[1] * L[1]) + n[2] * L[2];
+    const float cg = (ng[0] * L[0] + ng[1] * L[1]) + ng[2] * L[2];
+    if (!(c > 0.0f && cg > 0.0f)) continue;
+    const float w = c / d2;  // cos / d^2
+    sums[0][lane] = sums[0][lane] + w * grid.ir_[i];
+    sums[1][lane] = sums[1][lane] + w * grid.ig_[i];
+    sums[2][lane] = sums[2][lane] + w * grid.ib_[i];
+    if (keep <= 0) continue;
+    const float strength = w * grid.isum_[i];
+    const float floor_strength = strongest->count < keep ? 0.0f : strongest->strength[keep - 1];
+    if (strength > floor_strength) insert(grid.lamp_[i], strength, w, L, dist);
+  }
+#else
+  const hn::FixedTag<float, 4> d;
+  using V4 = hn::Vec<decltype(d)>;
+  const V4 px = hn::Set(d, p[0]), py = hn::Set(d, p[1]), pz = hn::Set(d, p[2]);
+  const V4 nx = hn::Set(d, n[0]), ny = hn::Set(d, n[1]), nz = hn::Set(d, n[2]);
+  const V4 gx = hn::Set(d, ng[0]), gy = hn::Set(d, ng[1]), gz = hn::Set(d, ng[2]);
+  const V4 zero = hn::Zero(d), tiny = hn::Set(d, 1e-8f), one = hn::Set(d, 1.0f);
+  V4 sum_r = zero, sum_g = zero, sum_b = zero;
+  for (size_t i = cell.first; i < cell.first + cell.count; i += 4) {
+    const V4 dx = hn::Sub(hn::LoadU(d, &grid.x_[i]), px);
+    const V4 dy = hn::Sub(hn::LoadU(d, &grid.y_[i]), py);
+    const V4 dz = hn::Sub(hn::LoadU(d, &grid.z_[i]), pz);
+    const V4 d2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+    auto ok = hn::And(hn::Lt(d2, hn::LoadU(d, &grid.r2_[i])), hn::Ge(d2, tiny));
+    if (hn::AllFalse(d, ok)) continue;
+    const V4 dist = hn::Sqrt(d2);
+    const V4 inv = hn::Div(one, dist);
+    const V4 lx = hn::Mul(dx, inv), ly = hn::Mul(dy, inv), lz = hn::Mul(dz, inv);
+    const V4 c = hn::Add(hn::Add(hn::Mul(nx, lx), hn::Mul(ny, ly)), hn::Mul(nz, lz));
+    const V4 cg = hn::Add(hn::Add(hn::Mul(gx, lx), hn::Mul(gy, ly)), hn::Mul(gz, lz));
+    ok = hn::And(ok, hn::And(hn::Gt(c, zero), hn::Gt(cg, zero)));
+    if (hn::AllFalse(d, ok)) continue;
+    const V4 w = hn::IfThenElseZero(ok, hn::Div(c, d2));  // cos / d^2, 0 where unlit
+    sum_r = hn::Add(sum_r, hn::Mul(w, hn::LoadU(d, &grid.ir_[i])));
+    sum_g = hn::Add(sum_g, hn::Mul(w, hn::LoadU(d, &grid.ig_[i])));
+    sum_b = hn::Add(sum_b, hn::Mul(w, hn::LoadU(d, &grid.ib_[i])));
+    if (keep <= 0) continue;
+    // Lanes stronger than the weakest kept (or any, while fewer are kept).
+    const V4 strength = hn::Mul(w, hn::LoadU(d, &grid.isum_[i]));
+    const float floor_strength = strongest->count < keep ? 0.0f : strongest->strength[keep - 1];
+    const auto better = hn::And(ok, hn::Gt(strength, hn::Set(d, floor_strength)));
+    if (hn::AllFalse(d, better)) continue;
+    HWY_ALIGN float S[4], W[4], L[3][4], Dist[4];
+    hn::StoreU(strength, d, S);
+    hn::StoreU(w, d, W);
+    hn::StoreU(lx, d, L[0]);
+    hn::StoreU(ly, d, L[1]);
+    hn::StoreU(lz, d, L[2]);
+    hn::StoreU(dist, d, Dist);
+    HWY_ALIGN int32_t B[4];
+    const hn::FixedTag<int32_t, 4> di;
+    hn::StoreU(hn::VecFromMask(di, hn::RebindMask(di, better)), di, B);
+    for (int k = 0; k < 4; ++k) {
+      if (!B[k]) continue;
+      const float Lk[3] = {L[0][k], L[1][k], L[2][k]};
+      insert(grid.lamp_[i + k], S[k], W[k], Lk, Dist[k]);
+    }
+  }
+  hn::StoreU(sum_r, d, sums[0]);
+  hn::StoreU(sum_g, d, sums[1]);
+  hn::StoreU(sum_b, d, sums[2]);
+#endif
+  for (int c = 0; c < 3; ++c) total[c] = total[c] + ((sums[c][0] + sums[c][1]) + (sums[c][2] + sums[c][3]));
+}
+
+// light()'s lamps: the strongest `shadowed_lamps` as lights for shadow rays, the others summed.
+void LampLights(const LampGrid& grid, int shadowed_lamps, Packet* P) {
+  for (int i = 0; i < kPacket; ++i) {
+    if (!P->lit[i]) continue;
+    const float n[3] = {P->n[0][i], P->n[1][i], P->n[2][i]};
+    const float ng[3] = {P->ng[0][i], P->ng[1][i], P->ng[2][i]};
+    const float p[3] = {P->p[0][i], P->p[1][i], P->p[2][i]};
+    const LampGrid::Cell* cell = grid.cellAt(p);
+    if (!cell) continue;  // beyond every range
+    float total[3] = {0.0f, 0.0f, 0.0f};
+    LampGrid::Strongest strongest;
+    lampsAt(grid, *cell, p, n, ng, shadowed_lamps, total, &strongest);
+    for (int k = 0; k < strongest.count; ++k) {
+      const int slot = P->lights[i]++;
+      for (int c = 0; c < 3; ++c) {
+        P->light_e[slot][c][i] = strongest.irradiance[k][c];
+        P->light_dir[slot][c][i] = strongest.direction[k][c];
+        total[c] -= strongest.irradiance[k][c];
+      }
+      P->light_dist[slot][i] = strongest.distance[k];
+    }
+    // Rounding can leave -1e-9 where every lamp was kept.
+    for (int c = 0; c < 3; ++c) P->irradiance[c][i] += std::max(total[c], 0.0f);
+  }
+}
+
+// shadows()' ray origins: off the surface by a margin that grows with the distance (float
+// precision of the hit), max(t / 1000, 1) as SSE's maxps takes it (1 where t is undefined).
+void ShadowOrigins(const Packet& P, float* const origin[3]) {
+  const D d;
+  const V one = hn::Set(d, 1.0f);
+  for (int i = 0; i < kPacket; i += static_cast<int>(hn::Lanes(d))) {
+    const V t = hn::Mul(hn::LoadU(d, P.rh.ray.tfar + i), hn::Set(d, 1e-3f));
+    const V offset = hn::Mul(hn::Set(d, 2e-3f), hn::IfThenElse(hn::Gt(t, one), t, one));
+    for (int c = 0; c < 3; ++c)
+      hn::StoreU(hn::Add(hn::LoadU(d, P.p[c] + i), hn::Mul(offset, hn::LoadU(d, P.ng[c] + i))), d, origin[c] + i);
+  }
+}
+
+// shadows()' rays towards light slot k: the lanes with a k-th light, up to it less a millimetre,
+// or unbounded towards a sun; returns how many are live.
+int ShadowRays(const Packet& P, int k, int svalid[kPacket], RTCRay16* sr) {
+  const D d;
+  const DI di;
+  int live = 0;
+  const V inf = hn::Set(d, kInf);
+  for (int i = 0; i < kPacket; i += static_cast<int>(hn::Lanes(d))) {
+    const M on = hn::And(boolMask(P.lit + i), hn::RebindMask(d, hn::Gt(hn::LoadU(di, P.lights + i), hn::Set(di, k))));
+    hn::StoreU(hn::VecFromMask(di, hn::RebindMask(di, on)), di, svalid + i);
+    live += static_cast<int>(hn::CountTrue(d, on));
+    const V dist = hn::LoadU(d, P.light_dist[k] + i);
+    const M unbounded = hn::Eq(hn::Abs(dist), inf);  // std::isinf
+    hn::StoreU(hn::IfThenElse(on, hn::IfThenElse(unbounded, inf, hn::Sub(dist, hn::Set(d, 1e-3f))), hn::Set(d, -kInf)),
+              d, sr->tfar + i);
+    hn::StoreU(hn::LoadU(d, P.light_dir[k][0] + i), d, sr->dir_x + i);  // unread where off
+    hn::StoreU(hn::LoadU(d, P.light_dir[k][1] + i), d, sr->dir_y + i);
+    hn::StoreU(hn::LoadU(d, P.light_dir[k][2] + i), d, sr->dir_z + i);
+  }
+  return live;
+}
+
+// integrate()'s lit case: a light a lane lacks or that is shadowed adds +0, which leaves E
+// (never -0) as it is.
+void IntegrateLights(const Packet& P, int max_lights, float L[3][kPacket]) {
+  const D d;
+  const DI di;
+  for (int i = 0; i < kPacket; i += static_cast<int>(hn::Lanes(d))) {
+    const M lit = boolMask(P.lit + i);
+    const VI lights = hn::LoadU(di, P.lights + i);
+    M on[Packet::kMaxLights];
+    for (int k = 0; k < max_lights; ++k)
+      on[k] = hn::And(hn::RebindMask(d, hn::Gt(lights, hn::Set(di, k))), boolMask(P.visible[k] + i));
+    for (int c = 0; c < 3; ++c) {
+      V E = hn::LoadU(d, P.irradiance[c] + i);
+      for (int k = 0; k < max_lights; ++k) E = hn::Add(E, hn::IfThenElseZero(on[k], hn::LoadU(d, P.light_e[k][c] + i)));
+      const V reflected = hn::Mul(hn::Set(d, kInvPi), hn::Mul(hn::LoadU(d, P.albedo[c] + i), E));
+      hn::StoreU(hn::Add(hn::LoadU(d, P.radiance[c] + i), hn::IfThenElseZero(lit, reflected)), d, L[c] + i);
+    }
+  }
+}
+
+}  // namespace vilivo::sim::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace vilivo::sim {
+
+HWY_EXPORT(GenerateRays);
+HWY_EXPORT(SurfaceLanes);
+HWY_EXPORT(SkyAndSuns);
+HWY_EXPORT(LampLights);
+HWY_EXPORT(ShadowOrigins);
+HWY_EXPORT(ShadowRays);
+HWY_EXPORT(IntegrateLights);
+
+using namespace render;
+
+namespace {
+
+// Denormals make traversal slow; Embree wants them flushed in every tracing thread.
+struct FlushDenormals {
+  FlushDenormals() { flushDenormalsInThisThread(); }
+};
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -261,10 +567,8 @@ struct Renderer::Impl {
   std::vector<CameraRays> rays;
   std::vector<size_t> camera_rays;  // of each camera, an index into rays
   LampGrid lamps;
-  bool avx512;  // shade with the AVX-512 code: RenderOptions::allow_avx512 and the CPU has it
 
-  Impl(const Scene& s, const Rig& rig, float lamp_radius, bool allow_avx512)
-      : scene(s), bvh(s), lamps(s.lamps, lamp_radius), avx512(allow_avx512 && cpuHasAvx512()) {
+  Impl(const Scene& s, const Rig& rig, float lamp_radius) : scene(s), bvh(s), lamps(s.lamps, lamp_radius) {
     textures.reserve(s.textures.size());
     for (const TextureImage& t : s.textures) textures.emplace_back(t);
     const auto same_lens = [](const CameraModel& a, const CameraModel& b) {
@@ -280,17 +584,6 @@ struct Renderer::Impl {
         camera_rays.push_back(rays.size());
         rays.emplace_back(*rig.cameras[c].model);
       }
-    }
-  }
-
-  // out = r * v, lane by lane, four lanes at a time.
-  static void rotate(const float r[3][3], const float v[3][kPacket], float* const out[3]) {
-    for (int c = 0; c < 3; ++c) {
-      const __m128 r0 = _mm_set1_ps(r[c][0]), r1 = _mm_set1_ps(r[c][1]), r2 = _mm_set1_ps(r[c][2]);
-      for (int i = 0; i < kPacket; i += 4)
-        _mm_storeu_ps(out[c] + i, _mm_add_ps(_mm_mul_ps(r0, _mm_loadu_ps(v[0] + i)),
-                                             _mm_add_ps(_mm_mul_ps(r1, _mm_loadu_ps(v[1] + i)),
-                                                        _mm_mul_ps(r2, _mm_loadu_ps(v[2] + i)))));
     }
   }
 
@@ -310,54 +603,14 @@ struct Renderer::Impl {
     }
   }
 
-  // rotate() sixteen lanes at a time (the same operations lane for lane).
-  VILIVO_AVX512 static void rotateAvx512(const float r[3][3], const float v[3][kPacket], float* const out[3]) {
-    const __m512 v0 = _mm512_loadu_ps(v[0]), v1 = _mm512_loadu_ps(v[1]), v2 = _mm512_loadu_ps(v[2]);
-    for (int c = 0; c < 3; ++c)
-      _mm512_storeu_ps(out[c], dot3(_mm512_set1_ps(r[c][0]), _mm512_set1_ps(r[c][1]), _mm512_set1_ps(r[c][2]), v0, v1, v2));
-  }
-
   // The primary rays of the block at (bx, by), their differentials; returns how many are live.
   // The packet holds initPacket()'s fields for this camera.
-  static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, int bx, int by, bool avx512, Packet* P) {
+  static int generate(const CameraRays& rays, const Eigen::Matrix3f& R, int bx, int by, Packet* P) {
     if (bx >= rays.width() || by >= rays.height()) return 0;  // a tile's part beyond the image
-    const CameraRays::Block& B = rays.block(bx / 4, by / 4);
-    // The blocks of a row lie one after the other; the table is far larger than the caches, so
-    // fetch two packets ahead (the hardware prefetcher does not keep up beside the texels).
-    const char* ahead = reinterpret_cast<const char*>(&B + 2);
-    if (bx + 8 < rays.width())
-      for (size_t line = 0; line < sizeof(CameraRays::Block); line += 64) _mm_prefetch(ahead + line, _MM_HINT_T0);
-    RTCRayHit16& rh = P->rh;
-    float* dir[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
-    int active = 0;
-    const __m128i x = _mm_add_epi32(_mm_set1_epi32(bx), _mm_setr_epi32(0, 1, 2, 3));
-    const __m128i none = _mm_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID));
-    for (int i = 0; i < kPacket; i += 4) {  // a row of the block
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(P->x + i), x);
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(P->y + i), _mm_set1_epi32(by + i / 4));
-      const __m128 valid = mask4(B.valid + i);
-      _mm_store_si128(reinterpret_cast<__m128i*>(P->valid + i), _mm_castps_si128(valid));
-      active += laneCount(valid);
-      _mm_store_ps(rh.ray.tfar + i, select(valid, _mm_set1_ps(kInf), _mm_set1_ps(-kInf)));  // inactive lanes
-      _mm_store_si128(reinterpret_cast<__m128i*>(rh.hit.geomID + i), none);
-      _mm_store_si128(reinterpret_cast<__m128i*>(rh.hit.instID[0] + i), none);
-    }
-    // Camera to world; invalid lanes hold zero bearings.
     float r[3][3];
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) r[a][b] = R(a, b);
-    float* ddx[3] = {P->ddx[0], P->ddx[1], P->ddx[2]};
-    float* ddy[3] = {P->ddy[0], P->ddy[1], P->ddy[2]};
-    if (avx512) {
-      rotateAvx512(r, B.bearing, dir);
-      rotateAvx512(r, B.d_dx, ddx);
-      rotateAvx512(r, B.d_dy, ddy);
-    } else {
-      rotate(r, B.bearing, dir);
-      rotate(r, B.d_dx, ddx);
-      rotate(r, B.d_dy, ddy);
-    }
-    return active;
+    return HWY_DYNAMIC_DISPATCH(GenerateRays)(rays, r, bx, by, P);
   }
 
   // The surface at each hit: label, normals facing the camera, the material's albedo and the
@@ -367,18 +620,10 @@ struct Renderer::Impl {
   void surface(Packet* P) const {
     bool has_normals[kPacket];
     int sampler[kPacket];  // a textured lane's samplerKey(), else -1
-    alignas(16) float uv[2][kPacket], duv_dp[6][kPacket];
-    if (avx512) {
-      gatherHitsAvx512(P, has_normals, sampler, uv, duv_dp);
-    } else {
-      gatherHits(P, has_normals, sampler, uv, duv_dp);
-    }
+    alignas(64) float uv[2][kPacket], duv_dp[6][kPacket];
+    gatherHits(P, has_normals, sampler, uv, duv_dp);
     alignas(64) float duv[4][kPacket];  // du/dx, dv/dx, du/dy, dv/dy
-    if (avx512) {
-      surfaceLanesAvx512(has_normals, duv_dp, P, duv);
-    } else {
-      surfaceLanes(has_normals, duv_dp, P, duv);
-    }
+    HWY_DYNAMIC_DISPATCH(SurfaceLanes)(scene, has_normals, duv_dp, P, duv);
     // The texture batches, lanes of one texture and wrap mode in lane order, in the order of
     // their first lanes: usually one for the whole packet, whose lanes are then the arrays'.
     P->n_batches = 0;
@@ -404,7 +649,7 @@ struct Renderer::Impl {
           in[c] = gathered[c];
         }
       }
-      textures[b.texture].footprint16(n, in, samplerWrapS(key), samplerWrapT(key), avx512, &b.footprint);
+      textures[b.texture].footprint16(n, in, samplerWrapS(key), samplerWrapT(key), &b.footprint);
     }
   }
 
@@ -485,217 +730,6 @@ struct Renderer::Impl {
   }
   }
 
-  // gatherHits() sixteen lanes at a time: each triangle the packet hits is looked up once and
-  // its data broadcast to its lanes (the same operations lane for lane).
-  VILIVO_AVX512 void gatherHitsAvx512(Packet* P, bool has_normals[kPacket], int sampler[kPacket],
-                                      float uv[2][kPacket], float duv_dp[6][kPacket]) const {
-    const RTCRayHit16& rh = P->rh;
-    const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
-    const __m512i geom = _mm512_loadu_si512(rh.hit.geomID), prim = _mm512_loadu_si512(rh.hit.primID);
-    const __m512i valid = _mm512_loadu_si512(P->valid);
-    __mmask16 left = _mm512_test_epi32_mask(valid, valid) &
-                     _mm512_cmpneq_epi32_mask(geom, _mm512_set1_epi32(static_cast<int>(RTC_INVALID_GEOMETRY_ID)));
-    const __m512 bu = _mm512_loadu_ps(rh.hit.u), bv = _mm512_loadu_ps(rh.hit.v);
-    const __m512 bw = _mm512_sub_ps(_mm512_sub_ps(one, bu), bv);
-    __m512 n[3] = {zero, zero, zero}, ng[3] = {zero, zero, zero}, albedo[3] = {zero, zero, zero};
-    __m512 radiance[3] = {zero, zero, zero}, t_uv[2] = {zero, zero}, M[6] = {zero, zero, zero, zero, zero, zero};
-    __m512i label = _mm512_set1_epi32(static_cast<int>(SemanticClass::kSky)), key = _mm512_set1_epi32(-1);
-    __mmask16 lit = 0, normals = 0;
-    while (left) {
-      const unsigned g = rh.hit.geomID[__builtin_ctz(left)];
-      const __mmask16 in_mesh = left & _mm512_cmpeq_epi32_mask(geom, _mm512_set1_epi32(static_cast<int>(g)));
-      left &= static_cast<__mmask16>(~in_mesh);
-      const Mesh& mesh = scene.meshes[g];
-      label = _mm512_mask_mov_epi32(label, in_mesh, _mm512_set1_epi32(static_cast<int>(mesh.semantic_class)));
-      if (mesh.semantic_class == SemanticClass::kSky) continue;  // no shading, no shadows
-      lit |= in_mesh;
-      const Material* mat = mesh.material >= 0 ? &scene.materials[mesh.material] : nullptr;
-      const bool textured = mat && mat->base_colour_texture >= 0 && !mesh.uvs.empty();
-      const Eigen::Vector3f a = mat ? mat->base_colour : Eigen::Vector3f::Ones();
-      for (int c = 0; c < 3; ++c) {
-        albedo[c] = _mm512_mask_mov_ps(albedo[c], in_mesh, _mm512_set1_ps(a[c]));
-        radiance[c] = _mm512_mask_mov_ps(radiance[c], in_mesh, _mm512_set1_ps(mat ? mat->emissive[c] : 0.0f));
-      }
-      if (!mesh.normals.empty()) normals |= in_mesh;
-      if (textured)
-        key = _mm512_mask_mov_epi32(key, in_mesh, _mm512_set1_epi32(samplerKey(*mat)));
-      for (__mmask16 tri_left = in_mesh; tri_left;) {
-        const unsigned t = rh.hit.primID[__builtin_ctz(tri_left)];
-        const __mmask16 tri = tri_left & _mm512_cmpeq_epi32_mask(prim, _mm512_set1_epi32(static_cast<int>(t)));
-        tri_left &= static_cast<__mmask16>(~tri);
-        const Eigen::Vector3f& g_n = bvh.geometricNormal(g, t);
-        for (int c = 0; c < 3; ++c) ng[c] = _mm512_mask_mov_ps(ng[c], tri, _mm512_set1_ps(g_n[c]));
-        const uint32_t* v = &mesh.indices[3 * t];
-        if (!mesh.normals.empty()) {
-          const Eigen::Vector3f &n0 = mesh.normals[v[0]], &n1 = mesh.normals[v[1]], &n2 = mesh.normals[v[2]];
-          for (int c = 0; c < 3; ++c)
-            n[c] = _mm512_mask_mov_ps(n[c], tri,
-                                      _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(bw, _mm512_set1_ps(n0[c])),
-                                                                  _mm512_mul_ps(bu, _mm512_set1_ps(n1[c]))),
-                                                    _mm512_mul_ps(bv, _mm512_set1_ps(n2[c]))));
-        }
-        if (textured) {
-          const Eigen::Vector2f &t0 = mesh.uvs[v[0]], &t1 = mesh.uvs[v[1]], &t2 = mesh.uvs[v[2]];
-          for (int c = 0; c < 2; ++c)
-            t_uv[c] = _mm512_mask_mov_ps(t_uv[c], tri,
-                                         _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(bw, _mm512_set1_ps(t0[c])),
-                                                                     _mm512_mul_ps(bu, _mm512_set1_ps(t1[c]))),
-                                                       _mm512_mul_ps(bv, _mm512_set1_ps(t2[c]))));
-          const Eigen::Matrix<float, 2, 3>& d = bvh.dUvDp(g, t);
-          for (int r = 0; r < 2; ++r)
-            for (int c = 0; c < 3; ++c) M[3 * r + c] = _mm512_mask_mov_ps(M[3 * r + c], tri, _mm512_set1_ps(d(r, c)));
-        }
-      }
-    }
-    const __m128i one_byte = _mm_set1_epi8(1);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(P->lit), _mm_maskz_mov_epi8(lit, one_byte));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(has_normals), _mm_maskz_mov_epi8(normals, one_byte));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(P->label), _mm512_maskz_cvtepi32_epi8(0xFFFF, label));  // GCC bug 105593 again
-    _mm512_storeu_si512(sampler, key);
-    for (int c = 0; c < 3; ++c) {
-      _mm512_storeu_ps(P->n[c], n[c]);
-      _mm512_storeu_ps(P->ng[c], ng[c]);
-      _mm512_storeu_ps(P->albedo[c], albedo[c]);
-      _mm512_storeu_ps(P->radiance[c], radiance[c]);
-    }
-    for (int c = 0; c < 2; ++c) _mm512_storeu_ps(uv[c], t_uv[c]);
-    for (int c = 0; c < 6; ++c) _mm512_storeu_ps(duv_dp[c], M[c]);
-  }
-
-  // surface()'s lane arithmetic: the sky where the ray escapes, the normals facing the camera, the
-  // hit points and the footprints' texture-space axes (du/dx, dv/dx, du/dy, dv/dy).
-  void surfaceLanes(const bool has_normals[kPacket], const float duv_dp[6][kPacket], Packet* P,
-                    float duv[4][kPacket]) const {
-    const RTCRayHit16& rh = P->rh;
-    const float* d[3] = {rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z};
-  // Four lanes at a time in SSE (the same IEEE operations as one lane at a time; a sign flip
-  // is a multiplication by -1, exact).
-  const __m128 zero = _mm_setzero_ps(), minus = _mm_set1_ps(-1.0f), plus = _mm_set1_ps(1.0f);
-  const auto load = [](const float* p) { return _mm_load_ps(p); };
-  for (int i = 0; i < kPacket; i += 4) {
-    const __m128 dx = load(d[0] + i), dy = load(d[1] + i), dz = load(d[2] + i);
-    const __m128 lit = mask4(P->lit + i);
-    // The sky, for lanes that see it.
-    const __m128 s = _mm_sqrt_ps(_mm_max_ps(dz, zero));
-    const __m128 below_horizon = _mm_cmplt_ps(dz, zero);
-    for (int c = 0; c < 3; ++c) {
-      const __m128 h = _mm_set1_ps(scene.sky_horizon[c]), z = _mm_set1_ps(scene.sky_zenith[c]);
-      const __m128 sky = select(below_horizon, _mm_mul_ps(_mm_set1_ps(0.6f), h),
-                                _mm_add_ps(h, _mm_mul_ps(s, _mm_sub_ps(z, h))));
-      _mm_store_ps(P->radiance[c] + i, select(lit, load(P->radiance[c] + i), sky));
-    }
-    __m128 gx = load(P->ng[0] + i), gy = load(P->ng[1] + i), gz = load(P->ng[2] + i);
-    const __m128 g_sign = select(_mm_cmpgt_ps(dot3(gx, gy, gz, dx, dy, dz), zero), minus, plus);
-    gx = _mm_mul_ps(g_sign, gx);
-    gy = _mm_mul_ps(g_sign, gy);
-    gz = _mm_mul_ps(g_sign, gz);
-    const __m128 mx = load(P->n[0] + i), my = load(P->n[1] + i), mz = load(P->n[2] + i);
-    const __m128 len = _mm_sqrt_ps(dot3(mx, my, mz, mx, my, mz));
-    const __m128 normalised = _mm_and_ps(mask4(has_normals + i), _mm_cmpgt_ps(len, zero));
-    __m128 nx = select(normalised, _mm_div_ps(mx, len), gx);
-    __m128 ny = select(normalised, _mm_div_ps(my, len), gy);
-    __m128 nz = select(normalised, _mm_div_ps(mz, len), gz);
-    const __m128 n_sign = select(_mm_cmplt_ps(dot3(nx, ny, nz, gx, gy, gz), zero), minus, plus);
-    nx = _mm_mul_ps(n_sign, nx);
-    ny = _mm_mul_ps(n_sign, ny);
-    nz = _mm_mul_ps(n_sign, nz);
-    _mm_store_ps(P->n[0] + i, nx);
-    _mm_store_ps(P->n[1] + i, ny);
-    _mm_store_ps(P->n[2] + i, nz);
-    _mm_store_ps(P->ng[0] + i, gx);
-    _mm_store_ps(P->ng[1] + i, gy);
-    _mm_store_ps(P->ng[2] + i, gz);
-    const __m128 t = load(rh.ray.tfar + i);
-    _mm_store_ps(P->p[0] + i, _mm_add_ps(load(rh.ray.org_x + i), _mm_mul_ps(t, dx)));
-    _mm_store_ps(P->p[1] + i, _mm_add_ps(load(rh.ray.org_y + i), _mm_mul_ps(t, dy)));
-    _mm_store_ps(P->p[2] + i, _mm_add_ps(load(rh.ray.org_z + i), _mm_mul_ps(t, dz)));
-    // The footprint's texture-space axes.
-    const __m128 dn = dot3(dx, dy, dz, gx, gy, gz);
-    const __m128 grazing = _mm_cmpngt_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), dn), _mm_set1_ps(1e-6f));
-    const __m128 ax = load(P->ddx[0] + i), ay = load(P->ddx[1] + i), az = load(P->ddx[2] + i);
-    const __m128 bx = load(P->ddy[0] + i), by = load(P->ddy[1] + i), bz = load(P->ddy[2] + i);
-    const __m128 kx = _mm_div_ps(dot3(ax, ay, az, gx, gy, gz), dn);
-    const __m128 ky = _mm_div_ps(dot3(bx, by, bz, gx, gy, gz), dn);
-    const __m128 px = _mm_mul_ps(t, _mm_sub_ps(ax, _mm_mul_ps(kx, dx)));
-    const __m128 py = _mm_mul_ps(t, _mm_sub_ps(ay, _mm_mul_ps(kx, dy)));
-    const __m128 pz = _mm_mul_ps(t, _mm_sub_ps(az, _mm_mul_ps(kx, dz)));
-    const __m128 qx = _mm_mul_ps(t, _mm_sub_ps(bx, _mm_mul_ps(ky, dx)));
-    const __m128 qy = _mm_mul_ps(t, _mm_sub_ps(by, _mm_mul_ps(ky, dy)));
-    const __m128 qz = _mm_mul_ps(t, _mm_sub_ps(bz, _mm_mul_ps(ky, dz)));
-    const __m128 inf = _mm_set1_ps(kInf);
-    const __m128 m0 = load(duv_dp[0] + i), m1 = load(duv_dp[1] + i), m2 = load(duv_dp[2] + i);
-    const __m128 m3 = load(duv_dp[3] + i), m4 = load(duv_dp[4] + i), m5 = load(duv_dp[5] + i);
-    _mm_store_ps(duv[0] + i, select(grazing, inf, dot3(m0, m1, m2, px, py, pz)));
-    _mm_store_ps(duv[1] + i, select(grazing, inf, dot3(m3, m4, m5, px, py, pz)));
-    _mm_store_ps(duv[2] + i, select(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
-    _mm_store_ps(duv[3] + i, select(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
-  }
-  }
-
-  // surfaceLanes() sixteen lanes at a time (the same operations lane for lane).
-  VILIVO_AVX512 void surfaceLanesAvx512(const bool has_normals[kPacket], const float duv_dp[6][kPacket],
-                                        Packet* P, float duv[4][kPacket]) const {
-    const RTCRayHit16& rh = P->rh;
-    const __m512 zero = _mm512_setzero_ps(), minus = _mm512_set1_ps(-1.0f), plus = _mm512_set1_ps(1.0f);
-    const __m512 dx = _mm512_loadu_ps(rh.ray.dir_x), dy = _mm512_loadu_ps(rh.ray.dir_y), dz = _mm512_loadu_ps(rh.ray.dir_z);
-    const __mmask16 lit = mask16(P->lit);
-    // The sky, for lanes that see it.
-    const __m512 s = sqrt16(_mm512_mask_blend_ps(_mm512_cmp_ps_mask(dz, zero, _CMP_GT_OQ), zero, dz));  // max(dz, 0)
-    const __mmask16 below_horizon = _mm512_cmp_ps_mask(dz, zero, _CMP_LT_OS);
-    for (int c = 0; c < 3; ++c) {
-      const __m512 h = _mm512_set1_ps(scene.sky_horizon[c]), z = _mm512_set1_ps(scene.sky_zenith[c]);
-      const __m512 sky = select(below_horizon, _mm512_mul_ps(_mm512_set1_ps(0.6f), h),
-                                _mm512_add_ps(h, _mm512_mul_ps(s, _mm512_sub_ps(z, h))));
-      _mm512_storeu_ps(P->radiance[c], select(lit, _mm512_loadu_ps(P->radiance[c]), sky));
-    }
-    __m512 gx = _mm512_loadu_ps(P->ng[0]), gy = _mm512_loadu_ps(P->ng[1]), gz = _mm512_loadu_ps(P->ng[2]);
-    const __m512 g_sign = select(_mm512_cmp_ps_mask(dot3(gx, gy, gz, dx, dy, dz), zero, _CMP_GT_OS), minus, plus);
-    gx = _mm512_mul_ps(g_sign, gx);
-    gy = _mm512_mul_ps(g_sign, gy);
-    gz = _mm512_mul_ps(g_sign, gz);
-    const __m512 mx = _mm512_loadu_ps(P->n[0]), my = _mm512_loadu_ps(P->n[1]), mz = _mm512_loadu_ps(P->n[2]);
-    const __m512 len = sqrt16(dot3(mx, my, mz, mx, my, mz));
-    const __mmask16 normalised = mask16(has_normals) & _mm512_cmp_ps_mask(len, zero, _CMP_GT_OS);
-    __m512 nx = select(normalised, _mm512_div_ps(mx, len), gx);
-    __m512 ny = select(normalised, _mm512_div_ps(my, len), gy);
-    __m512 nz = select(normalised, _mm512_div_ps(mz, len), gz);
-    const __m512 n_sign = select(_mm512_cmp_ps_mask(dot3(nx, ny, nz, gx, gy, gz), zero, _CMP_LT_OS), minus, plus);
-    nx = _mm512_mul_ps(n_sign, nx);
-    ny = _mm512_mul_ps(n_sign, ny);
-    nz = _mm512_mul_ps(n_sign, nz);
-    _mm512_storeu_ps(P->n[0], nx);
-    _mm512_storeu_ps(P->n[1], ny);
-    _mm512_storeu_ps(P->n[2], nz);
-    _mm512_storeu_ps(P->ng[0], gx);
-    _mm512_storeu_ps(P->ng[1], gy);
-    _mm512_storeu_ps(P->ng[2], gz);
-    const __m512 t = _mm512_loadu_ps(rh.ray.tfar);
-    _mm512_storeu_ps(P->p[0], _mm512_add_ps(_mm512_loadu_ps(rh.ray.org_x), _mm512_mul_ps(t, dx)));
-    _mm512_storeu_ps(P->p[1], _mm512_add_ps(_mm512_loadu_ps(rh.ray.org_y), _mm512_mul_ps(t, dy)));
-    _mm512_storeu_ps(P->p[2], _mm512_add_ps(_mm512_loadu_ps(rh.ray.org_z), _mm512_mul_ps(t, dz)));
-    // The footprint's texture-space axes.
-    const __m512 dn = dot3(dx, dy, dz, gx, gy, gz);
-    const __m512 abs_dn = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(dn), _mm512_set1_epi32(0x7fffffff)));
-    const __mmask16 grazing = _mm512_cmp_ps_mask(abs_dn, _mm512_set1_ps(1e-6f), _CMP_NGT_US);
-    const __m512 ax = _mm512_loadu_ps(P->ddx[0]), ay = _mm512_loadu_ps(P->ddx[1]), az = _mm512_loadu_ps(P->ddx[2]);
-    const __m512 bx = _mm512_loadu_ps(P->ddy[0]), by = _mm512_loadu_ps(P->ddy[1]), bz = _mm512_loadu_ps(P->ddy[2]);
-    const __m512 kx = _mm512_div_ps(dot3(ax, ay, az, gx, gy, gz), dn);
-    const __m512 ky = _mm512_div_ps(dot3(bx, by, bz, gx, gy, gz), dn);
-    const __m512 px = _mm512_mul_ps(t, _mm512_sub_ps(ax, _mm512_mul_ps(kx, dx)));
-    const __m512 py = _mm512_mul_ps(t, _mm512_sub_ps(ay, _mm512_mul_ps(kx, dy)));
-    const __m512 pz = _mm512_mul_ps(t, _mm512_sub_ps(az, _mm512_mul_ps(kx, dz)));
-    const __m512 qx = _mm512_mul_ps(t, _mm512_sub_ps(bx, _mm512_mul_ps(ky, dx)));
-    const __m512 qy = _mm512_mul_ps(t, _mm512_sub_ps(by, _mm512_mul_ps(ky, dy)));
-    const __m512 qz = _mm512_mul_ps(t, _mm512_sub_ps(bz, _mm512_mul_ps(ky, dz)));
-    const __m512 inf = _mm512_set1_ps(kInf);
-    const __m512 m0 = _mm512_loadu_ps(duv_dp[0]), m1 = _mm512_loadu_ps(duv_dp[1]), m2 = _mm512_loadu_ps(duv_dp[2]);
-    const __m512 m3 = _mm512_loadu_ps(duv_dp[3]), m4 = _mm512_loadu_ps(duv_dp[4]), m5 = _mm512_loadu_ps(duv_dp[5]);
-    _mm512_storeu_ps(duv[0], select(grazing, inf, dot3(m0, m1, m2, px, py, pz)));
-    _mm512_storeu_ps(duv[1], select(grazing, inf, dot3(m3, m4, m5, px, py, pz)));
-    _mm512_storeu_ps(duv[2], select(grazing, inf, dot3(m0, m1, m2, qx, qy, qz)));
-    _mm512_storeu_ps(duv[3], select(grazing, inf, dot3(m3, m4, m5, qx, qy, qz)));
-  }
-
   // The albedo of textured lanes times their filtered texels (surface() addressed them).
   void albedo(Packet* P) const {
     for (int j = 0; j < P->n_batches; ++j) {
@@ -710,138 +744,13 @@ struct Renderer::Impl {
   // The light at each lit point: ambient, sky and the unshadowed lamps summed in `irradiance`,
   // the sun and the strongest `shadowed_lamps` lamps as lights for shadow rays.
   void light(int shadowed_lamps, Packet* P) const {
-    if (avx512) {
-      skyAndSunsAvx512(P);
-    } else {
-      skyAndSuns(P);
-    }
+    HWY_DYNAMIC_DISPATCH(SkyAndSuns)(scene, P);
     if (scene.lamps.empty()) return;
-    lampLights(shadowed_lamps, P);
-  }
-
-  // light()'s sky, ambient and suns, four lanes at a time.
-  void skyAndSuns(Packet* P) const {
-    for (int i = 0; i < kPacket; ++i) {
-      // The sky hemisphere, by how much the surface faces up, and the ambient term.
-      const float up = 0.5f * (1.0f + P->n[2][i]);
-      for (int c = 0; c < 3; ++c)
-        P->irradiance[c][i] = scene.ambient[c] + kPi * (up * scene.sky_zenith[c] +
-                                                          (1.0f - up) * 0.5f * scene.sky_horizon[c]);
-      P->lights[i] = 0;
-      for (int c = 0; c < 3; ++c) P->light_e[0][c][i] = P->light_dir[0][c][i] = 0.0f;
-      P->light_dist[0][i] = 0.0f;
-    }
-    // The first sun that a lit point faces, four lanes at a time.
-    for (const DirectionalLight& sun : scene.suns) {
-      const __m128 l[3] = {_mm_set1_ps(sun.direction_to_light.x()), _mm_set1_ps(sun.direction_to_light.y()),
-                           _mm_set1_ps(sun.direction_to_light.z())};
-      const __m128 zero = _mm_setzero_ps();
-      const auto load = [](const float* p) { return _mm_load_ps(p); };
-      for (int i = 0; i < kPacket; i += 4) {
-        const __m128 c = dot3(load(P->n[0] + i), load(P->n[1] + i), load(P->n[2] + i), l[0], l[1], l[2]);
-        const __m128 cg = dot3(load(P->ng[0] + i), load(P->ng[1] + i), load(P->ng[2] + i), l[0], l[1], l[2]);
-        const __m128i lights = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P->lights + i));
-        const __m128 lit = _mm_and_ps(_mm_and_ps(mask4(P->lit + i), _mm_castsi128_ps(_mm_cmpeq_epi32(lights, _mm_setzero_si128()))),
-                                      _mm_and_ps(_mm_cmpgt_ps(c, zero), _mm_cmpgt_ps(cg, zero)));
-        for (int k = 0; k < 3; ++k) {
-          _mm_store_ps(P->light_e[0][k] + i, select(lit, _mm_mul_ps(c, _mm_set1_ps(sun.irradiance[k])), load(P->light_e[0][k] + i)));
-          _mm_store_ps(P->light_dir[0][k] + i, select(lit, l[k], load(P->light_dir[0][k] + i)));
-        }
-        _mm_store_ps(P->light_dist[0] + i, select(lit, _mm_set1_ps(kInf), load(P->light_dist[0] + i)));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(P->lights + i),
-                         _mm_castps_si128(select(lit, _mm_castsi128_ps(_mm_set1_epi32(1)), _mm_castsi128_ps(lights))));
-      }
-    }
-  }
-
-  // skyAndSuns() sixteen lanes at a time (the same operations lane for lane, so the same bytes).
-  VILIVO_AVX512 void skyAndSunsAvx512(Packet* P) const {
-    const __m512 one = _mm512_set1_ps(1.0f), half = _mm512_set1_ps(0.5f), zero = _mm512_setzero_ps();
-    const __m512 up = _mm512_mul_ps(half, _mm512_add_ps(one, _mm512_loadu_ps(P->n[2])));
-    const __m512 down_half = _mm512_mul_ps(_mm512_sub_ps(one, up), half);
-    for (int c = 0; c < 3; ++c)
-      _mm512_storeu_ps(P->irradiance[c], _mm512_add_ps(_mm512_set1_ps(scene.ambient[c]),
-          _mm512_mul_ps(_mm512_set1_ps(kPi), _mm512_add_ps(_mm512_mul_ps(up, _mm512_set1_ps(scene.sky_zenith[c])),
-                                                           _mm512_mul_ps(down_half, _mm512_set1_ps(scene.sky_horizon[c]))))));
-    __m512i lights = _mm512_setzero_si512();
-    __m512 e[3] = {zero, zero, zero}, dir[3] = {zero, zero, zero}, dist = zero;
-    const __mmask16 surface = mask16(P->lit);
-    const __m512 n[3] = {_mm512_loadu_ps(P->n[0]), _mm512_loadu_ps(P->n[1]), _mm512_loadu_ps(P->n[2])};
-    const __m512 ng[3] = {_mm512_loadu_ps(P->ng[0]), _mm512_loadu_ps(P->ng[1]), _mm512_loadu_ps(P->ng[2])};
-    for (const DirectionalLight& sun : scene.suns) {
-      const __m512 l[3] = {_mm512_set1_ps(sun.direction_to_light.x()), _mm512_set1_ps(sun.direction_to_light.y()),
-                           _mm512_set1_ps(sun.direction_to_light.z())};
-      const __m512 c = dot3(n[0], n[1], n[2], l[0], l[1], l[2]);
-      const __m512 cg = dot3(ng[0], ng[1], ng[2], l[0], l[1], l[2]);
-      const __mmask16 lit = surface & _mm512_cmpeq_epi32_mask(lights, _mm512_setzero_si512()) &
-                            _mm512_cmp_ps_mask(c, zero, _CMP_GT_OS) & _mm512_cmp_ps_mask(cg, zero, _CMP_GT_OS);
-      for (int k = 0; k < 3; ++k) {
-        e[k] = _mm512_mask_mov_ps(e[k], lit, _mm512_mul_ps(c, _mm512_set1_ps(sun.irradiance[k])));
-        dir[k] = _mm512_mask_mov_ps(dir[k], lit, l[k]);
-      }
-      dist = _mm512_mask_mov_ps(dist, lit, _mm512_set1_ps(kInf));
-      lights = _mm512_mask_mov_epi32(lights, lit, _mm512_set1_epi32(1));
-    }
-    for (int k = 0; k < 3; ++k) {
-      _mm512_storeu_ps(P->light_e[0][k], e[k]);
-      _mm512_storeu_ps(P->light_dir[0][k], dir[k]);
-    }
-    _mm512_storeu_ps(P->light_dist[0], dist);
-    _mm512_storeu_si512(P->lights, lights);
-  }
-
-  // light()'s lamps: the strongest `shadowed_lamps` as lights for shadow rays, the others summed.
-  void lampLights(int shadowed_lamps, Packet* P) const {
-    for (int i = 0; i < kPacket; ++i) {
-      if (!P->lit[i]) continue;
-      const Eigen::Vector3f n(P->n[0][i], P->n[1][i], P->n[2][i]);
-      const Eigen::Vector3f ng(P->ng[0][i], P->ng[1][i], P->ng[2][i]);
-      const Eigen::Vector3f p(P->p[0][i], P->p[1][i], P->p[2][i]);
-      Eigen::Vector3f total = Eigen::Vector3f::Zero();
-      LampGrid::Strongest strongest;
-      lamps.light(p, n, ng, shadowed_lamps, &total, &strongest);
-      for (int k = 0; k < strongest.count; ++k) {
-        const int slot = P->lights[i]++;
-        for (int c = 0; c < 3; ++c) {
-          P->light_e[slot][c][i] = strongest.irradiance[k][c];
-          P->light_dir[slot][c][i] = strongest.direction[k][c];
-        }
-        P->light_dist[slot][i] = strongest.distance[k];
-        total -= strongest.irradiance[k];
-      }
-      // Rounding can leave -1e-9 where every lamp was kept.
-      for (int c = 0; c < 3; ++c) P->irradiance[c][i] += std::max(total[c], 0.0f);
-    }
-  }
-
-  // shadows()' ray origins sixteen lanes at a time (the same operations lane for lane; max(a, b)
-  // as SSE's maxps takes it: a where a > b, else b).
-  VILIVO_AVX512 static void shadowOriginsAvx512(const Packet& P, float* const origin[3]) {
-    const __m512 t = _mm512_mul_ps(_mm512_loadu_ps(P.rh.ray.tfar), _mm512_set1_ps(1e-3f)), one = _mm512_set1_ps(1.0f);
-    const __m512 scale = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(t, one, _CMP_GT_OQ), one, t);
-    const __m512 offset = _mm512_mul_ps(_mm512_set1_ps(2e-3f), scale);
-    for (int c = 0; c < 3; ++c)
-      _mm512_storeu_ps(origin[c], _mm512_add_ps(_mm512_loadu_ps(P.p[c]), _mm512_mul_ps(offset, _mm512_loadu_ps(P.ng[c]))));
-  }
-
-  // shadows()' rays towards light slot k sixteen lanes at a time; returns how many are live.
-  VILIVO_AVX512 static int shadowRaysAvx512(const Packet& P, int k, int svalid[kPacket], RTCRay16* sr) {
-    const __mmask16 on = mask16(P.lit) & _mm512_cmpgt_epi32_mask(_mm512_loadu_si512(P.lights), _mm512_set1_epi32(k));
-    _mm512_storeu_si512(svalid, _mm512_maskz_mov_epi32(on, _mm512_set1_epi32(-1)));
-    const __m512 d = _mm512_loadu_ps(P.light_dist[k]), inf = _mm512_set1_ps(kInf);
-    const __m512 abs_d = _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(d), _mm512_set1_epi32(0x7fffffff)));
-    const __mmask16 unbounded = _mm512_cmp_ps_mask(abs_d, inf, _CMP_EQ_OQ);  // std::isinf
-    _mm512_storeu_ps(sr->tfar, select(on, select(unbounded, inf, _mm512_sub_ps(d, _mm512_set1_ps(1e-3f))), _mm512_set1_ps(-kInf)));
-    _mm512_storeu_ps(sr->dir_x, _mm512_loadu_ps(P.light_dir[k][0]));
-    _mm512_storeu_ps(sr->dir_y, _mm512_loadu_ps(P.light_dir[k][1]));
-    _mm512_storeu_ps(sr->dir_z, _mm512_loadu_ps(P.light_dir[k][2]));
-    int live = 0;
-    for (unsigned m = on; m; m &= m - 1) ++live;
-    return live;
+    HWY_DYNAMIC_DISPATCH(LampLights)(lamps, shadowed_lamps, P);
   }
 
   // One packet of shadow rays per light slot; returns how many rays were traced.
-  uint64_t shadows(bool avx512, Packet* P) const {
+  uint64_t shadows(Packet* P) const {
     int max_lights = 0;
     for (int i = 0; i < kPacket; ++i) max_lights = std::max(max_lights, P->lit[i] ? P->lights[i] : 0);
     uint64_t traced = 0;
@@ -857,31 +766,11 @@ struct Renderer::Impl {
     }
     // Off the surface by a margin that grows with the distance (float precision of the hit).
     float* origin[3] = {sr.org_x, sr.org_y, sr.org_z};
-    if (avx512) shadowOriginsAvx512(*P, origin);
-    else for (int i = 0; i < kPacket; i += 4) {
-      // max(t / 1000, 1) as std::max(1, t / 1000) takes it, 1 where t is undefined
-      const __m128 scale = _mm_max_ps(_mm_mul_ps(_mm_load_ps(P->rh.ray.tfar + i), _mm_set1_ps(1e-3f)), _mm_set1_ps(1.0f));
-      const __m128 offset = _mm_mul_ps(_mm_set1_ps(2e-3f), scale);
-      for (int c = 0; c < 3; ++c)
-        _mm_store_ps(origin[c] + i, _mm_add_ps(_mm_load_ps(P->p[c] + i), _mm_mul_ps(offset, _mm_load_ps(P->ng[c] + i))));
-    }
-    float* dir[3] = {sr.dir_x, sr.dir_y, sr.dir_z};
+    HWY_DYNAMIC_DISPATCH(ShadowOrigins)(*P, origin);
     for (int k = 0; k < max_lights; ++k) {
-      // Lanes with a k-th light; up to it, less a millimetre, or unbounded towards a sun.
       alignas(64) int svalid[kPacket];
-      int any = 0;
       std::fill(P->visible[k], P->visible[k] + kPacket, false);
-      if (avx512) any = shadowRaysAvx512(*P, k, svalid, &sr);
-      else for (int i = 0; i < kPacket; i += 4) {
-        const __m128i lights = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P->lights + i));
-        const __m128 on = _mm_and_ps(mask4(P->lit + i), _mm_castsi128_ps(_mm_cmpgt_epi32(lights, _mm_set1_epi32(k))));
-        _mm_store_si128(reinterpret_cast<__m128i*>(svalid + i), _mm_castps_si128(on));
-        any += laneCount(on);
-        const __m128 d = _mm_load_ps(P->light_dist[k] + i), inf = _mm_set1_ps(kInf);
-        const __m128 unbounded = _mm_cmpeq_ps(_mm_andnot_ps(_mm_set1_ps(-0.0f), d), inf);  // std::isinf
-        _mm_store_ps(sr.tfar + i, select(on, select(unbounded, inf, _mm_sub_ps(d, _mm_set1_ps(1e-3f))), _mm_set1_ps(-kInf)));
-        for (int c = 0; c < 3; ++c) _mm_store_ps(dir[c] + i, _mm_load_ps(P->light_dir[k][c] + i));  // unread where off
-      }
+      const int any = HWY_DYNAMIC_DISPATCH(ShadowRays)(*P, k, svalid, &sr);
       if (!any) continue;
       traced += any;
       rtcInitIntersectContext(&ctx);
@@ -893,24 +782,8 @@ struct Renderer::Impl {
     return traced;
   }
 
-  // integrate()'s lit case sixteen lanes at a time (the same operations lane for lane).
-  VILIVO_AVX512 static void integrateAvx512(const Packet& P, int max_lights, float L[3][kPacket]) {
-    const __mmask16 lit = mask16(P.lit);
-    const __m512i lights = _mm512_loadu_si512(P.lights);
-    __mmask16 on[Packet::kMaxLights];
-    for (int k = 0; k < max_lights; ++k) {
-      on[k] = _mm512_cmpgt_epi32_mask(lights, _mm512_set1_epi32(k)) & mask16(P.visible[k]);
-    }
-    for (int c = 0; c < 3; ++c) {
-      __m512 E = _mm512_loadu_ps(P.irradiance[c]);
-      for (int k = 0; k < max_lights; ++k) E = _mm512_add_ps(E, _mm512_maskz_mov_ps(on[k], _mm512_loadu_ps(P.light_e[k][c])));
-      const __m512 reflected = _mm512_mul_ps(_mm512_set1_ps(kInvPi), _mm512_mul_ps(_mm512_loadu_ps(P.albedo[c]), E));
-      _mm512_storeu_ps(L[c], _mm512_add_ps(_mm512_loadu_ps(P.radiance[c]), _mm512_maskz_mov_ps(lit, reflected)));
-    }
-  }
-
   // Radiance towards the camera: emission (or the sky) plus Lambertian reflection of the light.
-  static void integrate(const Packet& P, bool lighting, bool avx512, float L[3][kPacket]) {
+  static void integrate(const Packet& P, bool lighting, float L[3][kPacket]) {
     if (!lighting) {
       for (int c = 0; c < 3; ++c)
         for (int i = 0; i < kPacket; ++i) L[c][i] = P.radiance[c][i] + (P.lit[i] ? P.albedo[c][i] : 0.0f);
@@ -920,21 +793,7 @@ struct Renderer::Impl {
     // (never -0) as it is.
     int max_lights = 0;
     for (int i = 0; i < kPacket; ++i) max_lights = std::max(max_lights, P.lights[i]);
-    if (avx512) {
-      integrateAvx512(P, max_lights, L);
-      return;
-    }
-    for (int c = 0; c < 3; ++c)
-      for (int i = 0; i < kPacket; i += 4) {
-        __m128 E = _mm_load_ps(P.irradiance[c] + i);
-        const __m128i lights = _mm_loadu_si128(reinterpret_cast<const __m128i*>(P.lights + i));
-        for (int k = 0; k < max_lights; ++k) {
-          const __m128 on = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(lights, _mm_set1_epi32(k))), mask4(P.visible[k] + i));
-          E = _mm_add_ps(E, _mm_and_ps(on, _mm_load_ps(P.light_e[k][c] + i)));
-        }
-        const __m128 reflected = _mm_mul_ps(_mm_set1_ps(kInvPi), _mm_mul_ps(_mm_load_ps(P.albedo[c] + i), E));
-        _mm_store_ps(L[c] + i, _mm_add_ps(_mm_load_ps(P.radiance[c] + i), _mm_and_ps(mask4(P.lit + i), reflected)));
-      }
+    HWY_DYNAMIC_DISPATCH(IntegrateLights)(P, max_lights, L);
   }
 };
 
@@ -942,7 +801,7 @@ Renderer::Renderer(const Scene& scene, const Rig& rig, const RenderOptions& opti
     : rig_(rig), options_(options) {
   VILIVO_CHECK(options.shadowed_lamps >= 0 && options.shadowed_lamps <= 8);
   FlushDenormals ftz;
-  impl_ = std::make_unique<Impl>(scene, rig, options.lamp_radius, options.allow_avx512);
+  impl_ = std::make_unique<Impl>(scene, rig, options.lamp_radius);
 }
 
 Renderer::~Renderer() = default;
@@ -996,7 +855,6 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
   CameraImages& out = *job.out;
   const int tiles_x = job.tiles_x;
   uint64_t n_primary = 0, n_shadow = 0;
-  const bool avx512 = impl.avx512;
   // Two packets in flight: packet j is traced and its texels addressed (prefetched) before the
   // shading of packet j - 1 finishes, so that the texels arrive while the CPU traces rays.
   Packet packets[2];
@@ -1007,11 +865,11 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
     impl.albedo(&P);
     if (opt.lighting) {
       impl.light(opt.shadowed_lamps, &P);
-      n_shadow += impl.shadows(avx512, &P);
+      n_shadow += impl.shadows(&P);
     }
     // The sensor, on the live lanes: their radiance moved down over the dead ones, in place.
     SensorModel::Pixels pixels;
-    Impl::integrate(P, opt.lighting, avx512, pixels.radiance);
+    Impl::integrate(P, opt.lighting, pixels.radiance);
     const CameraRays::Block& block = rays.block(P.x[0] / 4, P.y[0] / 4);
     for (int i = 0; i < kPacket; ++i) {
       if (!P.valid[i]) continue;
@@ -1027,13 +885,13 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
                                               ? 0
                                               : static_cast<uint16_t>(std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
     }
-    opt.sensor.exposePixels(theta_max, noise_prefix, &pixels, avx512);
+    opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
   };
   for (int j = 4 * first; j != 4 * last; ++j) {
     const int tile = j / 4, sub = j % 4;
     const int tx = (tile % tiles_x) * kTileWidth, ty = (tile / tiles_x) * 4;
     Packet& P = packets[j & 1];
-    const int active = Impl::generate(rays, R, tx + 4 * sub, ty, avx512, &P);
+    const int active = Impl::generate(rays, R, tx + 4 * sub, ty, &P);
     if (active < kPacket && tx + 4 * sub < W && ty < rays.height()) {
       // The block's pixels outside the lens: black, invalid, no range.
       for (int i = 0; i < kPacket; ++i) {
@@ -1192,3 +1050,4 @@ RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_in
 }
 
 }  // namespace vilivo::sim
+#endif  // HWY_ONCE

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <optional>
 
 #include "sim/render/embree_scene.h"
 #include "sim/scene/gltf_loader.h"
@@ -12,6 +13,7 @@
 #include "sim/scene/test_scenes.h"
 #include "vilivo/core/rig.h"
 #include "vilivo/core/se3.h"
+#include "vilivo/core/simd.h"
 
 namespace {
 
@@ -23,12 +25,10 @@ Eigen::Isometry3d benchPose(uint64_t frame) {
                       {-10.0 + 0.04 * frame, 0.0, 0.0});
 }
 
-void renderFrames(benchmark::State& state, const char* rig_path, const sim::Scene& scene,
-                  bool allow_avx512 = true) {
+void renderFrames(benchmark::State& state, const char* rig_path, const sim::Scene& scene) {
   const Rig rig = loadRig(rig_path);
   sim::RenderOptions opt;
   opt.sensor.exposure = 1.6f;
-  opt.allow_avx512 = allow_avx512;
   const sim::Renderer renderer(scene, rig, opt);
   uint64_t frame = 0;
   sim::RenderStats stats;
@@ -51,9 +51,19 @@ void BM_Render640x400(benchmark::State& state) {
 void BM_Render1280x800(benchmark::State& state) {
   renderFrames(state, "scenes/rigs/default.yaml", sim::test_scenes::parkingLot());
 }
-// The shading four lanes at a time in SSE2 only, as on a CPU without AVX-512 (the same bytes).
-void BM_Render640x400Sse2(benchmark::State& state) {
-  renderFrames(state, "scenes/rigs/default-640x400.yaml", sim::test_scenes::parkingLot(), false);
+// The test lot with the kernels pinned to one SIMD target (vilivo/core/simd.h), as on a CPU that
+// has no better one: the same bytes, the speed per target (docs/benchmarks.md).
+void BM_Render640x400On(benchmark::State& state, const char* target) {
+  bool supported = false;
+  for (const SimdTarget& t : supportedSimdTargets()) supported |= t.name == target;
+  if (!supported) {
+    state.SkipWithError("this CPU or build lacks the target");
+    return;
+  }
+  std::optional<ScopedSimdTarget> pinned;
+  for (const SimdTarget& t : supportedSimdTargets())
+    if (t.name == target) pinned.emplace(t);
+  renderFrames(state, "scenes/rigs/default-640x400.yaml", sim::test_scenes::parkingLot());
 }
 // The committed indoor garage (35 ceiling lamps, two shadow rays a pixel), along its middle aisle.
 void BM_RenderGarage640x400(benchmark::State& state) {
@@ -64,7 +74,15 @@ void BM_RenderGarage640x400(benchmark::State& state) {
 double fastest(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 BENCHMARK(BM_Render640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 BENCHMARK(BM_Render1280x800)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
-BENCHMARK(BM_Render640x400Sse2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+#if defined(__x86_64__)
+BENCHMARK_CAPTURE(BM_Render640x400On, avx3, "avx3")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+BENCHMARK_CAPTURE(BM_Render640x400On, avx2, "avx2")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+BENCHMARK_CAPTURE(BM_Render640x400On, sse4, "sse4")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+#elif defined(__aarch64__)
+BENCHMARK_CAPTURE(BM_Render640x400On, sve, "sve")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+BENCHMARK_CAPTURE(BM_Render640x400On, neon, "neon")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
+#endif
+BENCHMARK_CAPTURE(BM_Render640x400On, scalar, "scalar")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 BENCHMARK(BM_RenderGarage640x400)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 
 // The OSMesa backend (frame_renderer.h) on the same scene and path: frames/s of render().

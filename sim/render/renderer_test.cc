@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "vilivo/core/avx512.h"
+#include "vilivo/core/simd.h"
 #include "sim/render/frame_renderer.h"
 #include "sim/scene/test_scenes.h"
 #include "sim/render/texture.h"
@@ -420,12 +420,11 @@ TEST_P(BackendTest, BitwiseIdenticalWhateverTheThreadCount) {
   EXPECT_TRUE(same(one.cameras[0].label, other.cameras[0].label));
 }
 
-// The AVX-512 shading gives the SSE2 code's bytes: the test lot with a second ground texture
+// Every SIMD target's shading gives the scalar one's bytes: the test lot with a second ground texture
 // (96 texels a side, not a power of two, mirrored, so that packets hold two texture batches and
 // the wraps' slow path runs), lamps and the sun, seen from a pose where the lot's edge and the
 // patch cross many packets.
-TEST(RendererTest, Avx512AndSse2GiveTheSameBytes) {
-  if (!cpuHasAvx512()) GTEST_SKIP() << "no AVX-512 on this CPU";
+TEST(RendererTest, EverySimdTargetGivesTheScalarBytes) {
   Scene scene = test_scenes::parkingLot(30);
   scene.textures.push_back(test_scenes::checkerTexture(96, 12));
   Material patch;
@@ -445,20 +444,28 @@ TEST(RendererTest, Avx512AndSse2GiveTheSameBytes) {
   o.depth = true;
   const Rig& rig = smallRig();
   const Eigen::Isometry3d T_W_B = pose(-2.0, 0.5, 0.4);
-  RenderOptions sse2 = o;
-  sse2.allow_avx512 = false;
-  const RenderedFrame wide = Renderer(scene, rig, o).render(T_W_B, 3);
-  const RenderedFrame narrow = Renderer(scene, rig, sse2).render(T_W_B, 3);
-  ASSERT_EQ(wide.cameras.size(), narrow.cameras.size());
+  const Renderer renderer(scene, rig, o);
+  RenderedFrame scalar;
+  {
+    const ScopedSimdTarget on_scalar(supportedSimdTargets().back());
+    scalar = renderer.render(T_W_B, 3);
+  }
   const auto same = [](const cv::Mat& a, const cv::Mat& b) {
     return a.size() == b.size() && a.type() == b.type() && std::equal(a.datastart, a.dataend, b.datastart);
   };
-  for (size_t i = 0; i < wide.cameras.size(); ++i) {
-    EXPECT_TRUE(same(wide.cameras[i].rgb, narrow.cameras[i].rgb)) << wide.cameras[i].camera;
-    EXPECT_TRUE(same(wide.cameras[i].label, narrow.cameras[i].label));
-    EXPECT_TRUE(same(wide.cameras[i].range_mm, narrow.cameras[i].range_mm));
-  }
-  EXPECT_TRUE(same(wide.free_space, narrow.free_space));
+  int targets = 0;
+  forEachSimdTarget([&](const SimdTarget& t) {
+    ++targets;
+    const RenderedFrame f = renderer.render(T_W_B, 3);
+    ASSERT_EQ(f.cameras.size(), scalar.cameras.size());
+    for (size_t i = 0; i < f.cameras.size(); ++i) {
+      EXPECT_TRUE(same(f.cameras[i].rgb, scalar.cameras[i].rgb)) << f.cameras[i].camera << " on " << t.name;
+      EXPECT_TRUE(same(f.cameras[i].label, scalar.cameras[i].label)) << t.name;
+      EXPECT_TRUE(same(f.cameras[i].range_mm, scalar.cameras[i].range_mm)) << t.name;
+    }
+    EXPECT_TRUE(same(f.free_space, scalar.free_space)) << t.name;
+  });
+  EXPECT_GE(targets, 2);
 }
 
 // Also at a size that is no multiple of the renderer's 16 x 4 tiles and 4 x 4 packets.

@@ -1,30 +1,98 @@
 #include "sim/render/sensor_model.h"
 
+// The signals' arithmetic once for every SIMD target (Highway's foreach_target): IEEE products,
+// sums and square roots in the same order on each, so the same bytes.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "sim/render/sensor_model.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
 #include <algorithm>
 #include <cmath>
-#include <emmintrin.h>
+#include <cstring>
 
-#include "vilivo/core/avx512.h"
 #include "sim/render/texture.h"
 #include "vilivo/core/counter_rng.h"
 
+#ifndef VILIVO_SIM_SENSOR_MODEL_ONCE
+#define VILIVO_SIM_SENSOR_MODEL_ONCE
+namespace vilivo::sim::sensor {
+
+constexpr int kMax = SensorModel::Pixels::kMax;
+
+// The sum of a 64-bit draw's eight bytes, each uniform on 0..255 (Irwin-Hall with n = 8): the
+// bytes added in pairs, then the pairs, then the halves.
+inline int32_t byteSum(uint64_t x) {
+  x = (x & 0x00FF00FF00FF00FFULL) + ((x >> 8) & 0x00FF00FF00FF00FFULL);
+  x = (x & 0x0000FFFF0000FFFFULL) + ((x >> 16) & 0x0000FFFF0000FFFFULL);
+  return static_cast<int32_t>((x & 0xFFFFFFFFULL) + (x >> 32));
+}
+
+// What the kernel needs of a SensorModel.
+struct Constants {
+  float exposure, vignetting, inv_full_well, read_variance, inv_theta_max;
+  bool noise;
+};
+
+}  // namespace vilivo::sim::sensor
+#endif
+
+HWY_BEFORE_NAMESPACE();
+namespace vilivo::sim::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The sRGB table index of n pixels' linear signals after exposure, vignetting and noise, a vector
+// of pixels at a time. The normal draw is the Irwin-Hall sum scaled to unit variance (the tails
+// end at 4.9 sigma, which sensor noise never needs to pass; a value costs one hash instead of a
+// logarithm and a cosine). Lanes from n on are zeros.
+void SrgbIndices(const sensor::Constants& k, int n, const float radiance_in[3][sensor::kMax],
+                 const float theta_in[sensor::kMax], const int32_t sums_in[3][sensor::kMax],
+                 int32_t index[3][sensor::kMax]) {
+  constexpr int kMax = sensor::kMax;
+  HWY_ALIGN float radiance[3][kMax] = {}, theta[kMax] = {};
+  HWY_ALIGN int32_t sums[3][kMax] = {};
+  for (int c = 0; c < 3; ++c) {
+    std::memcpy(radiance[c], radiance_in[c], sizeof(float) * n);
+    if (k.noise) std::memcpy(sums[c], sums_in[c], sizeof(int32_t) * n);
+  }
+  std::memcpy(theta, theta_in, sizeof(float) * n);
+  const hn::CappedTag<float, kMax> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const auto zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  for (int i = 0; i < n; i += lanes) {
+    // gain = exposure * max(0, 1 - vignetting * r * r), r = theta / theta_max
+    const auto r = hn::Mul(hn::Load(d, theta + i), hn::Set(d, k.inv_theta_max));
+    const auto gain = hn::Mul(hn::Set(d, k.exposure),
+                              hn::Max(hn::Sub(one, hn::Mul(hn::Mul(hn::Set(d, k.vignetting), r), r)), zero));
+    for (int c = 0; c < 3; ++c) {
+      auto s = hn::Mul(gain, hn::Load(d, radiance[c] + i));
+      if (k.noise) {
+        // mean 8 * 127.5, variance 8 * (256^2 - 1) / 12
+        const auto normal = hn::Mul(hn::Sub(hn::ConvertTo(d, hn::Load(di, sums[c] + i)), hn::Set(d, 1020.0f)),
+                                    hn::Set(d, 1.0f / 209.021530f));
+        const auto sigma = hn::Sqrt(
+            hn::Add(hn::Mul(hn::Max(s, zero), hn::Set(d, k.inv_full_well)), hn::Set(d, k.read_variance)));
+        s = hn::Add(s, hn::Mul(sigma, normal));
+      }
+      // round(255 * sRGB(clamp(s, 0, 1))) is tabulated at 1 / kSrgbSteps: the index, truncated
+      const auto x = hn::Add(hn::Mul(hn::Min(hn::Max(s, zero), one), hn::Set(d, static_cast<float>(65536))),
+                             hn::Set(d, 0.5f));
+      hn::StoreU(hn::ConvertTo(di, x), di, index[c] + i);
+    }
+  }
+}
+
+}  // namespace vilivo::sim::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace vilivo::sim {
 
-namespace {
+HWY_EXPORT(SrgbIndices);
 
-// Approximately standard normal values from 64-bit draws, four at a time: the eight bytes of a
-// draw, uniform on 0..255, summed (Irwin-Hall with n = 8; psadbw adds eight bytes in one
-// instruction) and scaled to unit variance. The tails end at 4.9 sigma, which sensor noise never
-// needs to pass; a value costs one hash instead of a logarithm and a cosine.
-inline __m128 approxNormal4(const uint64_t draws[4]) {
-  const __m128i zero = _mm_setzero_si128();
-  const __m128i a = _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(draws)), zero);
-  const __m128i b = _mm_sad_epu8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(draws + 2)), zero);
-  const __m128 sums = _mm_cvtepi32_ps(_mm_castps_si128(
-      _mm_shuffle_ps(_mm_castsi128_ps(a), _mm_castsi128_ps(b), _MM_SHUFFLE(2, 0, 2, 0))));
-  // mean 8 * 127.5, variance 8 * (256^2 - 1) / 12
-  return _mm_mul_ps(_mm_sub_ps(sums, _mm_set1_ps(1020.0f)), _mm_set1_ps(1.0f / 209.021530f));
-}
+namespace {
 
 // round(255 * sRGB(s)) for s in [0, 1], tabulated at 1/65536 steps (the steepest part of the
 // curve, near black, moves 0.05 DN a step).
@@ -35,59 +103,41 @@ struct SrgbEncoder {
     for (int i = 0; i <= kSteps; ++i)
       table[i] = static_cast<uint8_t>(std::lround(255.0f * linearToSrgb(static_cast<float>(i) / kSteps)));
   }
-  uint8_t operator()(float s) const {
-    const float x = std::clamp(s, 0.0f, 1.0f) * kSteps + 0.5f;
-    return table[static_cast<int>(x)];
-  }
 };
 
 const SrgbEncoder kSrgb;
 
 }  // namespace
 
-void SensorModel::signals(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
-                          float theta_max, const uint64_t draws[3][Pixels::kMax],
-                          float out[3][Pixels::kMax]) const {
-  const float inv_theta_max = theta_max > 0.0f ? 1.0f / theta_max : 0.0f;
-  const float inv_full_well = 1.0f / full_well, read_variance = read_noise * read_noise;
-  alignas(16) float gain[Pixels::kMax];
-  for (int k = 0; k < n; ++k) {
-    const float r = theta[k] * inv_theta_max;
-    gain[k] = exposure * std::max(0.0f, 1.0f - vignetting * r * r);
-  }
-  for (int c = 0; c < 3; ++c) {
-    if (!noise) {
-      for (int k = 0; k < n; ++k) out[c][k] = gain[k] * radiance[c][k];
-      continue;
-    }
-    alignas(16) float normal[Pixels::kMax];
-    for (int k = 0; k < n; k += 4) _mm_store_ps(normal + k, approxNormal4(&draws[c][k]));
-    // Four at a time in SSE (std::sqrt stays scalar for errno's sake; the square root is
-    // correctly rounded either way), the rest one by one.
-    int k = 0;
-    const __m128 zero = _mm_setzero_ps(), a = _mm_set1_ps(inv_full_well), b = _mm_set1_ps(read_variance);
-    for (; k + 4 <= n; k += 4) {
-      const __m128 s = _mm_mul_ps(_mm_loadu_ps(gain + k), _mm_loadu_ps(radiance[c] + k));
-      const __m128 sigma = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(_mm_max_ps(zero, s), a), b));  // max(0, s): std::max(s, 0)
-      _mm_storeu_ps(out[c] + k, _mm_add_ps(s, _mm_mul_ps(sigma, _mm_load_ps(normal + k))));
-    }
-    for (; k < n; ++k) {
-      const float s = gain[k] * radiance[c][k];
-      out[c][k] = s + std::sqrt(std::max(s, 0.0f) * inv_full_well + read_variance) * normal[k];
-    }
-  }
+void SensorModel::srgbIndices(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
+                              float theta_max, const uint64_t draws[3][Pixels::kMax],
+                              int32_t index[3][Pixels::kMax]) const {
+  static_assert(SrgbEncoder::kSteps == kSrgbSteps && kSrgbSteps == 65536);
+  sensor::Constants k;
+  k.exposure = exposure;
+  k.vignetting = vignetting;
+  k.inv_full_well = 1.0f / full_well;
+  k.read_variance = read_noise * read_noise;
+  k.inv_theta_max = theta_max > 0.0f ? 1.0f / theta_max : 0.0f;
+  k.noise = noise;
+  int32_t sums[3][Pixels::kMax];
+  if (noise)
+    for (int c = 0; c < 3; ++c)
+      for (int i = 0; i < n; ++i) sums[c][i] = sensor::byteSum(draws[c][i]);
+  HWY_DYNAMIC_DISPATCH(SrgbIndices)(k, n, radiance, theta, sums, index);
 }
 
 void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
                          const uint64_t noise_draws[3], uint8_t rgb[3]) const {
-  alignas(16) float L[3][Pixels::kMax], t[Pixels::kMax] = {theta}, s[3][Pixels::kMax];
-  alignas(16) uint64_t draws[3][Pixels::kMax] = {};
+  float L[3][Pixels::kMax], t[Pixels::kMax] = {theta};
+  uint64_t draws[3][Pixels::kMax];
   for (int c = 0; c < 3; ++c) {
     L[c][0] = radiance[c];
     draws[c][0] = noise_draws[c];
   }
-  signals(1, L, t, theta_max, draws, s);
-  for (int c = 0; c < 3; ++c) rgb[c] = kSrgb(s[c][0]);
+  int32_t index[3][Pixels::kMax];
+  srgbIndices(1, L, t, theta_max, draws, index);
+  for (int c = 0; c < 3; ++c) rgb[c] = kSrgb.table[index[c][0]];
 }
 
 uint64_t SensorModel::noisePrefix(uint64_t seed, uint64_t frame_index, uint64_t camera) {
@@ -111,34 +161,23 @@ void SensorModel::noiseDraws(uint64_t noise_prefix, uint64_t pixel, uint64_t dra
   for (int c = 0; c < 3; ++c) draws[c] = splitmix64(noise_prefix ^ pixel ^ kChannel[c]);
 }
 
-const uint8_t* SensorModel::srgbTable() {
-  static_assert(SrgbEncoder::kSteps == kSrgbSteps);
-  return kSrgb.table;
-}
-
-void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p, bool allow_avx512) const {
-  if (allow_avx512 && cpuHasAvx512()) {
-    exposePixelsAvx512(theta_max, noise_prefix, p);
-    return;
-  }
+void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p) const {
   const int n = p->count;
-  alignas(16) float s[3][Pixels::kMax];
-  alignas(16) uint64_t draws[3][Pixels::kMax];
-  if (noise) {
+  uint64_t draws[3][Pixels::kMax];
+  if (noise)
     for (int k = 0; k < n; ++k) {
       uint64_t d[3];
       noiseDraws(noise_prefix, p->index[k], d);
       for (int c = 0; c < 3; ++c) draws[c][k] = d[c];
     }
-    for (int k = n; k % 4; ++k)  // the last four's unused lanes
-      for (int c = 0; c < 3; ++c) draws[c][k] = 0;
-  }
-  signals(n, p->radiance, p->theta, theta_max, draws, s);
+  int32_t index[3][Pixels::kMax];
+  srgbIndices(n, p->radiance, p->theta, theta_max, draws, index);
   for (int k = 0; k < n; ++k) {
-    p->bgr[k][0] = kSrgb(s[2][k]);
-    p->bgr[k][1] = kSrgb(s[1][k]);
-    p->bgr[k][2] = kSrgb(s[0][k]);
+    p->bgr[k][0] = kSrgb.table[index[2][k]];
+    p->bgr[k][1] = kSrgb.table[index[1][k]];
+    p->bgr[k][2] = kSrgb.table[index[0][k]];
   }
 }
 
 }  // namespace vilivo::sim
+#endif  // HWY_ONCE

@@ -45,21 +45,17 @@ struct SensorModel {
     uint64_t index[kMax];  // the pixel's index in the image, its noise key
     uint8_t* bgr[kMax];    // where its B, G, R go
   };
-  // exposePixel() on each of `pixels`, the same bytes, the arithmetic four pixels at a time in
-  // SSE2, or all sixteen in AVX-512 where the CPU has it (cpuHasAvx512(), vilivo/core/avx512.h) and
-  // `allow_avx512` says so.
-  void exposePixels(float theta_max, uint64_t noise_prefix, Pixels* pixels, bool allow_avx512 = false) const;
+  // exposePixel() on each of `pixels`, the same bytes, the arithmetic a vector of pixels at a time
+  // on every SIMD target (vilivo/core/simd.h).
+  void exposePixels(float theta_max, uint64_t noise_prefix, Pixels* pixels) const;
 
  private:
-  // exposePixels in AVX-512 (sensor_model_avx512.cc).
-  void exposePixelsAvx512(float theta_max, uint64_t noise_prefix, Pixels* pixels) const;
   // round(255 * sRGB(s)) for s in [0, 1], tabulated at 1/kSrgbSteps steps.
   static constexpr int kSrgbSteps = 65536;
-  static const uint8_t* srgbTable();
-  // The linear signals of n pixels after exposure, vignetting and noise; `draws` are each
-  // channel's 64-bit draws, read only when noise is on, in lanes up to n rounded up to four.
-  void signals(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
-               float theta_max, const uint64_t draws[3][Pixels::kMax], float out[3][Pixels::kMax]) const;
+  // The sRGB table indices of n pixels' linear signals after exposure, vignetting and noise;
+  // `draws` are each channel's 64-bit draws, read only when noise is on.
+  void srgbIndices(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
+                   float theta_max, const uint64_t draws[3][Pixels::kMax], int32_t index[3][Pixels::kMax]) const;
 };
 
 }  // namespace vilivo::sim

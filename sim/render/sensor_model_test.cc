@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "vilivo/core/avx512.h"
+#include "vilivo/core/simd.h"
 #include "vilivo/core/counter_rng.h"
 
 namespace vilivo::sim {
@@ -103,12 +103,11 @@ TEST(SensorModelTest, ExposePixelMatchesExposeBitForBit) {
 }
 
 // The Embree renderer exposes a packet of pixels at once: each must get exposePixel()'s bytes,
-// at its own place, with its own noise key, however many the packet holds, in SSE2 and in
-// AVX-512 (where the CPU has it), with and without noise.
+// at its own place, with its own noise key, however many the packet holds, on every SIMD target
+// (against exposePixel() on the scalar one), with and without noise.
 TEST(SensorModelTest, ExposePixelsIsExposePixelPixelByPixel) {
-  std::vector<bool> paths = {false};
-  if (cpuHasAvx512()) paths.push_back(true);
-  for (const bool avx512 : paths) {
+  const SimdTarget scalar = supportedSimdTargets().back();
+  forEachSimdTarget([&](const SimdTarget& target) {
     for (const bool noise : {true, false}) {
       SensorModel s;
       s.exposure = 1.3f;
@@ -127,16 +126,17 @@ TEST(SensorModelTest, ExposePixelsIsExposePixelPixelByPixel) {
           p.bgr[k] = packet[k];
         }
         p.count = count;
-        s.exposePixels(1.66f, prefix, &p, avx512);
+        s.exposePixels(1.66f, prefix, &p);
+        const ScopedSimdTarget on_scalar(scalar);
         for (int k = 0; k < count; ++k) {
           s.exposePixel({p.radiance[0][k], p.radiance[1][k], p.radiance[2][k]}, p.theta[k], 1.66f, prefix,
                         p.index[k], single);
           differing += single[0] != packet[k][0] || single[1] != packet[k][1] || single[2] != packet[k][2];
         }
       }
-      EXPECT_EQ(differing, 0) << (avx512 ? "AVX-512" : "SSE2") << ", noise " << noise;
+      EXPECT_EQ(differing, 0) << target.name << ", noise " << noise;
     }
-  }
+  });
 }
 
 }  // namespace

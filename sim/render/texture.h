@@ -9,7 +9,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <emmintrin.h>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -34,11 +33,10 @@ class MipTexture final {
   // finds the lookups of lanes 0 .. n - 1 (1 <= n <= 16; in[0..5][k] are lane k's u, v, du_dx,
   // dv_dx, du_dy, dv_dy), resolve16 sums them into out[c][k], channel c of lane k's colour.
   // Every lane gets what sample() gives it alone, bit for bit, whatever its neighbours and
-  // whichever the code: 16 lanes at a time in AVX-512 where the CPU has it (cpuHasAvx512()) and
-  // `allow_avx512` says so, four at a time in SSE2 otherwise. The lanes beyond n are unread.
+  // whichever the SIMD target (vilivo/core/simd.h): a vector of lanes at a time. The lanes beyond
+  // n are unread.
   struct Footprint16;
-  void footprint16(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
-                   bool allow_avx512, Footprint16* out) const;
+  void footprint16(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t, Footprint16* out) const;
   void resolve16(const Footprint16& footprint, float out[3][16]) const;
   // Bilinear lookup in one level, linear RGB.
   Eigen::Vector3f bilinear(int level, const Eigen::Vector2f& uv, WrapMode wrap_s,
@@ -49,8 +47,9 @@ class MipTexture final {
   int height(int level = 0) const { return levels_[level].height; }
 
  private:
+  friend struct TextureAccess;  // the kernels of texture.cc
   // Texels are stored in linear light as 15-bit fixed point in 16-bit words, four per texel (R,
-  // G, B, unused): half the memory of floats, one SSE2 load per texel, and bilinear
+  // G, B, unused): half the memory of floats, one 64-bit load per texel, and bilinear
   // interpolation along x in integer multiply-adds. The pyramid's levels are averaged in linear
   // light. 15 bits resolve the darkest step of 8-bit sRGB ten times over.
   // Each level is stored in tiles of 4 x 4 texels (128 bytes, the pair of cache lines that the
@@ -65,41 +64,27 @@ class MipTexture final {
       return offset + (y >> 2) * row_stride + ((x >> 2) << 4) + ((y & 3) << 2) + (x & 3);
     }
   };
+
+ public:
   // The bilinear lookups of 16 lanes, each at (u, v) (within a few periods of [0, 1)) on its
-  // level with its weight: the indices of each lane's four texels and their weights. The SSE2
-  // code fills and reads it in groups of four lanes.
+  // level with its weight: the indices of each lane's four texels and their weights.
   struct Lookup16 {
     alignas(64) int index[4][16];  // texel (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1) of each lane
-    alignas(64) uint32_t x_weights[16];  // (1 - ax, ax) as 15-bit integers in each lane's 16-bit halves
+    alignas(64) int32_t x_weight[2][16];  // (1 - ax, ax) as 15-bit integers
     alignas(64) float top[16];     // the rows' weights, the lane's weight and 1/kTexelOne folded in
     alignas(64) float bottom[16];
   };
-
- public:
+  // footprint16's lookups, in groups of `group` lanes (the SIMD target's vector): lookups 0 ..
+  // count[g] - 1 hold the lanes of group g (a lane of the group with fewer taps than another has
+  // weight 0 in the others' lookups).
   struct Footprint16 {
     int lanes;
-    bool avx512;    // filled by the AVX-512 code: count[0] lookups of all lanes
-    int count[4];   // otherwise: lookups of each group of four lanes
+    int group;
+    int count[16];
     Lookup16 lookups[2 * kMaxAnisotropy];  // a level or two for each tap
   };
 
  private:
-  // One group of four lanes (lanes 4 g .. 4 g + 3) of footprint16 and resolve16, in SSE2; the
-  // group's lanes beyond n repeat lane n - 1.
-  void footprintGroup(int g, int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
-                      Footprint16* out) const;
-  void resolveGroup(int g, const Footprint16& footprint, float out[3][16]) const;
-  // Lanes 4 g .. 4 g + 3 of *out, their texels prefetched.
-  void address4(__m128i level, __m128 u, __m128 v, __m128 weight, WrapMode wrap_s, WrapMode wrap_t,
-                int g, Lookup16* out) const;
-  // Adds to sum[k] lane 4 g + k's weighted texels; in units of 1/kTexelOne.
-  void accumulate4(const Lookup16& q, int g, __m128 sum[4]) const;
-  // footprint16 and resolve16 in AVX-512 (texture_avx512.cc), for CPUs with cpuHasAvx512().
-  void footprint16Avx512(int n, const float* const in[6], WrapMode wrap_s, WrapMode wrap_t,
-                         Footprint16* out) const;
-  void resolve16Avx512(const Footprint16& footprint, float out[3][16]) const;
-  struct Avx512;
-
   std::vector<Level> levels_;
   std::vector<std::array<uint16_t, 4>> texels_;
 };

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "vilivo/core/avx512.h"
+#include "vilivo/core/simd.h"
 #include "sim/scene/test_scenes.h"
 #include "vilivo/core/counter_rng.h"
 
@@ -55,20 +55,19 @@ TEST(TextureTest, LargeFootprintGivesTheMean) {
 }
 
 // The renderer filters up to 16 footprints of a texture at once; each lane must be what sample()
-// gives for it alone, bit for bit, whatever its neighbours and however many lanes there are, in
-// SSE2 and in AVX-512 (where the CPU has it): footprints of one to four taps, on one or two
+// gives for it alone on the scalar target, bit for bit, whatever its neighbours and however many
+// lanes there are, on every SIMD target the CPU has: footprints of one to four taps, on one or two
 // levels, point-like, infinite and NaN ones, in every wrap mode, on a texture whose size is not a
 // power of two (the wraps' slow path) and one whose is.
 TEST(TextureTest, Footprint16IsSampleLaneByLane) {
   CounterRng rng(3, RandomStream::kSceneGeneration);
   const auto r = [&](double lo, double hi) { return static_cast<float>(lo + (hi - lo) * rng.uniform()); };
   const float kInf = std::numeric_limits<float>::infinity();
-  std::vector<bool> paths = {false};
-  if (cpuHasAvx512()) paths.push_back(true);
+  const SimdTarget scalar = supportedSimdTargets().back();
   for (const int size : {96, 128}) {
     const MipTexture t(test_scenes::checkerTexture(size, 8));
     for (const WrapMode mode : {WrapMode::kRepeat, WrapMode::kMirroredRepeat, WrapMode::kClampToEdge}) {
-      for (const bool avx512 : paths) {
+      forEachSimdTarget([&](const SimdTarget& target) {
         int differing = 0;
         for (int round = 0; round < 300; ++round) {
           const int n = 1 + round % 16;
@@ -84,8 +83,9 @@ TEST(TextureTest, Footprint16IsSampleLaneByLane) {
           }
           MipTexture::Footprint16 f;
           const float* const lanes[6] = {in[0], in[1], in[2], in[3], in[4], in[5]};
-          t.footprint16(n, lanes, mode, mode, avx512, &f);
+          t.footprint16(n, lanes, mode, mode, &f);
           t.resolve16(f, out);
+          const ScopedSimdTarget on_scalar(scalar);
           for (int k = 0; k < n; ++k) {
             const Eigen::Vector3f one = t.sample({in[0][k], in[1][k]}, {in[2][k], in[3][k]},
                                                  {in[4][k], in[5][k]}, mode, mode);
@@ -95,9 +95,9 @@ TEST(TextureTest, Footprint16IsSampleLaneByLane) {
             }
           }
         }
-        EXPECT_EQ(differing, 0) << "size " << size << ", wrap mode " << static_cast<int>(mode)
-                                << (avx512 ? ", AVX-512" : ", SSE2");
-      }
+        EXPECT_EQ(differing, 0) << "size " << size << ", wrap mode " << static_cast<int>(mode) << ", "
+                                << target.name;
+      });
     }
   }
 }

@@ -71,6 +71,18 @@ void selectSimdTargetFromEnvironment() {
   }
 }
 
+void flushDenormalsInThisThread() {
+#if defined(__x86_64__) || defined(__i386__)
+  constexpr unsigned kFlushToZero = 1u << 15, kDenormalsAreZero = 1u << 6;
+  __builtin_ia32_ldmxcsr(__builtin_ia32_stmxcsr() | kFlushToZero | kDenormalsAreZero);
+#elif defined(__aarch64__)
+  constexpr unsigned kFlushToZero = 1u << 24;
+  __builtin_aarch64_set_fpcr(__builtin_aarch64_get_fpcr() | kFlushToZero);
+#else
+#error "flushDenormalsInThisThread: x86 and aarch64 only"
+#endif
+}
+
 ScopedSimdTarget::ScopedSimdTarget(const SimdTarget& target) : previous_mask_(pinned) { pin(target.bit); }
 
 ScopedSimdTarget::~ScopedSimdTarget() { pin(previous_mask_); }

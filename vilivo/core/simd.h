@@ -32,6 +32,11 @@ void selectSimdTarget(const std::string& name);
 // the command line call it first thing).
 void selectSimdTargetFromEnvironment();
 
+// Subnormal floats flushed to zero, as inputs and as results, in the calling thread (the
+// renderer's tracing threads: Embree's traversal is slow on them). The same on x86 (MXCSR's FTZ
+// and DAZ) and on aarch64 (FPCR.FZ), so the bytes stay the same across the two.
+void flushDenormalsInThisThread();
+
 // Pins a target for a scope (tests): the target before it is restored on exit.
 class ScopedSimdTarget final {
  public:
