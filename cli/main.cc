@@ -3,12 +3,18 @@
 
 #include "cli/commands.h"
 #include "vilivo/core/error.h"
+#include "vilivo/core/simd.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"ViLiVO: virtual LiDAR-visual odometry for a surround-view fisheye rig, and the "
                "simulator that tests it"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "vilivo 0.1.0");
+  std::string simd_target;
+  app.add_option("--simd-target", simd_target,
+                 "Run the SIMD kernels on one target (avx3, avx2, sse4, neon, sve, scalar; best by default, or "
+                 "VILIVO_SIMD_TARGET): the same bytes on every one, for timing and checking")
+      ->envname("VILIVO_SIMD_TARGET");
   vilivo::cli::Action action;
   vilivo::cli::addCalibCommands(app, &action);
   vilivo::cli::addRunCommands(app, &action);
@@ -33,6 +39,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
+    if (!simd_target.empty()) vilivo::selectSimdTarget(simd_target, "command line", "--simd-target (or VILIVO_SIMD_TARGET)");
     return action ? action() : 0;
   } catch (const vilivo::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -12,7 +12,7 @@ target_link_libraries(vilivo_experiment
 # The odometry per frame on one core, on a sequence rendered once into memory (issue 6).
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_odometry_bench odometry_bench.cc)
-  target_link_libraries(vilivo_odometry_bench PRIVATE vilivo_experiment benchmark::benchmark opencv_core)
+  target_link_libraries(vilivo_odometry_bench PRIVATE vilivo_experiment vilivo_bench_main opencv_core)
 endif()
 
 # The segmenter's error statistics and the noise model's fit to them.

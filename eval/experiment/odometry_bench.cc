@@ -83,4 +83,4 @@ BENCHMARK_CAPTURE(BM_OdometryPerFrame, feature, std::string("feature"))->Unit(be
 }  // namespace
 }  // namespace vilivo
 
-BENCHMARK_MAIN();
+// main(): vilivo/core/bench_main.cc (VILIVO_SIMD_TARGET).

@@ -13,7 +13,7 @@ target_link_libraries(vilivo_sim_dataset
 
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_writer_bench dataset_writer_bench.cc)
-  target_link_libraries(vilivo_writer_bench PRIVATE vilivo_sim_dataset TBB::tbb opencv_imgcodecs benchmark::benchmark)
+  target_link_libraries(vilivo_writer_bench PRIVATE vilivo_sim_dataset TBB::tbb opencv_imgcodecs vilivo_bench_main)
 endif()
 
 vilivo_add_test(vilivo_sim_dataset_test

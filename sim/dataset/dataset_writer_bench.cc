@@ -111,4 +111,4 @@ BENCHMARK(BM_WriteDataset)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterat
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// main(): vilivo/core/bench_main.cc (VILIVO_SIMD_TARGET).

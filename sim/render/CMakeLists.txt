@@ -26,7 +26,7 @@ target_link_libraries(vilivo_sim_render
 
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_sim_bench renderer_bench.cc)
-  target_link_libraries(vilivo_sim_bench PRIVATE vilivo_sim_render embree benchmark::benchmark)
+  target_link_libraries(vilivo_sim_bench PRIVATE vilivo_sim_render embree vilivo_bench_main)
 endif()
 
 vilivo_add_test(vilivo_sim_render_test

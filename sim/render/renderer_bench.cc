@@ -119,4 +119,4 @@ BENCHMARK(BM_BvhBuild100k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// main(): vilivo/core/bench_main.cc (VILIVO_SIMD_TARGET).

@@ -11,7 +11,9 @@ add_library(vilivo_sim_scene
   test_scenes.cc
 )
 target_include_directories(vilivo_sim_scene PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(vilivo_sim_scene PRIVATE /usr/include/stb)
+# Debian's stb headers (libstb-dev), in the sysroot when cross-compiling.
+find_path(VILIVO_STB_INCLUDE_DIR stb_image.h PATH_SUFFIXES stb REQUIRED)
+target_include_directories(vilivo_sim_scene PRIVATE ${VILIVO_STB_INCLUDE_DIR})
 target_link_libraries(vilivo_sim_scene
   PUBLIC vilivo_core Eigen3::Eigen opencv_core
   PRIVATE TinyGLTF::TinyGLTF stb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)

@@ -25,5 +25,5 @@ vilivo_add_test(vilivo_backend_test
 
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_backend_bench scan_matcher_bench.cc)
-  target_link_libraries(vilivo_backend_bench PRIVATE vilivo_backend benchmark::benchmark)
+  target_link_libraries(vilivo_backend_bench PRIVATE vilivo_backend vilivo_bench_main)
 endif()

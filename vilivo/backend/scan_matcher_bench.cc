@@ -36,4 +36,4 @@ BENCHMARK(BM_ScanMatchRestart)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// main(): vilivo/core/bench_main.cc (VILIVO_SIMD_TARGET).

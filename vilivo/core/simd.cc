@@ -45,7 +45,7 @@ SimdTarget currentSimdTarget() {
   return {best, lowerName(best)};
 }
 
-void selectSimdTarget(const std::string& name) {
+void selectSimdTarget(const std::string& name, const std::string& source, const std::string& field) {
   if (name == "best") {
     pin(0);
     return;
@@ -58,17 +58,13 @@ void selectSimdTarget(const std::string& name) {
     }
   std::string names;
   for (const SimdTarget& t : targets) names += t.name + ", ";
-  throw InputError("", "SIMD target", "one this build and CPU have: " + names + "or best", "'" + name + "'");
+  throw InputError(source, field, "a SIMD target this build and CPU have: " + names + "or best", "'" + name + "'");
 }
 
 void selectSimdTargetFromEnvironment() {
   const char* name = std::getenv("VILIVO_SIMD_TARGET");
   if (!name || !*name) return;
-  try {
-    selectSimdTarget(name);
-  } catch (const InputError& e) {
-    throw InputError("environment", "VILIVO_SIMD_TARGET", e.expected(), e.found());
-  }
+  selectSimdTarget(name, "environment", "VILIVO_SIMD_TARGET");
 }
 
 void flushDenormalsInThisThread() {

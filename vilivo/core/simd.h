@@ -26,7 +26,8 @@ SimdTarget currentSimdTarget();
 // Runs the kernels on the named target (one of supportedSimdTargets()'s names, or "best" for
 // Highway's own choice) from now on, in every thread. Throws InputError naming the targets there
 // are when the name is not one of them.
-void selectSimdTarget(const std::string& name);
+// `source` and `field` name where the name came from in that error.
+void selectSimdTarget(const std::string& name, const std::string& source = "", const std::string& field = "SIMD target");
 
 // selectSimdTarget(VILIVO_SIMD_TARGET) when that environment variable is set (the benchmarks and
 // the command line call it first thing).

@@ -42,7 +42,7 @@ vilivo_add_test(vilivo_frontend_onnx_test
 
 if(VILIVO_BUILD_BENCHMARKS)
   add_executable(vilivo_frontend_bench surround_view_bench.cc)
-  target_link_libraries(vilivo_frontend_bench PRIVATE vilivo_frontend opencv_imgproc benchmark::benchmark)
+  target_link_libraries(vilivo_frontend_bench PRIVATE vilivo_frontend opencv_imgproc vilivo_bench_main)
 endif()
 vilivo_add_fuzzer(laser_scan_fuzz SOURCES laser_scan_fuzz.cc LIBS vilivo_frontend)
 vilivo_add_fuzzer(calibration_fuzz SOURCES calibration_fuzz.cc LIBS vilivo_frontend)

@@ -169,4 +169,4 @@ BENCHMARK(BM_OnnxSegmenter384)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 }  // namespace
 }  // namespace vilivo
 
-BENCHMARK_MAIN();
+// main(): vilivo/core/bench_main.cc (VILIVO_SIMD_TARGET).
