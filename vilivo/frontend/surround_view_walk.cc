@@ -61,46 +61,79 @@ HWY_INLINE void blendPixel(const W& w, const uint32_t* code, const uint16_t* wei
 }
 
 #if HWY_TARGET != HWY_SCALAR
-// The images' blend of a vector of pixels that all have taps (one or two; an empty second slot
-// has zero weights), a pixel a lane: each slot's four source pixels gathered as 4 bytes at their
-// offsets from the first camera's image (the bottom-right one as the 4 bytes that end with it,
-// shifted down), each channel's byte times its Q14 weight summed in 32 bits, the sums narrowed and
-// interleaved back to BGR. The same integer sums as blendPixel, so the same bytes.
-HWY_INLINE void blendLanes(const W& w, const int32_t* image_offset, const int32_t* image_stride, size_t p,
-                           uint8_t* bgr) {
+// The images' blend of a vector's worth of pixels that all have taps (one or two; an empty second
+// slot has zero weights), one pixel per 128-bit block: its two slots' source rows gathered as 8
+// bytes each at their offsets from the first camera's image (the bottom row as the 8 bytes that end
+// with its six, shifted down), the top and bottom bytes interleaved and widened to 16 bits,
+// [B0 B0' G0 G0' R0 R0' B1 B1'] and [G1 G1' R1 R1' ...], times the column weights [l l l r] and
+// [r r r r] (l = top-left, bottom-left; r = top-right, bottom-right) in pairs; both slots' sums
+// added before the right pixel's B is moved to lane 0 and its G and R to lanes 1 and 2. The same
+// integer sums as blendPixel, so the same bytes. Writes up to 4 bytes a pixel past the group (the
+// next pixels', written after it): the caller keeps two pixels after the group.
+HWY_INLINE void blendBlocks(const W& w, int cameras, const int64_t* image_offset, const int64_t* bottom_offset,
+                            size_t p, uint8_t* bgr) {
   constexpr uint32_t kOffsetMask = (1u << W::kOffsetBits) - 1;
-  const hn::ScalableTag<uint32_t> du;
-  const hn::RebindToSigned<decltype(du)> di;
-  const hn::Rebind<uint8_t, decltype(du)> d8;
-  using VU = hn::Vec<decltype(du)>;
-  VU code[2], weight[4];
-  hn::LoadInterleaved2(du, w.slot_code + p * W::kSlots, code[0], code[1]);
-  // Per pixel 8 weights (2 slots x TL, BL, TR, BR) as 4 words of two: (TL | BL << 16), (TR | BR << 16).
-  hn::LoadInterleaved4(du, reinterpret_cast<const uint32_t*>(w.slot_weight + p * W::kSlots * 4), weight[0], weight[1],
-                       weight[2], weight[3]);
-  const int32_t* base = reinterpret_cast<const int32_t*>(w.image[0]);
-  const VU low16 = hn::Set(du, 0xFFFFu), byte = hn::Set(du, 0xFFu);
-  VU acc[3];
-  for (int c = 0; c < 3; ++c) acc[c] = hn::Set(du, 1u << (W::kQ - 1));
-  for (int k = 0; k < W::kSlots; ++k) {
-    const auto cam = hn::BitCast(di, hn::ShiftRight<W::kCameraShift>(code[k]));
-    const auto tl = hn::Add(hn::GatherIndex(di, image_offset, cam),
-                            hn::Mul(hn::BitCast(di, hn::And(code[k], hn::Set(du, kOffsetMask))), hn::Set(di, 3)));
-    const auto bl = hn::Add(tl, hn::GatherIndex(di, image_stride, cam));
-    const VU px[4] = {hn::BitCast(du, hn::GatherOffset(di, base, tl)),
-                      hn::BitCast(du, hn::GatherOffset(di, base, bl)),
-                      hn::BitCast(du, hn::GatherOffset(di, base, hn::Add(tl, hn::Set(di, 3)))),
-                      hn::ShiftRight<8>(hn::BitCast(du, hn::GatherOffset(di, base, hn::Add(bl, hn::Set(di, 2)))))};
-    const VU q[4] = {hn::And(weight[2 * k], low16), hn::ShiftRight<16>(weight[2 * k]),
-                     hn::And(weight[2 * k + 1], low16), hn::ShiftRight<16>(weight[2 * k + 1])};
-    for (int j = 0; j < 4; ++j) {
-      acc[0] = hn::Add(acc[0], hn::Mul(hn::And(px[j], byte), q[j]));
-      acc[1] = hn::Add(acc[1], hn::Mul(hn::And(hn::ShiftRight<8>(px[j]), byte), q[j]));
-      acc[2] = hn::Add(acc[2], hn::Mul(hn::And(hn::ShiftRight<16>(px[j]), byte), q[j]));
+  const hn::ScalableTag<int32_t> d32;
+  const hn::Repartition<int64_t, decltype(d32)> d64;
+  const hn::Rebind<uint32_t, decltype(d64)> dcode;  // a slot's code a 64-bit lane
+  const hn::Repartition<uint8_t, decltype(d32)> d8;
+  const hn::Repartition<int16_t, decltype(d32)> d16;
+  const hn::Repartition<uint16_t, decltype(d32)> du16;
+  const hn::Rebind<uint8_t, decltype(d32)> dout;
+  const size_t pixels = hn::Lanes(d32) / 4;
+  const auto code = hn::BitCast(d64, hn::PromoteTo(hn::RebindToUnsigned<decltype(d64)>(),
+                                                   hn::LoadU(dcode, w.slot_code + p * W::kSlots)));
+  const auto cam = hn::ShiftRight<W::kCameraShift>(code);
+  const auto offset = hn::And(code, hn::Set(d64, int64_t{kOffsetMask}));
+  // The camera's image and row below: a lane permutation where the vector holds every camera's
+  // (cheaper than two more gathers), comparisons otherwise.
+  auto image_at = hn::Zero(d64), below = hn::Zero(d64);
+  if (static_cast<size_t>(cameras) <= hn::Lanes(d64)) {
+    const auto index = hn::IndicesFromVec(d64, cam);
+    image_at = hn::TableLookupLanes(hn::LoadU(d64, image_offset), index);
+    below = hn::TableLookupLanes(hn::LoadU(d64, bottom_offset), index);
+  } else {
+    for (int i = 0; i < cameras; ++i) {
+      const auto is_i = hn::Eq(cam, hn::Set(d64, int64_t{i}));
+      image_at = hn::IfThenElse(is_i, hn::Set(d64, image_offset[i]), image_at);
+      below = hn::IfThenElse(is_i, hn::Set(d64, bottom_offset[i]), below);
     }
   }
-  const auto narrow = [&](VU v) { return hn::DemoteTo(d8, hn::BitCast(di, hn::ShiftRight<W::kQ>(v))); };
-  hn::StoreInterleaved3(narrow(acc[0]), narrow(acc[1]), narrow(acc[2]), d8, bgr + 3 * p);
+  const auto at = hn::Add(image_at, hn::Add(offset, hn::ShiftLeft<1>(offset)));
+  const int64_t* base = reinterpret_cast<const int64_t*>(w.image[0]);
+  const auto top = hn::BitCast(d8, hn::GatherOffset(d64, base, at));
+  const auto bottom = hn::BitCast(
+      d8, hn::ShiftRight<16>(hn::BitCast(hn::RebindToUnsigned<decltype(d64)>(),
+                                         hn::GatherOffset(d64, base, hn::Add(at, below)))));
+  const auto rows0 = hn::InterleaveLower(d8, top, bottom), rows1 = hn::InterleaveUpper(d8, top, bottom);
+  // Per block the weights (TL | BL << 16, TR | BR << 16) of slot 0, then of slot 1: lanes A B C D.
+  const auto q = hn::BitCast(d32, hn::LoadU(du16, w.slot_weight + p * W::kSlots * 4));
+  const auto lane3 = hn::Eq(hn::And(hn::Iota(d32, 0), hn::Set(d32, 3)), hn::Set(d32, 3));
+  const auto a = hn::Broadcast<0>(q), b = hn::Broadcast<1>(q), c = hn::Broadcast<2>(q), dd = hn::Broadcast<3>(q);
+  const auto widened = [&](auto lo, auto v) {
+    const auto zero = hn::Zero(d8);
+    return hn::BitCast(d16, lo ? hn::ZipLower(du16, v, zero) : hn::ZipUpper(du16, v, zero));
+  };
+  const auto pairs = [&](hn::Vec<decltype(d16)> x, hn::Vec<decltype(d32)> weights) {
+    auto odd = hn::Zero(d32);
+    const auto even = hn::ReorderWidenMulAccumulate(d32, x, hn::BitCast(d16, weights), hn::Zero(d32), odd);
+    return hn::RearrangeToOddPlusEven(even, odd);  // lane i: x[2i] w[2i] + x[2i+1] w[2i+1]
+  };
+  const auto half = hn::IfThenZeroElse(lane3, hn::Set(d32, 1 << (W::kQ - 1)));
+  const auto acc_lo = hn::Add(half, hn::Add(pairs(widened(true, rows0), hn::IfThenElse(lane3, b, a)),
+                                            pairs(widened(true, rows1), hn::IfThenElse(lane3, dd, c))));
+  const auto acc_hi = hn::Add(pairs(widened(false, rows0), b), pairs(widened(false, rows1), dd));
+  const auto acc = hn::Add(acc_lo, hn::Or(hn::ShiftRightBytes<12>(d32, acc_lo), hn::ShiftLeftBytes<4>(d32, acc_hi)));
+  // The sums are at most 255 << kQ: truncated to bytes, 4 a pixel, the pixels' 3 moved together.
+  const auto bytes = hn::TruncateTo(dout, hn::BitCast(hn::RebindToUnsigned<decltype(d32)>(), hn::ShiftRight<W::kQ>(acc)));
+  if (pixels <= 4) {
+    HWY_ALIGN static constexpr uint8_t kPack[16] = {0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, 0x80, 0x80, 0x80, 0x80};
+    hn::StoreU(hn::TableLookupBytesOr0(bytes, hn::LoadU(dout, kPack)), dout, bgr + 3 * p);
+  } else {
+    HWY_ALIGN uint8_t out[hn::MaxLanes(dout)];
+    hn::Store(bytes, dout, out);
+    for (size_t k = 0; k < pixels; ++k) std::memcpy(bgr + 3 * (p + k), out + 4 * k, 4);
+  }
 }
 #endif
 
@@ -151,34 +184,31 @@ void walk(const W& w, uint8_t* bgr, uint8_t* mask) {
   };
   size_t p = 0;
 #if HWY_TARGET != HWY_SCALAR
-  // The images a vector of pixels at a time where every camera image lies within 2 GB of the first
-  // (32-bit gather offsets) and no pixel of the group is on the footprint or unseen.
-  const hn::ScalableTag<uint32_t> du;
-  const hn::Rebind<uint8_t, decltype(du)> d8;
-  const size_t lanes = hn::Lanes(du);
-  bool gathers = kImages && lanes >= 4;
-  HWY_ALIGN int32_t image_offset[1 << W::kCameraBits] = {}, image_stride[1 << W::kCameraBits] = {};
-  for (int i = 0; gathers && i < (1 << W::kCameraBits) && w.image[i]; ++i) {
-    const int64_t rel = static_cast<int64_t>(reinterpret_cast<uintptr_t>(w.image[i])) -
-                        static_cast<int64_t>(reinterpret_cast<uintptr_t>(w.image[0]));
-    const int64_t reach = 3 * (int64_t{1} << W::kOffsetBits) + 2 * static_cast<int64_t>(w.stride[i]);
-    gathers = rel - reach > INT32_MIN && rel + reach < INT32_MAX && w.stride[i] < (size_t{1} << 30);
-    image_offset[i] = static_cast<int32_t>(rel);
-    image_stride[i] = static_cast<int32_t>(w.stride[i]);
+  // The images a vector's worth of pixels at a time (a pixel a 128-bit block) where no pixel of the
+  // group is on the footprint or unseen.
+  const hn::ScalableTag<int32_t> d32;
+  const size_t pixels = hn::Lanes(d32) / 4;
+  const hn::CappedTag<uint8_t, hn::MaxLanes(d32) / 4> dcount;
+  HWY_ALIGN int64_t image_offset[1 << W::kCameraBits] = {}, bottom_offset[1 << W::kCameraBits] = {};
+  int cameras = 0;
+  for (int i = 0; kImages && i < (1 << W::kCameraBits) && w.image[i]; ++i, ++cameras) {
+    image_offset[i] = static_cast<int64_t>(reinterpret_cast<uintptr_t>(w.image[i])) -
+                      static_cast<int64_t>(reinterpret_cast<uintptr_t>(w.image[0]));
+    bottom_offset[i] = static_cast<int64_t>(w.stride[i]) - 2;
   }
-  if (gathers) {
-    const auto unseen = hn::Zero(d8), footprint = hn::Set(d8, W::kFootprint);
-    for (; p + lanes <= w.pixels; p += lanes) {
-      const auto n = hn::LoadU(d8, count + p);
-      if (!hn::AllFalse(d8, hn::Or(hn::Eq(n, unseen), hn::Eq(n, footprint)))) {
-        for (size_t k = p; k < p + lanes; ++k) pixel(k);
+  if (kImages && pixels >= 2) {  // one pixel a vector: blendPixel is faster than emulated gathers
+    const auto unseen = hn::Zero(dcount), footprint = hn::Set(dcount, W::kFootprint);
+    for (; p + pixels + 2 <= w.pixels; p += pixels) {  // two pixels after the group: blendBlocks writes into them
+      const auto n = hn::LoadU(dcount, count + p);
+      if (!hn::AllFalse(dcount, hn::Or(hn::Eq(n, unseen), hn::Eq(n, footprint)))) {
+        for (size_t k = p; k < p + pixels; ++k) pixel(k);
         continue;
       }
-      for (size_t k = p; k < p + lanes && k + W::kPrefetchPixels < w.pixels; ++k)
-        prefetchPixel<kImages, kLabels>(w, k + W::kPrefetchPixels);
-      blendLanes(w, image_offset, image_stride, p, bgr);
+      // The group's pixels read neighbouring source pixels: the first one's ahead are asked for.
+      if (p + W::kPrefetchPixels < w.pixels) prefetchPixel<kImages, kLabels>(w, p + W::kPrefetchPixels);
+      blendBlocks(w, cameras, image_offset, bottom_offset, p, bgr);
       if constexpr (kLabels)
-        for (size_t k = p; k < p + lanes; ++k) mask[k] = labelVerdict(w, k, count[k]);
+        for (size_t k = p; k < p + pixels; ++k) mask[k] = labelVerdict(w, k, count[k]);
     }
   }
 #endif
