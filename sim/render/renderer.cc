@@ -240,6 +240,90 @@ int GenerateRays(const CameraRays& rays, const float r[3][3], int bx, int by, Pa
   return active;
 }
 
+// surround()'s gather of the hits' mesh data: label, lit, the interpolated normal (where the mesh
+// has normals), the geometric normal, albedo and emission, and for textured lanes the sampler key,
+// the interpolated texture coordinates and d(u, v)/dp; what a miss leaves elsewhere. A vector of
+// lanes at a time: each mesh and each triangle the lanes hit looked up once and its data put into
+// its lanes (the interpolations as the scalar code's, (bw a + bu b) + bv c).
+void GatherHits(const Scene& scene, const EmbreeScene& bvh, Packet* P, bool has_normals[kPacket],
+                int sampler[kPacket], float uv[2][kPacket], float duv_dp[6][kPacket]) {
+  const D d;
+  const DI di;
+  const hn::Rebind<uint8_t, DI> d8;
+  const RTCRayHit16& rh = P->rh;
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  const auto bools = [&](M m) { return hn::TruncateTo(d8, hn::BitCast(hn::RebindToUnsigned<DI>(), hn::IfThenElseZero(hn::RebindMask(di, m), hn::Set(di, 1)))); };
+  for (int i = 0; i < kPacket; i += static_cast<int>(hn::Lanes(d))) {
+    const VI geom = hn::LoadU(di, reinterpret_cast<const int*>(rh.hit.geomID) + i);
+    const VI prim = hn::LoadU(di, reinterpret_cast<const int*>(rh.hit.primID) + i);
+    auto left = hn::RebindMask(d, hn::And(hn::Ne(hn::LoadU(di, P->valid + i), hn::Zero(di)),
+                                          hn::Ne(geom, hn::Set(di, static_cast<int>(RTC_INVALID_GEOMETRY_ID)))));
+    const V bu = hn::LoadU(d, rh.hit.u + i), bv = hn::LoadU(d, rh.hit.v + i);
+    const V bw = hn::Sub(hn::Sub(one, bu), bv);
+    V n[3] = {zero, zero, zero}, ng[3] = {zero, zero, zero}, albedo[3] = {zero, zero, zero};
+    V radiance[3] = {zero, zero, zero}, t_uv[2] = {zero, zero}, Mv[6] = {zero, zero, zero, zero, zero, zero};
+    VI label = hn::Set(di, static_cast<int>(SemanticClass::kSky)), key = hn::Set(di, -1);
+    M lit = hn::FirstN(d, 0), normals = hn::FirstN(d, 0);
+    const auto interpolate = [&](float a, float b, float c) {
+      return hn::Add(hn::Add(hn::Mul(bw, hn::Set(d, a)), hn::Mul(bu, hn::Set(d, b))), hn::Mul(bv, hn::Set(d, c)));
+    };
+    while (!hn::AllFalse(d, left)) {
+      const unsigned g = rh.hit.geomID[i + hn::FindFirstTrue(d, left)];
+      const M in_mesh = hn::And(left, hn::RebindMask(d, hn::Eq(geom, hn::Set(di, static_cast<int>(g)))));
+      left = hn::AndNot(in_mesh, left);
+      const Mesh& mesh = scene.meshes[g];
+      label = hn::IfThenElse(hn::RebindMask(di, in_mesh), hn::Set(di, static_cast<int>(mesh.semantic_class)), label);
+      if (mesh.semantic_class == SemanticClass::kSky) continue;  // no shading, no shadows
+      lit = hn::Or(lit, in_mesh);
+      const Material* mat = mesh.material >= 0 ? &scene.materials[mesh.material] : nullptr;
+      const bool textured = mat && mat->base_colour_texture >= 0 && !mesh.uvs.empty();
+      const Eigen::Vector3f a = mat ? mat->base_colour : Eigen::Vector3f::Ones();
+      for (int c = 0; c < 3; ++c) {
+        albedo[c] = hn::IfThenElse(in_mesh, hn::Set(d, a[c]), albedo[c]);
+        radiance[c] = hn::IfThenElse(in_mesh, hn::Set(d, mat ? mat->emissive[c] : 0.0f), radiance[c]);
+      }
+      if (!mesh.normals.empty()) normals = hn::Or(normals, in_mesh);
+      if (textured) key = hn::IfThenElse(hn::RebindMask(di, in_mesh), hn::Set(di, samplerKey(*mat)), key);
+      for (M tri_left = in_mesh; !hn::AllFalse(d, tri_left);) {
+        const unsigned t = rh.hit.primID[i + hn::FindFirstTrue(d, tri_left)];
+        const M tri = hn::And(tri_left, hn::RebindMask(d, hn::Eq(prim, hn::Set(di, static_cast<int>(t)))));
+        tri_left = hn::AndNot(tri, tri_left);
+        const Eigen::Vector3f& g_n = bvh.geometricNormal(g, t);
+        for (int c = 0; c < 3; ++c) ng[c] = hn::IfThenElse(tri, hn::Set(d, g_n[c]), ng[c]);
+        const uint32_t* v = &mesh.indices[3 * t];
+        if (!mesh.normals.empty()) {
+          const Eigen::Vector3f &n0 = mesh.normals[v[0]], &n1 = mesh.normals[v[1]], &n2 = mesh.normals[v[2]];
+          for (int c = 0; c < 3; ++c) n[c] = hn::IfThenElse(tri, interpolate(n0[c], n1[c], n2[c]), n[c]);
+        }
+        if (textured) {
+          const Eigen::Vector2f &t0 = mesh.uvs[v[0]], &t1 = mesh.uvs[v[1]], &t2 = mesh.uvs[v[2]];
+          for (int c = 0; c < 2; ++c) t_uv[c] = hn::IfThenElse(tri, interpolate(t0[c], t1[c], t2[c]), t_uv[c]);
+          const Eigen::Matrix<float, 2, 3>& dm = bvh.dUvDp(g, t);
+          for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 3; ++c) Mv[3 * r + c] = hn::IfThenElse(tri, hn::Set(d, dm(r, c)), Mv[3 * r + c]);
+        }
+      }
+    }
+    uint8_t lit_bytes[kPacket], normal_bytes[kPacket];
+    hn::StoreU(bools(lit), d8, lit_bytes);
+    hn::StoreU(bools(normals), d8, normal_bytes);
+    for (size_t k = 0; k < hn::Lanes(d); ++k) {
+      P->lit[i + k] = lit_bytes[k] != 0;
+      has_normals[i + k] = normal_bytes[k] != 0;
+    }
+    hn::StoreU(hn::TruncateTo(d8, hn::BitCast(hn::RebindToUnsigned<DI>(), label)), d8, P->label + i);
+    hn::StoreU(key, di, sampler + i);
+    for (int c = 0; c < 3; ++c) {
+      hn::StoreU(n[c], d, P->n[c] + i);
+      hn::StoreU(ng[c], d, P->ng[c] + i);
+      hn::StoreU(albedo[c], d, P->albedo[c] + i);
+      hn::StoreU(radiance[c], d, P->radiance[c] + i);
+    }
+    for (int c = 0; c < 2; ++c) hn::StoreU(t_uv[c], d, uv[c] + i);
+    for (int c = 0; c < 6; ++c) hn::StoreU(Mv[c], d, duv_dp[c] + i);
+  }
+}
+
 // surface()'s lane arithmetic: the sky where the ray escapes, the normals facing the camera, the
 // hit points and the footprints' texture-space axes (du/dx, dv/dx, du/dy, dv/dy).
 void SurfaceLanes(const Scene& scene, const bool has_normals[kPacket], const float duv_dp[6][kPacket], Packet* P,
@@ -540,6 +624,7 @@ HWY_AFTER_NAMESPACE();
 namespace vilivo::sim {
 
 HWY_EXPORT(GenerateRays);
+HWY_EXPORT(GatherHits);
 HWY_EXPORT(SurfaceLanes);
 HWY_EXPORT(SkyAndSuns);
 HWY_EXPORT(LampLights);
@@ -621,7 +706,7 @@ struct Renderer::Impl {
     bool has_normals[kPacket];
     int sampler[kPacket];  // a textured lane's samplerKey(), else -1
     alignas(64) float uv[2][kPacket], duv_dp[6][kPacket];
-    gatherHits(P, has_normals, sampler, uv, duv_dp);
+    HWY_DYNAMIC_DISPATCH(GatherHits)(scene, bvh, P, has_normals, sampler, uv, duv_dp);
     alignas(64) float duv[4][kPacket];  // du/dx, dv/dx, du/dy, dv/dy
     HWY_DYNAMIC_DISPATCH(SurfaceLanes)(scene, has_normals, duv_dp, P, duv);
     // The texture batches, lanes of one texture and wrap mode in lane order, in the order of
@@ -651,83 +736,6 @@ struct Renderer::Impl {
       }
       textures[b.texture].footprint16(n, in, samplerWrapS(key), samplerWrapT(key), &b.footprint);
     }
-  }
-
-  // surface()'s gather of the hits' mesh data: label, lit, the interpolated normal (where the
-  // mesh has normals), the geometric normal, albedo and emission, and for textured lanes the
-  // sampler key, the interpolated texture coordinates and d(u, v)/dp; what a miss leaves
-  // elsewhere.
-  void gatherHits(Packet* P, bool has_normals[kPacket], int sampler[kPacket], float uv[2][kPacket],
-                  float duv_dp[6][kPacket]) const {
-    const RTCRayHit16& rh = P->rh;
-  // What a miss leaves, whole arrays at a time; then the hits, gathered lane by lane.
-  std::fill_n(P->lit, kPacket, false);
-  std::fill_n(P->label, kPacket, static_cast<uint8_t>(SemanticClass::kSky));
-  std::fill_n(has_normals, kPacket, false);
-  std::fill_n(sampler, kPacket, -1);
-  for (int c = 0; c < 3; ++c)
-    for (float* a : {P->n[c], P->ng[c], P->albedo[c], P->radiance[c]}) std::fill_n(a, kPacket, 0.0f);
-  for (int c = 0; c < 6; ++c) std::fill_n(duv_dp[c], kPacket, 0.0f);
-  std::fill_n(uv[0], kPacket, 0.0f);
-  std::fill_n(uv[1], kPacket, 0.0f);
-  // Neighbouring lanes mostly hit one triangle: its mesh, material and vertices are looked up
-  // again only where the triangle changes.
-  unsigned last_geom = RTC_INVALID_GEOMETRY_ID, last_prim = 0;
-  const Mesh* mesh = nullptr;
-  const Material* mat = nullptr;
-  const Eigen::Vector3f* ng = nullptr;
-  const Eigen::Vector3f* normal[3] = {nullptr, nullptr, nullptr};
-  const Eigen::Vector2f* tex_uv[3] = {nullptr, nullptr, nullptr};
-  const Eigen::Matrix<float, 2, 3>* M = nullptr;
-  bool textured = false;
-  for (int i = 0; i < kPacket; ++i) {
-    const unsigned geom = rh.hit.geomID[i];
-    if (!P->valid[i] || geom == RTC_INVALID_GEOMETRY_ID) continue;
-    const unsigned prim = rh.hit.primID[i];
-    if (geom != last_geom) {
-      mesh = &scene.meshes[geom];
-      mat = mesh->material >= 0 ? &scene.materials[mesh->material] : nullptr;
-      textured = mat && mat->base_colour_texture >= 0 && !mesh->uvs.empty();
-    }
-    P->label[i] = static_cast<uint8_t>(mesh->semantic_class);
-    if (mesh->semantic_class == SemanticClass::kSky) {  // no shading, no shadows
-      last_geom = geom;
-      last_prim = ~0u;  // no triangle looked up
-      continue;
-    }
-    if (geom != last_geom || prim != last_prim) {
-      ng = &bvh.geometricNormal(geom, prim);
-      const uint32_t* v = &mesh->indices[3 * prim];
-      for (int k = 0; k < 3; ++k) {
-        if (!mesh->normals.empty()) normal[k] = &mesh->normals[v[k]];
-        if (textured) tex_uv[k] = &mesh->uvs[v[k]];
-      }
-      if (textured) M = &bvh.dUvDp(geom, prim);
-      last_geom = geom;
-      last_prim = prim;
-    }
-    P->lit[i] = true;
-    const float bu = rh.hit.u[i], bv = rh.hit.v[i], bw = 1.0f - bu - bv;
-    if (!mesh->normals.empty()) {
-      has_normals[i] = true;
-      const Eigen::Vector3f n = bw * *normal[0] + bu * *normal[1] + bv * *normal[2];
-      for (int c = 0; c < 3; ++c) P->n[c][i] = n[c];
-    }
-    for (int c = 0; c < 3; ++c) P->ng[c][i] = (*ng)[c];
-    const Eigen::Vector3f albedo = mat ? mat->base_colour : Eigen::Vector3f::Ones();
-    for (int c = 0; c < 3; ++c) {
-      P->albedo[c][i] = albedo[c];
-      P->radiance[c][i] = mat ? mat->emissive[c] : 0.0f;
-    }
-    if (textured) {
-      sampler[i] = samplerKey(*mat);
-      const Eigen::Vector2f t = bw * *tex_uv[0] + bu * *tex_uv[1] + bv * *tex_uv[2];
-      uv[0][i] = t.x();
-      uv[1][i] = t.y();
-      for (int r = 0; r < 2; ++r)
-        for (int c = 0; c < 3; ++c) duv_dp[3 * r + c][i] = (*M)(r, c);
-    }
-  }
   }
 
   // The albedo of textured lanes times their filtered texels (surface() addressed them).

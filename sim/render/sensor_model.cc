@@ -46,31 +46,24 @@ namespace hn = hwy::HWY_NAMESPACE;
 // of pixels at a time. The normal draw is the Irwin-Hall sum scaled to unit variance (the tails
 // end at 4.9 sigma, which sensor noise never needs to pass; a value costs one hash instead of a
 // logarithm and a cosine). Lanes from n on are zeros.
-void SrgbIndices(const sensor::Constants& k, int n, const float radiance_in[3][sensor::kMax],
-                 const float theta_in[sensor::kMax], const int32_t sums_in[3][sensor::kMax],
+void SrgbIndices(const sensor::Constants& k, int n, const float radiance[3][sensor::kMax],
+                 const float theta[sensor::kMax], const int32_t sums[3][sensor::kMax],
                  int32_t index[3][sensor::kMax]) {
   constexpr int kMax = sensor::kMax;
-  HWY_ALIGN float radiance[3][kMax] = {}, theta[kMax] = {};
-  HWY_ALIGN int32_t sums[3][kMax] = {};
-  for (int c = 0; c < 3; ++c) {
-    std::memcpy(radiance[c], radiance_in[c], sizeof(float) * n);
-    if (k.noise) std::memcpy(sums[c], sums_in[c], sizeof(int32_t) * n);
-  }
-  std::memcpy(theta, theta_in, sizeof(float) * n);
   const hn::CappedTag<float, kMax> d;
   const hn::RebindToSigned<decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
   const auto zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   for (int i = 0; i < n; i += lanes) {
     // gain = exposure * max(0, 1 - vignetting * r * r), r = theta / theta_max
-    const auto r = hn::Mul(hn::Load(d, theta + i), hn::Set(d, k.inv_theta_max));
+    const auto r = hn::Mul(hn::LoadU(d, theta + i), hn::Set(d, k.inv_theta_max));
     const auto gain = hn::Mul(hn::Set(d, k.exposure),
                               hn::Max(hn::Sub(one, hn::Mul(hn::Mul(hn::Set(d, k.vignetting), r), r)), zero));
     for (int c = 0; c < 3; ++c) {
-      auto s = hn::Mul(gain, hn::Load(d, radiance[c] + i));
+      auto s = hn::Mul(gain, hn::LoadU(d, radiance[c] + i));
       if (k.noise) {
         // mean 8 * 127.5, variance 8 * (256^2 - 1) / 12
-        const auto normal = hn::Mul(hn::Sub(hn::ConvertTo(d, hn::Load(di, sums[c] + i)), hn::Set(d, 1020.0f)),
+        const auto normal = hn::Mul(hn::Sub(hn::ConvertTo(d, hn::LoadU(di, sums[c] + i)), hn::Set(d, 1020.0f)),
                                     hn::Set(d, 1.0f / 209.021530f));
         const auto sigma = hn::Sqrt(
             hn::Add(hn::Mul(hn::Max(s, zero), hn::Set(d, k.inv_full_well)), hn::Set(d, k.read_variance)));
@@ -84,12 +77,55 @@ void SrgbIndices(const sensor::Constants& k, int n, const float radiance_in[3][s
   }
 }
 
+#if HWY_TARGET != HWY_SCALAR
+// The low 64 bits of a * b in each 64-bit lane, from 32-bit products (no target but AVX-512 has a
+// 64-bit multiply).
+template <class V64>
+HWY_INLINE V64 mul64(V64 a, V64 b) {
+#if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
+  return hn::Mul(a, b);
+#endif
+  const hn::DFromV<V64> d64;
+  const hn::Repartition<uint32_t, decltype(d64)> d32;
+  const V64 low = hn::MulEven(hn::BitCast(d32, a), hn::BitCast(d32, b));
+  const V64 cross = hn::Add(hn::MulEven(hn::BitCast(d32, a), hn::BitCast(d32, hn::ShiftRight<32>(b))),
+                            hn::MulEven(hn::BitCast(d32, hn::ShiftRight<32>(a)), hn::BitCast(d32, b)));
+  return hn::Add(low, hn::ShiftLeft<32>(cross));
+}
+#endif
+
+// The Irwin-Hall sums of the three channels' draws of n pixels (SensorModel::noiseDraws, then the
+// eight bytes of each summed): splitmix64 in 64-bit lanes, the byte sums by SumsOf8.
+void NoiseSums(uint64_t noise_prefix, int n, const uint64_t pixel[sensor::kMax], int32_t sums[3][sensor::kMax]) {
+  constexpr uint64_t kChannel[3] = {0x8e4b6d1f3a5c2971ULL, 0x3c9a7e25d10b64f3ULL, 0xd2f1058b97a3ce4dULL};
+#if HWY_TARGET == HWY_SCALAR
+  for (int k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) sums[c][k] = sensor::byteSum(splitmix64(noise_prefix ^ pixel[k] ^ kChannel[c]));
+#else
+  const hn::CappedTag<uint64_t, sensor::kMax> d64;
+  const hn::Repartition<uint8_t, decltype(d64)> d8;
+  const hn::Rebind<uint32_t, decltype(d64)> d32;
+  for (int i = 0; i < n; i += static_cast<int>(hn::Lanes(d64))) {
+    const auto index = hn::LoadU(d64, pixel + i);
+    for (int c = 0; c < 3; ++c) {
+      // splitmix64 (vilivo/core/counter_rng.h)
+      auto x = hn::Add(hn::Xor(hn::Set(d64, noise_prefix ^ kChannel[c]), index), hn::Set(d64, 0x9e3779b97f4a7c15ULL));
+      x = mul64(hn::Xor(x, hn::ShiftRight<30>(x)), hn::Set(d64, 0xbf58476d1ce4e5b9ULL));
+      x = mul64(hn::Xor(x, hn::ShiftRight<27>(x)), hn::Set(d64, 0x94d049bb133111ebULL));
+      x = hn::Xor(x, hn::ShiftRight<31>(x));
+      hn::StoreU(hn::TruncateTo(d32, hn::SumsOf8(hn::BitCast(d8, x))), d32, reinterpret_cast<uint32_t*>(sums[c] + i));
+    }
+  }
+#endif
+}
+
 }  // namespace vilivo::sim::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 namespace vilivo::sim {
 
+HWY_EXPORT(NoiseSums);
 HWY_EXPORT(SrgbIndices);
 
 namespace {
@@ -110,7 +146,7 @@ const SrgbEncoder kSrgb;
 }  // namespace
 
 void SensorModel::srgbIndices(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
-                              float theta_max, const uint64_t draws[3][Pixels::kMax],
+                              float theta_max, const int32_t sums[3][Pixels::kMax],
                               int32_t index[3][Pixels::kMax]) const {
   static_assert(SrgbEncoder::kSteps == kSrgbSteps && kSrgbSteps == 65536);
   sensor::Constants k;
@@ -120,23 +156,19 @@ void SensorModel::srgbIndices(int n, const float radiance[3][Pixels::kMax], cons
   k.read_variance = read_noise * read_noise;
   k.inv_theta_max = theta_max > 0.0f ? 1.0f / theta_max : 0.0f;
   k.noise = noise;
-  int32_t sums[3][Pixels::kMax];
-  if (noise)
-    for (int c = 0; c < 3; ++c)
-      for (int i = 0; i < n; ++i) sums[c][i] = sensor::byteSum(draws[c][i]);
   HWY_DYNAMIC_DISPATCH(SrgbIndices)(k, n, radiance, theta, sums, index);
 }
 
 void SensorModel::expose(const Eigen::Vector3f& radiance, float theta, float theta_max,
                          const uint64_t noise_draws[3], uint8_t rgb[3]) const {
-  float L[3][Pixels::kMax], t[Pixels::kMax] = {theta};
-  uint64_t draws[3][Pixels::kMax];
+  float L[3][Pixels::kMax] = {}, t[Pixels::kMax] = {theta};
+  int32_t sums[3][Pixels::kMax] = {};
   for (int c = 0; c < 3; ++c) {
     L[c][0] = radiance[c];
-    draws[c][0] = noise_draws[c];
+    sums[c][0] = sensor::byteSum(noise_draws[c]);
   }
   int32_t index[3][Pixels::kMax];
-  srgbIndices(1, L, t, theta_max, draws, index);
+  srgbIndices(1, L, t, theta_max, sums, index);
   for (int c = 0; c < 3; ++c) rgb[c] = kSrgb.table[index[c][0]];
 }
 
@@ -163,15 +195,10 @@ void SensorModel::noiseDraws(uint64_t noise_prefix, uint64_t pixel, uint64_t dra
 
 void SensorModel::exposePixels(float theta_max, uint64_t noise_prefix, Pixels* p) const {
   const int n = p->count;
-  uint64_t draws[3][Pixels::kMax];
-  if (noise)
-    for (int k = 0; k < n; ++k) {
-      uint64_t d[3];
-      noiseDraws(noise_prefix, p->index[k], d);
-      for (int c = 0; c < 3; ++c) draws[c][k] = d[c];
-    }
+  int32_t sums[3][Pixels::kMax] = {};
+  if (noise) HWY_DYNAMIC_DISPATCH(NoiseSums)(noise_prefix, n, p->index, sums);
   int32_t index[3][Pixels::kMax];
-  srgbIndices(n, p->radiance, p->theta, theta_max, draws, index);
+  srgbIndices(n, p->radiance, p->theta, theta_max, sums, index);
   for (int k = 0; k < n; ++k) {
     p->bgr[k][0] = kSrgb.table[index[2][k]];
     p->bgr[k][1] = kSrgb.table[index[1][k]];

@@ -37,13 +37,14 @@ struct SensorModel {
                    uint64_t noise_prefix, uint64_t pixel, uint8_t bgr[3]) const;
 
   // Up to kMax pixels of one image, for exposePixels().
+  // The lanes beyond `count` are zeros (the kernels read whole vectors).
   struct Pixels {
     static constexpr int kMax = 16;
     int count = 0;
-    alignas(16) float radiance[3][kMax];  // R, G, B
-    alignas(16) float theta[kMax];
-    uint64_t index[kMax];  // the pixel's index in the image, its noise key
-    uint8_t* bgr[kMax];    // where its B, G, R go
+    alignas(64) float radiance[3][kMax] = {};  // R, G, B
+    alignas(64) float theta[kMax] = {};
+    alignas(64) uint64_t index[kMax] = {};  // the pixel's index in the image, its noise key
+    uint8_t* bgr[kMax] = {};                // where its B, G, R go
   };
   // exposePixel() on each of `pixels`, the same bytes, the arithmetic a vector of pixels at a time
   // on every SIMD target (vilivo/core/simd.h).
@@ -53,9 +54,10 @@ struct SensorModel {
   // round(255 * sRGB(s)) for s in [0, 1], tabulated at 1/kSrgbSteps steps.
   static constexpr int kSrgbSteps = 65536;
   // The sRGB table indices of n pixels' linear signals after exposure, vignetting and noise;
-  // `draws` are each channel's 64-bit draws, read only when noise is on.
+  // `sums` are each channel's Irwin-Hall sums (the bytes of its 64-bit draw), read only when noise
+  // is on.
   void srgbIndices(int n, const float radiance[3][Pixels::kMax], const float theta[Pixels::kMax],
-                   float theta_max, const uint64_t draws[3][Pixels::kMax], int32_t index[3][Pixels::kMax]) const;
+                   float theta_max, const int32_t sums[3][Pixels::kMax], int32_t index[3][Pixels::kMax]) const;
 };
 
 }  // namespace vilivo::sim

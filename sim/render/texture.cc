@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <limits>
 
@@ -139,11 +140,10 @@ HWY_INLINE void address(const MipTexture& tex, VI level, V u, V v, V weight, Wra
   VI xa, xb, ya, yb;
   wrapPair(ix, w, wrap_s, &xa, &xb);
   wrapPair(iy, h, wrap_t, &ya, &yb);
-  // Level::index(), a vector of lanes at a time.
-  HWY_ALIGN int lv[16], off[16];
-  hn::Store(level, di, lv);
-  for (size_t k = 0; k < hn::Lanes(di); ++k) off[k] = levels[lv[k]].offset;
-  const VI offset = hn::Load(di, off);
+  // Level::index(), a vector of lanes at a time; the levels' offsets gathered (a Level is four
+  // ints, the offset the last).
+  static_assert(sizeof(T::Level) == 4 * sizeof(int) && offsetof(T::Level, offset) == 3 * sizeof(int));
+  const VI offset = hn::GatherIndex(di, &levels[0].offset, hn::ShiftLeft<2>(level));
   const VI three = hn::Set(di, 3);
   const VI stride = hn::ShiftLeft<4>(hn::ShiftRight<2>(hn::Add(w, three)));
   const auto column = [&](VI c) { return hn::Add(hn::ShiftLeft<4>(hn::ShiftRight<2>(c)), hn::And(c, three)); };
