@@ -196,7 +196,10 @@ void walk(const W& w, uint8_t* bgr, uint8_t* mask) {
                       static_cast<int64_t>(reinterpret_cast<uintptr_t>(w.image[0]));
     bottom_offset[i] = static_cast<int64_t>(w.stride[i]) - 2;
   }
-  if (kImages && pixels >= 2) {  // one pixel a vector: blendPixel is faster than emulated gathers
+  // Four pixels a vector (AVX-512) or more; with fewer, blendPixel is as fast or faster on the odometry's
+  // cold frames (AVX2: 1.17 against 1.29 ms a frame in vilivo_odometry_bench; emulated gathers on
+  // 128-bit targets are slower still).
+  if (kImages && pixels >= 4) {
     const auto unseen = hn::Zero(dcount), footprint = hn::Set(dcount, W::kFootprint);
     for (; p + pixels + 2 <= w.pixels; p += pixels) {  // two pixels after the group: blendBlocks writes into them
       const auto n = hn::LoadU(dcount, count + p);
