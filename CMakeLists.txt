@@ -113,7 +113,7 @@ if(VILIVO_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/tests/data/layers -P ${PROJECT_SOURCE_DIR}/scripts/check_layers.cmake)
   set_tests_properties(Layers.TheSourceTreeKeepsItsLayers Layers.AForbiddenIncludeFails PROPERTIES LABELS unit)
   set_tests_properties(Layers.AForbiddenIncludeFails PROPERTIES
-    PASS_REGULAR_EXPRESSION "check_layers: 6 include\\(s\\) across a forbidden edge")
+    PASS_REGULAR_EXPRESSION "check_layers: 7 include\\(s\\) across a forbidden edge")
 endif()
 
 add_subdirectory(vilivo)

@@ -9,6 +9,8 @@
 #                       including only itself and the rooms before it
 #   eval/ (but eval/experiment/) -> vilivo/core only: scores any estimator's TUM trajectory
 #   eval/experiment/ -> anything: the one place that joins sim, the odometry and eval
+#   every file       -> no instruction-set intrinsics header (<immintrin.h>, <arm_neon.h>, ...):
+#                       SIMD is written once with Highway (docs/simd.md)
 #
 #   cmake -DROOT=<source dir> -P scripts/check_layers.cmake
 if(NOT ROOT)
@@ -18,8 +20,15 @@ get_filename_component(ROOT "${ROOT}" ABSOLUTE)
 set(sim_rooms scene render trajectory dataset preview)
 set(violations "")
 file(GLOB_RECURSE sources RELATIVE "${ROOT}" "${ROOT}/vilivo/*.h" "${ROOT}/vilivo/*.cc"
-     "${ROOT}/sim/*.h" "${ROOT}/sim/*.cc" "${ROOT}/eval/*.h" "${ROOT}/eval/*.cc")
+     "${ROOT}/sim/*.h" "${ROOT}/sim/*.cc" "${ROOT}/eval/*.h" "${ROOT}/eval/*.cc" "${ROOT}/cli/*.h" "${ROOT}/cli/*.cc")
+file(GLOB top_tests RELATIVE "${ROOT}" "${ROOT}/tests/*.h" "${ROOT}/tests/*.cc")  # not tests/data's fixtures
+list(APPEND sources ${top_tests})
 foreach(src IN LISTS sources)
+  file(STRINGS "${ROOT}/${src}" intrinsics REGEX "^[ \t]*#[ \t]*include[ \t]*<([a-z0-9_]*intrin|arm_neon|arm_sve)\\.h>")
+  foreach(line IN LISTS intrinsics)
+    string(STRIP "${line}" line)
+    list(APPEND violations "${src}: ${line}: SIMD goes through Highway, one kernel for every target (docs/simd.md)")
+  endforeach()
   file(STRINGS "${ROOT}/${src}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
   foreach(line IN LISTS lines)
     string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]*)\".*" "\\1" inc "${line}")

@@ -11,6 +11,7 @@ PACKAGES=(
   libosmesa6-dev           # OSMesa offscreen rasteriser (sim cross-check backend)
   libopencv-dev            # OpenCV 4.6: images, ORB, fisheye cross-check, DNN
   libeigen3-dev            # Eigen 3.4
+  libhwy-dev               # Google Highway: the SIMD kernels, one source for every target
   libceres-dev             # Ceres 2.1 (pose solve, local BA)
   libgtest-dev libgmock-dev googletest
   libbenchmark-dev         # Google Benchmark

@@ -23,6 +23,27 @@ HWY_BEFORE_NAMESPACE();
 namespace vilivo::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// One row of a field: between nodes i and i + 1 (columns span[i] to span[i + 1]) the blend of
+// their values, normalised. A vector of columns at a time in double, each column's operations
+// those of one at a time, so the same bytes.
+void AddBlendedRow(const double* blend, int g, const int* span, const double* w0, const double* w1,
+                   const double* inv_norm, float* row) {
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<float, decltype(d)> df;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  for (int i = 0; i + 1 < g; ++i) {
+    const double lo = blend[i], hi = blend[i + 1];
+    const auto vlo = hn::Set(d, lo), vhi = hn::Set(d, hi);
+    int u = span[i];
+    for (; u + lanes <= span[i + 1]; u += lanes) {
+      const auto v = hn::Mul(hn::Add(hn::Mul(hn::LoadU(d, w0 + u), vlo), hn::Mul(hn::LoadU(d, w1 + u), vhi)),
+                             hn::LoadU(d, inv_norm + u));
+      hn::StoreU(hn::Add(hn::LoadU(df, row + u), hn::DemoteTo(df, v)), df, row + u);
+    }
+    for (; u < span[i + 1]; ++u) row[u] += static_cast<float>((w0[u] * lo + w1[u] * hi) * inv_norm[u]);
+  }
+}
+
 // One row of the boundary displacement: a pixel is free where its signed distance to the
 // boundary (positive in free space), distance - 1/2, exceeds the field. A vector of pixels at a
 // time: the sign flipped on obstacles, the comparisons' masks narrowed to bytes.
@@ -53,6 +74,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace vilivo {
 
+HWY_EXPORT(AddBlendedRow);
 HWY_EXPORT(DisplaceRow);
 
 namespace {
@@ -65,19 +87,6 @@ double smoothstep(double t) { return t * t * (3.0 - 2.0 * t); }
 // pixel: normal values on a grid of nodes `spacing` px apart, blended with smoothstep weights
 // and renormalised by the weights' norm. The blend is separable: each row first blends the two
 // node rows it lies between, then each pixel the two nodes of that blend it lies between.
-// One row of a field: between nodes i and i + 1 (columns span[i] to span[i + 1]) the blend of
-// their values, normalised. Compiled for AVX2 too (GCC picks the clone at load time): the same
-// IEEE double operations four columns at a time instead of two, so the same bytes.
-__attribute__((target_clones("avx2", "default"))) void addBlendedRow(
-    const double* blend, int g, const int* span, const double* w0, const double* w1,
-    const double* inv_norm, float* row) {
-  for (int i = 0; i + 1 < g; ++i) {
-    const double lo = blend[i], hi = blend[i + 1];
-    for (int u = span[i]; u < span[i + 1]; ++u)
-      row[u] += static_cast<float>((w0[u] * lo + w1[u] * hi) * inv_norm[u]);
-  }
-}
-
 void addSmoothField(cv::Mat& acc, double spacing, uint64_t seed, uint64_t key, uint64_t substream,
                     double scale) {
   const int n = acc.rows;
@@ -105,8 +114,8 @@ void addSmoothField(cv::Mat& acc, double spacing, uint64_t seed, uint64_t key, u
     const double* z0 = &z[static_cast<size_t>(j) * g];
     const double* z1 = z0 + g;
     for (int i = 0; i < g; ++i) blend[i] = row_scale * (b0 * z0[i] + b1 * z1[i]);
-    addBlendedRow(blend.data(), g, span.data(), w0.data(), w1.data(), inv_norm.data(),
-                  acc.ptr<float>(v));
+    HWY_DYNAMIC_DISPATCH(AddBlendedRow)(blend.data(), g, span.data(), w0.data(), w1.data(), inv_norm.data(),
+                                        acc.ptr<float>(v));
   }
 }
 
