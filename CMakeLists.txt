@@ -26,11 +26,13 @@ add_compile_options(-Wall -Wextra)
 # one rounding anywhere. GCC contracts by default in GNU mode and on every target with FMA (AVX2,
 # AVX-512, all of aarch64), in plain code and in vector code alike.
 add_compile_options(-ffp-contract=off)
-# The SIMD targets each Highway kernel is compiled for (vilivo/core/simd.h): on x86 SSE4, AVX2,
-# AVX-512 and the scalar fallback; on Arm NEON, SVE and scalar. Left out, to keep compile time:
-# SSSE3 (between SSE4 and scalar, no CPU of interest lacks SSE4), AVX3_DL, and SVE2 and the
-# fixed-width SVE variants (what they add over SVE no kernel here uses).
-add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX3_DL|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)")
+# The SIMD targets each Highway kernel is compiled for (vilivo/core/simd.h, docs/simd.md): on x86
+# SSE4, AVX2, AVX-512 and the scalar fallback; on Arm NEON and scalar. Left out: SSSE3 (between
+# SSE4 and scalar, no CPU of interest lacks SSE4) and AVX3_DL, to keep compile time; SVE in all its
+# forms, whose vectors are sizeless types that C++ cannot keep in arrays, as most kernels here do.
+# Scalar too where the baseline is better (NEON on aarch64): the tests compare every target with it.
+add_compile_definitions("HWY_DISABLED_TARGETS=(HWY_SSSE3|HWY_AVX3_DL|HWY_SVE|HWY_SVE2|HWY_SVE_256|HWY_SVE2_128)"
+                        HWY_COMPILE_ALL_ATTAINABLE)
 if(VILIVO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "vilivo 0.1.0");
   std::string simd_target;
   app.add_option("--simd-target", simd_target,
-                 "Run the SIMD kernels on one target (avx3, avx2, sse4, neon, sve, scalar; best by default, or "
+                 "Run the SIMD kernels on one target (avx3, avx2, sse4, neon, scalar; best by default, or "
                  "VILIVO_SIMD_TARGET): the same bytes on every one, for timing and checking")
       ->envname("VILIVO_SIMD_TARGET");
   vilivo::cli::Action action;

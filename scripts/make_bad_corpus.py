@@ -598,6 +598,8 @@ for i, (args, code, fragment) in enumerate([
     ("eval --gt {bad}/tum/good.tum --est {bad}/tum/good.tum -o {bad}/tum/good.tum", 2, "-o"),
     ("eval --gt {bad}/tum/good.tum --est {bad}/tum/good.tum --align mirror -o {out}/m.json", 105, "--align"),
     ("teleport", 2, "teleport"),
+    ("--simd-target avx9 calib show %s" % rig_file, 2, "avx9"),
+    ("--simd-target neon9 scenario show %s" % lot, 2, "--simd-target"),
 ]):
     add("cli-%03d" % i, code, fragment, args)
 

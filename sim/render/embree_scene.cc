@@ -1,6 +1,7 @@
 #include "sim/render/embree_scene.h"
 
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -23,7 +24,11 @@ void checkDevice(RTCDevice device, const char* what) {
 
 EmbreeScene::EmbreeScene(const Scene& scene) : source_(scene) {
   const auto t0 = std::chrono::steady_clock::now();
-  device_ = rtcNewDevice("verbose=0");
+  // VILIVO_EMBREE_CONFIG adds to Embree's device configuration, e.g. "isa=sse4.2" to pin its
+  // kernels (whose hits differ in the last bits between ISAs; docs/simd.md).
+  std::string config = "verbose=0";
+  if (const char* extra = std::getenv("VILIVO_EMBREE_CONFIG"); extra && *extra) config += std::string(",") + extra;
+  device_ = rtcNewDevice(config.c_str());
   if (!device_) throw std::runtime_error("Embree: cannot create a device");
   scene_ = rtcNewScene(device_);
   rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);

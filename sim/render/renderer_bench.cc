@@ -79,7 +79,6 @@ BENCHMARK_CAPTURE(BM_Render640x400On, avx3, "avx3")->Unit(benchmark::kMillisecon
 BENCHMARK_CAPTURE(BM_Render640x400On, avx2, "avx2")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 BENCHMARK_CAPTURE(BM_Render640x400On, sse4, "sse4")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 #elif defined(__aarch64__)
-BENCHMARK_CAPTURE(BM_Render640x400On, sve, "sve")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 BENCHMARK_CAPTURE(BM_Render640x400On, neon, "neon")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);
 #endif
 BENCHMARK_CAPTURE(BM_Render640x400On, scalar, "scalar")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0)->ComputeStatistics("min", fastest);

@@ -1,6 +1,6 @@
 // The SIMD target the kernels run on. Every kernel is written once with Google Highway and
-// compiled for each target this build knows (x86: SSE4, AVX2, AVX-512 and scalar; Arm: NEON, SVE
-// and scalar; see the top-level CMakeLists.txt); at run time Highway dispatches to the best one
+// compiled for each target this build knows (x86: SSE4, AVX2, AVX-512 and scalar; Arm: NEON and
+// scalar; see the top-level CMakeLists.txt); at run time Highway dispatches to the best one
 // the CPU has. All targets give the same bytes (docs/renderer.md, "Determinism"), so the choice is
 // one of speed only: a benchmark or a test may pin a target to measure or compare it.
 #pragma once

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstring>
 
 #include "vilivo/core/simd.h"
@@ -49,18 +50,32 @@ void expectLikeCvOrb(const OrbParams& p, const cv::Mat& grey, const cv::Mat& mas
   orb->detectAndCompute(grey, mask, want, want_d);
   MaskedOrb(p, grey.size()).detectAndCompute(grey, mask, got, got_d);
   ASSERT_EQ(want.size(), got.size());
+  // Debian builds OpenCV for arm64 with GCC's default contraction into FMA, so there cv::ORB's
+  // Harris responses and orientations differ from x86's in the last bits; MaskedOrb keeps x86's
+  // (the project is compiled without contraction; scripts/test-aarch64.sh checks its bytes
+  // against x86's). Elsewhere than x86, the same keypoints and nearly the same values.
+#if defined(__x86_64__) || defined(__i386__)
+  constexpr bool kOpenCvRoundsAsX86 = true;
+#else
+  constexpr bool kOpenCvRoundsAsX86 = false;
+#endif
   for (size_t i = 0; i < want.size(); ++i) {
     const cv::KeyPoint &w = want[i], &g = got[i];
-    ASSERT_TRUE(w.pt == g.pt && w.size == g.size && w.angle == g.angle &&
-                w.response == g.response && w.octave == g.octave && w.class_id == g.class_id)
-        << "keypoint " << i << ": (" << w.pt.x << "," << w.pt.y << ") octave " << w.octave
-        << " vs (" << g.pt.x << "," << g.pt.y << ") octave " << g.octave;
+    const bool values = kOpenCvRoundsAsX86
+                            ? w.angle == g.angle && w.response == g.response
+                            : std::abs(w.angle - g.angle) < 1e-2f &&
+                                  std::abs(w.response - g.response) <= 1e-5f * std::abs(w.response);
+    ASSERT_TRUE(w.pt == g.pt && w.size == g.size && values && w.octave == g.octave && w.class_id == g.class_id)
+        << "keypoint " << i << ": (" << w.pt.x << "," << w.pt.y << ") octave " << w.octave << " angle " << w.angle
+        << " response " << w.response << " vs (" << g.pt.x << "," << g.pt.y << ") octave " << g.octave << " angle "
+        << g.angle << " response " << g.response;
   }
   ASSERT_EQ(want_d.rows, got_d.rows);
   if (!want.empty()) {
     ASSERT_EQ(got_d.type(), CV_8UC1);
     ASSERT_EQ(got_d.cols, 32);
-    EXPECT_EQ(cv::norm(want_d, got_d, cv::NORM_HAMMING), 0);
+    // An orientation a hair apart can move a rotated pattern point by one pixel: a few bits.
+    EXPECT_LE(cv::norm(want_d, got_d, cv::NORM_HAMMING), kOpenCvRoundsAsX86 ? 0.0 : 0.01 * 256 * want_d.rows);
   }
 }
 
