@@ -26,6 +26,11 @@ echo "== front end pieces"
 ./build/vilivo/frontend/vilivo_frontend_bench "${gb[@]}"
 echo "== the odometry per frame on one core, frames in memory (e2e garage at 640x400; the counters are over all frames)"
 taskset -c 0 ./build/eval/vilivo_odometry_bench --benchmark_counters_tabular=true
+echo "== the same, fused mode, on each SIMD target this CPU has (docs/simd.md; the same bytes on each)"
+for t in avx3 avx2 sse4 neon scalar; do
+  VILIVO_SIMD_TARGET="$t" taskset -c 0 ./build/eval/vilivo_odometry_bench --benchmark_filter=fused \
+    --benchmark_counters_tabular=true 2>/dev/null | grep -E 'BM_|simd_target' || echo "$t: not on this CPU"
+done
 
 echo "== the odometry per frame, by stage (e2e garage sequence at 640x400, all modes, one pass)"
 ./build/bin/vilivo experiment tests/data/e2e/garage-10s.yaml -o "$out/results" --run bench >/dev/null
