@@ -1,6 +1,8 @@
 // SurroundView's table walk, once for every SIMD target (Highway's foreach_target): per bird's-eye
 // pixel the bilinear blend of its two taps in 32-bit integer sums, so every target gives the same
 // bytes (the sums are exact; the order of the additions does not matter).
+#include "vilivo/frontend/surround_view_walk.h"
+
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "vilivo/frontend/surround_view_walk.cc"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -12,7 +14,6 @@
 #include <cstring>
 
 #include "vilivo/frontend/surround_view.h"  // kMaskUnobserved
-#include "vilivo/frontend/surround_view_walk.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace vilivo::internal::HWY_NAMESPACE {
