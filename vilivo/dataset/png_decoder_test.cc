@@ -85,21 +85,21 @@ std::vector<uint8_t> handMadePng(const cv::Mat& image_rgb_or_grey, int filter) {
 
 TEST(PngDecoderTest, UndoesEveryRowFilterOnEverySimdTarget) {
   forEachSimdTarget([](const SimdTarget& t) {
-  SCOPED_TRACE(t.name);
-  for (const int type : {CV_8UC3, CV_8UC1})
-    for (int filter = 0; filter <= 4; ++filter) {
-      const cv::Mat rgb = randomImage(cv::Size(19, 11), type, 40 + filter + type, 56);
-      const std::vector<uint8_t> png = handMadePng(rgb, filter);
-      cv::Mat got;
-      ASSERT_TRUE(decodeSimplePng(png.data(), png.size(), type == CV_8UC3, &got)) << "filter " << filter;
-      cv::Mat want = rgb.clone();
-      if (type == CV_8UC3) {  // the file holds RGB, the decoder gives BGR
-        const int from_to[] = {0, 2, 1, 1, 2, 0};
-        cv::mixChannels(&rgb, 1, &want, 1, from_to, 3);
+    SCOPED_TRACE(t.name);
+    for (const int type : {CV_8UC3, CV_8UC1})
+      for (int filter = 0; filter <= 4; ++filter) {
+        const cv::Mat rgb = randomImage(cv::Size(19, 11), type, 40 + filter + type, 56);
+        const std::vector<uint8_t> png = handMadePng(rgb, filter);
+        cv::Mat got;
+        ASSERT_TRUE(decodeSimplePng(png.data(), png.size(), type == CV_8UC3, &got)) << "filter " << filter;
+        cv::Mat want = rgb.clone();
+        if (type == CV_8UC3) {  // the file holds RGB, the decoder gives BGR
+          const int from_to[] = {0, 2, 1, 1, 2, 0};
+          cv::mixChannels(&rgb, 1, &want, 1, from_to, 3);
+        }
+        EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << "filter " << filter << " type " << type;
+        expectDecodedLikeOpenCv(png, type == CV_8UC3, "filter " + std::to_string(filter));
       }
-      EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << "filter " << filter << " type " << type;
-      expectDecodedLikeOpenCv(png, type == CV_8UC3, "filter " + std::to_string(filter));
-    }
   });
 }
 

@@ -55,22 +55,22 @@ void expectSameAsOpenCv(const cv::Mat& image, uint8_t value) {
 
 TEST(RunComponentsTest, PartitionIsOpenCvsOnRandomMasks) {
   forEachSimdTarget([](const SimdTarget& t) {
-  SCOPED_TRACE(t.name);
-  cv::RNG rng(12345);
-  const cv::Size sizes[] = {{384, 384}, {1, 1}, {1, 70}, {70, 1}, {17, 9}, {64, 5}, {65, 33}, {130, 47}};
-  for (const cv::Size size : sizes)
-    for (const double density : {0.0, 0.1, 0.45, 0.6, 0.9, 1.0}) {
-      cv::Mat noise(size, CV_32F);
-      rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
-      // Salt and pepper (many small components, diagonal contacts) and, blurred, blobs.
-      expectSameAsOpenCv((noise < density) & 255, 255);
-      cv::Mat blobs;
-      cv::GaussianBlur(noise, blobs, cv::Size(0, 0), 2.0);
-      cv::Mat grey;
-      blobs.convertTo(grey, CV_8U, 255.0);
-      expectSameAsOpenCv(grey, 127);  // a value that is rare: scattered single pixels
-      expectSameAsOpenCv((blobs < 0.5) & 255, 0);
-    }
+    SCOPED_TRACE(t.name);
+    cv::RNG rng(12345);
+    const cv::Size sizes[] = {{384, 384}, {1, 1}, {1, 70}, {70, 1}, {17, 9}, {64, 5}, {65, 33}, {130, 47}};
+    for (const cv::Size size : sizes)
+      for (const double density : {0.0, 0.1, 0.45, 0.6, 0.9, 1.0}) {
+        cv::Mat noise(size, CV_32F);
+        rng.fill(noise, cv::RNG::UNIFORM, 0.0, 1.0);
+        // Salt and pepper (many small components, diagonal contacts) and, blurred, blobs.
+        expectSameAsOpenCv((noise < density) & 255, 255);
+        cv::Mat blobs;
+        cv::GaussianBlur(noise, blobs, cv::Size(0, 0), 2.0);
+        cv::Mat grey;
+        blobs.convertTo(grey, CV_8U, 255.0);
+        expectSameAsOpenCv(grey, 127);  // a value that is rare: scattered single pixels
+        expectSameAsOpenCv((blobs < 0.5) & 255, 0);
+      }
   });
 }
 
