@@ -7,7 +7,6 @@ must be the same bytes; the camera images are compared pixel by pixel, and at mo
 1 otherwise, 2 for bad input.
 """
 import argparse
-import hashlib
 import pathlib
 import sys
 
@@ -33,7 +32,7 @@ def main():
         ok = False
     described = {"manifest.json", "renderer.txt"}
     exact = [k for k in sorted(fa) if k in fb and "/rgb/" not in k and k not in described]
-    differing = [k for k in exact if hashlib.sha256(fa[k].read_bytes()).digest() != hashlib.sha256(fb[k].read_bytes()).digest()]
+    differing = [k for k in exact if fa[k].read_bytes() != fb[k].read_bytes()]
     print(f"{len(exact) - len(differing)} of {len(exact)} files other than camera images the same bytes")
     for k in differing[:20]:
         print("  differs:", k)

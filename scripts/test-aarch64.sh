@@ -11,12 +11,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$PWD"
+native="$root/build/bin/vilivo"
+[ -x "$native" ] || { echo "test-aarch64: no native build at build/bin/vilivo (run scripts/test.sh first)" >&2; exit 2; }
 bash scripts/install-cross-aarch64.sh
 bash scripts/build.sh build-aarch64 --aarch64 -DVILIVO_BUILD_BENCHMARKS=OFF
 sysroot="${VILIVO_AARCH64_SYSROOT:-/opt/vilivo-aarch64-sysroot}"
 arm=(qemu-aarch64 -L "$sysroot")
-native="$root/build/bin/vilivo"
-[ -x "$native" ] || { echo "test-aarch64: no native build at build/bin/vilivo (run scripts/test.sh first)" >&2; exit 2; }
 
 # The unit tests under emulation (about 40x slower than native): the core (cameras, rigs, RNG,
 # SIMD targets), the dataset codecs, the front end's kernels and the renderer's, each comparing

@@ -84,13 +84,14 @@ template <class V64>
 HWY_INLINE V64 mul64(V64 a, V64 b) {
 #if HWY_TARGET == HWY_AVX3 || HWY_TARGET == HWY_AVX3_DL
   return hn::Mul(a, b);
-#endif
+#else
   const hn::DFromV<V64> d64;
   const hn::Repartition<uint32_t, decltype(d64)> d32;
   const V64 low = hn::MulEven(hn::BitCast(d32, a), hn::BitCast(d32, b));
   const V64 cross = hn::Add(hn::MulEven(hn::BitCast(d32, a), hn::BitCast(d32, hn::ShiftRight<32>(b))),
                             hn::MulEven(hn::BitCast(d32, hn::ShiftRight<32>(a)), hn::BitCast(d32, b)));
   return hn::Add(low, hn::ShiftLeft<32>(cross));
+#endif
 }
 #endif
 
