@@ -168,6 +168,61 @@ TEST(AckermannTrajectory, InfeasibleProfilesAreErrors) {
   }
 }
 
+// Reversing on an arc, against poses derived by hand (not from the trajectory's own sampling): a
+// flipped sign of the reversing heading would pass the tests above that only compare the
+// trajectory with itself. Forward 5 m from the origin, then, after the wheels turn to delta at
+// standstill, backwards on the arc of curvature kappa = tan(delta) / wheelbase. Driving backwards
+// with the wheels turned left, the rear axle centre runs the same circle (centre (5, 1 / kappa)) the
+// other way: after u metres x = 5 - sin(u kappa) / kappa, y = (1 - cos(u kappa)) / kappa, and the
+// heading falls: theta = -u kappa, yaw rate = speed * kappa with a negative speed. Each run is a
+// trapezoid (accel = decel = 0.5 m/s^2 to 0.7 m/s), so u(t) is closed form too.
+TEST(AckermannTrajectory, ReversingOnAnArcMatchesClosedFormPoses) {
+  MotionLimits lim;
+  lim.lateral_accel = 1.0;
+  lim.max_steering_rate = 0.6;
+  const double delta = 0.3, kappa = std::tan(delta) / car().wheelbase, arc = M_PI / 3 / kappa;
+  const double v = 0.7, a = 0.5;
+  const AckermannTrajectory t(SE2(), {drive(5.0), drive(arc, delta, -1)}, car(), lim, {v, 0.0}, "test");
+  // A trapezoid run of length L: the distance driven tau seconds after its start.
+  const auto trapezoid = [&](double L, double tau) {
+    const double ta = v / a, da = 0.5 * v * ta, tc = (L - 2 * da) / v;
+    if (tau <= ta) return 0.5 * a * tau * tau;
+    if (tau <= ta + tc) return da + v * (tau - ta);
+    const double r = std::max(0.0, 2 * ta + tc - tau);
+    return L - 0.5 * a * r * r;
+  };
+  const double run1 = 2 * v / a + (5.0 - v * v / a) / v;
+  const double dwell = delta / lim.max_steering_rate;  // the wheels turn at standstill
+  const double run2 = 2 * v / a + (arc - v * v / a) / v;
+  EXPECT_NEAR(t.duration(), run1 + dwell + run2, 2e-3);
+  int checked = 0;
+  for (double time = run1 + dwell + 0.05; time < run1 + dwell + run2 - 0.05; time += 0.173) {
+    const VehicleState s = t.state(time);
+    const double u = trapezoid(arc, time - run1 - dwell);
+    EXPECT_NEAR(s.pose.x(), 5.0 - std::sin(u * kappa) / kappa, 2e-3) << time;
+    EXPECT_NEAR(s.pose.y(), (1.0 - std::cos(u * kappa)) / kappa, 2e-3) << time;
+    EXPECT_NEAR(s.pose.theta(), -u * kappa, 2e-4) << time;
+    EXPECT_LT(s.speed, 0.0) << time;
+    EXPECT_NEAR(s.steering, delta, 1e-12) << time;
+    EXPECT_NEAR(s.yaw_rate, s.speed * kappa, 1e-9) << time;
+    // The heading's change over a short interval has the yaw rate's sign and size.
+    const double h = 0.01;
+    EXPECT_NEAR((t.state(time + h).pose.theta() - t.state(time - h).pose.theta()) / (2 * h), s.yaw_rate, 1e-3)
+        << time;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+  const SE2 end = t.state(t.duration()).pose;
+  EXPECT_NEAR(end.theta(), -M_PI / 3, 1e-9);
+  EXPECT_NEAR(end.x(), 5.0 - std::sin(M_PI / 3) / kappa, 1e-9);
+  EXPECT_NEAR(end.y(), (1.0 - std::cos(M_PI / 3)) / kappa, 1e-9);
+  // Reversing with the wheels turned right mirrors it: the heading rises.
+  const AckermannTrajectory r(SE2(), {drive(arc, -delta, -1)}, car(), lim, {v, 0.0}, "test");
+  EXPECT_NEAR(r.state(r.duration()).pose.theta(), M_PI / 3, 1e-9);
+  EXPECT_NEAR(r.state(r.duration()).pose.y(), -(1.0 - std::cos(M_PI / 3)) / kappa, 1e-9);
+  EXPECT_NEAR(r.state(r.duration()).pose.x(), -std::sin(M_PI / 3) / kappa, 1e-9);
+}
+
 TEST(AckermannTrajectory, SamplesAlongPathAreOrderedAndSpaced) {
   MotionLimits lim;
   lim.lateral_accel = 1.0;
