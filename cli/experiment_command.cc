@@ -111,7 +111,10 @@ void addExperimentCommands(CLI::App& app, Action* action) {
         int w = 0, h = 0;
         parseResolution(a->resolution, &w, &h);
         scenario = std::make_unique<sim::Scenario>(sim::loadScenario(a->input));
-        if (seed->count() > 0) scenario->seed = a->seed;  // before anything is drawn from it
+        if (seed->count() > 0) {  // before anything is drawn from it
+          scenario->seed = a->seed;
+          if (!scenario->perturbations.own_seed) scenario->perturbations.seed = a->seed;
+        }
         const sim::Scenario& s = *scenario;
         name = s.name;
         o.odometry.noise = eval::frontEndNoise(s.segmentation_noise, s.seed);

@@ -5,7 +5,8 @@
 #   vilivo/dataset   -> vilivo/core: the dataset contract belongs to neither the odometry nor sim
 #   vilivo/*         -> never sim/ or eval/: the odometry runs on real recordings
 #   sim/*            -> vilivo/core and vilivo/dataset only (cameras, rigs, the dataset contract);
-#                       its rooms in order scene < render < trajectory < dataset < preview, a room
+#                       its rooms in order scene < render < perturbation < trajectory < dataset <
+#                       preview, a room
 #                       including only itself and the rooms before it
 #   eval/ (but eval/experiment/) -> vilivo/core only: scores any estimator's TUM trajectory
 #   eval/experiment/ -> anything: the one place that joins sim, the odometry and eval
@@ -17,7 +18,7 @@ if(NOT ROOT)
   message(FATAL_ERROR "check_layers: pass -DROOT=<source dir>")
 endif()
 get_filename_component(ROOT "${ROOT}" ABSOLUTE)
-set(sim_rooms scene render trajectory dataset preview)
+set(sim_rooms scene render perturbation trajectory dataset preview)
 set(violations "")
 file(GLOB_RECURSE sources RELATIVE "${ROOT}" "${ROOT}/vilivo/*.h" "${ROOT}/vilivo/*.cc"
      "${ROOT}/sim/*.h" "${ROOT}/sim/*.cc" "${ROOT}/eval/*.h" "${ROOT}/eval/*.cc" "${ROOT}/cli/*.h" "${ROOT}/cli/*.cc")

@@ -46,11 +46,17 @@ struct FrameFile {
   bool lossy;
 };
 
+// The camera image a dropout leaves missing has no file (the manifest's dropped_images lists it).
+bool imageDropped(const Scenario& s, size_t frame, size_t camera, const std::string& name) {
+  return s.perturbations.cameraFault(frame, camera, name) == CameraFault::kMissing;
+}
+
 std::vector<std::string> frameFiles(const Rig& rig, const Scenario& s, size_t frame) {
   std::vector<std::string> out;
   const std::string stem = frameStem(frame);
-  for (const RigCamera& c : rig.cameras) {
-    out.push_back("cameras/" + c.name + "/rgb/" + stem + "." + s.output.rgb_format);
+  for (size_t i = 0; i < rig.cameras.size(); ++i) {
+    const RigCamera& c = rig.cameras[i];
+    if (!imageDropped(s, frame, i, c.name)) out.push_back("cameras/" + c.name + "/rgb/" + stem + "." + s.output.rgb_format);
     out.push_back("cameras/" + c.name + "/label/" + stem + ".png");
     if (s.output.depth) out.push_back("cameras/" + c.name + "/range/" + stem + ".png");
   }
@@ -226,6 +232,8 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     RenderOptions render_options = renderOptions(scenario);
     render_options.backend = options.renderer;
     const std::unique_ptr<FrameRenderer> renderer = makeRenderer(scene, rig, render_options);
+    Poses poses;
+    for (const StampedPose& p : gt) poses.push_back(p.T_W_B);
     const auto t_frames = Clock::now();
     const std::vector<int> jpg = {cv::IMWRITE_JPEG_QUALITY, scenario.output.jpeg_quality};
     size_t next = 0, done = 0;
@@ -248,7 +256,9 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
               auto item = std::make_shared<Item>();
               item->frame = todo[next++];
               const auto r0 = Clock::now();
-              item->images = renderer->render(gt[item->frame].T_W_B, item->frame);
+              std::vector<CameraFault> faults;
+              item->images =
+                  renderDeliveredFrame(*renderer, scenario.perturbations, rig, poses, times, item->frame, &faults);
               render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
               return item;
             }) &
@@ -259,8 +269,10 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
                   std::vector<const cv::Mat*> mats;
                   std::vector<bool> lossy;
                   for (const CameraImages& c : item->images.cameras) {
-                    mats.push_back(&c.rgb);
-                    lossy.push_back(scenario.output.rgb_format == "jpg");
+                    if (!c.rgb.empty()) {  // a missing image has no file
+                      mats.push_back(&c.rgb);
+                      lossy.push_back(scenario.output.rgb_format == "jpg");
+                    }
                     mats.push_back(&c.label);
                     lossy.push_back(false);
                     if (scenario.output.depth) {
@@ -321,6 +333,15 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     m["rgb_format"] = scenario.output.rgb_format;
     m["depth"] = scenario.output.depth;
     m["renderer"] = rendererBackendName(options.renderer);
+    if (scenario.perturbations.any()) {
+      m["perturbations"] = scenario.perturbations.toJson();
+      std::vector<std::string> dropped;
+      for (size_t f = 0; f < n; ++f)
+        for (size_t c = 0; c < rig.cameras.size(); ++c)
+          if (imageDropped(scenario, f, c, rig.cameras[c].name))
+            dropped.push_back("cameras/" + rig.cameras[c].name + "/rgb/" + frameStem(f) + "." + scenario.output.rgb_format);
+      m["dropped_images"] = dropped;
+    }
     nlohmann::json files = nlohmann::json::object();
     for (size_t i = 0; i < rels.size(); ++i) files[rels[i]] = sums[i];
     m["files"] = files;

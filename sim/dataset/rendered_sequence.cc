@@ -1,11 +1,13 @@
 #include "sim/dataset/rendered_sequence.h"
 
+#include <map>
 #include <sstream>
 
 #include "sim/trajectory/can_model.h"
 #include "sim/trajectory/collision.h"
 #include "sim/dataset/dataset_writer.h"
 #include "sim/scene/gltf_loader.h"
+#include "sim/scene/semantic_class.h"
 #include "vilivo/core/error.h"
 #include "vilivo/dataset/dataset_files.h"
 
@@ -19,7 +21,7 @@ ScenarioSequence buildSequence(const Scenario& scenario, const Scene& scene, int
     checkTrajectoryCollisions(s.trajectory, ObstacleMap(scene), scenario.rig.vehicle, scenario.file);
   s.times = cameraTimes(scenario, s.trajectory);
   for (double t : s.times) s.ground_truth.push_back({t, s.trajectory.state(t).pose.toIsometry()});
-  s.can = simulateCan(s.trajectory, scenario.noise, scenario.can_hz, scenario.seed);
+  s.can = simulateCan(s.trajectory, scenario.noise, scenario.can_hz, scenario.seed, &scenario.perturbations);
   return s;
 }
 
@@ -32,6 +34,45 @@ RenderOptions renderOptions(const Scenario& scenario) {
   return ro;
 }
 
+RenderedFrame renderDeliveredFrame(const FrameRenderer& renderer, const Perturbations& perturbations,
+                                   const Rig& rig, const Poses& poses, const std::vector<double>& times,
+                                   size_t frame, std::vector<CameraFault>* faults) {
+  const auto render = [&](size_t f) {
+    return renderer.render(poses.at(f), f, perturbations.cameraConditions(rig, times.at(f)));
+  };
+  RenderedFrame out = render(frame);
+  faults->assign(rig.cameras.size(), CameraFault::kNone);
+  std::map<size_t, RenderedFrame> sources;  // frozen images' source frames, each rendered once
+  for (size_t c = 0; c < rig.cameras.size(); ++c) {
+    const CameraFault fault = perturbations.cameraFault(frame, c, rig.cameras[c].name);
+    (*faults)[c] = fault;
+    CameraImages& img = out.cameras[c];
+    switch (fault) {
+      case CameraFault::kNone:
+        break;
+      case CameraFault::kFrozen: {
+        const size_t src = perturbations.frozenSource(frame, c, rig.cameras[c].name);
+        auto it = sources.find(src);
+        if (it == sources.end()) it = sources.emplace(src, render(src)).first;
+        img.rgb = it->second.cameras[c].rgb.clone();
+        img.label = it->second.cameras[c].label.clone();
+        if (!img.range_mm.empty()) img.range_mm = it->second.cameras[c].range_mm.clone();
+        break;
+      }
+      case CameraFault::kMissing:
+      case CameraFault::kBlack:
+        if (fault == CameraFault::kMissing)
+          img.rgb = cv::Mat();
+        else
+          img.rgb.setTo(cv::Scalar::all(0));
+        img.label.setTo(cv::Scalar(static_cast<int>(SemanticClass::kInvalid)));
+        if (!img.range_mm.empty()) img.range_mm.setTo(cv::Scalar(0));
+        break;
+    }
+  }
+  return out;
+}
+
 RenderedSequence::RenderedSequence(const Scenario& scenario, int width, int height,
                                    RendererBackend renderer)
     : scenario_(scenario),
@@ -41,7 +82,10 @@ RenderedSequence::RenderedSequence(const Scenario& scenario, int width, int heig
   // the dataset `vilivo sim` writes see the same values, to the bit.
   sequence_.times = parseFramesCsv(formatFramesCsv(sequence_.times), scenario_.file);
   sequence_.can = parseOdometryCsv(formatOdometryCsv(sequence_.can), scenario_.file);
-  for (const StampedPose& p : sequence_.ground_truth) render_poses_.push_back(p.T_W_B);
+  for (const StampedPose& p : sequence_.ground_truth) {
+    render_poses_.push_back(p.T_W_B);
+    render_times_.push_back(p.timestamp);
+  }
   std::istringstream tum(formatTum(sequence_.ground_truth));
   sequence_.ground_truth = parseTum(tum, scenario_.file);
   RenderOptions ro = renderOptions(scenario_);
@@ -55,7 +99,9 @@ RenderedSequence::~RenderedSequence() = default;
 SequenceFrame RenderedSequence::frame(size_t frame) const {
   if (frame >= frameCount())
     throw InputError(scenario_.file, "frame", "a frame below " + std::to_string(frameCount()), std::to_string(frame));
-  RenderedFrame r = renderer_->render(render_poses_[frame], frame);
+  std::vector<CameraFault> faults;
+  RenderedFrame r =
+      renderDeliveredFrame(*renderer_, scenario_.perturbations, sequence_.rig, render_poses_, render_times_, frame, &faults);
   SequenceFrame f;
   for (CameraImages& c : r.cameras) {
     f.rgb.push_back(std::move(c.rgb));

@@ -33,6 +33,18 @@ ScenarioSequence buildSequence(const Scenario& scenario, const Scene& scene, int
 // the stream.
 RenderOptions renderOptions(const Scenario& scenario);
 
+using Poses = std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>>;
+
+// A frame as the car's cameras deliver it, the same for the writer and the stream: rendered with
+// the perturbations' camera conditions (mounts, exposure) at its time, then each camera's fault
+// applied (faults[c], kNone for most): a missing image is empty, a black one zeros, a frozen one
+// the image of its source frame; the labels follow the image (a frozen image's are its source's,
+// a missing or black image's all kInvalid: the camera saw nothing). The free space stays exact.
+// poses and times: the exact T_W_B and time of every frame.
+RenderedFrame renderDeliveredFrame(const FrameRenderer& renderer, const Perturbations& perturbations,
+                                   const Rig& rig, const Poses& poses, const std::vector<double>& times,
+                                   size_t frame, std::vector<CameraFault>* faults);
+
 class RenderedSequence final : public FrameSource {
  public:
   // width x height: 0 x 0 for the rig's resolution.
@@ -58,7 +70,8 @@ class RenderedSequence final : public FrameSource {
   Scenario scenario_;
   Scene scene_;
   ScenarioSequence sequence_;  // times, CAN and ground truth as the dataset's files round them
-  std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>> render_poses_;  // exact
+  Poses render_poses_;                // exact
+  std::vector<double> render_times_;  // exact
   std::unique_ptr<FrameRenderer> renderer_;
 };
 

@@ -69,10 +69,23 @@ struct RenderedFrame {
   cv::Mat free_space;                 // CV_8UC1, 384 x 384 (BevGrid); empty unless free_space
 };
 
+// How one camera differs, in one frame, from what the rig and the options say: the camera a knock
+// moved on its mount, and an exposure its auto-exposure stepped to (a scenario's perturbations,
+// sim/perturbation/perturbations.h). The rig stays the calibration the odometry is given.
+struct CameraConditions {
+  Eigen::Isometry3d T_Ccal_C = Eigen::Isometry3d::Identity();  // the true camera in the calibrated one
+  float exposure_gain = 1.0f;                                   // times SensorModel::exposure
+};
+
 class FrameRenderer {
  public:
   virtual ~FrameRenderer() = default;
-  virtual RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const = 0;
+  // `cameras`: one entry per rig camera, or empty for the rig as it is.
+  virtual RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
+                               const std::vector<CameraConditions>& cameras) const = 0;
+  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const {
+    return render(T_W_B, frame_index, {});
+  }
   virtual RendererBackend backend() const = 0;
 };
 

@@ -601,12 +601,13 @@ struct OsMesaRenderer::Impl {
     return scene.sky_horizon + std::sqrt(d.z()) * (scene.sky_zenith - scene.sky_horizon);
   }
 
-  CameraImages renderCamera(size_t c, const Eigen::Isometry3d& T_W_B, uint64_t frame_index) {
+  CameraImages renderCamera(size_t c, const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
+                            const CameraConditions& conditions) {
     const RigCamera& cam = rig.cameras[c];
     const CameraRays& r = rays[c];
     const int M = face_size[c], N = face_inner[c];
     const double s = static_cast<double>(N) / M;
-    const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C;
+    const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C * conditions.T_Ccal_C;
     const Eigen::Matrix4d T_C_W = T_W_C.inverse().matrix();
     const Eigen::Matrix3f R_W_C = T_W_C.linear().cast<float>();
     setSceneUniforms(T_W_C.translation().cast<float>());
@@ -656,6 +657,8 @@ struct OsMesaRenderer::Impl {
     if (options.depth) out.range_mm = cv::Mat(H, W, CV_16UC1, cv::Scalar(0));
     const float theta_max = static_cast<float>(cam.model->maxTheta());
     const uint64_t noise_prefix = SensorModel::noisePrefix(options.seed, frame_index, c);
+    SensorModel sensor = options.sensor;
+    sensor.exposure *= conditions.exposure_gain;
     tbb::parallel_for(0, H, [&](int y) {
       for (int x = 0; x < W; ++x) {
         if (!r.valid(x, y)) continue;
@@ -671,7 +674,7 @@ struct OsMesaRenderer::Impl {
         const float surface = px[nearest * 4 + 3];
         const Eigen::Vector3f L = (1 - ay) * ((1 - ax) * texel(x0, y0) + ax * texel(x0 + 1, y0)) +
                                   ay * ((1 - ax) * texel(x0, y0 + 1) + ax * texel(x0 + 1, y0 + 1));
-        options.sensor.exposePixel(L, r.theta(x, y), theta_max, noise_prefix,
+        sensor.exposePixel(L, r.theta(x, y), theta_max, noise_prefix,
                                    static_cast<uint64_t>(y) * W + x, out.rgb.ptr<uint8_t>(y) + 3 * x);
         const float label = surface < 0.0f ? -1.0f : std::fmod(surface, 256.0f);
         out.label.at<uint8_t>(y, x) =
@@ -730,13 +733,15 @@ OsMesaRenderer::~OsMesaRenderer() = default;
 
 int OsMesaRenderer::faceSize(size_t camera) const { return impl_->face_size.at(camera); }
 
-RenderedFrame OsMesaRenderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const {
+RenderedFrame OsMesaRenderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
+                                     const std::vector<CameraConditions>& cameras) const {
+  VILIVO_CHECK(cameras.empty() || cameras.size() == impl_->rig.cameras.size());
   std::lock_guard<std::mutex> lock(impl_->mutex);
   impl_->makeCurrent();
   RenderedFrame f;
   try {
     for (size_t c = 0; c < impl_->rig.cameras.size(); ++c)
-      f.cameras.push_back(impl_->renderCamera(c, T_W_B, frame_index));
+      f.cameras.push_back(impl_->renderCamera(c, T_W_B, frame_index, cameras.empty() ? CameraConditions() : cameras[c]));
     if (impl_->options.free_space) f.free_space = impl_->freeSpace(T_W_B);
   } catch (...) {
     impl_->release();

@@ -38,7 +38,9 @@ class OsMesaRenderer final : public FrameRenderer {
   OsMesaRenderer(const Scene& scene, const Rig& rig, const RenderOptions& options = {});
   ~OsMesaRenderer() override;
 
-  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const override;
+  using FrameRenderer::render;
+  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
+                       const std::vector<CameraConditions>& cameras) const override;
   RendererBackend backend() const override { return RendererBackend::kOsMesa; }
 
   // Pixels per side of a camera's cube faces, guard ring included.

@@ -824,12 +824,14 @@ struct Renderer::CameraJob {
   Eigen::Vector3f o;  // camera centre, world
   float theta_max = 0.0f;
   uint64_t noise_prefix = 0;
+  SensorModel sensor;  // the options' sensor at this frame's exposure
   int tiles_x = 0, tiles = 0;
   CameraImages* out = nullptr;
 };
 
 Renderer::CameraJob Renderer::cameraJob(size_t camera, const Eigen::Isometry3d& T_W_B,
-                                        uint64_t frame_index, CameraImages* out) const {
+                                        uint64_t frame_index, const CameraConditions& conditions,
+                                        CameraImages* out) const {
   const RigCamera& cam = rig_.cameras.at(camera);
   CameraJob job;
   job.rays = &impl_->rays[impl_->camera_rays[camera]];
@@ -841,11 +843,13 @@ Renderer::CameraJob Renderer::cameraJob(size_t camera, const Eigen::Isometry3d& 
   out->label.create(H, W, CV_8UC1);
   if (options_.depth) out->range_mm.create(H, W, CV_16UC1);
   job.out = out;
-  const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C;
+  const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C * conditions.T_Ccal_C;
   job.R = T_W_C.linear().cast<float>();
   job.o = T_W_C.translation().cast<float>();
   job.theta_max = static_cast<float>(cam.model->maxTheta());
   job.noise_prefix = SensorModel::noisePrefix(options_.seed, frame_index, camera);
+  job.sensor = options_.sensor;
+  job.sensor.exposure *= conditions.exposure_gain;
   job.tiles_x = (W + kTileWidth - 1) / kTileWidth;
   job.tiles = job.tiles_x * ((H + 3) / 4);
   return job;
@@ -893,7 +897,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
                                               ? 0
                                               : static_cast<uint16_t>(std::min(65535.0f, std::round(1000.0f * P.rh.ray.tfar[i])));
     }
-    opt.sensor.exposePixels(theta_max, noise_prefix, &pixels);
+    job.sensor.exposePixels(theta_max, noise_prefix, &pixels);
   };
   for (int j = 4 * first; j != 4 * last; ++j) {
     const int tile = j / 4, sub = j % 4;
@@ -930,7 +934,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
 CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_B,
                                     uint64_t frame_index, RenderStats* stats) const {
   CameraImages out;
-  const CameraJob job = cameraJob(camera, T_W_B, frame_index, &out);
+  const CameraJob job = cameraJob(camera, T_W_B, frame_index, CameraConditions(), &out);
   std::atomic<uint64_t> primary{0}, shadow{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, job.tiles), [&](const tbb::blocked_range<int>& r) {
     RenderStats s;
@@ -1015,20 +1019,22 @@ cv::Mat Renderer::freeSpace(const Eigen::Isometry3d& T_W_B) const {
   return out;
 }
 
-RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const {
-  return render(T_W_B, frame_index, nullptr);
+RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
+                               const std::vector<CameraConditions>& cameras) const {
+  return render(T_W_B, frame_index, nullptr, cameras);
 }
 
 // The four cameras' tiles and the free space's rows are one range of work items, so that both
 // threads stay busy to the end of the frame rather than to the end of each camera.
-RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
-                               RenderStats* stats) const {
+RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index, RenderStats* stats,
+                               const std::vector<CameraConditions>& cameras) const {
+  VILIVO_CHECK(cameras.empty() || cameras.size() == rig_.cameras.size());
   RenderedFrame f;
   f.cameras.resize(rig_.cameras.size());
   std::vector<CameraJob> jobs;
   std::vector<int> first_item{0};  // of each camera, then of the free space
   for (size_t c = 0; c < rig_.cameras.size(); ++c) {
-    jobs.push_back(cameraJob(c, T_W_B, frame_index, &f.cameras[c]));
+    jobs.push_back(cameraJob(c, T_W_B, frame_index, cameras.empty() ? CameraConditions() : cameras[c], &f.cameras[c]));
     first_item.push_back(first_item.back() + jobs.back().tiles);
   }
   if (options_.free_space) f.free_space = newFreeSpace();

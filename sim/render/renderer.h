@@ -34,9 +34,12 @@ class Renderer final : public FrameRenderer {
   Renderer(const Scene& scene, const Rig& rig, const RenderOptions& options = {});
   ~Renderer();
 
-  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index) const override;
+  using FrameRenderer::render;
+  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
+                       const std::vector<CameraConditions>& cameras) const override;
   // render(), counting the rays traced into *stats.
-  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index, RenderStats* stats) const;
+  RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index, RenderStats* stats,
+                       const std::vector<CameraConditions>& cameras = {}) const;
   RendererBackend backend() const override { return RendererBackend::kEmbree; }
   CameraImages renderCamera(size_t camera, const Eigen::Isometry3d& T_W_B,
                             uint64_t frame_index, RenderStats* stats = nullptr) const;
@@ -50,7 +53,7 @@ class Renderer final : public FrameRenderer {
   struct Impl;
   struct CameraJob;
   CameraJob cameraJob(size_t camera, const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
-                      CameraImages* out) const;
+                      const CameraConditions& conditions, CameraImages* out) const;
   void renderTiles(const CameraJob& job, int first, int last, RenderStats* stats) const;
   cv::Mat newFreeSpace() const;
   void freeSpaceRows(const Eigen::Isometry3d& T_W_B, int first, int last, cv::Mat* free_space) const;

@@ -8,7 +8,7 @@ add_library(vilivo_sim_trajectory
 )
 target_include_directories(vilivo_sim_trajectory PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vilivo_sim_trajectory
-  PUBLIC vilivo_sim_scene vilivo_sim_render vilivo_core vilivo_dataset Eigen3::Eigen
+  PUBLIC vilivo_sim_scene vilivo_sim_render vilivo_sim_perturbation vilivo_core vilivo_dataset Eigen3::Eigen
   PRIVATE yaml-cpp)
 
 vilivo_add_test(vilivo_sim_trajectory_test

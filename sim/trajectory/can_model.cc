@@ -7,7 +7,7 @@
 namespace vilivo::sim {
 
 std::vector<CanSample> simulateCan(const AckermannTrajectory& trajectory, const CanNoise& noise,
-                                   double rate_hz, uint64_t seed) {
+                                   double rate_hz, uint64_t seed, const Perturbations* perturbations) {
   std::vector<CanSample> out;
   const auto n = static_cast<uint64_t>(std::floor(trajectory.duration() * rate_hz + 1e-9));
   out.reserve(n + 1);
@@ -17,8 +17,9 @@ std::vector<CanSample> simulateCan(const AckermannTrajectory& trajectory, const 
     CounterRng can(seed, RandomStream::kCanOdometry, k);
     CounterRng gyro(seed, RandomStream::kGyro, k);
     CanSample s;
-    s.timestamp = t;
-    double v = st.speed * (1.0 + noise.wheel_speed.scale_error) + noise.wheel_speed.stddev * can.normal();
+    s.timestamp = perturbations ? perturbations->canStamp(t, k) : t;
+    const double slip = perturbations ? perturbations->wheelSpeedFactor(t) : 1.0;
+    double v = st.speed * slip * (1.0 + noise.wheel_speed.scale_error) + noise.wheel_speed.stddev * can.normal();
     if (noise.wheel_speed.resolution > 0.0)
       v = std::round(v / noise.wheel_speed.resolution) * noise.wheel_speed.resolution;
     s.wheel_speed = v;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/perturbation/perturbations.h"
 #include "sim/trajectory/ackermann_path.h"
 #include "vilivo/dataset/dataset_reader.h"
 
@@ -37,9 +38,11 @@ struct CanNoise {
   GyroNoise gyro;
 };
 
-// One message every 1 / rate_hz seconds from t = 0 to the end of the trajectory.
+// One message every 1 / rate_hz seconds from t = 0 to the end of the trajectory. With
+// `perturbations`, the wheels read (1 + slip) fast on its slip stretches (before the noise and the
+// quantum, as the wheel sensor counts them) and each message is stamped as its CAN timing says.
 std::vector<CanSample> simulateCan(const AckermannTrajectory& trajectory, const CanNoise& noise,
-                                   double rate_hz, uint64_t seed);
+                                   double rate_hz, uint64_t seed, const Perturbations* perturbations = nullptr);
 
 // Dead reckoning on the messages (wheel speed and gyro yaw rate, midpoint arcs): the drifting
 // "vehicle odometry" that the visual odometry must beat. Poses at the message times.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <set>
 
 #include "vilivo/core/error.h"
@@ -342,6 +343,119 @@ SegmentationNoise parseSegmentationNoiseBlock(const Parser& p, const YAML::Node&
   return g;
 }
 
+
+// A number within [lo, hi] (the field's name and the range in the error).
+double bounded(const Parser& p, const YAML::Node& m, const std::string& key, const std::string& field, double dflt,
+               double lo, double hi, const std::string& what) {
+  const double v = p.numberOr(m, key, field, dflt);
+  if (v < lo || v > hi) throw InputError(p.at(m[key] ? m[key] : m), Parser::join(field, key), what, fmt(v));
+  return v;
+}
+
+Perturbations parsePerturbations(const Parser& p, const YAML::Node& n, const Scenario& s) {
+  const std::string f = "perturbations";
+  p.keys(n, {"seed", "camera_mount", "dropouts", "exposure_steps", "can", "wheel_slip"}, f);
+  Perturbations out;
+  out.seed = n["seed"] ? parseSeed(p, n["seed"]) : s.seed;
+  out.own_seed = static_cast<bool>(n["seed"]);
+  std::set<std::string> cameras;
+  std::string camera_list;
+  for (const RigCamera& c : s.rig.cameras) {
+    cameras.insert(c.name);
+    camera_list += (camera_list.empty() ? "" : ", ") + c.name;
+  }
+  if (const YAML::Node m = n["camera_mount"]) {
+    p.map(m, f + ".camera_mount");
+    for (const auto& kv : m) {
+      const std::string cam = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      const std::string cf = f + ".camera_mount." + cam;
+      if (!cameras.count(cam))
+        throw InputError(p.at(kv.first), f + ".camera_mount", "a camera of the rig (" + camera_list + ")", "'" + cam + "'");
+      const YAML::Node e = kv.second;
+      p.keys(e, {"roll_deg", "pitch_deg", "yaw_deg", "x", "y", "z", "drift_deg_min"}, cf);
+      CameraMountError err;
+      err.camera = cam;
+      const std::string deg = "an angle within +-10 deg (a camera knocked off its mount, not one turned round)";
+      err.rotation_deg = {bounded(p, e, "roll_deg", cf, 0, -10, 10, deg), bounded(p, e, "pitch_deg", cf, 0, -10, 10, deg),
+                          bounded(p, e, "yaw_deg", cf, 0, -10, 10, deg)};
+      const std::string m_ = "an offset within +-0.2 m";
+      err.translation_m = {bounded(p, e, "x", cf, 0, -0.2, 0.2, m_), bounded(p, e, "y", cf, 0, -0.2, 0.2, m_),
+                           bounded(p, e, "z", cf, 0, -0.2, 0.2, m_)};
+      if (const YAML::Node d = e["drift_deg_min"]) {
+        p.keys(d, {"roll", "pitch", "yaw"}, cf + ".drift_deg_min");
+        const std::string r = "a drift within +-10 deg per minute";
+        err.drift_deg_per_min = {bounded(p, d, "roll", cf + ".drift_deg_min", 0, -10, 10, r),
+                                 bounded(p, d, "pitch", cf + ".drift_deg_min", 0, -10, 10, r),
+                                 bounded(p, d, "yaw", cf + ".drift_deg_min", 0, -10, 10, r)};
+      }
+      out.camera_mount.push_back(err);
+    }
+  }
+  if (const YAML::Node d = n["dropouts"]) {
+    const std::string df = f + ".dropouts";
+    p.keys(d, {"rate", "burst_frames", "kinds", "cameras"}, df);
+    out.dropouts.rate = bounded(p, d, "rate", df, 0, 0, 1, "a share of frames in [0, 1]");
+    const double burst = bounded(p, d, "burst_frames", df, 1, 1, 10000, "an integer in 1..10000");
+    if (burst != std::floor(burst)) throw InputError(p.at(d["burst_frames"]), df + ".burst_frames", "an integer in 1..10000", fmt(burst));
+    out.dropouts.burst_frames = static_cast<int>(burst);
+    if (const YAML::Node k = d["kinds"]) {
+      if (!k.IsSequence() || k.size() == 0)
+        throw InputError(p.at(k), df + ".kinds", "a non-empty list of missing, frozen, black", k.IsSequence() ? "[]" : "not a list");
+      out.dropouts.kinds.clear();
+      for (size_t i = 0; i < k.size(); ++i) {
+        const std::string name = p.string(k[i], df + ".kinds[" + std::to_string(i) + "]");
+        CameraFault kind = CameraFault::kNone;
+        for (CameraFault c : {CameraFault::kMissing, CameraFault::kFrozen, CameraFault::kBlack})
+          if (name == cameraFaultName(c)) kind = c;
+        if (kind == CameraFault::kNone || std::count(out.dropouts.kinds.begin(), out.dropouts.kinds.end(), kind))
+          throw InputError(p.at(k[i]), df + ".kinds[" + std::to_string(i) + "]",
+                           "one of missing, frozen, black, each at most once", "'" + name + "'");
+        out.dropouts.kinds.push_back(kind);
+      }
+    }
+    if (const YAML::Node c = d["cameras"]) {
+      if (!c.IsSequence()) throw InputError(p.at(c), df + ".cameras", "a list of the rig's cameras", "not a list");
+      for (size_t i = 0; i < c.size(); ++i) {
+        const std::string name = p.string(c[i], df + ".cameras[" + std::to_string(i) + "]");
+        if (!cameras.count(name))
+          throw InputError(p.at(c[i]), df + ".cameras[" + std::to_string(i) + "]", "a camera of the rig (" + camera_list + ")",
+                           "'" + name + "'");
+        out.dropouts.cameras.push_back(name);
+      }
+    }
+  }
+  if (const YAML::Node e = n["exposure_steps"]) {
+    const std::string ef = f + ".exposure_steps";
+    p.keys(e, {"period_s", "stops"}, ef);
+    out.exposure_steps.period_s = bounded(p, e, "period_s", ef, 0, 0, kMaxStopDuration, "a period in [0, 3600] s (0: off)");
+    out.exposure_steps.stops = bounded(p, e, "stops", ef, 0, 0, 4, "a number of stops in [0, 4]");
+  }
+  if (const YAML::Node c = n["can"]) {
+    const std::string cf = f + ".can";
+    p.keys(c, {"time_offset_s", "jitter_s"}, cf);
+    out.can.time_offset_s = bounded(p, c, "time_offset_s", cf, 0, -0.25, 0.25, "an offset within +-0.25 s");
+    const double max_jitter = 1.0 / (6.0 * s.can_hz);  // 3 sigma each way stays within one period: the order holds
+    out.can.jitter_s = bounded(p, c, "jitter_s", cf, 0, 0, max_jitter,
+                               "a jitter in [0, " + fmt(max_jitter) + "] s (1 / (6 can_hz): the messages keep their order)");
+  }
+  if (const YAML::Node w = n["wheel_slip"]) {
+    if (!w.IsSequence()) throw InputError(p.at(w), f + ".wheel_slip", "a list of {from_s, to_s, slip}", "not a list");
+    for (size_t i = 0; i < w.size(); ++i) {
+      const std::string wf = f + ".wheel_slip[" + std::to_string(i) + "]";
+      p.keys(w[i], {"from_s", "to_s", "slip"}, wf);
+      WheelSlip sl;
+      sl.from_s = p.nonNegative(w[i], "from_s", wf, 0.0);
+      p.required(w[i], "to_s", wf);
+      sl.to_s = p.numberOr(w[i], "to_s", wf, 0.0);
+      if (!(sl.to_s > sl.from_s)) throw InputError(p.at(w[i]["to_s"]), wf + ".to_s", "a time after from_s", fmt(sl.to_s));
+      p.required(w[i], "slip", wf);
+      sl.slip = bounded(p, w[i], "slip", wf, 0, -0.5, 1.0, "a slip in [-0.5, 1] (0.1: the wheels read 10 % fast)");
+      out.wheel_slip.push_back(sl);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& where,
@@ -349,7 +463,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
   const Parser p(where);
   const YAML::Node root = loadRoot(yaml_text, where);
   p.keys(root, {"name", "scene", "rig", "seed", "rates", "start", "limits", "speed", "path", "waypoints",
-                "noise", "camera", "segmentation_noise", "output", "check_collisions"},
+                "noise", "camera", "segmentation_noise", "output", "check_collisions", "perturbations"},
          "");
   Scenario s;
   s.file = where;
@@ -465,6 +579,8 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
     s.output.depth = p.boolean(n, "depth", "output", false);
   }
   s.check_collisions = p.boolean(root, "check_collisions", "", true);
+  if (root["perturbations"]) s.perturbations = parsePerturbations(p, root["perturbations"], s);
+  else s.perturbations.seed = s.seed;
   return s;
 }
 

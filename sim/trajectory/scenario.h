@@ -11,6 +11,7 @@
 
 #include "sim/trajectory/ackermann_path.h"
 #include "sim/trajectory/can_model.h"
+#include "sim/perturbation/perturbations.h"
 #include "sim/render/sensor_model.h"
 #include "vilivo/core/rig.h"
 #include "vilivo/core/se2.h"
@@ -86,6 +87,7 @@ struct Scenario {
   SegmentationNoise segmentation_noise;
   OutputSettings output;
   bool check_collisions = true;
+  Perturbations perturbations;  // none by default
 };
 
 // `where` names the file in errors; relative scene and rig paths are resolved against `base_dir`.

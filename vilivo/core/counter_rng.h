@@ -21,6 +21,7 @@ enum class RandomStream : uint32_t {
   kSceneGeneration = 5,
   kTrajectory = 6,
   kRansac = 7,
+  kPerturbation = 8,
 };
 
 inline uint64_t splitmix64(uint64_t x) {

@@ -87,8 +87,22 @@ Manifest checkManifest(const nlohmann::json& j, const std::string& where) {
       throw InputError(where, "files." + it.key(), "a SHA-256 of 64 lowercase hex digits", it.value().dump());
     m.files.emplace(it.key(), it.value().get<std::string>());
   }
+  if (j.contains("dropped_images")) {
+    if (!j["dropped_images"].is_array())
+      throw InputError(where, "dropped_images", "a list of the camera images a dropout left out", j["dropped_images"].type_name());
+    for (const auto& d : j["dropped_images"]) {
+      const std::string rel = d.is_string() ? d.get<std::string>() : d.dump();
+      const std::filesystem::path p(rel);
+      const bool rgb_path = d.is_string() && staysInside(rel) && p.parent_path().filename() == "rgb" &&
+                            p.extension() == "." + m.header.rgb_format;
+      if (!rgb_path || m.files.count(rel))
+        throw InputError(where, "dropped_images", "camera images (cameras/<camera>/rgb/<frame>) that files does not list",
+                         "'" + rel + "'");
+      m.dropped_images.insert(rel);
+    }
+  }
   const size_t per_frame = (m.labels ? 2 : 1) * m.cameras.size() + (m.free_space ? 1 : 0);
-  if (m.header.frames > m.files.size() / per_frame)  // before the list below is made of it
+  if (m.header.frames > (m.files.size() + m.dropped_images.size()) / per_frame)  // before the list below is made of it
     throw InputError(where, "files", "every file of the dataset listed (" + std::to_string(per_frame) + " a frame)",
                      std::to_string(m.files.size()) + " files for " + std::to_string(m.header.frames) + " frames");
   std::vector<std::string> expected = {"calibration/rig.yaml", "frames.csv", "odometry.csv"};
@@ -96,7 +110,8 @@ Manifest checkManifest(const nlohmann::json& j, const std::string& where) {
   for (size_t f = 0; f < m.header.frames; ++f) {
     const std::string stem = frameStem(f);
     for (const std::string& c : m.cameras) {
-      expected.push_back("cameras/" + c + "/rgb/" + stem + "." + m.header.rgb_format);
+      const std::string rgb = "cameras/" + c + "/rgb/" + stem + "." + m.header.rgb_format;
+      if (!m.dropped_images.count(rgb)) expected.push_back(rgb);
       if (m.labels) expected.push_back("cameras/" + c + "/label/" + stem + ".png");
     }
     if (m.free_space) expected.push_back("free_space/" + stem + ".png");

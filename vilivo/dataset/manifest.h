@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,9 @@ struct Manifest {
   bool labels = true, free_space = true, ground_truth = true;
   std::vector<std::string> cameras;
   std::map<std::string, std::string> files;  // relative path -> SHA-256, 64 lower-case hex digits
+  // Camera images a simulated dropout left out (a scenario's perturbations): no file, not in
+  // `files`; a reader gives an empty image for them, as for any missing camera image.
+  std::set<std::string> dropped_images;
 };
 
 // The header and the schema checked (cameras a list of names; files an object of relative paths

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
@@ -22,6 +23,28 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 }
 
 Eigen::Isometry3d toIsometry(const SE2& T) { return T.toIsometry(); }
+
+// Two images of the same size and type with the same bytes (false when either is empty).
+bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
+  if (a.empty() || b.empty() || a.size() != b.size() || a.type() != b.type()) return false;
+  const size_t row = a.cols * a.elemSize();
+  for (int y = 0; y < a.rows; ++y)
+    if (std::memcmp(a.ptr(y), b.ptr(y), row) != 0) return false;
+  return true;
+}
+
+// For each camera the bird's-eye pixels whose colour and label it gives (its tap of the largest
+// weight): where a failed camera leaves the ground unobserved.
+std::vector<cv::Mat> ownedRegions(const SurroundView& view) {
+  std::vector<cv::Mat> owned;
+  for (size_t c = 0; c < view.cameraCount(); ++c) owned.emplace_back(view.size(), view.size(), CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < view.size(); ++v)
+    for (int u = 0; u < view.size(); ++u) {
+      const std::vector<SurroundView::Tap> taps = view.taps(u, v);
+      if (!taps.empty()) owned[static_cast<size_t>(taps.front().camera)].at<uint8_t>(v, u) = 255;
+    }
+  return owned;
+}
 
 }  // namespace
 
@@ -95,6 +118,8 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
 
   const std::array<bool, 256> free_classes = defaultFreeClasses();
   std::vector<cv::Mat> images(rig.cameras.size());
+  std::vector<cv::Mat> last_good(rig.cameras.size());  // each camera's last live image
+  std::vector<cv::Mat> owned;                           // made when a camera first fails
   cv::Mat bev;
   for (size_t f = first; f < end; ++f) {
     const double t = source.timestamp(f);
@@ -112,14 +137,28 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
     t0 = t_frame;
     VILIVO_CHECK(frame.rgb.size() == rig.cameras.size() && frame.label.size() == rig.cameras.size());
     bool labels_ok = true;
+    std::vector<size_t> dead;  // cameras without an image of this instant
     for (size_t c = 0; c < rig.cameras.size(); ++c) {
       const RigCamera& cam = rig.cameras[c];
-      if (frame.rgb[c].empty()) {
-        // A camera that fails is black for this frame; the tracker goes on with the others.
-        images[c] = cv::Mat(cam.model->height(), cam.model->width(), CV_8UC3, cv::Scalar(0, 0, 0));
+      const cv::Mat& rgb = frame.rgb[c];
+      bool alive = !rgb.empty();
+      if (!alive) {
         ++pf.missing_images;
+      } else if (sameBytes(rgb, last_good[c])) {
+        ++pf.frozen_images;
+        alive = false;
+      } else if (cv::countNonZero(rgb.reshape(1)) == 0) {
+        ++pf.black_images;
+        alive = false;
+      }
+      if (alive) {
+        images[c] = rgb;
+        last_good[c] = rgb;
       } else {
-        images[c] = frame.rgb[c];
+        // A camera that fails is black for this frame and its ground unobserved; the tracker goes
+        // on with the others.
+        images[c] = cv::Mat(cam.model->height(), cam.model->width(), CV_8UC3, cv::Scalar(0, 0, 0));
+        dead.push_back(c);
       }
       labels_ok = labels_ok && !frame.label[c].empty();
     }
@@ -143,6 +182,12 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
       in.labels_in_view = labels_in_view;
       in.labels_in_view_classes = free_classes;
       mask = segmenter.segment(in);
+      // What a dead camera would have seen is unknown, not free and not an obstacle: no scan point
+      // and no feature comes from it.
+      for (size_t c : dead) {
+        if (owned.empty()) owned = ownedRegions(view);
+        mask.setTo(cv::Scalar(kMaskUnobserved), owned[c]);
+      }
       pf.t_segment_ms = msSince(t0);
       t0 = std::chrono::steady_clock::now();
       m.scan = lidar.scan(mask, m.timestamp);
@@ -193,7 +238,7 @@ void writeOdometryRun(const std::string& dir, const OdometryRun& run) {
       "t_segment_ms,t_lidar_ms,t_features_ms,t_match_ms,t_scan_ms,t_ransac_ms,t_solve_ms,t_ba_ms,"
       "t_total_ms,feature_sigma,scan_sigma,w_scan,gate_chi2,gate,odometry_chi2,kf_frame,feature_x,"
       "feature_y,feature_theta,scan_x,scan_y,scan_theta,odometry_x,odometry_y,odometry_theta,pose_x,"
-      "pose_y,pose_theta\n";
+      "pose_y,pose_theta,frozen_images,black_images\n";
   char line[1024];
   const auto pose = [](bool has, const SE2& T) {
     char b[96];
@@ -207,7 +252,7 @@ void writeOdometryRun(const std::string& dir, const OdometryRun& run) {
     const FrameDiagnostics& d = p.tracker;
     std::snprintf(line, sizeof line,
                   "%zu,%.6f,%d,%d,%d,%d,%d,%d,%s,%d,%d,%d,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
-                  "%.3f,%.3f,%.3f,%.5f,%.5f,%.6g,%.4g,%s,%.4g,%zu,%s,%s,%s,%s\n",
+                  "%.3f,%.3f,%.3f,%.5f,%.5f,%.6g,%.4g,%s,%.4g,%zu,%s,%s,%s,%s,%d,%d\n",
                   d.frame, d.timestamp, d.features, d.feature_matches, d.feature_inliers,
                   d.scan_points, d.scan_correspondences, d.scan_inliers, fallbackName(d.fallback),
                   d.keyframe ? 1 : 0, d.local_ba ? 1 : 0, p.missing_images, p.segmentation_iou,
@@ -216,7 +261,7 @@ void writeOdometryRun(const std::string& dir, const OdometryRun& run) {
                   d.scan_sigma, d.w_scan, d.gate_chi2, gateName(d.gate), d.odometry_chi2, d.kf_frame,
                   pose(d.has_feature_block, d.T_kf_features).c_str(),
                   pose(d.has_scan_block, d.T_kf_scan).c_str(), pose(d.frame > 0, d.T_kf_odometry).c_str(),
-                  pose(d.frame > 0, d.T_kf_frame).c_str());
+                  pose(d.frame > 0, d.T_kf_frame).c_str(), p.frozen_images, p.black_images);
     csv += line;
   }
   writeFileAtomic(dir + "/diagnostics.csv", csv);

@@ -43,6 +43,10 @@ struct OdometryOptions {
 struct PipelineFrame {
   FrameDiagnostics tracker;
   int missing_images = 0;        // camera images missing or unreadable (treated as black)
+  // Camera images that came but carry nothing of this instant, found and treated as missing: a
+  // frozen image (the same bytes as the camera's last good one: a live sensor's noise never
+  // repeats) and a black one (every byte 0).
+  int frozen_images = 0, black_images = 0;
   double segmentation_iou = -1;  // against the exact free space, where the dataset has it
   double segmentation_iou_labels = -1;  // against the labels carried into the view (the
                                         // segmenter's own error), where the dataset has labels
