@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/arguments.h"
@@ -109,6 +110,19 @@ void addSimCommands(CLI::App& app, Action* action) {
                   "lateral accel limit %.3f m/s^2, %zu camera frames at %.0f Hz, least clearance %.2f m\n",
                   s.name.c_str(), s.manoeuvres.size(), t.length(), t.duration(), t.meanSpeed(), t.maxSpeed(),
                   t.lateralAccel(), sim::cameraTimes(s, t).size(), s.camera_hz, min_clear);
+      // The perturbations, one line each, and what the dropouts come to over these frames.
+      std::istringstream lines(s.perturbations.summary());
+      for (std::string line; std::getline(lines, line);) std::printf("  perturbation %s\n", line.c_str());
+      if (s.perturbations.dropouts.rate > 0.0) {
+        const size_t frames = sim::cameraTimes(s, t).size();
+        size_t kinds[4] = {};
+        for (size_t f = 0; f < frames; ++f)
+          for (size_t c = 0; c < s.rig.cameras.size(); ++c)
+            ++kinds[static_cast<int>(s.perturbations.cameraFault(f, c, s.rig.cameras[c].name))];
+        const size_t images = frames * s.rig.cameras.size();
+        std::printf("  perturbation dropouts drawn: %zu missing, %zu frozen, %zu black of %zu camera images (%.2f %%)\n",
+                    kinds[1], kinds[2], kinds[3], images, 100.0 * (kinds[1] + kinds[2] + kinds[3]) / images);
+      }
       return 0;
     };
   });

@@ -52,3 +52,5 @@ add_test(NAME Workflow.TheClusterProfilesParse
          COMMAND bash ${PROJECT_SOURCE_DIR}/workflow/test_workflow.sh $<TARGET_FILE:vilivo_cli> profiles)
 set_tests_properties(Workflow.TheCiStudyEndToEnd Workflow.TheClusterProfilesParse PROPERTIES
   LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 600)
+# A scenario's perturbations through the renderer, the dataset and the odometry (issue 25).
+vilivo_add_test(vilivo_perturbation_test SOURCES perturbation_test.cc LIBS vilivo_experiment vilivo_sim TBB::tbb)

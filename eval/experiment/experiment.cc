@@ -91,6 +91,7 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
       ms.push_back(f.t_total_ms);
       r.fallbacks += f.tracker.fallback != Fallback::kNone;
       r.missing_images += static_cast<size_t>(f.missing_images);
+      r.dead_images += static_cast<size_t>(f.missing_images + f.frozen_images + f.black_images);
       r.camera_images += source.rig().cameras.size();
       if (f.segmentation_iou >= 0.0) {
         iou_sum += f.segmentation_iou;
@@ -120,6 +121,9 @@ std::vector<ModeResult> runExperiment(const FrameSource& source, const Experimen
     j["frame_ms_median"] = r.frame_ms_median;
     if (r.segmentation_iou_mean >= 0.0) j["segmentation_iou_mean"] = r.segmentation_iou_mean;
     if (r.segmentation_iou_labels_mean >= 0.0) j["segmentation_iou_labels_mean"] = r.segmentation_iou_labels_mean;
+    if (r.mode != "odometry") j["dead_camera_images"] = r.dead_images;
+    if (!options.sweep.field.empty())
+      j["sweep"] = {{"scenario", options.sweep.scenario}, {"field", options.sweep.field}, {"value", options.sweep.value}};
     writeFileAtomic(r.dir + "/run.json", j.dump(2) + "\n");
     results.push_back(std::move(r));
   }

@@ -40,6 +40,13 @@ struct ExperimentOptions {
     return e;
   }();
   std::function<void(size_t, size_t)> progress;  // frames done, frames total
+  // One point of a sweep (`vilivo experiment --sweep`), recorded in run.json's "sweep" for the
+  // dashboard's robustness curves; empty field: not a sweep.
+  struct SweepPoint {
+    std::string scenario;  // the scenario swept (its own folder name)
+    std::string field;     // the scenario field set
+    double value = 0.0;
+  } sweep;
 };
 
 struct ModeResult {
@@ -55,6 +62,7 @@ struct ModeResult {
   size_t fallbacks = 0;                // frames that fell back to the odometry
   size_t keyframes = 0;
   size_t missing_images = 0;           // camera images missing or unreadable, over the frames
+  size_t dead_images = 0;              // missing, frozen or black, over the frames
   size_t camera_images = 0;            // camera images the frames should have had
 };
 

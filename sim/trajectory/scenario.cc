@@ -637,6 +637,54 @@ Scenario loadScenario(const std::string& path) {
   return parseScenario(text, path, fs::path(path).parent_path().string());
 }
 
+Scenario withScenarioField(const Scenario& scenario, const std::string& field, double value) {
+  const std::string where = scenario.file + " (with " + field + " = " + fmt(value) + ")";
+  YAML::Node root = loadRoot(scenario.text, scenario.file);
+  YAML::Node node = root;
+  std::string done;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = field.find('.', start);
+    std::string seg = field.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const bool last = dot == std::string::npos;
+    long index = -1;
+    if (const size_t b = seg.find('['); b != std::string::npos) {
+      char* end = nullptr;
+      index = std::strtol(seg.c_str() + b + 1, &end, 10);
+      if (index < 0 || *end != ']' || end[1] != '\0')
+        throw InputError(scenario.file, "--sweep", "a field path such as perturbations.dropouts.rate or path[2].arc.radius",
+                         "'" + field + "'");
+      seg = seg.substr(0, b);
+    }
+    if (seg.empty() || !node.IsMap())
+      throw InputError(scenario.file, "--sweep", "a field path through maps of the scenario (a.b.c, list items as a[i])",
+                       "'" + field + "'" + (done.empty() ? "" : " ('" + done + "' is not a map)"));
+    done += (done.empty() ? "" : ".") + seg;
+    if (index >= 0) {
+      const YAML::Node list = node[seg];
+      if (!list || !list.IsSequence() || static_cast<size_t>(index) >= list.size())
+        throw InputError(scenario.file, "--sweep", "an item the list '" + done + "' has", "'" + field + "'");
+      if (last) {
+        YAML::Node item = list[static_cast<size_t>(index)];
+        item = fmt(value);
+        break;
+      }
+      node.reset(list[static_cast<size_t>(index)]);
+      done += "[" + std::to_string(index) + "]";
+    } else if (last) {
+      node[seg] = fmt(value);
+      break;
+    } else {
+      if (!node[seg]) node[seg] = YAML::Node(YAML::NodeType::Map);
+      node.reset(node[seg]);
+    }
+    start = dot + 1;
+  }
+  YAML::Emitter out;
+  out << root;
+  return parseScenario(std::string(out.c_str()) + "\n", where, fs::path(scenario.file).parent_path().string());
+}
+
 AckermannTrajectory buildTrajectory(const Scenario& s) {
   return AckermannTrajectory(s.start, s.manoeuvres, s.rig.vehicle, s.limits, s.speed,
                              s.speed_where.empty() ? s.file : s.speed_where);

@@ -96,6 +96,13 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
                        const std::string& base_dir);
 Scenario loadScenario(const std::string& path);
 
+// The scenario with one field of its YAML set to `value` (a sweep's point): `field` is a path
+// through its maps, list items as name[i] (perturbations.camera_mount.front.yaw_deg,
+// perturbations.dropouts.rate, noise.gyro.bias_deg_s, path[2].arc.radius); maps on the way are
+// made where the scenario has none. The text is parsed again with every check, errors naming the
+// file and the field's value. Throws InputError (field --sweep) for a path that does not fit.
+Scenario withScenarioField(const Scenario& scenario, const std::string& field, double value);
+
 // Only the seed and the segmentation_noise block of a scenario's text (as a dataset's
 // scenario.yaml holds it, whose scene and rig paths no longer resolve). Same checks and errors as
 // parseScenario for those keys.
