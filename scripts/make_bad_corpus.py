@@ -126,6 +126,45 @@ for i, (path, value) in enumerate(scenario_mutations):
     name = "scenario-%03d.yaml" % i
     add(name, 2, field, "scenario show " + write("scenario", name, yaml.safe_dump(doc, sort_keys=False)))
 
+# Perturbations (docs/scenario-format.md#perturbations): each bad field names itself.
+perturbation_mutations = [
+    ("perturbations.camera_mount", {"roof": {"yaw_deg": 1}}, "perturbations.camera_mount"),
+    ("perturbations.camera_mount", {"front": {"yaw_deg": 45}}, "perturbations.camera_mount.front.yaw_deg"),
+    ("perturbations.camera_mount", {"front": {"x": 1}}, "perturbations.camera_mount.front.x"),
+    ("perturbations.camera_mount", {"front": {"spin": 1}}, "perturbations.camera_mount.front.spin"),
+    ("perturbations.camera_mount", {"front": {"drift_deg_min": {"yaw": 50}}},
+     "perturbations.camera_mount.front.drift_deg_min.yaw"),
+    ("perturbations.camera_mount", [1, 2], "perturbations.camera_mount"),
+    ("perturbations.dropouts", {"rate": 1.5}, "perturbations.dropouts.rate"),
+    ("perturbations.dropouts", {"rate": -0.1}, "perturbations.dropouts.rate"),
+    ("perturbations.dropouts", {"rate": 0.1, "burst_frames": 0}, "perturbations.dropouts.burst_frames"),
+    ("perturbations.dropouts", {"rate": 0.1, "burst_frames": 2.5}, "perturbations.dropouts.burst_frames"),
+    ("perturbations.dropouts", {"rate": 0.1, "kinds": ["gone"]}, "perturbations.dropouts.kinds[0]"),
+    ("perturbations.dropouts", {"rate": 0.1, "kinds": []}, "perturbations.dropouts.kinds"),
+    ("perturbations.dropouts", {"rate": 0.1, "kinds": ["black", "black"]}, "perturbations.dropouts.kinds[1]"),
+    ("perturbations.dropouts", {"rate": 0.1, "cameras": ["roof"]}, "perturbations.dropouts.cameras[0]"),
+    ("perturbations.dropouts", {"rate": 0.1, "cameras": "front"}, "perturbations.dropouts.cameras"),
+    ("perturbations.exposure_steps", {"period_s": 2, "stops": 9}, "perturbations.exposure_steps.stops"),
+    ("perturbations.exposure_steps", {"period_s": -1}, "perturbations.exposure_steps.period_s"),
+    ("perturbations.can", {"time_offset_s": 1}, "perturbations.can.time_offset_s"),
+    ("perturbations.can", {"jitter_s": 0.1}, "perturbations.can.jitter_s"),
+    ("perturbations.can", {"jitter_s": -0.001}, "perturbations.can.jitter_s"),
+    ("perturbations.wheel_slip", {"from_s": 1}, "perturbations.wheel_slip"),
+    ("perturbations.wheel_slip", [{"from_s": 5, "to_s": 2, "slip": 0.1}], "perturbations.wheel_slip[0].to_s"),
+    ("perturbations.wheel_slip", [{"from_s": 1, "to_s": 2, "slip": 5}], "perturbations.wheel_slip[0].slip"),
+    ("perturbations.wheel_slip", [{"from_s": 1, "slip": 0.1}], "perturbations.wheel_slip[0].to_s"),
+    ("perturbations.seed", -1, "seed"),
+    ("perturbations.unknown", 1, "perturbations.unknown"),
+    ("perturbations", "all", "perturbations"),
+]
+for i, (path, value, fragment) in enumerate(perturbation_mutations):
+    doc = copy.deepcopy(scenario)
+    if path != "perturbations":
+        doc.setdefault("perturbations", {})
+    set_path(doc, path, value)
+    name = "perturbation-%03d.yaml" % i
+    add(name, 2, fragment, "scenario show " + write("scenario", name, yaml.safe_dump(doc, sort_keys=False)))
+
 # Route forms: a path instead of waypoints, with bad manoeuvres.
 route = {k: v for k, v in scenario.items() if k != "waypoints"}
 route["start"] = {"x": 27, "y": 0, "yaw_deg": 0}
@@ -600,6 +639,13 @@ for i, (args, code, fragment) in enumerate([
     ("teleport", 2, "teleport"),
     ("--simd-target avx9 calib show %s" % rig_file, 2, "avx9"),
     ("--simd-target neon9 scenario show %s" % lot, 2, "--simd-target"),
+    ("experiment %s --sweep perturbations.dropouts.rate -o {out}" % lot, 2, "--sweep"),
+    ("experiment %s --sweep perturbations.dropouts.rate=0:0.2:1 -o {out}" % lot, 2, "--sweep"),
+    ("experiment %s --sweep perturbations.dropouts.rate=0:x:3 -o {out}" % lot, 2, "--sweep"),
+    ("experiment %s --sweep perturbations.dropouts.rate=0:2:3 -o {out}" % lot, 2, "perturbations.dropouts.rate"),
+    ("experiment %s --sweep waypoints.points[9]=0:1:2 -o {out}" % lot, 2, "--sweep"),
+    ("experiment %s --sweep speed.max.fast=0:1:2 -o {out}" % lot, 2, "--sweep"),
+    ("experiment {bad}/tum --sweep speed.max=0.5:1:2 -o {out}", 2, "--sweep"),
 ]):
     add("cli-%03d" % i, code, fragment, args)
 

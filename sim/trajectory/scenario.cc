@@ -680,9 +680,14 @@ Scenario withScenarioField(const Scenario& scenario, const std::string& field, d
     }
     start = dot + 1;
   }
+  // The name, scene and rig as the scenario resolved them (not the stem of `where`, nor paths
+  // relative to a folder the text no longer comes from).
+  if (!root["name"]) root["name"] = scenario.name;
+  root["scene"] = scenario.scene_path;
+  root["rig"] = scenario.rig_path;
   YAML::Emitter out;
   out << root;
-  return parseScenario(std::string(out.c_str()) + "\n", where, fs::path(scenario.file).parent_path().string());
+  return parseScenario(std::string(out.c_str()) + "\n", where, "");
 }
 
 AckermannTrajectory buildTrajectory(const Scenario& s) {

@@ -128,6 +128,73 @@ path:
   EXPECT_EQ(s.can_hz, 30.0);
 }
 
+// perturbations: every block read into its fields; the seed is the scenario's unless the block
+// gives one; none by default.
+TEST(Scenario, ParsesPerturbations) {
+  const std::string route = "path:\n  - straight: 5\n";
+  const Scenario none = parseScenario(std::string(kHeader) + route, "ok.yaml", "scenes/scenarios");
+  EXPECT_FALSE(none.perturbations.any());
+  EXPECT_EQ(none.perturbations.seed, 3u);
+  const Scenario s = parseScenario(std::string(kHeader) + route + R"(perturbations:
+  camera_mount:
+    left: {roll_deg: 0.5, pitch_deg: -1, yaw_deg: 2, x: 0.01, z: -0.02, drift_deg_min: {yaw: 0.1}}
+  dropouts: {rate: 0.05, burst_frames: 3, kinds: [frozen, black], cameras: [front, rear]}
+  exposure_steps: {period_s: 4, stops: 0.5}
+  can: {time_offset_s: -0.03, jitter_s: 0.002}
+  wheel_slip: [{from_s: 2, to_s: 3.5, slip: 0.15}]
+)", "ok.yaml", "scenes/scenarios");
+  const Perturbations& p = s.perturbations;
+  EXPECT_EQ(p.seed, 3u);
+  EXPECT_FALSE(p.own_seed);
+  ASSERT_EQ(p.camera_mount.size(), 1u);
+  EXPECT_EQ(p.camera_mount[0].camera, "left");
+  EXPECT_EQ(p.camera_mount[0].rotation_deg, Eigen::Vector3d(0.5, -1, 2));
+  EXPECT_EQ(p.camera_mount[0].translation_m, Eigen::Vector3d(0.01, 0, -0.02));
+  EXPECT_EQ(p.camera_mount[0].drift_deg_per_min, Eigen::Vector3d(0, 0, 0.1));
+  EXPECT_EQ(p.dropouts.rate, 0.05);
+  EXPECT_EQ(p.dropouts.burst_frames, 3);
+  EXPECT_EQ(p.dropouts.kinds, (std::vector<CameraFault>{CameraFault::kFrozen, CameraFault::kBlack}));
+  EXPECT_EQ(p.dropouts.cameras, (std::vector<std::string>{"front", "rear"}));
+  EXPECT_EQ(p.exposure_steps.period_s, 4.0);
+  EXPECT_EQ(p.can.time_offset_s, -0.03);
+  ASSERT_EQ(p.wheel_slip.size(), 1u);
+  EXPECT_EQ(p.wheel_slip[0].slip, 0.15);
+  EXPECT_NE(p.summary().find("dropouts: 5 % of frames in bursts of 3, frozen, black, cameras front, rear"),
+            std::string::npos)
+      << p.summary();
+  const Scenario own = parseScenario(std::string(kHeader) + route + "perturbations: {seed: 77}\n", "ok.yaml", "scenes/scenarios");
+  EXPECT_EQ(own.perturbations.seed, 77u);
+  EXPECT_TRUE(own.perturbations.own_seed);
+}
+
+// A sweep's point: one field set, maps made on the way, list items by index, every check run
+// again; a path that does not fit the document is an error naming --sweep.
+TEST(Scenario, WithScenarioFieldSetsOneFieldAndChecksItAgain) {
+  const Scenario base = parseScenario(std::string(kHeader) + "path:\n  - straight: 5\n  - arc: {radius: 6, angle_deg: 90}\n",
+                                      "ok.yaml", "scenes/scenarios");
+  const Scenario a = withScenarioField(base, "perturbations.camera_mount.front.yaw_deg", 1.5);
+  ASSERT_EQ(a.perturbations.camera_mount.size(), 1u);
+  EXPECT_EQ(a.perturbations.camera_mount[0].rotation_deg.z(), 1.5);
+  EXPECT_EQ(a.manoeuvres.size(), base.manoeuvres.size());
+  const Scenario b = withScenarioField(base, "path[1].arc.radius", 8);
+  EXPECT_NEAR(b.manoeuvres[1].length, 8 * M_PI / 2, 1e-12);
+  EXPECT_EQ(withScenarioField(base, "seed", 12).seed, 12u);
+  EXPECT_EQ(withScenarioField(base, "seed", 12).perturbations.seed, 12u);
+  const auto field = [&](const std::string& f, double v) {
+    try {
+      withScenarioField(base, f, v);
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(field("path[7].arc.radius", 1), "--sweep");
+  EXPECT_EQ(field("speed.max.fast", 1), "--sweep");
+  EXPECT_EQ(field("path[x].arc", 1), "--sweep");
+  EXPECT_EQ(field("perturbations.dropouts.rate", 2), "perturbations.dropouts.rate");
+  EXPECT_EQ(field("path[1].arc.radius", 1), "path[1].arc.radius");
+}
+
 // segmentation_noise: a preset, fields beside it override it; no block is the fitted preset;
 // an unknown preset and out-of-range fields are errors that name the field.
 TEST(Scenario, SegmentationNoisePresets) {
