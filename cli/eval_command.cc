@@ -233,7 +233,7 @@ void addEvalCommands(CLI::App& app, Action* action) {
     std::string results, output = "dashboard.html", write_baseline;
     bool no_plots = false;
     std::string python = "/usr/bin/python3", plots_script;
-    std::string title = "ViLiVO accuracy dashboard";
+    std::string title = "ViLiVO accuracy dashboard", figures;
     BaselineArgs baseline;
   };
   auto d = std::make_shared<DashArgs>();
@@ -248,6 +248,7 @@ void addEvalCommands(CLI::App& app, Action* action) {
   dash->add_option("--python", d->python, "Python with matplotlib (default /usr/bin/python3)");
   dash->add_option("--plots-script", d->plots_script, "Plotting script (default eval/plots.py)");
   dash->add_option("--title", d->title, "Page title");
+  dash->add_option("--figures", d->figures, "Also keep every plot in this folder as <id>.png (for documents)");
   addBaselineOptions(dash, d->baseline);
   dash->callback([=] {
     *action = [=] {
@@ -262,6 +263,7 @@ void addEvalCommands(CLI::App& app, Action* action) {
       o.python = d->python;
       o.plots_script = d->plots_script;
       o.title = d->title;
+      o.figures_dir = d->figures;
       const eval::DashboardSummary s = eval::writeDashboard(tree, o);
       for (const std::string& w : s.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
       std::printf("wrote %s: %d rows, %d images, %zu runs\n", d->output.c_str(), s.rows, s.images,

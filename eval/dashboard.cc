@@ -205,6 +205,22 @@ ResultsTree scanResults(const std::string& root) {
             if (!j["segmenter"].is_string()) throw InputError(run_json.string(), "segmenter", "a string");
             r.segmenter = j["segmenter"].get<std::string>();
           }
+          if (j.contains("sweep")) {
+            const json& sw = j["sweep"];
+            if (!sw.is_object() || !sw.contains("scenario") || !sw["scenario"].is_string() || !sw.contains("field") ||
+                !sw["field"].is_string() || !sw.contains("value") || !sw["value"].is_number())
+              throw InputError(run_json.string(), "sweep", "an object of scenario, field (strings) and value (a number)",
+                               sw.dump());
+            r.sweep_scenario = sw["scenario"].get<std::string>();
+            r.sweep_field = sw["field"].get<std::string>();
+            r.sweep_value = sw["value"].get<double>();
+          }
+          for (const auto& [key, into] : {std::pair<const char*, double*>{"frames", &r.frames},
+                                          {"odometry_fallbacks", &r.fallbacks}}) {
+            if (!j.contains(key)) continue;
+            if (!j[key].is_number()) throw InputError(run_json.string(), key, "a number", j[key].dump());
+            *into = j[key].get<double>();
+          }
           if (j.contains("segmentation_iou_mean")) {
             if (!j["segmentation_iou_mean"].is_number())
               throw InputError(run_json.string(), "segmentation_iou_mean", "a number");
@@ -275,7 +291,41 @@ Baseline baselineFromResults(const ResultsTree& tree, const Tolerance& tolerance
   return b;
 }
 
+std::vector<Sweep> sweepsOf(const ResultsTree& tree) {
+  std::map<std::pair<std::string, std::string>, Sweep> by_key;
+  for (const RunRecord* r : tree.latest()) {
+    if (r->sweep_field.empty()) continue;
+    Sweep& s = by_key[{r->sweep_scenario, r->sweep_field}];
+    s.scenario = r->sweep_scenario;
+    s.field = r->sweep_field;
+    s.values.push_back(r->sweep_value);
+  }
+  std::vector<Sweep> out;
+  for (auto& [key, s] : by_key) {
+    std::sort(s.values.begin(), s.values.end());
+    s.values.erase(std::unique(s.values.begin(), s.values.end()), s.values.end());
+    for (const RunRecord* r : tree.latest()) {
+      if (r->sweep_scenario != s.scenario || r->sweep_field != s.field) continue;
+      std::vector<const RunRecord*>& at = s.runs[r->mode];
+      at.resize(s.values.size(), nullptr);
+      at[std::lower_bound(s.values.begin(), s.values.end(), r->sweep_value) - s.values.begin()] = r;
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 namespace {
+
+std::string sweepId(const Sweep& s) { return "robust_" + slug(s.scenario + "_" + s.field); }
+
+// A metric of a sweep point's run (null where there is none).
+json sweepValue(const RunRecord* r, const char* metric) {
+  if (!r) return nullptr;
+  if (std::string(metric) == "fallback") return r->frames > 0 ? json(r->fallbacks / r->frames) : json(nullptr);
+  const auto it = r->values.find(metric);
+  return it == r->values.end() ? json(nullptr) : json(it->second);
+}
 
 // Writes the plot spec, runs plots.py, returns the produced images by id (missing ones absent).
 std::map<std::string, fs::path> makePlots(const ResultsTree& tree, const DashboardOptions& o,
@@ -351,6 +401,21 @@ std::map<std::string, fs::path> makePlots(const ResultsTree& tree, const Dashboa
       figures.push_back({{"id", "trend_" + s}, {"kind", "trend"}, {"runs", run_labels},
                          {"title", scenario + ": trend across runs"}, {"series", trend}});
   }
+  // Robustness curves: each sweep's metrics against the swept value, one line a mode.
+  for (const Sweep& sw : sweepsOf(tree)) {
+    json series = json::array();
+    for (const auto& [mode, runs] : sw.runs) {
+      json re = json::array(), rot = json::array(), fb = json::array();
+      for (const RunRecord* r : runs) {
+        re.push_back(sweepValue(r, "summary.re_trans_perc_mean"));
+        rot.push_back(sweepValue(r, "summary.re_rot_deg_per_m_mean"));
+        fb.push_back(sweepValue(r, "fallback"));
+      }
+      series.push_back({{"label", mode}, {"x", sw.values}, {"re", re}, {"rot", rot}, {"fallback", fb}});
+    }
+    figures.push_back({{"id", sweepId(sw)}, {"kind", "robustness"}, {"xlabel", sw.field},
+                       {"title", sw.scenario + ": robustness to " + sw.field}, {"series", series}});
+  }
   if (figures.empty()) return out;
   for (json& f : figures) f["out"] = (work / (f["id"].get<std::string>() + ".png")).string();
   const fs::path spec = work / "plots.json";
@@ -391,6 +456,14 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
   fs::create_directories(work);
   std::map<std::string, fs::path> plots;
   if (o.plots) plots = makePlots(tree, o, work, sum.warnings);
+  if (!o.figures_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.figures_dir, ec);
+    for (const auto& [id, path] : plots) {
+      fs::copy_file(path, fs::path(o.figures_dir) / (id + ".png"), fs::copy_options::overwrite_existing, ec);
+      if (ec) sum.warnings.push_back("--figures: " + o.figures_dir + ": " + ec.message());
+    }
+  }
 
   std::ostringstream h;
   auto img = [&](const fs::path& p, const std::string& alt, const std::string& cls) {
@@ -504,6 +577,32 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
     h << "<h2>Warnings</h2>\n<ul class=\"warn\">\n";
     for (const std::string& w : sum.warnings) h << "<li>" << htmlEscape(w) << "</li>\n";
     h << "</ul>\n";
+  }
+
+  // Robustness: each sweep as a table (RE translation, RE rotation, share of frames on the
+  // odometry, per mode and value) and its curves.
+  const std::vector<Sweep> sweeps = sweepsOf(tree);
+  if (!sweeps.empty()) h << "<h2>Robustness</h2>\n";
+  for (const Sweep& sw : sweeps) {
+    h << "<section class=\"sweep\" id=\"" << sweepId(sw) << "\">\n<h3>" << htmlEscape(sw.scenario)
+      << ": <code>" << htmlEscape(sw.field) << "</code></h3>\n<table class=\"sweep-table\"><thead><tr><th>mode</th>";
+    for (double v : sw.values) h << "<th>" << fmt(v) << "</th>";
+    h << "</tr></thead>\n<tbody>\n";
+    for (const auto& [mode, runs] : sw.runs) {
+      h << "<tr data-mode=\"" << htmlEscape(mode) << "\"><td class=\"name\">" << htmlEscape(mode) << "</td>";
+      for (const RunRecord* r : runs) {
+        const json re = sweepValue(r, "summary.re_trans_perc_mean"), rot = sweepValue(r, "summary.re_rot_deg_per_m_mean"),
+                   fb = sweepValue(r, "fallback");
+        h << "<td>" << (re.is_null() ? std::string("&ndash;") : fmt(re.get<double>()) + " %") << "<br><small>"
+          << (rot.is_null() ? std::string("&ndash;") : fmt(rot.get<double>()) + " deg/m") << "<br>"
+          << (fb.is_null() || mode == "odometry" ? std::string("") : fmt(100.0 * fb.get<double>()) + " % fallback")
+          << "</small></td>";
+      }
+      h << "</tr>\n";
+    }
+    h << "</tbody></table>\n";
+    if (const auto it = plots.find(sweepId(sw)); it != plots.end()) img(it->second, sw.scenario + " " + sw.field, "plot");
+    h << "</section>\n";
   }
 
   // Per scenario: plots and inspection images.

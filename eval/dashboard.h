@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -28,6 +29,11 @@ struct RunRecord {
   MetricValues values;
   std::string groundtruth, trajectory;        // groundtruth.tum / trajectory.tum, when present
   std::vector<std::string> inspection_images;  // inspect/*.png|*.jpg, sorted
+  // run.json's "sweep" (`vilivo experiment --sweep`): the scenario swept, the field and its value
+  // at this point; empty field when the run is no sweep's.
+  std::string sweep_scenario, sweep_field;
+  double sweep_value = 0.0;
+  double frames = 0, fallbacks = 0;  // run.json's frames and odometry_fallbacks (0 when absent)
   std::string entry() const { return scenario + "/" + mode; }
 };
 
@@ -73,6 +79,7 @@ struct DashboardOptions {
   std::string python = "/usr/bin/python3";
   std::string plots_script;        // default: $VILIVO_PLOTS_PY, else the source tree's eval/plots.py
   std::string title = "ViLiVO accuracy dashboard";
+  std::string figures_dir;         // also keep every plot there as <id>.png ("" : only embedded)
 };
 
 struct DashboardSummary {
@@ -84,6 +91,14 @@ struct DashboardSummary {
 };
 
 DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions& options);
+
+// The sweeps of a results tree: each swept scenario and field with its points' latest runs.
+struct Sweep {
+  std::string scenario, field;
+  std::vector<double> values;                                       // sorted
+  std::map<std::string, std::vector<const RunRecord*>> runs;  // mode -> run at each value (null: none)
+};
+std::vector<Sweep> sweepsOf(const ResultsTree& tree);
 
 // The default plotting script.
 std::string defaultPlotsScript();

@@ -151,5 +151,56 @@ TEST(DashboardSeeds, SeedGroupsAreMeansWithIntervalsAndGateOnTheSpread) {
   fs::remove_all(root);
 }
 
+// Sweeps: the runs of one swept scenario and field are one robustness section, a row a mode and a
+// column a value, with the RE and the share of frames on the odometry; a malformed sweep is an
+// InputError naming the field.
+TEST(DashboardSweeps, ASweepIsOneTableAndCurveAcrossItsPoints) {
+  const fs::path root = testing::freshDir("dashboard-sweeps");
+  const double values[] = {0.0, 0.1, 0.2};
+  for (int k = 0; k < 3; ++k) {
+    const std::string scenario = "lot+perturbations.dropouts.rate_" + std::to_string(k);
+    for (const char* mode : {"scan+feature", "odometry"}) {
+      const fs::path dir = testing::makeRun(root, scenario, mode, "r1", "aaaa111", "2025-01-01T00:00:00Z",
+                                            std::string(mode) == "odometry" ? 0.004 : 0.001 * (k + 1));
+      nlohmann::json j = nlohmann::json::parse(readFile((dir / "run.json").string()));
+      j["sweep"] = {{"scenario", "lot"}, {"field", "perturbations.dropouts.rate"}, {"value", values[k]}};
+      j["frames"] = 100;
+      j["odometry_fallbacks"] = 10 * k;
+      writeFileAtomic((dir / "run.json").string(), j.dump());
+    }
+  }
+  const ResultsTree t = scanResults(root.string());
+  const std::vector<Sweep> sweeps = sweepsOf(t);
+  ASSERT_EQ(sweeps.size(), 1u);
+  EXPECT_EQ(sweeps[0].scenario, "lot");
+  EXPECT_EQ(sweeps[0].values, (std::vector<double>{0.0, 0.1, 0.2}));
+  ASSERT_EQ(sweeps[0].runs.at("scan+feature").size(), 3u);
+  EXPECT_EQ(sweeps[0].runs.at("scan+feature")[2]->scenario, "lot+perturbations.dropouts.rate_2");
+  // The RE grows with the drift the runs were made with.
+  const auto re = [&](int k) { return sweeps[0].runs.at("scan+feature")[k]->values.at("summary.re_trans_perc_mean"); };
+  EXPECT_LT(re(0), re(1));
+  EXPECT_LT(re(1), re(2));
+  DashboardOptions o;
+  o.output = (root / "d.html").string();
+  o.plots = false;
+  writeDashboard(t, o);
+  const std::string html = readFile(o.output);
+  EXPECT_NE(html.find("<h2>Robustness</h2>"), std::string::npos);
+  EXPECT_NE(html.find("id=\"robust_"), std::string::npos);
+  EXPECT_NE(html.find("20 % fallback"), std::string::npos);  // 20 of 100 frames at the third value
+  // A sweep without its value is an error naming the field.
+  const fs::path bad = root / "lot+x_1" / "odometry" / "r1";
+  testing::makeRun(root, "lot+x_1", "odometry", "r1", "aaaa111", "2025-01-01T00:00:00Z", 0.001);
+  writeFileAtomic((bad / "run.json").string(),
+                  "{\"commit\": \"a\", \"time\": \"2025-01-01T00:00:00Z\", \"sweep\": {\"scenario\": \"lot\", \"field\": \"x\"}}");
+  try {
+    scanResults(root.string());
+    FAIL() << "a sweep without its value";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "sweep");
+  }
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace vilivo::eval

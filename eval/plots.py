@@ -11,6 +11,8 @@ Run with Debian's interpreter, /usr/bin/python3 (a pyenv python3 on PATH may lac
         error_over_time  series: {"label", "metrics": metrics.json with samples}
         trend            "runs": [run labels]; series: {"label", "xi": [run indices], "ate": [...], "re": [...],
                          optional "ate_err", "re_err": [95 % half-widths or null] drawn as error bars}
+        robustness       "xlabel"; series: {"label", "x": [sweep values], "re": [...], "rot": [...],
+                         "fallback": [shares 0..1]} (the odometry's series dashed, as the reference)
 
   /usr/bin/python3 eval/plots.py --metrics M.json [--gt GT.tum --est EST.tum] --out DIR
       The plots of one `vilivo eval` result: DIR/trajectories.png, re_boxplot.png,
@@ -177,11 +179,33 @@ def fig_trend(fig, series, title, runs):
     fig.suptitle(title)
 
 
+def fig_robustness(fig, series, title, xlabel):
+    axes = [fig.add_subplot(1, 3, i + 1) for i in range(3)]
+    keys = (("re", "RE translation mean (%)", 1.0), ("rot", "RE rotation mean (deg/m)", 1.0),
+            ("fallback", "frames on the odometry (%)", 100.0))
+    for k, s in enumerate(series):
+        odometry = s["label"] == "odometry"
+        c = "#555555" if odometry else COLORS[k % len(COLORS)]
+        for ax, (key, _, scale) in zip(axes, keys):
+            if odometry and key == "fallback":
+                continue
+            y = scale * np.array([np.nan if v is None else v for v in s[key]], dtype=float)
+            ax.plot(s["x"], y, "--" if odometry else "o-", color=c, label=s["label"])
+    for ax, (_, ylabel, _) in zip(axes, keys):
+        ax.set_xlabel(xlabel, fontsize=8)
+        ax.set_ylabel(ylabel)
+        ax.set_ylim(bottom=0)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    fig.suptitle(title)
+
+
 KINDS = {
     "trajectories": (fig_trajectories, (7, 6)),
     "re_boxplot": (fig_re_boxplot, (11, 4.5)),
     "error_over_time": (fig_error_over_time, (10, 5)),
     "trend": (fig_trend, (11, 4)),
+    "robustness": (fig_robustness, (13, 4)),
 }
 
 
@@ -191,6 +215,8 @@ def make(figure):
     try:
         if figure["kind"] == "trend":
             fn(fig, figure["series"], figure.get("title", ""), figure.get("runs", []))
+        elif figure["kind"] == "robustness":
+            fn(fig, figure["series"], figure.get("title", ""), figure.get("xlabel", ""))
         else:
             fn(fig, figure["series"], figure.get("title", ""))
         fig.tight_layout()
