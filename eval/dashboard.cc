@@ -292,23 +292,38 @@ Baseline baselineFromResults(const ResultsTree& tree, const Tolerance& tolerance
 }
 
 std::vector<Sweep> sweepsOf(const ResultsTree& tree) {
+  const std::vector<RunGroup> groups = tree.latestGroups();
   std::map<std::pair<std::string, std::string>, Sweep> by_key;
-  for (const RunRecord* r : tree.latest()) {
-    if (r->sweep_field.empty()) continue;
-    Sweep& s = by_key[{r->sweep_scenario, r->sweep_field}];
-    s.scenario = r->sweep_scenario;
-    s.field = r->sweep_field;
-    s.values.push_back(r->sweep_value);
+  for (const RunGroup& g : groups) {
+    if (g.latest->sweep_field.empty()) continue;
+    Sweep& s = by_key[{g.latest->sweep_scenario, g.latest->sweep_field}];
+    s.scenario = g.latest->sweep_scenario;
+    s.field = g.latest->sweep_field;
+    s.values.push_back(g.latest->sweep_value);
   }
   std::vector<Sweep> out;
   for (auto& [key, s] : by_key) {
     std::sort(s.values.begin(), s.values.end());
     s.values.erase(std::unique(s.values.begin(), s.values.end()), s.values.end());
-    for (const RunRecord* r : tree.latest()) {
-      if (r->sweep_scenario != s.scenario || r->sweep_field != s.field) continue;
-      std::vector<const RunRecord*>& at = s.runs[r->mode];
-      at.resize(s.values.size(), nullptr);
-      at[std::lower_bound(s.values.begin(), s.values.end(), r->sweep_value) - s.values.begin()] = r;
+    for (const RunGroup& g : groups) {
+      const RunRecord& r = *g.latest;
+      if (r.sweep_scenario != s.scenario || r.sweep_field != s.field) continue;
+      std::vector<SweepCell>& cells = s.cells[r.mode];
+      cells.resize(s.values.size());
+      SweepCell& c = cells[std::lower_bound(s.values.begin(), s.values.end(), r.sweep_value) - s.values.begin()];
+      if (const auto it = g.values.find("summary.re_trans_perc_mean"); it != g.values.end()) c.re = it->second;
+      if (const auto it = g.values.find("summary.re_rot_deg_per_m_mean"); it != g.values.end()) c.rot = it->second;
+      if (const auto it = g.spreads.find("summary.re_trans_perc_mean"); it != g.spreads.end())
+        c.re_ci95 = it->second.ci95Half();
+      double fallback = 0.0;
+      size_t counted = 0;
+      for (const RunRecord* m : g.members)
+        if (m->frames > 0) {
+          fallback += m->fallbacks / m->frames;
+          ++counted;
+        }
+      if (counted > 0) c.fallback = fallback / counted;
+      c.seeds = g.seeds();
     }
     out.push_back(std::move(s));
   }
@@ -319,13 +334,7 @@ namespace {
 
 std::string sweepId(const Sweep& s) { return "robust_" + slug(s.scenario + "_" + s.field); }
 
-// A metric of a sweep point's run (null where there is none).
-json sweepValue(const RunRecord* r, const char* metric) {
-  if (!r) return nullptr;
-  if (std::string(metric) == "fallback") return r->frames > 0 ? json(r->fallbacks / r->frames) : json(nullptr);
-  const auto it = r->values.find(metric);
-  return it == r->values.end() ? json(nullptr) : json(it->second);
-}
+json orNull(double v) { return std::isnan(v) ? json(nullptr) : json(v); }
 
 // Writes the plot spec, runs plots.py, returns the produced images by id (missing ones absent).
 std::map<std::string, fs::path> makePlots(const ResultsTree& tree, const DashboardOptions& o,
@@ -404,14 +413,16 @@ std::map<std::string, fs::path> makePlots(const ResultsTree& tree, const Dashboa
   // Robustness curves: each sweep's metrics against the swept value, one line a mode.
   for (const Sweep& sw : sweepsOf(tree)) {
     json series = json::array();
-    for (const auto& [mode, runs] : sw.runs) {
-      json re = json::array(), rot = json::array(), fb = json::array();
-      for (const RunRecord* r : runs) {
-        re.push_back(sweepValue(r, "summary.re_trans_perc_mean"));
-        rot.push_back(sweepValue(r, "summary.re_rot_deg_per_m_mean"));
-        fb.push_back(sweepValue(r, "fallback"));
+    for (const auto& [mode, cells] : sw.cells) {
+      json re = json::array(), re_err = json::array(), rot = json::array(), fb = json::array();
+      for (const SweepCell& c : cells) {
+        re.push_back(orNull(c.re));
+        re_err.push_back(orNull(c.re_ci95));
+        rot.push_back(orNull(c.rot));
+        fb.push_back(orNull(c.fallback));
       }
-      series.push_back({{"label", mode}, {"x", sw.values}, {"re", re}, {"rot", rot}, {"fallback", fb}});
+      series.push_back(
+          {{"label", mode}, {"x", sw.values}, {"re", re}, {"re_err", re_err}, {"rot", rot}, {"fallback", fb}});
     }
     figures.push_back({{"id", sweepId(sw)}, {"kind", "robustness"}, {"xlabel", sw.field},
                        {"title", sw.scenario + ": robustness to " + sw.field}, {"series", series}});
@@ -588,15 +599,14 @@ DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions&
       << ": <code>" << htmlEscape(sw.field) << "</code></h3>\n<table class=\"sweep-table\"><thead><tr><th>mode</th>";
     for (double v : sw.values) h << "<th>" << fmt(v) << "</th>";
     h << "</tr></thead>\n<tbody>\n";
-    for (const auto& [mode, runs] : sw.runs) {
+    for (const auto& [mode, cells] : sw.cells) {
       h << "<tr data-mode=\"" << htmlEscape(mode) << "\"><td class=\"name\">" << htmlEscape(mode) << "</td>";
-      for (const RunRecord* r : runs) {
-        const json re = sweepValue(r, "summary.re_trans_perc_mean"), rot = sweepValue(r, "summary.re_rot_deg_per_m_mean"),
-                   fb = sweepValue(r, "fallback");
-        h << "<td>" << (re.is_null() ? std::string("&ndash;") : fmt(re.get<double>()) + " %") << "<br><small>"
-          << (rot.is_null() ? std::string("&ndash;") : fmt(rot.get<double>()) + " deg/m") << "<br>"
-          << (fb.is_null() || mode == "odometry" ? std::string("") : fmt(100.0 * fb.get<double>()) + " % fallback")
-          << "</small></td>";
+      for (const SweepCell& c : cells) {
+        h << "<td>" << (std::isnan(c.re) ? std::string("&ndash;") : fmt(c.re) + " %");
+        if (!std::isnan(c.re_ci95)) h << " <small>&plusmn; " << fmt(c.re_ci95) << "</small>";
+        h << "<br><small>" << (std::isnan(c.rot) ? std::string("&ndash;") : fmt(c.rot) + " deg/m") << "<br>"
+          << (std::isnan(c.fallback) || mode == "odometry" ? std::string("") : fmt(100.0 * c.fallback) + " % fallback")
+          << (c.seeds >= 2 ? "<br>" + std::to_string(c.seeds) + " seeds" : std::string("")) << "</small></td>";
       }
       h << "</tr>\n";
     }

@@ -7,6 +7,7 @@
 // page is still written, stating that the plots are missing.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -92,11 +93,18 @@ struct DashboardSummary {
 
 DashboardSummary writeDashboard(const ResultsTree& tree, const DashboardOptions& options);
 
-// The sweeps of a results tree: each swept scenario and field with its points' latest runs.
+// The sweeps of a results tree: each swept scenario and field with, per mode and value, the
+// latest run's seed group (the mean over its seeds, as the table shows it).
+struct SweepCell {
+  double re = std::nan(""), rot = std::nan("");  // RE translation (%) and rotation (deg/m) means
+  double re_ci95 = std::nan("");                  // the RE mean's 95 % half-width (>= 2 seeds)
+  double fallback = std::nan("");                 // share of frames on the odometry
+  size_t seeds = 0;                               // 0: no run at this value
+};
 struct Sweep {
   std::string scenario, field;
-  std::vector<double> values;                                       // sorted
-  std::map<std::string, std::vector<const RunRecord*>> runs;  // mode -> run at each value (null: none)
+  std::vector<double> values;                           // sorted
+  std::map<std::string, std::vector<SweepCell>> cells;  // mode -> one cell per value
 };
 std::vector<Sweep> sweepsOf(const ResultsTree& tree);
 

@@ -174,10 +174,11 @@ TEST(DashboardSweeps, ASweepIsOneTableAndCurveAcrossItsPoints) {
   ASSERT_EQ(sweeps.size(), 1u);
   EXPECT_EQ(sweeps[0].scenario, "lot");
   EXPECT_EQ(sweeps[0].values, (std::vector<double>{0.0, 0.1, 0.2}));
-  ASSERT_EQ(sweeps[0].runs.at("scan+feature").size(), 3u);
-  EXPECT_EQ(sweeps[0].runs.at("scan+feature")[2]->scenario, "lot+perturbations.dropouts.rate_2");
+  ASSERT_EQ(sweeps[0].cells.at("scan+feature").size(), 3u);
+  EXPECT_EQ(sweeps[0].cells.at("scan+feature")[2].seeds, 1u);
+  EXPECT_DOUBLE_EQ(sweeps[0].cells.at("scan+feature")[2].fallback, 0.2);
   // The RE grows with the drift the runs were made with.
-  const auto re = [&](int k) { return sweeps[0].runs.at("scan+feature")[k]->values.at("summary.re_trans_perc_mean"); };
+  const auto re = [&](int k) { return sweeps[0].cells.at("scan+feature")[k].re; };
   EXPECT_LT(re(0), re(1));
   EXPECT_LT(re(1), re(2));
   DashboardOptions o;

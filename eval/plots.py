@@ -12,7 +12,8 @@ Run with Debian's interpreter, /usr/bin/python3 (a pyenv python3 on PATH may lac
         trend            "runs": [run labels]; series: {"label", "xi": [run indices], "ate": [...], "re": [...],
                          optional "ate_err", "re_err": [95 % half-widths or null] drawn as error bars}
         robustness       "xlabel"; series: {"label", "x": [sweep values], "re": [...], "rot": [...],
-                         "fallback": [shares 0..1]} (the odometry's series dashed, as the reference)
+                         "fallback": [shares 0..1], optional "re_err": [95 % half-widths or null]}
+                         (the odometry's series dashed, as the reference)
 
   /usr/bin/python3 eval/plots.py --metrics M.json [--gt GT.tum --est EST.tum] --out DIR
       The plots of one `vilivo eval` result: DIR/trajectories.png, re_boxplot.png,
@@ -191,6 +192,10 @@ def fig_robustness(fig, series, title, xlabel):
                 continue
             y = scale * np.array([np.nan if v is None else v for v in s[key]], dtype=float)
             ax.plot(s["x"], y, "--" if odometry else "o-", color=c, label=s["label"])
+            err = s.get(key + "_err")
+            if err and any(e is not None for e in err):
+                e = scale * np.array([0.0 if v is None else v for v in err], dtype=float)
+                ax.errorbar(s["x"], y, yerr=e, fmt="none", ecolor=c, capsize=3, alpha=0.8)
     for ax, (_, ylabel, _) in zip(axes, keys):
         ax.set_xlabel(xlabel, fontsize=8)
         ax.set_ylabel(ylabel)
