@@ -110,6 +110,20 @@ void addSimCommands(CLI::App& app, Action* action) {
                   "lateral accel limit %.3f m/s^2, %zu camera frames at %.0f Hz, least clearance %.2f m\n",
                   s.name.c_str(), s.manoeuvres.size(), t.length(), t.duration(), t.meanSpeed(), t.maxSpeed(),
                   t.lateralAccel(), sim::cameraTimes(s, t).size(), s.camera_hz, min_clear);
+      // The actors: each one's kind, model, when it moves and where it ends; and the check that
+      // none meets the ego vehicle or (vehicles) the scene.
+      if (!s.actors.empty()) {
+        sim::Scene with_actors = scene;
+        const sim::SceneActors actors(s.actors, &with_actors);
+        sim::checkActorsClear(actors, t, s.rig.vehicle, s.file);
+        for (const sim::ActorMotion& m : actors.motions()) {
+          if (s.check_collisions && m.path()) sim::checkTrajectoryCollisions(*m.path(), obstacles, m.spec().vehicle, m.spec().where);
+          const SE2 a = m.groundPose(0.0), b = m.groundPose(m.endTime());
+          std::printf("  actor %s: %s (%s), moves %.2f to %.2f s, from x %.2f y %.2f to x %.2f y %.2f\n",
+                      m.spec().name.c_str(), m.spec().kind == sim::ActorSpec::Kind::kVehicle ? "vehicle" : "pedestrian",
+                      m.spec().model.c_str(), m.spec().start_time_s, m.endTime(), a.x(), a.y(), b.x(), b.y());
+        }
+      }
       // The perturbations, one line each, and what the dropouts come to over these frames.
       std::istringstream lines(s.perturbations.summary());
       for (std::string line; std::getline(lines, line);) std::printf("  perturbation %s\n", line.c_str());

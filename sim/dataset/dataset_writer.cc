@@ -173,7 +173,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
   if (options.threads > 0)
     threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, options.threads);
 
-  const Scene scene = loadGltfScene(scenario.scene_path);
+  Scene scene = loadGltfScene(scenario.scene_path);
   const std::string scene_sha = sha256File(scenario.scene_path);
   const ScenarioSequence sequence = buildSequence(scenario, scene, options.width, options.height);
   const Rig& rig = sequence.rig;
@@ -181,6 +181,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
   const size_t n = times.size();
   const Trajectory& gt = sequence.ground_truth;
   const std::vector<CanSample>& can = sequence.can;
+  const SceneActors actors = addActors(scenario, sequence, &scene);
 
   // The fixed files.
   const std::vector<std::pair<std::string, std::string>> fixed = {
@@ -231,7 +232,13 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
   if (!todo.empty()) {
     RenderOptions render_options = renderOptions(scenario);
     render_options.backend = options.renderer;
+    render_options.moving_meshes = actors.movingMeshes();
     const std::unique_ptr<FrameRenderer> renderer = makeRenderer(scene, rig, render_options);
+    const auto prepare = [&](size_t f) {
+      if (actors.empty()) return;
+      actors.poseAt(times[f], &scene);
+      renderer->updateMovingMeshes();
+    };
     Poses poses;
     for (const StampedPose& p : gt) poses.push_back(p.T_W_B);
     const auto t_frames = Clock::now();
@@ -258,7 +265,8 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
               const auto r0 = Clock::now();
               std::vector<CameraFault> faults;
               item->images =
-                  renderDeliveredFrame(*renderer, scenario.perturbations, rig, poses, times, item->frame, &faults);
+                  renderDeliveredFrame(*renderer, scenario.perturbations, rig, poses, times, item->frame, &faults,
+                                       prepare);
               render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
               return item;
             }) &

@@ -36,13 +36,16 @@ RenderOptions renderOptions(const Scenario& scenario) {
 
 RenderedFrame renderDeliveredFrame(const FrameRenderer& renderer, const Perturbations& perturbations,
                                    const Rig& rig, const Poses& poses, const std::vector<double>& times,
-                                   size_t frame, std::vector<CameraFault>* faults) {
+                                   size_t frame, std::vector<CameraFault>* faults,
+                                   const std::function<void(size_t)>& prepare) {
   const auto render = [&](size_t f) {
+    if (prepare) prepare(f);
     return renderer.render(poses.at(f), f, perturbations.cameraConditions(rig, times.at(f)));
   };
   RenderedFrame out = render(frame);
   faults->assign(rig.cameras.size(), CameraFault::kNone);
   std::map<size_t, RenderedFrame> sources;  // frozen images' source frames, each rendered once
+  bool posed_elsewhere = false;
   for (size_t c = 0; c < rig.cameras.size(); ++c) {
     const CameraFault fault = perturbations.cameraFault(frame, c, rig.cameras[c].name);
     (*faults)[c] = fault;
@@ -54,6 +57,7 @@ RenderedFrame renderDeliveredFrame(const FrameRenderer& renderer, const Perturba
         const size_t src = perturbations.frozenSource(frame, c, rig.cameras[c].name);
         auto it = sources.find(src);
         if (it == sources.end()) it = sources.emplace(src, render(src)).first;
+        posed_elsewhere = true;
         img.rgb = it->second.cameras[c].rgb.clone();
         img.label = it->second.cameras[c].label.clone();
         if (!img.range_mm.empty()) img.range_mm = it->second.cameras[c].range_mm.clone();
@@ -70,7 +74,22 @@ RenderedFrame renderDeliveredFrame(const FrameRenderer& renderer, const Perturba
         break;
     }
   }
+  if (posed_elsewhere && prepare) prepare(frame);  // the scene as this frame has it, again
   return out;
+}
+
+SceneActors addActors(const Scenario& scenario, const ScenarioSequence& sequence, Scene* scene) {
+  if (scenario.check_collisions && !scenario.actors.empty()) {
+    // A vehicle actor's path against the static scene, as the ego's is.
+    const ObstacleMap obstacles(*scene);
+    for (const ActorSpec& spec : scenario.actors) {
+      const ActorMotion motion(spec);
+      if (motion.path()) checkTrajectoryCollisions(*motion.path(), obstacles, spec.vehicle, spec.where);
+    }
+  }
+  SceneActors actors(scenario.actors, scene);
+  if (!actors.empty()) checkActorsClear(actors, sequence.trajectory, scenario.rig.vehicle, scenario.file);
+  return actors;
 }
 
 RenderedSequence::RenderedSequence(const Scenario& scenario, int width, int height,
@@ -88,9 +107,11 @@ RenderedSequence::RenderedSequence(const Scenario& scenario, int width, int heig
   }
   std::istringstream tum(formatTum(sequence_.ground_truth));
   sequence_.ground_truth = parseTum(tum, scenario_.file);
+  actors_ = addActors(scenario_, sequence_, &scene_);
   RenderOptions ro = renderOptions(scenario_);
   ro.depth = false;
   ro.backend = renderer;
+  ro.moving_meshes = actors_.movingMeshes();
   renderer_ = makeRenderer(scene_, sequence_.rig, ro);
 }
 
@@ -99,9 +120,15 @@ RenderedSequence::~RenderedSequence() = default;
 SequenceFrame RenderedSequence::frame(size_t frame) const {
   if (frame >= frameCount())
     throw InputError(scenario_.file, "frame", "a frame below " + std::to_string(frameCount()), std::to_string(frame));
+  const std::lock_guard<std::mutex> lock(mutex_);
   std::vector<CameraFault> faults;
-  RenderedFrame r =
-      renderDeliveredFrame(*renderer_, scenario_.perturbations, sequence_.rig, render_poses_, render_times_, frame, &faults);
+  const auto prepare = [&](size_t f) {
+    if (actors_.empty()) return;
+    actors_.poseAt(render_times_[f], &scene_);
+    renderer_->updateMovingMeshes();
+  };
+  RenderedFrame r = renderDeliveredFrame(*renderer_, scenario_.perturbations, sequence_.rig, render_poses_,
+                                         render_times_, frame, &faults, prepare);
   SequenceFrame f;
   for (CameraImages& c : r.cameras) {
     f.rgb.push_back(std::move(c.rgb));

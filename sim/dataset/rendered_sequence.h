@@ -5,7 +5,9 @@
 // images; with PNG output the frames are the very pixels `vilivo sim` would write.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -41,9 +43,15 @@ using Poses = std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Iso
 // the image of its source frame; the labels follow the image (a frozen image's are its source's,
 // a missing or black image's all kInvalid: the camera saw nothing). The free space stays exact.
 // poses and times: the exact T_W_B and time of every frame.
+// `prepare(f)` is called before frame f is rendered (the actors posed for it).
 RenderedFrame renderDeliveredFrame(const FrameRenderer& renderer, const Perturbations& perturbations,
                                    const Rig& rig, const Poses& poses, const std::vector<double>& times,
-                                   size_t frame, std::vector<CameraFault>* faults);
+                                   size_t frame, std::vector<CameraFault>* faults,
+                                   const std::function<void(size_t)>& prepare = {});
+
+// The scenario's actors appended to `scene` (the static scene the sequence was checked against);
+// throws InputError when an actor meets the ego vehicle.
+SceneActors addActors(const Scenario& scenario, const ScenarioSequence& sequence, Scene* scene);
 
 class RenderedSequence final : public FrameSource {
  public:
@@ -63,13 +71,17 @@ class RenderedSequence final : public FrameSource {
   SequenceFrame frame(size_t frame) const override;
 
   const Scenario& scenario() const { return scenario_; }
+  // The scene with the actors' meshes where the last frame rendered put them.
   const Scene& scene() const { return scene_; }
+  const SceneActors& actors() const { return actors_; }
   const AckermannTrajectory& trajectory() const { return sequence_.trajectory; }
 
  private:
   Scenario scenario_;
-  Scene scene_;
+  mutable Scene scene_;        // the actors move in it, frame by frame
   ScenarioSequence sequence_;  // times, CAN and ground truth as the dataset's files round them
+  SceneActors actors_;
+  mutable std::mutex mutex_;   // one frame at a time: the actors' poses are shared state
   Poses render_poses_;                // exact
   std::vector<double> render_times_;  // exact
   std::unique_ptr<FrameRenderer> renderer_;

@@ -1,5 +1,7 @@
 #include "sim/preview/scene_preview.h"
 
+#include "sim/scene/actor_models.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -79,6 +81,7 @@ cv::Mat renderScenePreview(const Scene& scene, const Scenario& scenario, const A
   for (size_t mi = 0; mi < scene.meshes.size(); ++mi) {
     const Mesh& m = scene.meshes[mi];
     if (m.semantic_class == SemanticClass::kCeiling || m.semantic_class == SemanticClass::kSky) continue;
+    if (m.name.rfind("actor/", 0) == 0) continue;  // a moving actor's: drawn with its path below
     for (size_t i = 0; i + 2 < m.indices.size(); i += 3) {
       const float z = std::max({m.positions[m.indices[i]].z(), m.positions[m.indices[i + 1]].z(),
                                 m.positions[m.indices[i + 2]].z()});
@@ -116,6 +119,33 @@ cv::Mat renderScenePreview(const Scene& scene, const Scenario& scenario, const A
     cv::line(img, fix(px(samples[i - 1].pose.x(), samples[i - 1].pose.y())),
              fix(px(samples[i].pose.x(), samples[i].pose.y())),
              reverse ? cv::Scalar(255, 120, 0) : cv::Scalar(0, 0, 230), 2, cv::LINE_AA, kShift);
+  }
+  // The actors: each one's path (vehicles magenta, pedestrians cyan), its footprint where it
+  // starts and its name.
+  for (size_t i = 0; i < scenario.actors.size(); ++i) {
+    const ActorSpec& spec = scenario.actors[i];
+    const ActorMotion motion(spec);
+    const bool vehicle = spec.kind == ActorSpec::Kind::kVehicle;
+    const cv::Scalar colour = vehicle ? cv::Scalar(230, 0, 230) : cv::Scalar(230, 230, 0);
+    std::vector<cv::Point> line;
+    for (double t = spec.start_time_s; t <= motion.endTime() + 0.1; t += 0.1) {
+      const SE2 g = motion.groundPose(t);
+      line.push_back(fix(px(g.x(), g.y())));
+    }
+    cv::polylines(img, std::vector<std::vector<cv::Point>>{line}, false, colour, 2, cv::LINE_AA, kShift);
+    Eigen::Vector2f flo, fhi;
+    modelFootprint(actorModel(spec, i), &flo, &fhi);
+    const SE2 g0 = motion.groundPose(0.0);
+    const Eigen::Vector2d fc[4] = {{flo.x(), flo.y()}, {fhi.x(), flo.y()}, {fhi.x(), fhi.y()}, {flo.x(), fhi.y()}};
+    cv::Point pts[4];
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector2d c = g0 * fc[k];
+      pts[k] = fix(px(c.x(), c.y()));
+    }
+    cv::fillConvexPoly(img, pts, 4, colour * 0.6, cv::LINE_AA, kShift);
+    cv::polylines(img, std::vector<std::vector<cv::Point>>{{pts, pts + 4}}, true, colour, 1, cv::LINE_AA, kShift);
+    cv::putText(img, spec.name, px(g0.x(), g0.y()) + cv::Point2d(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1,
+                cv::LINE_AA);
   }
   const VehicleState& a = samples.front();
   const VehicleState& b = samples.back();

@@ -19,13 +19,17 @@ inline constexpr unsigned kMaskFreeSpace = 4u;  // stands on the ground: all but
 
 class EmbreeScene final {
  public:
-  // Builds the BVH (medium quality, robust traversal). The scene must outlive this object.
-  explicit EmbreeScene(const Scene& scene);
+  // Builds the BVH (high quality, robust traversal). The scene must outlive this object.
+  // `moving`: meshes whose vertices change between frames (a scenario's actors); with any, the
+  // scene is built for updates (Embree's dynamic scene, those meshes at refit quality).
+  explicit EmbreeScene(const Scene& scene, const std::vector<size_t>& moving = {});
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   RTCScene handle() const { return scene_; }
+  // Takes the moving meshes' vertices from the scene again and rebuilds what they change.
+  void update();
   const Scene& scene() const { return source_; }
   double buildMilliseconds() const { return build_ms_; }
 
@@ -45,7 +49,10 @@ class EmbreeScene final {
     std::vector<Eigen::Matrix<float, 2, 3>> duv_dp;
   };
 
+  void triangleData(size_t m);
+
   const Scene& source_;
+  std::vector<size_t> moving_;
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   std::vector<MeshData> meshes_;

@@ -21,8 +21,12 @@ std::string rendererBackendName(RendererBackend backend) {
 
 std::unique_ptr<FrameRenderer> makeRenderer(const Scene& scene, const Rig& rig,
                                             const RenderOptions& options) {
-  if (options.backend == RendererBackend::kOsMesa)
+  if (options.backend == RendererBackend::kOsMesa) {
+    if (!options.moving_meshes.empty())
+      throw InputError("", "--renderer", "embree for a scenario with moving actors (osmesa draws static scenes)",
+                       "osmesa");
     return std::make_unique<OsMesaRenderer>(scene, rig, options);
+  }
   return std::make_unique<Renderer>(scene, rig, options);
 }
 

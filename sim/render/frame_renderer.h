@@ -49,6 +49,10 @@ struct RenderOptions {
   // A bird's-eye cell is free when its ground is drivable and nothing stands on it below this
   // height (metres above the ground).
   float free_space_clearance = 2.0f;
+  // The scene's meshes that move between frames (a scenario's actors, sim/trajectory/actors.h):
+  // the scene's owner moves their vertices and calls FrameRenderer::updateMovingMeshes() before
+  // the next render. The embree backend only.
+  std::vector<size_t> moving_meshes;
 };
 
 struct CameraImages {
@@ -87,6 +91,8 @@ class FrameRenderer {
     return render(T_W_B, frame_index, {});
   }
   virtual RendererBackend backend() const = 0;
+  // Takes RenderOptions::moving_meshes from the scene again (after its owner moved them).
+  virtual void updateMovingMeshes() = 0;
 };
 
 // The backend that options.backend names. The scene and rig must outlive the renderer.

@@ -39,6 +39,7 @@ class OsMesaRenderer final : public FrameRenderer {
   ~OsMesaRenderer() override;
 
   using FrameRenderer::render;
+  void updateMovingMeshes() override {}  // it refuses moving meshes (makeRenderer)
   RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index,
                        const std::vector<CameraConditions>& cameras) const override;
   RendererBackend backend() const override { return RendererBackend::kOsMesa; }

@@ -653,7 +653,8 @@ struct Renderer::Impl {
   std::vector<size_t> camera_rays;  // of each camera, an index into rays
   LampGrid lamps;
 
-  Impl(const Scene& s, const Rig& rig, float lamp_radius) : scene(s), bvh(s), lamps(s.lamps, lamp_radius) {
+  Impl(const Scene& s, const Rig& rig, float lamp_radius, const std::vector<size_t>& moving)
+      : scene(s), bvh(s, moving), lamps(s.lamps, lamp_radius) {
     textures.reserve(s.textures.size());
     for (const TextureImage& t : s.textures) textures.emplace_back(t);
     const auto same_lens = [](const CameraModel& a, const CameraModel& b) {
@@ -809,8 +810,10 @@ Renderer::Renderer(const Scene& scene, const Rig& rig, const RenderOptions& opti
     : rig_(rig), options_(options) {
   VILIVO_CHECK(options.shadowed_lamps >= 0 && options.shadowed_lamps <= 8);
   FlushDenormals ftz;
-  impl_ = std::make_unique<Impl>(scene, rig, options.lamp_radius);
+  impl_ = std::make_unique<Impl>(scene, rig, options.lamp_radius, options.moving_meshes);
 }
+
+void Renderer::updateMovingMeshes() { impl_->bvh.update(); }
 
 Renderer::~Renderer() = default;
 

@@ -41,6 +41,7 @@ class Renderer final : public FrameRenderer {
   RenderedFrame render(const Eigen::Isometry3d& T_W_B, uint64_t frame_index, RenderStats* stats,
                        const std::vector<CameraConditions>& cameras = {}) const;
   RendererBackend backend() const override { return RendererBackend::kEmbree; }
+  void updateMovingMeshes() override;
   CameraImages renderCamera(size_t camera, const Eigen::Isometry3d& T_W_B,
                             uint64_t frame_index, RenderStats* stats = nullptr) const;
   // The exact free space around the vehicle, from the scene geometry (not from the cameras).

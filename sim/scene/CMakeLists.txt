@@ -3,6 +3,7 @@
 find_package(TinyGLTF REQUIRED)
 
 add_library(vilivo_sim_scene
+  actor_models.cc
   gltf_loader.cc
   scene.cc
   scene_builder.cc

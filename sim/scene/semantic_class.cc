@@ -22,6 +22,7 @@ constexpr ClassInfo kClasses[kNumSemanticClasses] = {
     {"other_obstacle", {220, 220, 0}},
     {"ceiling", {70, 70, 70}},
     {"sky", {70, 130, 180}},
+    {"pedestrian", {220, 20, 60}},
 };
 
 }  // namespace

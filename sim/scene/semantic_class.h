@@ -23,9 +23,10 @@ enum class SemanticClass : uint8_t {
   kOtherObstacle = 8,
   kCeiling = 9,
   kSky = 10,
+  kPedestrian = 11,
 };
 
-inline constexpr int kNumSemanticClasses = 11;
+inline constexpr int kNumSemanticClasses = 12;
 
 // Free space is where a car may drive: the drivable classes.
 inline bool isFreeSpace(SemanticClass c) {
@@ -33,7 +34,7 @@ inline bool isFreeSpace(SemanticClass c) {
 }
 
 // The names used in scene files: invalid, drivable_ground, lane_marking, curb, wall, pillar,
-// vehicle, vegetation, other_obstacle, ceiling, sky.
+// vehicle, vegetation, other_obstacle, ceiling, sky, pedestrian.
 const char* semanticClassName(SemanticClass c);
 std::optional<SemanticClass> semanticClassFromName(const std::string& name);
 // The colour of a class in label visualisations, RGB.

@@ -2,6 +2,7 @@
 # dataset contract's CSV), and collisions of the path with the scene.
 add_library(vilivo_sim_trajectory
   ackermann_path.cc
+  actors.cc
   can_model.cc
   collision.cc
   scenario.cc

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <set>
 
+#include "sim/scene/actor_models.h"
+#include "sim/scene/semantic_class.h"
 #include "vilivo/core/error.h"
 #include "vilivo/core/file_io.h"
 #include "vilivo/core/path_policy.h"
@@ -175,12 +177,12 @@ Manoeuvre parseDrive(const Context& c, const YAML::Node& body, bool arc, int dir
   return m;
 }
 
-std::vector<Manoeuvre> parsePath(const Context& c, const YAML::Node& n) {
+std::vector<Manoeuvre> parsePath(const Context& c, const YAML::Node& n, const std::string& prefix = "path") {
   const Parser& p = c.p;
-  if (!n.IsSequence() || n.size() == 0) throw InputError(p.at(n), "path", "a non-empty list of manoeuvres");
+  if (!n.IsSequence() || n.size() == 0) throw InputError(p.at(n), prefix, "a non-empty list of manoeuvres");
   std::vector<Manoeuvre> out;
   for (size_t i = 0; i < n.size(); ++i) {
-    const std::string field = "path[" + std::to_string(i) + "]";
+    const std::string field = prefix + "[" + std::to_string(i) + "]";
     const YAML::Node item = n[i];
     if (!item.IsMap() || item.size() != 1)
       throw InputError(p.at(item), field, "a map with one key: straight, arc, reverse or stop");
@@ -456,6 +458,119 @@ Perturbations parsePerturbations(const Parser& p, const YAML::Node& n, const Sce
   return out;
 }
 
+// The actors' block: vehicles on paths of their own, pedestrians on polylines.
+std::vector<ActorSpec> parseActors(const Parser& p, const YAML::Node& n, const Scenario& s, const std::string& base_dir) {
+  if (!n.IsSequence()) throw InputError(p.at(n), "actors", "a list of actors (vehicles and pedestrians)", "not a list");
+  if (n.size() > 64) throw InputError(p.at(n), "actors", "at most 64 actors", std::to_string(n.size()));
+  std::vector<ActorSpec> out;
+  std::set<std::string> names;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string f = "actors[" + std::to_string(i) + "]";
+    const YAML::Node a = n[i];
+    p.map(a, f);
+    ActorSpec spec;
+    spec.field = f;
+    spec.where = p.at(a);
+    const std::string kind = p.string(p.required(a, "kind", f), f + ".kind");
+    if (kind != "vehicle" && kind != "pedestrian")
+      throw InputError(p.at(a["kind"]), f + ".kind", "vehicle or pedestrian", "'" + kind + "'");
+    spec.kind = kind == "vehicle" ? ActorSpec::Kind::kVehicle : ActorSpec::Kind::kPedestrian;
+    if (spec.kind == ActorSpec::Kind::kVehicle)
+      p.keys(a, {"name", "kind", "model", "class", "seed", "start_time_s", "start", "speed", "limits", "path"}, f);
+    else
+      p.keys(a, {"name", "kind", "model", "class", "seed", "start_time_s", "points", "walking_speed", "gait_bob_m"}, f);
+    spec.name = p.string(p.required(a, "name", f), f + ".name");
+    checkPathComponent(spec.name, p.at(a["name"]), f + ".name");
+    if (!names.insert(spec.name).second)
+      throw InputError(p.at(a["name"]), f + ".name", "a name no other actor has", "'" + spec.name + "' twice");
+    spec.seed = a["seed"] ? parseSeed(p, a["seed"]) : s.seed;
+    spec.start_time_s = p.nonNegative(a, "start_time_s", f, 0.0);
+    if (spec.start_time_s > kMaxStopDuration)
+      throw InputError(p.at(a["start_time_s"]), f + ".start_time_s", "at most " + fmt(kMaxStopDuration) + " s", fmt(spec.start_time_s));
+    spec.model = kind == "vehicle" ? "car" : "pedestrian";
+    if (a["model"]) {
+      const std::string m = p.string(a["model"], f + ".model");
+      if (m == "car" || m == "pedestrian") {
+        spec.model = m;
+      } else {
+        spec.model = resolve(m, base_dir);
+        if (!fs::is_regular_file(spec.model))
+          throw InputError(p.at(a["model"]), f + ".model", "car, pedestrian or an existing glTF file (.glb, .gltf)",
+                           "'" + spec.model + "' (missing)");
+      }
+    }
+    spec.semantic_class = kind == "vehicle" ? SemanticClass::kVehicle : SemanticClass::kPedestrian;
+    if (a["class"]) {
+      const std::string c = p.string(a["class"], f + ".class");
+      const std::optional<SemanticClass> cls = semanticClassFromName(c);
+      if (!cls || isFreeSpace(*cls) || *cls == SemanticClass::kSky || *cls == SemanticClass::kCeiling)
+        throw InputError(p.at(a["class"]), f + ".class", "the class of something that stands on the ground (vehicle, pedestrian, other_obstacle, ...)",
+                         "'" + c + "'");
+      spec.semantic_class = *cls;
+    }
+    if (spec.kind == ActorSpec::Kind::kVehicle) {
+      // Its path is checked against a car of its model's proportions (the procedural car's shape).
+      const CarShape shape = randomCarShape(spec.seed, static_cast<int>(i));
+      spec.vehicle.wheelbase = shape.wheelbase;
+      spec.vehicle.length = shape.length;
+      spec.vehicle.width = shape.width;
+      spec.vehicle.track = shape.width - 0.2;
+      spec.vehicle.rear_overhang = shape.rear_overhang;
+      spec.vehicle.max_steering_angle_deg = 35.0;
+      if (const YAML::Node st = a["start"]) {
+        p.keys(st, {"x", "y", "yaw_deg"}, f + ".start");
+        spec.start = SE2(p.numberOr(st, "x", f + ".start", 0.0), p.numberOr(st, "y", f + ".start", 0.0),
+                         p.numberOr(st, "yaw_deg", f + ".start", 0.0) * kDeg);
+      }
+      const YAML::Node sp = p.required(a, "speed", f);
+      p.keys(sp, {"max", "mean"}, f + ".speed");
+      spec.speed.max_speed = p.positive(sp, "max", f + ".speed", 0.0);
+      if (spec.speed.max_speed > 30.0)
+        throw InputError(p.at(sp["max"]), f + ".speed.max", "at most 30 m/s", fmt(spec.speed.max_speed));
+      if (sp["mean"]) {
+        spec.speed.mean_speed = p.positive(sp, "mean", f + ".speed", 0.0);
+        if (spec.speed.mean_speed > spec.speed.max_speed)
+          throw InputError(p.at(sp["mean"]), f + ".speed.mean", "a speed no higher than speed.max", fmt(spec.speed.mean_speed));
+      }
+      spec.limits.lateral_accel = 1.0;
+      if (const YAML::Node l = a["limits"]) {
+        p.keys(l, {"max_steering_rate_deg_s", "accel", "decel", "lateral_accel"}, f + ".limits");
+        spec.limits.max_steering_rate =
+            p.positive(l, "max_steering_rate_deg_s", f + ".limits", spec.limits.max_steering_rate / kDeg) * kDeg;
+        spec.limits.accel = p.positive(l, "accel", f + ".limits", spec.limits.accel);
+        spec.limits.decel = p.positive(l, "decel", f + ".limits", spec.limits.decel);
+        spec.limits.lateral_accel = p.positive(l, "lateral_accel", f + ".limits", spec.limits.lateral_accel);
+      }
+      const Context c{p, spec.vehicle};
+      spec.manoeuvres = parsePath(c, p.required(a, "path", f), f + ".path");
+      for (const Manoeuvre& m : spec.manoeuvres)
+        if (m.kind == Manoeuvre::Kind::kStop && m.auto_duration)
+          throw InputError(m.where, m.field, "a stop of a number of seconds (an actor has no mean speed to fill)", "auto");
+    } else {
+      const YAML::Node pts = p.required(a, "points", f);
+      if (!pts.IsSequence() || pts.size() < 2)
+        throw InputError(p.at(pts), f + ".points", "a list of at least two [x, y] points", "fewer");
+      for (size_t k = 0; k < pts.size(); ++k) {
+        const std::string pf = f + ".points[" + std::to_string(k) + "]";
+        if (!pts[k].IsSequence() || pts[k].size() != 2) throw InputError(p.at(pts[k]), pf, "a point [x, y]");
+        spec.points.emplace_back(p.number(pts[k][0], pf), p.number(pts[k][1], pf));
+        if (k > 0 && (spec.points[k] - spec.points[k - 1]).norm() < 1e-3)
+          throw InputError(p.at(pts[k]), pf, "a point away from the one before it", "the same point");
+      }
+      spec.walking_speed = p.positive(a, "walking_speed", f, 1.3);
+      if (spec.walking_speed > 3.0)
+        throw InputError(p.at(a["walking_speed"]), f + ".walking_speed", "a walking speed of at most 3 m/s", fmt(spec.walking_speed));
+      spec.gait_bob_m = p.nonNegative(a, "gait_bob_m", f, 0.03);
+      if (spec.gait_bob_m > 0.1)
+        throw InputError(p.at(a["gait_bob_m"]), f + ".gait_bob_m", "a bob of at most 0.1 m", fmt(spec.gait_bob_m));
+    }
+    // A vehicle's path is checked for what it can drive here, not when the first frame renders.
+    ActorMotion check(spec);
+    out.push_back(spec);
+  }
+  return out;
+}
+
 }  // namespace
 
 Scenario parseScenario(const std::string& yaml_text, const std::string& where,
@@ -463,7 +578,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
   const Parser p(where);
   const YAML::Node root = loadRoot(yaml_text, where);
   p.keys(root, {"name", "scene", "rig", "seed", "rates", "start", "limits", "speed", "path", "waypoints",
-                "noise", "camera", "segmentation_noise", "output", "check_collisions", "perturbations"},
+                "noise", "camera", "segmentation_noise", "output", "check_collisions", "perturbations", "actors"},
          "");
   Scenario s;
   s.file = where;
@@ -579,6 +694,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
     s.output.depth = p.boolean(n, "depth", "output", false);
   }
   s.check_collisions = p.boolean(root, "check_collisions", "", true);
+  if (root["actors"]) s.actors = parseActors(p, root["actors"], s, base_dir);
   if (root["perturbations"]) s.perturbations = parsePerturbations(p, root["perturbations"], s);
   else s.perturbations.seed = s.seed;
   return s;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sim/trajectory/ackermann_path.h"
+#include "sim/trajectory/actors.h"
 #include "sim/trajectory/can_model.h"
 #include "sim/perturbation/perturbations.h"
 #include "sim/render/sensor_model.h"
@@ -88,6 +89,7 @@ struct Scenario {
   OutputSettings output;
   bool check_collisions = true;
   Perturbations perturbations;  // none by default
+  std::vector<ActorSpec> actors;  // moving vehicles and pedestrians; none by default
 };
 
 // `where` names the file in errors; relative scene and rig paths are resolved against `base_dir`.
