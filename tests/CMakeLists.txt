@@ -54,3 +54,5 @@ set_tests_properties(Workflow.TheCiStudyEndToEnd Workflow.TheClusterProfilesPars
   LABELS e2e SKIP_RETURN_CODE 77 TIMEOUT 600)
 # A scenario's perturbations through the renderer, the dataset and the odometry (issue 25).
 vilivo_add_test(vilivo_perturbation_test SOURCES perturbation_test.cc LIBS vilivo_experiment vilivo_sim TBB::tbb)
+# A scenario's moving actors through the renderer and the dataset (issue 25).
+vilivo_add_test(vilivo_actors_test SOURCES actors_test.cc LIBS vilivo_sim)

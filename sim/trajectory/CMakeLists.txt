@@ -13,6 +13,6 @@ target_link_libraries(vilivo_sim_trajectory
   PRIVATE yaml-cpp)
 
 vilivo_add_test(vilivo_sim_trajectory_test
-  SOURCES ackermann_path_test.cc can_model_test.cc scenario_test.cc
+  SOURCES ackermann_path_test.cc actors_test.cc can_model_test.cc scenario_test.cc
   LIBS vilivo_sim_trajectory)
 vilivo_add_fuzzer(scenario_fuzz SOURCES scenario_fuzz.cc LIBS vilivo_sim_trajectory)
