@@ -165,6 +165,38 @@ for i, (path, value, fragment) in enumerate(perturbation_mutations):
     name = "perturbation-%03d.yaml" % i
     add(name, 2, fragment, "scenario show " + write("scenario", name, yaml.safe_dump(doc, sort_keys=False)))
 
+# Actors (docs/scenario-format.md#actors): each bad field names itself; an actor in the ego's way
+# names the actor.
+car = {"name": "c", "kind": "vehicle", "start": {"x": 20, "y": 8, "yaw_deg": 0}, "speed": {"max": 1},
+       "path": [{"straight": 5}]}
+walker = {"name": "p", "kind": "pedestrian", "points": [[20, 8], [22, 8]]}
+actor_mutations = [
+    ("actors", "many", "actors"),
+    ("actors", [dict(car, kind="bus")], "actors[0].kind"),
+    ("actors", [{k: v for k, v in car.items() if k != "name"}], "actors[0].name"),
+    ("actors", [dict(car, name="../x")], "actors[0].name"),
+    ("actors", [car, dict(walker, name="c")], "actors[1].name"),
+    ("actors", [dict(car, wings=2)], "actors[0].wings"),
+    ("actors", [dict(car, path=[{"arc": {"radius": 2, "angle_deg": 90}}])], "actors[0].path[0].arc.radius"),
+    ("actors", [dict(car, path=[{"straight": 5}, {"stop": "auto"}, {"straight": 5}])], "actors[0].path[1].stop"),
+    ("actors", [dict(car, speed={"max": 9})], "actors[0].speed.max"),
+    ("actors", [{k: v for k, v in car.items() if k != "speed"}], "actors[0].speed"),
+    ("actors", [dict(car, model="no-such.glb")], "actors[0].model"),
+    ("actors", [dict(car, **{"class": "sky"})], "actors[0].class"),
+    ("actors", [dict(car, start_time_s=-1)], "actors[0].start_time_s"),
+    ("actors", [dict(walker, points=[[0, 0]])], "actors[0].points"),
+    ("actors", [dict(walker, points=[[0, 0], [0, 0]])], "actors[0].points[1]"),
+    ("actors", [dict(walker, walking_speed=9)], "actors[0].walking_speed"),
+    ("actors", [dict(walker, gait_bob_m=1)], "actors[0].gait_bob_m"),
+    ("actors", [dict(walker, path=[{"straight": 1}])], "actors[0].path"),
+    ("actors", [dict(walker, points=[[28, 0], [28, 3]], start_time_s=100)], "actors[0]"),
+]
+for i, (path, value, fragment) in enumerate(actor_mutations):
+    doc = copy.deepcopy(scenario)
+    set_path(doc, path, value)
+    name = "actor-%03d.yaml" % i
+    add(name, 2, fragment, "scenario show " + write("scenario", name, yaml.safe_dump(doc, sort_keys=False)))
+
 # Route forms: a path instead of waypoints, with bad manoeuvres.
 route = {k: v for k, v in scenario.items() if k != "waypoints"}
 route["start"] = {"x": 27, "y": 0, "yaw_deg": 0}

@@ -157,6 +157,9 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
 //   lot, exact:     scan 1.352 / 0.1726 (0.015, 84), feature 0.386 / 0.0600, fused 0.393 / 0.0625
 //   lot, harsh:     scan 1.479 / 0.2286 (0.58, 69), feature 0.522 / 0.0667, fused 0.431 / 0.0529
 //                   (scan and feature to the digit what the noise model gave before the fit)
+//   garage with moving actors (a car pulling out ahead, two pedestrians), noisy: scan 1.380 /
+//                   0.1177 (0.21, 106), feature 0.719 / 0.0723, fused 0.717 / 0.0724, odometry
+//                   1.392 / 0.1057
 // Bounds: 1.5 x the measured value (the odometry's, which no change of the odometry moves, too);
 // fallback shares 0.2 above, inliers about 0.7 x. A scan matcher that returns invalid fails the
 // fallback share, the inliers, fused != feature-only and (exact segmentation) scan < odometry.
@@ -175,6 +178,9 @@ INSTANTIATE_TEST_SUITE_P(
         E2eCase{"LotExactSegmentation", "tests/data/e2e/lot-10s.yaml", "ground-truth",
                 {{"scan", {2.03, 0.259}}, {"feature", {0.58, 0.090}}, {"fused", {0.59, 0.094}}, {"odometry", {2.24, 0.356}}},
                 0.2, 60, true},
+        E2eCase{"GarageWithActors", "tests/data/e2e/garage-actors-10s.yaml", "noisy",
+                {{"scan", {2.07, 0.177}}, {"feature", {1.08, 0.108}}, {"fused", {1.08, 0.109}}, {"odometry", {2.09, 0.159}}},
+                0.41, 75, false},
         E2eCase{"LotHarshNoise", "tests/data/e2e/lot-10s.yaml", "noisy",
                 {{"scan", {2.22, 0.343}}, {"feature", {0.78, 0.100}}, {"fused", {0.65, 0.079}}, {"odometry", {2.24, 0.356}}},
                 0.8, 45, false, "harsh"}),
