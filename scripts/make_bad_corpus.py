@@ -146,6 +146,8 @@ perturbation_mutations = [
     ("perturbations.dropouts", {"rate": 0.1, "cameras": "front"}, "perturbations.dropouts.cameras"),
     ("perturbations.exposure_steps", {"period_s": 2, "stops": 9}, "perturbations.exposure_steps.stops"),
     ("perturbations.exposure_steps", {"period_s": -1}, "perturbations.exposure_steps.period_s"),
+    ("perturbations.sun_glare", {"strength": 20}, "perturbations.sun_glare.strength"),
+    ("perturbations.sun_glare", {"strength": 1, "radius_deg": 0}, "perturbations.sun_glare.radius_deg"),
     ("perturbations.can", {"time_offset_s": 1}, "perturbations.can.time_offset_s"),
     ("perturbations.can", {"jitter_s": 0.1}, "perturbations.can.jitter_s"),
     ("perturbations.can", {"jitter_s": -0.001}, "perturbations.can.jitter_s"),

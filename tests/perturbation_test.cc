@@ -175,6 +175,21 @@ TEST(Perturbations, DropoutsReachTheStreamTheDatasetAndTheDiagnostics) {
   fs::remove_all(dir);
 }
 
+TEST(Perturbations, SunGlareBrightensTheCamerasFacingTheSunOnly) {
+  // In the lot at the start of the drive east the sun stands to the east-south-east, above the
+  // front and right cameras' fields of view (their glare spills in), behind the rear one.
+  const RenderedSequence plain(lot(""), 320, 200), glare(lot("perturbations: {sun_glare: {strength: 1.5}}\n"), 320, 200);
+  const SequenceFrame a = plain.frame(0), b = glare.frame(0);
+  EXPECT_GT(cv::mean(b.rgb[0])[0], cv::mean(a.rgb[0])[0] + 2.0) << "front";
+  EXPECT_EQ(cv::norm(a.rgb[1], b.rgb[1], cv::NORM_INF), 0.0) << "rear";
+  EXPECT_EQ(cv::norm(a.label[0], b.label[0], cv::NORM_INF), 0.0) << "the labels are the scene's";
+  // Brightest towards the sun: the top right of the front image gains more than its bottom left.
+  cv::Mat d;
+  cv::absdiff(b.rgb[0], a.rgb[0], d);
+  const cv::Rect top_right(d.cols / 2, 0, d.cols / 2, d.rows / 3), bottom_left(0, 2 * d.rows / 3, d.cols / 2, d.rows / 3);
+  EXPECT_GT(cv::mean(d(top_right))[0], 2.0 * cv::mean(d(bottom_left))[0]);
+}
+
 TEST(Perturbations, CanTimingAndWheelSlipReachTheMessages) {
   const Scenario plain = lot("", 6.0);
   const Scenario late = lot("perturbations: {can: {time_offset_s: 0.05, jitter_s: 0.002}, wheel_slip: "

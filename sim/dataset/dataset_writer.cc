@@ -241,6 +241,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
     };
     Poses poses;
     for (const StampedPose& p : gt) poses.push_back(p.T_W_B);
+    const FrameDelivery delivery{*renderer, scenario.perturbations, rig, scene, poses, times, prepare};
     const auto t_frames = Clock::now();
     const std::vector<int> jpg = {cv::IMWRITE_JPEG_QUALITY, scenario.output.jpeg_quality};
     size_t next = 0, done = 0;
@@ -264,9 +265,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
               item->frame = todo[next++];
               const auto r0 = Clock::now();
               std::vector<CameraFault> faults;
-              item->images =
-                  renderDeliveredFrame(*renderer, scenario.perturbations, rig, poses, times, item->frame, &faults,
-                                       prepare);
+              item->images = delivery.deliver(item->frame, &faults);
               render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
               return item;
             }) &

@@ -34,13 +34,19 @@ RenderOptions renderOptions(const Scenario& scenario) {
   return ro;
 }
 
-RenderedFrame renderDeliveredFrame(const FrameRenderer& renderer, const Perturbations& perturbations,
-                                   const Rig& rig, const Poses& poses, const std::vector<double>& times,
-                                   size_t frame, std::vector<CameraFault>* faults,
-                                   const std::function<void(size_t)>& prepare) {
+RenderedFrame FrameDelivery::deliver(size_t frame, std::vector<CameraFault>* faults) const {
   const auto render = [&](size_t f) {
     if (prepare) prepare(f);
-    return renderer.render(poses.at(f), f, perturbations.cameraConditions(rig, times.at(f)));
+    const std::vector<CameraConditions> conditions = perturbations.cameraConditions(rig, times.at(f));
+    RenderedFrame r = renderer.render(poses.at(f), f, conditions);
+    if (perturbations.sun_glare.strength > 0.0)
+      for (size_t c = 0; c < r.cameras.size(); ++c) {
+        const Eigen::Isometry3d T_W_C =
+            poses.at(f) * rig.cameras[c].T_B_C * (conditions.empty() ? Eigen::Isometry3d::Identity() : conditions[c].T_Ccal_C);
+        for (const DirectionalLight& sun : scene.suns)
+          perturbations.addSunGlare(rig.cameras[c], T_W_C, sun.direction_to_light.cast<double>(), &r.cameras[c].rgb);
+      }
+    return r;
   };
   RenderedFrame out = render(frame);
   faults->assign(rig.cameras.size(), CameraFault::kNone);
@@ -127,8 +133,9 @@ SequenceFrame RenderedSequence::frame(size_t frame) const {
     actors_.poseAt(render_times_[f], &scene_);
     renderer_->updateMovingMeshes();
   };
-  RenderedFrame r = renderDeliveredFrame(*renderer_, scenario_.perturbations, sequence_.rig, render_poses_,
-                                         render_times_, frame, &faults, prepare);
+  const FrameDelivery delivery{*renderer_, scenario_.perturbations, sequence_.rig, scene_, render_poses_, render_times_,
+                               prepare};
+  RenderedFrame r = delivery.deliver(frame, &faults);
   SequenceFrame f;
   for (CameraImages& c : r.cameras) {
     f.rgb.push_back(std::move(c.rgb));

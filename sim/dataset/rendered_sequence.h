@@ -38,16 +38,22 @@ RenderOptions renderOptions(const Scenario& scenario);
 using Poses = std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Isometry3d>>;
 
 // A frame as the car's cameras deliver it, the same for the writer and the stream: rendered with
-// the perturbations' camera conditions (mounts, exposure) at its time, then each camera's fault
-// applied (faults[c], kNone for most): a missing image is empty, a black one zeros, a frozen one
-// the image of its source frame; the labels follow the image (a frozen image's are its source's,
-// a missing or black image's all kInvalid: the camera saw nothing). The free space stays exact.
-// poses and times: the exact T_W_B and time of every frame.
-// `prepare(f)` is called before frame f is rendered (the actors posed for it).
-RenderedFrame renderDeliveredFrame(const FrameRenderer& renderer, const Perturbations& perturbations,
-                                   const Rig& rig, const Poses& poses, const std::vector<double>& times,
-                                   size_t frame, std::vector<CameraFault>* faults,
-                                   const std::function<void(size_t)>& prepare = {});
+// the perturbations' camera conditions (mounts, exposure) at its time, the sun's glare added, then
+// each camera's fault applied (faults[c], kNone for most): a missing image is empty, a black one
+// zeros, a frozen one the image of its source frame; the labels follow the image (a frozen image's
+// are its source's, a missing or black image's all kInvalid: the camera saw nothing). The free
+// space stays exact.
+struct FrameDelivery {
+  const FrameRenderer& renderer;
+  const Perturbations& perturbations;
+  const Rig& rig;              // the calibration; the true mounts are the perturbations'
+  const Scene& scene;          // its suns, for the glare
+  const Poses& poses;          // the exact T_W_B of every frame
+  const std::vector<double>& times;  // and its time
+  std::function<void(size_t)> prepare = {};  // called before frame f renders (the actors posed for it)
+
+  RenderedFrame deliver(size_t frame, std::vector<CameraFault>* faults) const;
+};
 
 // The scenario's actors appended to `scene` (the static scene the sequence was checked against);
 // throws InputError when an actor meets the ego vehicle.

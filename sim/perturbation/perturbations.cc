@@ -1,6 +1,7 @@
 #include "sim/perturbation/perturbations.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -47,7 +48,40 @@ Eigen::Isometry3d CameraMountError::T_Ccal_C(const Eigen::Isometry3d& T_B_C, dou
 }
 
 bool Perturbations::anyCamera() const {
-  return !camera_mount.empty() || dropouts.rate > 0.0 || (exposure_steps.period_s > 0.0 && exposure_steps.stops > 0.0);
+  return !camera_mount.empty() || dropouts.rate > 0.0 || (exposure_steps.period_s > 0.0 && exposure_steps.stops > 0.0) ||
+         sun_glare.strength > 0.0;
+}
+
+void Perturbations::addSunGlare(const RigCamera& camera, const Eigen::Isometry3d& T_W_C, const Eigen::Vector3d& sun_W,
+                                cv::Mat* bgr) const {
+  if (!(sun_glare.strength > 0.0) || bgr->empty()) return;
+  const Eigen::Vector3d sun_C = (T_W_C.linear().transpose() * sun_W).normalized();
+  // The glare reaches a few radii; a sun further than that outside the field of view adds nothing.
+  const double r = sun_glare.radius_deg * kDeg;
+  if (std::acos(std::clamp(sun_C.z(), -1.0, 1.0)) > camera.model->maxTheta() + 6.0 * r) return;
+  static const std::array<float, 256> to_linear = [] {
+    std::array<float, 256> t{};
+    for (int i = 0; i < 256; ++i) {
+      const double v = i / 255.0;
+      t[i] = static_cast<float>(v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4));
+    }
+    return t;
+  }();
+  const auto to_srgb = [](double l) {
+    l = std::clamp(l, 0.0, 1.0);
+    const double v = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055;
+    return static_cast<uint8_t>(std::lround(255.0 * v));
+  };
+  for (int y = 0; y < bgr->rows; ++y) {
+    uint8_t* row = bgr->ptr<uint8_t>(y);
+    for (int x = 0; x < bgr->cols; ++x) {
+      Eigen::Vector3d ray;
+      if (!camera.model->unproject(Eigen::Vector2d(x, y), &ray)) continue;
+      const double a = std::acos(std::clamp(ray.normalized().dot(sun_C), -1.0, 1.0)) / r;
+      const double g = sun_glare.strength / (1.0 + a * a);
+      for (int c = 0; c < 3; ++c) row[3 * x + c] = to_srgb(to_linear[row[3 * x + c]] + g);
+    }
+  }
 }
 
 bool Perturbations::any() const {
@@ -70,6 +104,8 @@ std::string Perturbations::summary() const {
   }
   if (exposure_steps.period_s > 0.0 && exposure_steps.stops > 0.0)
     s += "exposure_steps: every " + fmt(exposure_steps.period_s) + " s, up to " + fmt(exposure_steps.stops) + " stops\n";
+  if (sun_glare.strength > 0.0)
+    s += "sun_glare: " + fmt(sun_glare.strength) + " of full scale at the sun, radius " + fmt(sun_glare.radius_deg) + " deg\n";
   if (can.time_offset_s != 0.0 || can.jitter_s > 0.0)
     s += "can: stamps " + fmt(1000.0 * can.time_offset_s) + " ms late, jitter " + fmt(1000.0 * can.jitter_s) + " ms\n";
   for (const WheelSlip& w : wheel_slip)
@@ -100,6 +136,7 @@ nlohmann::json Perturbations::toJson() const {
   }
   if (exposure_steps.period_s > 0.0 && exposure_steps.stops > 0.0)
     j["exposure_steps"] = {{"period_s", exposure_steps.period_s}, {"stops", exposure_steps.stops}};
+  if (sun_glare.strength > 0.0) j["sun_glare"] = {{"strength", sun_glare.strength}, {"radius_deg", sun_glare.radius_deg}};
   if (can.time_offset_s != 0.0 || can.jitter_s > 0.0)
     j["can"] = {{"time_offset_s", can.time_offset_s}, {"jitter_s", can.jitter_s}};
   if (!wheel_slip.empty()) {

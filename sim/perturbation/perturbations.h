@@ -8,6 +8,7 @@
 //  - dropouts: a camera's frame missing (no file), frozen (the last good image repeated) or black,
 //    at a rate, in bursts.
 //  - exposure_steps: each camera's auto-exposure jumps to a new gain at intervals.
+//  - sun_glare: the veiling glare of a lens looking near the sun.
 //  - can: the CAN messages stamped late or early (a clock offset) and with jitter.
 //  - wheel_slip: the wheels read fast on stretches of the drive (spinning on a wet ramp).
 //
@@ -18,6 +19,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -54,6 +56,11 @@ struct ExposureSteps {
   double stops = 0.0;     // gain = 2^u, u uniform in [-stops, stops]
 };
 
+struct SunGlare {
+  double strength = 0.0;    // veiling glare at the sun's image, in full-scale linear signal; 0: off
+  double radius_deg = 8.0;  // it falls off as 1 / (1 + (angle / radius)^2) from the sun's direction
+};
+
 struct CanTiming {
   double time_offset_s = 0.0;  // every message stamped this late (negative: early)
   double jitter_s = 0.0;       // plus N(0, jitter) per message, clipped at 3 sigma
@@ -70,11 +77,12 @@ struct Perturbations {
   std::vector<CameraMountError> camera_mount;
   CameraDropouts dropouts;
   ExposureSteps exposure_steps;
+  SunGlare sun_glare;
   CanTiming can;
   std::vector<WheelSlip> wheel_slip;
 
   bool any() const;
-  bool anyCamera() const;  // mount errors, dropouts or exposure steps
+  bool anyCamera() const;  // mount errors, dropouts, exposure steps or glare
   // One line each, for `vilivo scenario show` ("" when there are none).
   std::string summary() const;
   // The block as JSON for the dataset's manifest (null when there are none).
@@ -88,6 +96,12 @@ struct Perturbations {
   // The frame whose image a frozen fault at `frame` repeats: the last frame before its burst
   // without a fault.
   size_t frozenSource(size_t frame, size_t camera, const std::string& name) const;
+  // Sun glare on one camera's 8-bit BGR image (after the sensor, as a lens's veiling glare lies
+  // over what the sensor records): each pixel's linear signal gains strength / (1 + (a / r)^2),
+  // a the angle between its ray and the sun's direction; nothing when the sun is not in view.
+  // T_W_C: the camera as it was when the image was taken (its true mount).
+  void addSunGlare(const RigCamera& camera, const Eigen::Isometry3d& T_W_C, const Eigen::Vector3d& sun_W,
+                   cv::Mat* bgr) const;
   // The wheel-speed factor at time t (1 + slip on a stretch, 1 elsewhere).
   double wheelSpeedFactor(double t) const;
   // The stamp of the CAN message `index` taken at time t.

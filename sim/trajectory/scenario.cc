@@ -356,7 +356,7 @@ double bounded(const Parser& p, const YAML::Node& m, const std::string& key, con
 
 Perturbations parsePerturbations(const Parser& p, const YAML::Node& n, const Scenario& s) {
   const std::string f = "perturbations";
-  p.keys(n, {"seed", "camera_mount", "dropouts", "exposure_steps", "can", "wheel_slip"}, f);
+  p.keys(n, {"seed", "camera_mount", "dropouts", "exposure_steps", "sun_glare", "can", "wheel_slip"}, f);
   Perturbations out;
   out.seed = n["seed"] ? parseSeed(p, n["seed"]) : s.seed;
   out.own_seed = static_cast<bool>(n["seed"]);
@@ -431,6 +431,12 @@ Perturbations parsePerturbations(const Parser& p, const YAML::Node& n, const Sce
     p.keys(e, {"period_s", "stops"}, ef);
     out.exposure_steps.period_s = bounded(p, e, "period_s", ef, 0, 0, kMaxStopDuration, "a period in [0, 3600] s (0: off)");
     out.exposure_steps.stops = bounded(p, e, "stops", ef, 0, 0, 4, "a number of stops in [0, 4]");
+  }
+  if (const YAML::Node g = n["sun_glare"]) {
+    const std::string gf = f + ".sun_glare";
+    p.keys(g, {"strength", "radius_deg"}, gf);
+    out.sun_glare.strength = bounded(p, g, "strength", gf, 0, 0, 10, "a glare in [0, 10] of full scale");
+    out.sun_glare.radius_deg = bounded(p, g, "radius_deg", gf, 8, 0.5, 90, "a radius in [0.5, 90] deg");
   }
   if (const YAML::Node c = n["can"]) {
     const std::string cf = f + ".can";

@@ -45,5 +45,5 @@ waypoints:
   - - 34.5
     - 7
 perturbations:
-  can:
-    time_offset_s: 1
+  sun_glare:
+    strength: 20

@@ -45,5 +45,6 @@ waypoints:
   - - 34.5
     - 7
 perturbations:
-  can:
-    jitter_s: 0.1
+  sun_glare:
+    strength: 1
+    radius_deg: 0

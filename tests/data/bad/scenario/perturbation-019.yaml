@@ -46,4 +46,4 @@ waypoints:
     - 7
 perturbations:
   can:
-    jitter_s: -0.001
+    time_offset_s: 1

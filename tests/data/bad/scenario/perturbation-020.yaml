@@ -45,5 +45,5 @@ waypoints:
   - - 34.5
     - 7
 perturbations:
-  wheel_slip:
-    from_s: 1
+  can:
+    jitter_s: 0.1

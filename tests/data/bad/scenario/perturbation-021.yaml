@@ -45,7 +45,5 @@ waypoints:
   - - 34.5
     - 7
 perturbations:
-  wheel_slip:
-  - from_s: 5
-    to_s: 2
-    slip: 0.1
+  can:
+    jitter_s: -0.001

@@ -46,6 +46,4 @@ waypoints:
     - 7
 perturbations:
   wheel_slip:
-  - from_s: 1
-    to_s: 2
-    slip: 5
+    from_s: 1

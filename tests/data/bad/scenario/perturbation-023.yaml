@@ -46,5 +46,6 @@ waypoints:
     - 7
 perturbations:
   wheel_slip:
-  - from_s: 1
+  - from_s: 5
+    to_s: 2
     slip: 0.1

@@ -45,4 +45,7 @@ waypoints:
   - - 34.5
     - 7
 perturbations:
-  seed: -1
+  wheel_slip:
+  - from_s: 1
+    to_s: 2
+    slip: 5

@@ -45,4 +45,6 @@ waypoints:
   - - 34.5
     - 7
 perturbations:
-  unknown: 1
+  wheel_slip:
+  - from_s: 1
+    slip: 0.1

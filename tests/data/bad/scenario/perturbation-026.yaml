@@ -44,4 +44,5 @@ waypoints:
     - 0
   - - 34.5
     - 7
-perturbations: all
+perturbations:
+  seed: -1
