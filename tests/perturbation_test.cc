@@ -4,6 +4,8 @@
 //  - dropouts: the stream delivers the missing, black and frozen images the model draws, the
 //    dataset leaves the missing ones out (manifest's dropped_images) and the odometry's
 //    diagnostics count each kind in the frames where it happened;
+//  - a dead camera: its sector of the virtual scan empty, not a wall around the car;
+//  - sun glare: brighter towards the sun in the cameras that look near it;
 //  - CAN timing and wheel slip: the messages' stamps and wheel speeds;
 //  - determinism: the same bytes on one thread and on two, with every perturbation on.
 #include <gtest/gtest.h>
@@ -175,6 +177,25 @@ TEST(Perturbations, DropoutsReachTheStreamTheDatasetAndTheDiagnostics) {
   fs::remove_all(dir);
 }
 
+// A dead camera's ground is unobserved, not an obstacle: with the left camera (the parked cars) black in every
+// frame the scan has no more points than with it working (its sector's obstacles are gone), where
+// labels of "nothing" taken for obstacles would wall the car in and fill every bin of the sector.
+TEST(Perturbations, ADeadCameraLeavesItsSectorOfTheScanEmpty) {
+  const RenderedSequence ok(lot(""), 320, 200);
+  const RenderedSequence dead(lot("perturbations: {dropouts: {rate: 1, kinds: [black], cameras: [left]}}\n"), 320, 200);
+  OdometryOptions o;
+  o.segmenter = "ground-truth";
+  const OdometryRun a = runOdometryModes(ok, o, {"scan"}).front(), b = runOdometryModes(dead, o, {"scan"}).front();
+  ASSERT_EQ(a.frames.size(), b.frames.size());
+  int fewer = 0;
+  for (size_t f = 0; f < a.frames.size(); ++f) {
+    EXPECT_EQ(b.frames[f].black_images, 1) << f;
+    EXPECT_LE(b.frames[f].tracker.scan_points, a.frames[f].tracker.scan_points) << f;
+    fewer += b.frames[f].tracker.scan_points < a.frames[f].tracker.scan_points;
+  }
+  EXPECT_GT(fewer, static_cast<int>(a.frames.size()) / 2);
+}
+
 TEST(Perturbations, SunGlareBrightensTheCamerasFacingTheSunOnly) {
   // In the lot at the start of the drive east the sun stands to the east-south-east, above the
   // front and right cameras' fields of view (their glare spills in), behind the rear one.
@@ -215,10 +236,7 @@ TEST(Perturbations, CanTimingAndWheelSlipReachTheMessages) {
 }
 
 TEST(Perturbations, TheSameBytesOnAnyThreadCount) {
-  const Scenario s = lot(
-      "perturbations:\n  camera_mount: {left: {pitch_deg: 1, x: 0.02, drift_deg_min: {yaw: 5}}}\n"
-      "  dropouts: {rate: 0.2}\n  exposure_steps: {period_s: 0.5, stops: 1}\n  can: {time_offset_s: -0.02, jitter_s: 0.001}\n",
-      1.5);
+  const Scenario s = loadScenario("tests/data/e2e/lot-perturbed-10s.yaml");  // every perturbation
   const fs::path base = fs::path(::testing::TempDir()) / ("perturbation_threads_" + std::to_string(::getpid()));
   fs::remove_all(base);
   std::map<std::string, std::string> trees[2];
@@ -227,15 +245,17 @@ TEST(Perturbations, TheSameBytesOnAnyThreadCount) {
     wo.width = 160;
     wo.height = 100;
     wo.threads = t;
+    wo.end_frame = 20;  // the first 20 frames (no manifest: the rest is not rendered)
     const fs::path dir = base / std::to_string(t);
-    ASSERT_TRUE(writeDataset(s, dir.string(), wo).complete);
+    ASSERT_EQ(writeDataset(s, dir.string(), wo).rendered, 20u);
     for (const auto& e : fs::recursive_directory_iterator(dir))
       if (e.is_regular_file()) trees[t - 1][fs::relative(e.path(), dir).string()] = readFile(e.path().string());
   }
+  EXPECT_GT(trees[0].size(), 120u);
   EXPECT_EQ(trees[0].size(), trees[1].size());
   EXPECT_TRUE(trees[0] == trees[1]);
-  // The exposure steps change the images against an unperturbed render.
-  const RenderedSequence plain(lot("", 1.5), 160, 100), perturbed(s, 160, 100);
+  // The perturbations change the images against an unperturbed render.
+  const RenderedSequence plain(loadScenario("tests/data/e2e/lot-10s.yaml"), 160, 100), perturbed(s, 160, 100);
   int compared = 0;
   for (size_t f = 0; f < plain.frameCount() && compared < 3; ++f) {
     if (s.perturbations.cameraFault(f, 0, "front") != CameraFault::kNone) continue;

@@ -110,7 +110,7 @@ std::string Perturbations::summary() const {
     s += "can: stamps " + fmt(1000.0 * can.time_offset_s) + " ms late, jitter " + fmt(1000.0 * can.jitter_s) + " ms\n";
   for (const WheelSlip& w : wheel_slip)
     s += "wheel_slip: " + fmt(100.0 * w.slip) + " % from " + fmt(w.from_s) + " to " + fmt(w.to_s) + " s\n";
-  if (!s.empty()) s += "perturbation seed: " + std::to_string(seed) + "\n";
+  if (!s.empty()) s += "seed: " + std::to_string(seed) + "\n";
   return s;
 }
 
