@@ -78,6 +78,7 @@ int runPoint(const ExperimentArgs& a, eval::ExperimentOptions o, bool seed_given
              const eval::ExperimentOptions::SweepPoint& sweep, const std::string& run_name) {
   std::unique_ptr<FrameSource> source;
   std::string name;
+  bool declared_dropouts = false;  // the dataset's manifest lists dropped images
   if (std::filesystem::is_directory(a.input)) {
     if (!a.resolution.empty())
       throw InputError(a.input, "--resolution", "a scenario file (a dataset's images have their size)");
@@ -85,6 +86,7 @@ int runPoint(const ExperimentArgs& a, eval::ExperimentOptions o, bool seed_given
       throw InputError(a.input, "--renderer", "a scenario file (a dataset is rendered already)");
     auto dataset = std::make_unique<DatasetReader>(a.input, /*allow_incomplete=*/false, /*verify=*/!a.no_verify);
     o.odometry.segmenter = segmenterForDataset(a.segmenter, dataset->hasLabels(), "noisy", a.input);
+    declared_dropouts = dataset->droppedImages() > 0;
     source = std::move(dataset);
     o.odometry.noise = eval::datasetNoise(a.input, o.odometry.noise);
     name = std::filesystem::path(a.input).lexically_normal().filename().string();
@@ -139,7 +141,7 @@ int runPoint(const ExperimentArgs& a, eval::ExperimentOptions o, bool seed_given
     images = std::max(images, r.camera_images);
   }
   // A scenario's own dropouts are what it asks for, not a broken dataset.
-  const bool declared = scenario && scenario->perturbations.dropouts.rate > 0.0;
+  const bool declared = declared_dropouts || (scenario && scenario->perturbations.dropouts.rate > 0.0);
   if (missingImagesBeyondLimit(missing, images, a.allow_missing || declared)) return 1;
   return 0;
 }

@@ -90,7 +90,8 @@ void addRunCommands(CLI::App& app, Action* action) {
                     eval::computeStatistics(total).median, eval::percentile(total, 0.99),
                     eval::computeStatistics(read).median);
       }
-      if (missingImagesBeyondLimit(missing, images, a->allow_missing)) return 1;
+      // A dataset's declared dropouts are its scenario's, not damage.
+      if (missingImagesBeyondLimit(missing, images, a->allow_missing || dataset.droppedImages() > 0)) return 1;
       return 0;
     };
   });

@@ -163,6 +163,7 @@ TEST(Perturbations, DropoutsReachTheStreamTheDatasetAndTheDiagnostics) {
   EXPECT_EQ(m["dropped_images"].size(), static_cast<size_t>(seen[CameraFault::kMissing]));
   EXPECT_EQ(m["perturbations"]["dropouts"]["rate"], 0.3);
   const DatasetReader d(dir.string());
+  EXPECT_EQ(d.droppedImages(), static_cast<size_t>(seen[CameraFault::kMissing]));
   for (const auto& rel : m["dropped_images"]) EXPECT_FALSE(fs::exists(dir / rel.get<std::string>()));
   for (size_t f = 0; f < d.frameCount(); ++f) {
     const SequenceFrame fr = d.frame(f), st = seq.frame(f);

@@ -112,6 +112,11 @@ TEST(KeyframeSelectorTest, ThePapersThresholds) {
   // Too few measurements: the odometry's distance decides.
   EXPECT_TRUE(s.needNewKeyframe(SE2(), SE2(1.6, 0, 0), 1.0, false));
   EXPECT_FALSE(s.needNewKeyframe(SE2(1.6, 0, 0), SE2(0.2, 0, 0), 1.0, false));
+  // A frame with a dead camera waits for a complete one, up to 1.5 times the limits.
+  EXPECT_FALSE(s.needNewKeyframe(SE2(1.6, 0, 0), SE2(1.6, 0, 0), 1.0, true, false));
+  EXPECT_FALSE(s.needNewKeyframe(SE2(), SE2(), 4.4, true, false));
+  EXPECT_TRUE(s.needNewKeyframe(SE2(2.3, 0, 0), SE2(2.3, 0, 0), 1.0, true, false));
+  EXPECT_TRUE(s.needNewKeyframe(SE2(0, 0, 0.91), SE2(), 1.0, true, false));
 }
 
 }  // namespace

@@ -294,7 +294,7 @@ SE2 PoseTracker::process(const FrameMeasurement& m, FrameDiagnostics* diag) {
   window_.push_back(std::move(w));
   poses_.push_back({m.timestamp, T_W_kf_ * T});
 
-  if (selector_.needNewKeyframe(T, odometry_kf, m.timestamp - t_kf_, measurements_ok)) {
+  if (selector_.needNewKeyframe(T, odometry_kf, m.timestamp - t_kf_, measurements_ok, m.complete)) {
     closeKeyframe(poses_.size() - 1, m, &d);
   } else {
     T_kf_prev_ = T;

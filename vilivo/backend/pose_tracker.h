@@ -100,6 +100,10 @@ struct FrameMeasurement {
   LaserScan scan;
   bool has_features = false;
   GroundFeatures features;
+  // Every camera delivered an image of this instant. A frame with a dead camera sees only part of
+  // the ground; it does not become a keyframe (every later frame is matched against it) while the
+  // keyframe rule's limits are exceeded by less than KeyframeParams::incomplete_slack.
+  bool complete = true;
 };
 
 enum class Fallback { kNone, kTooFewMeasurements, kOdometryCheck, kSolveFailed };

@@ -145,6 +145,7 @@ DatasetReader::DatasetReader(const std::string& dir, bool allow_incomplete, bool
     manifest_frames = m.header.frames;
     manifest_cameras = std::move(m.cameras);
     manifest_labels = m.labels;
+    dropped_images_ = m.dropped_images.size();
     rgb_extension_ = "." + m.header.rgb_format;
     if (verify) hashes_ = std::move(m.files);
   }

@@ -50,6 +50,9 @@ class DatasetReader final : public FrameSource {
   std::string rgbPath(const std::string& camera, size_t frame) const;
   // Whether the dataset has label images (a rendered one; a recording has none).
   bool hasLabels() const { return has_labels_; }
+  // The camera images the manifest says a simulated dropout left out (docs/dataset-format.md):
+  // their absence is the scenario's, not damage.
+  size_t droppedImages() const { return dropped_images_; }
   // The RGB image's file, its hash checked (for exports that copy it as it is).
   std::string rgbBytes(const std::string& camera, size_t frame) const;
 
@@ -60,6 +63,7 @@ class DatasetReader final : public FrameSource {
   std::vector<CanSample> odometry_;
   Trajectory ground_truth_;
   std::string rgb_extension_ = ".png";
+  size_t dropped_images_ = 0;
   bool has_labels_ = false;
   std::map<std::string, std::string> hashes_;  // the manifest's files, when verifying
 

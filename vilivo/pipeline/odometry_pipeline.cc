@@ -172,6 +172,7 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
 
     FrameMeasurement m;
     m.timestamp = t;
+    m.complete = dead.empty();
     cv::Mat mask;
     if (labels_ok || !segmenter.needsLabels()) {
       t0 = std::chrono::steady_clock::now();
