@@ -142,7 +142,7 @@ int runPoint(const ExperimentArgs& a, eval::ExperimentOptions o, bool seed_given
   }
   // A scenario's own dropouts are what it asks for, not a broken dataset.
   const bool declared = declared_dropouts || (scenario && scenario->perturbations.dropouts.rate > 0.0);
-  if (missingImagesBeyondLimit(missing, images, a.allow_missing || declared)) return 1;
+  if (!declared && missingImagesBeyondLimit(missing, images, a.allow_missing)) return 1;
   return 0;
 }
 

@@ -91,7 +91,7 @@ void addRunCommands(CLI::App& app, Action* action) {
                     eval::computeStatistics(read).median);
       }
       // A dataset's declared dropouts are its scenario's, not damage.
-      if (missingImagesBeyondLimit(missing, images, a->allow_missing || dataset.droppedImages() > 0)) return 1;
+      if (dataset.droppedImages() == 0 && missingImagesBeyondLimit(missing, images, a->allow_missing)) return 1;
       return 0;
     };
   });
