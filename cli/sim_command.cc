@@ -170,6 +170,11 @@ void addSimCommands(CLI::App& app, Action* action) {
       o.lighting = ca->lighting;
       o.images_dir = ca->images;
       const sim::Scenario s = sim::loadScenario(ca->scenario);
+      // The cross-check compares the two renderers on the scene and the rig as they are: the
+      // osmesa backend draws no moving actors, and a perturbation is the same for both.
+      if (!s.actors.empty() || s.perturbations.anyCamera())
+        std::fprintf(stderr, "note: %s: compared without its actors and camera perturbations (the static scene, the calibrated rig)\n",
+                     s.file.c_str());
       const std::vector<sim::CrossCheckFrame> frames = sim::crossCheck(s, o);
       std::printf("%8s %10s %10s %10s %10s %10s\n", "frame", "labels", "PSNR dB", "free", "embree ms", "osmesa ms");
       bool ok = !frames.empty();
