@@ -21,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The ego drives 3 m east along the lot's aisle A; a pedestrian stands 6 m ahead of it until
+// The ego drives 3 m east along the lot's aisle A; a pedestrian stands 8 m ahead of it until
 // t = 1 s, then walks north out of the aisle at 2 m/s.
 Scenario lotWithPedestrian(const std::string& more = "") {
   const std::string root = fs::current_path().string();
@@ -29,13 +29,14 @@ Scenario lotWithPedestrian(const std::string& more = "") {
                            "/scenes/rigs/default-640x400.yaml\nseed: 5\nrates: {camera_hz: 10, can_hz: 30}\n"
                            "limits: {accel: 0.8, decel: 0.8, lateral_accel: 1}\nspeed: {max: 0.8}\n"
                            "start: {x: -20, y: -1.5, yaw_deg: 0}\npath:\n  - straight: 3\n"
-                           "actors:\n  - {name: p, kind: pedestrian, start_time_s: 1, points: [[-14, -1.5], [-14, 6]], "
+                           "actors:\n  - {name: p, kind: pedestrian, start_time_s: 1, points: [[-12, -1.5], [-12, 6]], "
                            "walking_speed: 2}\n" +
                            more,
                        "lot.yaml", "");
 }
 
-// The label and free-space values where the pedestrian's chest is at frame f.
+// The label and free-space values where the pedestrian's chest stood before it walked off, at
+// frame f (-1: outside the image).
 struct Seen {
   int label = -1;
   int free_space = -1;
@@ -43,30 +44,36 @@ struct Seen {
 Seen atPedestrian(const RenderedSequence& seq, size_t f) {
   const SequenceFrame frame = seq.frame(f);
   const Eigen::Isometry3d T_W_B = seq.groundTruth()[f].T_W_B;
-  const Eigen::Vector3d chest_W(-14, -1.5, 1.2);
+  const Eigen::Vector3d chest_W(-12, -1.5, 1.2);
   const RigCamera& front = seq.rig().cameras[0];
   EXPECT_EQ(front.name, "front");
   Eigen::Vector2d px;
   Seen s;
-  if (front.model->project((T_W_B * front.T_B_C).inverse() * chest_W, &px))
-    s.label = frame.label[0].at<uint8_t>(static_cast<int>(std::lround(px.y())), static_cast<int>(std::lround(px.x())));
+  // Within the lens and within the image (the fisheye circle is cropped at the top and bottom).
+  if (front.model->project((T_W_B * front.T_B_C).inverse() * chest_W, &px)) {
+    const cv::Point p(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y())));
+    if (cv::Rect(0, 0, frame.label[0].cols, frame.label[0].rows).contains(p)) s.label = frame.label[0].at<uint8_t>(p);
+  }
   const BevGrid grid(seq.rig().vehicle.footprintCentre());
-  const Eigen::Vector2d p_B = (T_W_B.inverse() * Eigen::Vector3d(-14, -1.5, 0)).head<2>();
+  const Eigen::Vector2d p_B = (T_W_B.inverse() * Eigen::Vector3d(-12, -1.5, 0)).head<2>();
   const Eigen::Vector2d uv = grid.baseToPixel(p_B);
-  s.free_space = frame.free_space.at<uint8_t>(static_cast<int>(std::lround(uv.y())), static_cast<int>(std::lround(uv.x())));
+  const cv::Point q(static_cast<int>(std::lround(uv.x())), static_cast<int>(std::lround(uv.y())));
+  EXPECT_TRUE(cv::Rect(0, 0, frame.free_space.cols, frame.free_space.rows).contains(q));
+  if (cv::Rect(0, 0, frame.free_space.cols, frame.free_space.rows).contains(q)) s.free_space = frame.free_space.at<uint8_t>(q);
   return s;
 }
 
 TEST(Actors, APedestrianIsInTheLabelsAndTheFreeSpaceWhereItStandsAndLeavesThem) {
   const RenderedSequence seq(lotWithPedestrian(), 320, 200);
   const Seen before = atPedestrian(seq, 0);
-  EXPECT_EQ(before.label, static_cast<int>(SemanticClass::kPedestrian));
+  EXPECT_EQ(before.label, static_cast<int>(SemanticClass::kPedestrian));  // in the image, on it
   EXPECT_EQ(before.free_space, kBevOccupied);
-  // At t = 3 s it is 4 m further north, out of the aisle.
-  const Seen after = atPedestrian(seq, 30);
+  // At t = 2 s it has walked 2 m north: the spot, still in view, shows something else.
+  const Seen after = atPedestrian(seq, 20);
+  EXPECT_GE(after.label, 0) << "the spot is in the image";
   EXPECT_NE(after.label, static_cast<int>(SemanticClass::kPedestrian));
   EXPECT_EQ(after.free_space, kBevFree);
-  // Back to frame 0 after frame 30: the scene is posed for the frame asked, whatever came before.
+  // Back to frame 0 after frame 20: the scene is posed for the frame asked, whatever came before.
   const Seen again = atPedestrian(seq, 0);
   EXPECT_EQ(again.label, before.label);
   const SequenceFrame a = seq.frame(5), b = RenderedSequence(lotWithPedestrian(), 320, 200).frame(5);
