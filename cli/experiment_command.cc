@@ -71,8 +71,6 @@ std::string sweepFolder(const eval::ExperimentOptions::SweepPoint& p) {
   return name;
 }
 
-}  // namespace
-
 // One run of the modes: over the dataset a.input, or over `scenario` rendered on the fly.
 int runPoint(const ExperimentArgs& a, eval::ExperimentOptions o, bool seed_given, std::unique_ptr<sim::Scenario> scenario,
              const eval::ExperimentOptions::SweepPoint& sweep, const std::string& run_name) {
@@ -141,10 +139,12 @@ int runPoint(const ExperimentArgs& a, eval::ExperimentOptions o, bool seed_given
     images = std::max(images, r.camera_images);
   }
   // A scenario's own dropouts are what it asks for, not a broken dataset.
-  const bool declared = declared_dropouts || (scenario && scenario->perturbations.dropouts.rate > 0.0);
+  const bool declared = declared_dropouts || (scenario && scenario->perturbations.dropouts.active());
   if (!declared && missingImagesBeyondLimit(missing, images, a.allow_missing)) return 1;
   return 0;
 }
+
+}  // namespace
 
 void addExperimentCommands(CLI::App& app, Action* action) {
   auto a = std::make_shared<ExperimentArgs>();

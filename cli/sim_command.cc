@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "sim/trajectory/collision.h"
 #include "sim/dataset/dataset_writer.h"
+#include "sim/dataset/rendered_sequence.h"
 #include "sim/scene/gltf_loader.h"
 #include "sim/preview/render_comparison.h"
 #include "sim/trajectory/scenario.h"
@@ -114,10 +115,8 @@ void addSimCommands(CLI::App& app, Action* action) {
       // none meets the ego vehicle or (vehicles) the scene.
       if (!s.actors.empty()) {
         sim::Scene with_actors = scene;
-        const sim::SceneActors actors(s.actors, &with_actors);
-        sim::checkActorsClear(actors, t, s.rig.vehicle, s.file);
+        const sim::SceneActors actors = sim::addActors(s, t, &with_actors);
         for (const sim::ActorMotion& m : actors.motions()) {
-          if (s.check_collisions && m.path()) sim::checkTrajectoryCollisions(*m.path(), obstacles, m.spec().vehicle, m.spec().where);
           const SE2 a = m.groundPose(0.0), b = m.groundPose(m.endTime());
           std::printf("  actor %s: %s (%s), moves %.2f to %.2f s, from x %.2f y %.2f to x %.2f y %.2f\n",
                       m.spec().name.c_str(), m.spec().kind == sim::ActorSpec::Kind::kVehicle ? "vehicle" : "pedestrian",
@@ -127,7 +126,7 @@ void addSimCommands(CLI::App& app, Action* action) {
       // The perturbations, one line each, and what the dropouts come to over these frames.
       std::istringstream lines(s.perturbations.summary());
       for (std::string line; std::getline(lines, line);) std::printf("  perturbation %s\n", line.c_str());
-      if (s.perturbations.dropouts.rate > 0.0) {
+      if (s.perturbations.dropouts.active()) {
         const size_t frames = sim::cameraTimes(s, t).size();
         size_t kinds[4] = {};
         for (size_t f = 0; f < frames; ++f)

@@ -9,13 +9,13 @@ frames on the odometry; the runs are the sweep's points (run.json "sweep"), thei
 named <group>.s<seed>.
 """
 import json
-import math
 import os
 import re
 import sys
 from collections import defaultdict
 
-T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "workflow", "scripts"))
+from merge_cells import interval  # noqa: E402  the workflow's mean and 95 % half-width over seeds
 
 
 def main(root):
@@ -54,15 +54,12 @@ def main(root):
                 if not runs:
                     row.append("–")
                     continue
-                n = len(runs)
-                mean = [sum(x[i] for x in runs) / n for i in range(3)]
-                half = ""
-                if n >= 2:
-                    sd = math.sqrt(sum((x[0] - mean[0]) ** 2 for x in runs) / (n - 1))
-                    half = " ± %.2f" % (T975.get(n - 1, 1.96) * sd / math.sqrt(n))
-                cell = "%.2f%s %% / %.4f" % (mean[0], half, mean[1])
+                (re_mean, re_half, _), (rot_mean, _, _), (fb_mean, _, _) = (
+                    interval([x[i] for x in runs]) for i in range(3))
+                half = "" if re_half is None else " ± %.2f" % re_half
+                cell = "%.2f%s %% / %.4f" % (re_mean, half, rot_mean)
                 if mode != "odometry":
-                    cell += " / %.0f %%" % (100 * mean[2])
+                    cell += " / %.0f %%" % (100 * fb_mean)
                 row.append(cell)
             print("| %s | %s |" % (mode, " | ".join(row)))
         print("\nEach cell: RE translation mean (%, ± the 95 % half-width over the seeds) / RE rotation "

@@ -181,7 +181,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
   const size_t n = times.size();
   const Trajectory& gt = sequence.ground_truth;
   const std::vector<CanSample>& can = sequence.can;
-  const SceneActors actors = addActors(scenario, sequence, &scene);
+  const SceneActors actors = addActors(scenario, sequence.trajectory, &scene);
 
   // The fixed files.
   const std::vector<std::pair<std::string, std::string>> fixed = {
@@ -264,8 +264,7 @@ WriterResult writeDataset(const Scenario& scenario, const std::string& dir, cons
               auto item = std::make_shared<Item>();
               item->frame = todo[next++];
               const auto r0 = Clock::now();
-              std::vector<CameraFault> faults;
-              item->images = delivery.deliver(item->frame, &faults);
+              item->images = delivery.deliver(item->frame);
               render_seconds += std::chrono::duration<double>(Clock::now() - r0).count();
               return item;
             }) &

@@ -1,6 +1,7 @@
 #include "sim/dataset/rendered_sequence.h"
 
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "sim/trajectory/can_model.h"
@@ -34,12 +35,12 @@ RenderOptions renderOptions(const Scenario& scenario) {
   return ro;
 }
 
-RenderedFrame FrameDelivery::deliver(size_t frame, std::vector<CameraFault>* faults) const {
+RenderedFrame FrameDelivery::deliver(size_t frame) const {
   const auto render = [&](size_t f) {
     if (prepare) prepare(f);
     const std::vector<CameraConditions> conditions = perturbations.cameraConditions(rig, times.at(f));
     RenderedFrame r = renderer.render(poses.at(f), f, conditions);
-    if (perturbations.sun_glare.strength > 0.0)
+    if (perturbations.sun_glare.active())
       for (size_t c = 0; c < r.cameras.size(); ++c) {
         const Eigen::Isometry3d T_W_C =
             poses.at(f) * rig.cameras[c].T_B_C * (conditions.empty() ? Eigen::Isometry3d::Identity() : conditions[c].T_Ccal_C);
@@ -49,12 +50,10 @@ RenderedFrame FrameDelivery::deliver(size_t frame, std::vector<CameraFault>* fau
     return r;
   };
   RenderedFrame out = render(frame);
-  faults->assign(rig.cameras.size(), CameraFault::kNone);
   std::map<size_t, RenderedFrame> sources;  // frozen images' source frames, each rendered once
   bool posed_elsewhere = false;
   for (size_t c = 0; c < rig.cameras.size(); ++c) {
     const CameraFault fault = perturbations.cameraFault(frame, c, rig.cameras[c].name);
-    (*faults)[c] = fault;
     CameraImages& img = out.cameras[c];
     switch (fault) {
       case CameraFault::kNone:
@@ -84,17 +83,17 @@ RenderedFrame FrameDelivery::deliver(size_t frame, std::vector<CameraFault>* fau
   return out;
 }
 
-SceneActors addActors(const Scenario& scenario, const ScenarioSequence& sequence, Scene* scene) {
-  if (scenario.check_collisions && !scenario.actors.empty()) {
-    // A vehicle actor's path against the static scene, as the ego's is.
-    const ObstacleMap obstacles(*scene);
-    for (const ActorSpec& spec : scenario.actors) {
-      const ActorMotion motion(spec);
-      if (motion.path()) checkTrajectoryCollisions(*motion.path(), obstacles, spec.vehicle, spec.where);
-    }
-  }
+SceneActors addActors(const Scenario& scenario, const AckermannTrajectory& ego, Scene* scene) {
+  if (scenario.actors.empty()) return {};
+  // The static scene's obstacles, before the actors join it.
+  std::optional<ObstacleMap> obstacles;
+  if (scenario.check_collisions) obstacles.emplace(*scene);
   SceneActors actors(scenario.actors, scene);
-  if (!actors.empty()) checkActorsClear(actors, sequence.trajectory, scenario.rig.vehicle, scenario.file);
+  // A vehicle actor's path against the static scene, as the ego's is.
+  if (obstacles)
+    for (const ActorMotion& m : actors.motions())
+      if (m.path()) checkTrajectoryCollisions(*m.path(), *obstacles, m.spec().vehicle, m.spec().where);
+  checkActorsClear(actors, ego, scenario.rig.vehicle, scenario.file);
   return actors;
 }
 
@@ -113,7 +112,7 @@ RenderedSequence::RenderedSequence(const Scenario& scenario, int width, int heig
   }
   std::istringstream tum(formatTum(sequence_.ground_truth));
   sequence_.ground_truth = parseTum(tum, scenario_.file);
-  actors_ = addActors(scenario_, sequence_, &scene_);
+  actors_ = addActors(scenario_, sequence_.trajectory, &scene_);
   RenderOptions ro = renderOptions(scenario_);
   ro.depth = false;
   ro.backend = renderer;
@@ -127,7 +126,6 @@ SequenceFrame RenderedSequence::frame(size_t frame) const {
   if (frame >= frameCount())
     throw InputError(scenario_.file, "frame", "a frame below " + std::to_string(frameCount()), std::to_string(frame));
   const std::lock_guard<std::mutex> lock(mutex_);
-  std::vector<CameraFault> faults;
   const auto prepare = [&](size_t f) {
     if (actors_.empty()) return;
     actors_.poseAt(render_times_[f], &scene_);
@@ -135,7 +133,7 @@ SequenceFrame RenderedSequence::frame(size_t frame) const {
   };
   const FrameDelivery delivery{*renderer_, scenario_.perturbations, sequence_.rig, scene_, render_poses_, render_times_,
                                prepare};
-  RenderedFrame r = delivery.deliver(frame, &faults);
+  RenderedFrame r = delivery.deliver(frame);
   SequenceFrame f;
   for (CameraImages& c : r.cameras) {
     f.rgb.push_back(std::move(c.rgb));

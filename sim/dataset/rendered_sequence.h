@@ -39,7 +39,7 @@ using Poses = std::vector<Eigen::Isometry3d, Eigen::aligned_allocator<Eigen::Iso
 
 // A frame as the car's cameras deliver it, the same for the writer and the stream: rendered with
 // the perturbations' camera conditions (mounts, exposure) at its time, the sun's glare added, then
-// each camera's fault applied (faults[c], kNone for most): a missing image is empty, a black one
+// each camera's fault applied (Perturbations::cameraFault, kNone for most): a missing image is empty, a black one
 // zeros, a frozen one the image of its source frame; the labels follow the image (a frozen image's
 // are its source's, a missing or black image's all kInvalid: the camera saw nothing). The free
 // space stays exact.
@@ -52,12 +52,14 @@ struct FrameDelivery {
   const std::vector<double>& times;  // and its time
   std::function<void(size_t)> prepare = {};  // called before frame f renders (the actors posed for it)
 
-  RenderedFrame deliver(size_t frame, std::vector<CameraFault>* faults) const;
+  RenderedFrame deliver(size_t frame) const;
 };
 
-// The scenario's actors appended to `scene` (the static scene the sequence was checked against);
-// throws InputError when an actor meets the ego vehicle.
-SceneActors addActors(const Scenario& scenario, const ScenarioSequence& sequence, Scene* scene);
+// The scenario's actors appended to `scene` (the static scene the ego's path was checked against),
+// with the authoring checks: a vehicle actor's path against the static scene (with
+// check_collisions), every actor against the ego along `ego` and against the others; throws
+// InputError naming the actor otherwise.
+SceneActors addActors(const Scenario& scenario, const AckermannTrajectory& ego, Scene* scene);
 
 class RenderedSequence final : public FrameSource {
  public:

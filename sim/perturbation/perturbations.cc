@@ -47,14 +47,17 @@ Eigen::Isometry3d CameraMountError::T_Ccal_C(const Eigen::Isometry3d& T_B_C, dou
   return T_B_C.inverse() * T_B_Ctrue;
 }
 
+bool CameraDropouts::fails(const std::string& camera) const {
+  return cameras.empty() || std::find(cameras.begin(), cameras.end(), camera) != cameras.end();
+}
+
 bool Perturbations::anyCamera() const {
-  return !camera_mount.empty() || dropouts.rate > 0.0 || (exposure_steps.period_s > 0.0 && exposure_steps.stops > 0.0) ||
-         sun_glare.strength > 0.0;
+  return !camera_mount.empty() || dropouts.active() || exposure_steps.active() || sun_glare.active();
 }
 
 void Perturbations::addSunGlare(const RigCamera& camera, const Eigen::Isometry3d& T_W_C, const Eigen::Vector3d& sun_W,
                                 cv::Mat* bgr) const {
-  if (!(sun_glare.strength > 0.0) || bgr->empty()) return;
+  if (!sun_glare.active() || bgr->empty()) return;
   const Eigen::Vector3d sun_C = (T_W_C.linear().transpose() * sun_W).normalized();
   // The glare reaches a few radii; a sun further than that outside the field of view adds nothing.
   const double r = sun_glare.radius_deg * kDeg;
@@ -85,7 +88,7 @@ void Perturbations::addSunGlare(const RigCamera& camera, const Eigen::Isometry3d
 }
 
 bool Perturbations::any() const {
-  return anyCamera() || can.time_offset_s != 0.0 || can.jitter_s > 0.0 || !wheel_slip.empty();
+  return anyCamera() || can.active() || !wheel_slip.empty();
 }
 
 std::string Perturbations::summary() const {
@@ -95,18 +98,18 @@ std::string Perturbations::summary() const {
          "/" + fmt(m.rotation_deg.z()) + " deg, offset " + fmt(m.translation_m.x()) + " " + fmt(m.translation_m.y()) +
          " " + fmt(m.translation_m.z()) + " m, drift " + fmt(m.drift_deg_per_min.x()) + "/" +
          fmt(m.drift_deg_per_min.y()) + "/" + fmt(m.drift_deg_per_min.z()) + " deg/min\n";
-  if (dropouts.rate > 0.0) {
+  if (dropouts.active()) {
     std::string kinds, cams;
     for (CameraFault k : dropouts.kinds) kinds += (kinds.empty() ? "" : ", ") + std::string(cameraFaultName(k));
     for (const std::string& c : dropouts.cameras) cams += (cams.empty() ? "" : ", ") + c;
     s += "dropouts: " + fmt(100.0 * dropouts.rate) + " % of frames in bursts of " + std::to_string(dropouts.burst_frames) +
          ", " + kinds + ", cameras " + (cams.empty() ? "all" : cams) + "\n";
   }
-  if (exposure_steps.period_s > 0.0 && exposure_steps.stops > 0.0)
+  if (exposure_steps.active())
     s += "exposure_steps: every " + fmt(exposure_steps.period_s) + " s, up to " + fmt(exposure_steps.stops) + " stops\n";
-  if (sun_glare.strength > 0.0)
+  if (sun_glare.active())
     s += "sun_glare: " + fmt(sun_glare.strength) + " of full scale at the sun, radius " + fmt(sun_glare.radius_deg) + " deg\n";
-  if (can.time_offset_s != 0.0 || can.jitter_s > 0.0)
+  if (can.active())
     s += "can: stamps " + fmt(1000.0 * can.time_offset_s) + " ms late, jitter " + fmt(1000.0 * can.jitter_s) + " ms\n";
   for (const WheelSlip& w : wheel_slip)
     s += "wheel_slip: " + fmt(100.0 * w.slip) + " % from " + fmt(w.from_s) + " to " + fmt(w.to_s) + " s\n";
@@ -128,16 +131,16 @@ nlohmann::json Perturbations::toJson() const {
                      {"drift_yaw_deg_min", e.drift_deg_per_min.z()}};
     j["camera_mount"] = m;
   }
-  if (dropouts.rate > 0.0) {
+  if (dropouts.active()) {
     std::vector<std::string> kinds;
     for (CameraFault k : dropouts.kinds) kinds.push_back(cameraFaultName(k));
     j["dropouts"] = {{"rate", dropouts.rate}, {"burst_frames", dropouts.burst_frames}, {"kinds", kinds},
                      {"cameras", dropouts.cameras}};
   }
-  if (exposure_steps.period_s > 0.0 && exposure_steps.stops > 0.0)
+  if (exposure_steps.active())
     j["exposure_steps"] = {{"period_s", exposure_steps.period_s}, {"stops", exposure_steps.stops}};
-  if (sun_glare.strength > 0.0) j["sun_glare"] = {{"strength", sun_glare.strength}, {"radius_deg", sun_glare.radius_deg}};
-  if (can.time_offset_s != 0.0 || can.jitter_s > 0.0)
+  if (sun_glare.active()) j["sun_glare"] = {{"strength", sun_glare.strength}, {"radius_deg", sun_glare.radius_deg}};
+  if (can.active())
     j["can"] = {{"time_offset_s", can.time_offset_s}, {"jitter_s", can.jitter_s}};
   if (!wheel_slip.empty()) {
     nlohmann::json w = nlohmann::json::array();
@@ -148,7 +151,7 @@ nlohmann::json Perturbations::toJson() const {
 }
 
 std::vector<CameraConditions> Perturbations::cameraConditions(const Rig& rig, double t) const {
-  const bool steps = exposure_steps.period_s > 0.0 && exposure_steps.stops > 0.0;
+  const bool steps = exposure_steps.active();
   if (camera_mount.empty() && !steps) return {};
   std::vector<CameraConditions> out(rig.cameras.size());
   for (size_t c = 0; c < rig.cameras.size(); ++c) {
@@ -166,30 +169,31 @@ std::vector<CameraConditions> Perturbations::cameraConditions(const Rig& rig, do
   return out;
 }
 
-CameraFault Perturbations::cameraFault(size_t frame, size_t camera, const std::string& name) const {
-  if (!(dropouts.rate > 0.0) || dropouts.kinds.empty()) return CameraFault::kNone;
-  if (!dropouts.cameras.empty() && std::find(dropouts.cameras.begin(), dropouts.cameras.end(), name) == dropouts.cameras.end())
-    return CameraFault::kNone;
-  const uint64_t burst = frame / static_cast<size_t>(dropouts.burst_frames);
+bool Perturbations::burstFaulty(uint64_t burst, size_t camera, CameraFault* kind) const {
   CounterRng rng(seed, RandomStream::kPerturbation, burst, subKey(kDropout, camera));
-  if (!(rng.uniform() < dropouts.rate)) return CameraFault::kNone;
-  const size_t k = std::min(dropouts.kinds.size() - 1, static_cast<size_t>(rng.uniform() * dropouts.kinds.size()));
-  const CameraFault f = dropouts.kinds[k];
+  if (!(rng.uniform() < dropouts.rate)) return false;
+  if (kind) {
+    const size_t k = std::min(dropouts.kinds.size() - 1, static_cast<size_t>(rng.uniform() * dropouts.kinds.size()));
+    *kind = dropouts.kinds[k];
+  }
+  return true;
+}
+
+CameraFault Perturbations::cameraFault(size_t frame, size_t camera, const std::string& name) const {
+  if (!dropouts.active() || !dropouts.fails(name)) return CameraFault::kNone;
+  CameraFault f = CameraFault::kNone;
+  if (!burstFaulty(frame / static_cast<size_t>(dropouts.burst_frames), camera, &f)) return CameraFault::kNone;
   if (f == CameraFault::kFrozen && frozenSource(frame, camera, name) == frame) return CameraFault::kBlack;
   return f;
 }
 
 size_t Perturbations::frozenSource(size_t frame, size_t camera, const std::string& name) const {
   const size_t burst = static_cast<size_t>(dropouts.burst_frames);
+  const bool fails = dropouts.fails(name);
   // Back burst by burst to one without a fault; its last frame is the last good image. A bounded
   // search: at rates near 1 a camera may have no good image for long, and then it shows black.
-  for (size_t b = frame / burst, tries = 0; b > 0 && tries < 1000; --b, ++tries) {
-    const size_t last = b * burst - 1;
-    CounterRng rng(seed, RandomStream::kPerturbation, b - 1, subKey(kDropout, camera));
-    const bool listed = dropouts.cameras.empty() ||
-                        std::find(dropouts.cameras.begin(), dropouts.cameras.end(), name) != dropouts.cameras.end();
-    if (!listed || !(rng.uniform() < dropouts.rate)) return last;
-  }
+  for (size_t b = frame / burst, tries = 0; b > 0 && tries < 1000; --b, ++tries)
+    if (!fails || !burstFaulty(b - 1, camera)) return b * burst - 1;
   return frame;
 }
 

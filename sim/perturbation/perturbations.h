@@ -49,21 +49,30 @@ struct CameraDropouts {
   int burst_frames = 1;   // a fault lasts this many frames (frames are grouped in bursts)
   std::vector<CameraFault> kinds = {CameraFault::kMissing, CameraFault::kFrozen, CameraFault::kBlack};  // equally likely
   std::vector<std::string> cameras;  // the cameras that fail; empty: every camera
+
+  bool active() const { return rate > 0.0 && !kinds.empty(); }
+  bool fails(const std::string& camera) const;  // the camera is one that fails
 };
 
 struct ExposureSteps {
   double period_s = 0.0;  // a new gain every period (each camera at its own phase); 0: off
   double stops = 0.0;     // gain = 2^u, u uniform in [-stops, stops]
+
+  bool active() const { return period_s > 0.0 && stops > 0.0; }
 };
 
 struct SunGlare {
   double strength = 0.0;    // veiling glare at the sun's image, in full-scale linear signal; 0: off
   double radius_deg = 8.0;  // it falls off as 1 / (1 + (angle / radius)^2) from the sun's direction
+
+  bool active() const { return strength > 0.0; }
 };
 
 struct CanTiming {
   double time_offset_s = 0.0;  // every message stamped this late (negative: early)
   double jitter_s = 0.0;       // plus N(0, jitter) per message, clipped at 3 sigma
+
+  bool active() const { return time_offset_s != 0.0 || jitter_s > 0.0; }
 };
 
 struct WheelSlip {
@@ -106,6 +115,10 @@ struct Perturbations {
   double wheelSpeedFactor(double t) const;
   // The stamp of the CAN message `index` taken at time t.
   double canStamp(double t, uint64_t index) const;
+
+ private:
+  // Whether burst `burst` of a camera is faulty, and the kind drawn for it.
+  bool burstFaulty(uint64_t burst, size_t camera, CameraFault* kind = nullptr) const;
 };
 
 }  // namespace vilivo::sim

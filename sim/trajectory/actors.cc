@@ -6,6 +6,7 @@
 
 #include "sim/scene/actor_models.h"
 #include "sim/scene/gltf_loader.h"
+#include "sim/trajectory/collision.h"
 #include "vilivo/core/error.h"
 
 namespace vilivo::sim {
@@ -16,32 +17,6 @@ std::string fmt2(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.2f", v);
   return b;
-}
-
-// The four corners of a footprint [lo, hi] (actor frame) at pose T.
-std::array<Eigen::Vector2d, 4> corners(const SE2& T, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
-  return {T * Eigen::Vector2d(lo.x(), lo.y()), T * Eigen::Vector2d(hi.x(), lo.y()), T * Eigen::Vector2d(hi.x(), hi.y()),
-          T * Eigen::Vector2d(lo.x(), hi.y())};
-}
-
-// Two convex quadrilaterals overlap unless an edge normal of one separates them.
-bool overlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
-  for (const auto* poly : {&a, &b})
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector2d e = (*poly)[(i + 1) % 4] - (*poly)[i];
-      const Eigen::Vector2d n(-e.y(), e.x());
-      double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-      for (const auto& p : a) {
-        amin = std::min(amin, n.dot(p));
-        amax = std::max(amax, n.dot(p));
-      }
-      for (const auto& p : b) {
-        bmin = std::min(bmin, n.dot(p));
-        bmax = std::max(bmax, n.dot(p));
-      }
-      if (amax < bmin || bmax < amin) return false;
-    }
-  return true;
 }
 
 }  // namespace
@@ -131,7 +106,7 @@ void SceneActors::poseAt(double t, Scene* scene) const {
 }
 
 void checkActorsClear(const SceneActors& actors, const AckermannTrajectory& ego, const VehicleParams& vehicle,
-                         const std::string& where) {
+                      const std::string& where) {
   const Eigen::Vector2d ego_lo(-vehicle.rear_overhang, -0.5 * vehicle.width);
   const Eigen::Vector2d ego_hi(vehicle.length - vehicle.rear_overhang, 0.5 * vehicle.width);
   const auto pose = [](const SE2& p) {
@@ -142,19 +117,19 @@ void checkActorsClear(const SceneActors& actors, const AckermannTrajectory& ego,
   std::vector<std::array<Eigen::Vector2d, 4>> boxes(n);
   for (double t = 0.0; t <= ego.duration() + 1e-9; t += 0.05) {
     const SE2 e = ego.state(t).pose;
-    const auto ego_box = corners(e, ego_lo, ego_hi);
+    const auto ego_box = rectangleCorners(e, ego_lo, ego_hi);
     for (size_t i = 0; i < n; ++i) {
       const ActorMotion& m = actors.motions()[i];
       at[i] = m.groundPose(t);
       const auto& [lo, hi] = actors.footprints()[i];
-      boxes[i] = corners(at[i], lo.cast<double>(), hi.cast<double>());
+      boxes[i] = rectangleCorners(at[i], lo.cast<double>(), hi.cast<double>());
       const std::string at_where = m.spec().where.empty() ? where : m.spec().where;
-      if (overlap(ego_box, boxes[i]))
+      if (quadsOverlap(ego_box, boxes[i]))
         throw InputError(at_where, m.spec().field, "an actor whose footprint keeps clear of the ego vehicle's",
                          "'" + m.spec().name + "' meets it at t = " + fmt2(t) + " s (ego " + pose(e) + ", actor " +
                              pose(at[i]) + ")");
       for (size_t j = 0; j < i; ++j)
-        if (overlap(boxes[j], boxes[i]))
+        if (quadsOverlap(boxes[j], boxes[i]))
           throw InputError(at_where, m.spec().field, "an actor whose footprint keeps clear of the other actors'",
                            "'" + m.spec().name + "' meets '" + actors.motions()[j].spec().name + "' at t = " + fmt2(t) +
                                " s (" + pose(at[i]) + " and " + pose(at[j]) + ")");

@@ -91,6 +91,6 @@ class SceneActors final {
 // the actors' of each other's; throws InputError naming the actor's file:line and field, the other,
 // the time and both poses otherwise.
 void checkActorsClear(const SceneActors& actors, const AckermannTrajectory& ego, const VehicleParams& vehicle,
-                         const std::string& where);
+                      const std::string& where);
 
 }  // namespace vilivo::sim

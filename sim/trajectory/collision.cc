@@ -21,10 +21,8 @@ bool isObstacleClass(SemanticClass c) {
 
 // The footprint's corners in W, counter-clockwise.
 std::array<Eigen::Vector2d, 4> footprint(const SE2& T, const VehicleParams& v, double margin) {
-  const double x0 = -v.rear_overhang - margin, x1 = v.length - v.rear_overhang + margin;
   const double y = 0.5 * v.width + margin;
-  return {T * Eigen::Vector2d(x0, -y), T * Eigen::Vector2d(x1, -y), T * Eigen::Vector2d(x1, y),
-          T * Eigen::Vector2d(x0, y)};
+  return rectangleCorners(T, {-v.rear_overhang - margin, -y}, {v.length - v.rear_overhang + margin, y});
 }
 
 template <size_t N, size_t M>
@@ -60,6 +58,24 @@ bool overlaps(const std::array<Eigen::Vector2d, 4>& quad, const std::array<Eigen
   (void)any;  // a triangle collapsed to a point is tested by the quad's axes alone
   return true;
 }
+
+}  // namespace
+
+std::array<Eigen::Vector2d, 4> rectangleCorners(const SE2& T, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  return {T * Eigen::Vector2d(lo.x(), lo.y()), T * Eigen::Vector2d(hi.x(), lo.y()), T * Eigen::Vector2d(hi.x(), hi.y()),
+          T * Eigen::Vector2d(lo.x(), hi.y())};
+}
+
+bool quadsOverlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b) {
+  for (const auto* quad : {&a, &b})
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d e = (*quad)[(i + 1) % 4] - (*quad)[i];
+      if (separated(a, b, Eigen::Vector2d(-e.y(), e.x()))) return false;
+    }
+  return true;
+}
+
+namespace {
 
 double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;

@@ -6,6 +6,7 @@
 // projections with the separating-axis theorem, through a uniform grid of 1 m cells.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +19,11 @@
 #include "vilivo/core/se2.h"
 
 namespace vilivo::sim {
+
+// The corners of the rectangle [lo, hi] of a body frame placed at T, counter-clockwise.
+std::array<Eigen::Vector2d, 4> rectangleCorners(const SE2& T, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);
+// Whether two convex quadrilaterals overlap (separating-axis test).
+bool quadsOverlap(const std::array<Eigen::Vector2d, 4>& a, const std::array<Eigen::Vector2d, 4>& b);
 
 class ObstacleMap final {
  public:

@@ -346,6 +346,21 @@ SegmentationNoise parseSegmentationNoiseBlock(const Parser& p, const YAML::Node&
 }
 
 
+// A pose {x, y, yaw_deg} (the ego's start, a vehicle actor's).
+SE2 parseStart(const Parser& p, const YAML::Node& st, const std::string& field) {
+  p.keys(st, {"x", "y", "yaw_deg"}, field);
+  return SE2(p.numberOr(st, "x", field, 0.0), p.numberOr(st, "y", field, 0.0), p.numberOr(st, "yaw_deg", field, 0.0) * kDeg);
+}
+
+// A limits block's keys and its steering rate, acceleration and deceleration; lateral_accel, whose
+// meaning differs between the ego (0: solved for the mean speed) and an actor, is the caller's.
+void parseLimits(const Parser& p, const YAML::Node& l, const std::string& field, MotionLimits* limits) {
+  p.keys(l, {"max_steering_rate_deg_s", "accel", "decel", "lateral_accel"}, field);
+  limits->max_steering_rate = p.positive(l, "max_steering_rate_deg_s", field, limits->max_steering_rate / kDeg) * kDeg;
+  limits->accel = p.positive(l, "accel", field, limits->accel);
+  limits->decel = p.positive(l, "decel", field, limits->decel);
+}
+
 // A number within [lo, hi] (the field's name and the range in the error).
 double bounded(const Parser& p, const YAML::Node& m, const std::string& key, const std::string& field, double dflt,
                double lo, double hi, const std::string& what) {
@@ -523,11 +538,7 @@ std::vector<ActorSpec> parseActors(const Parser& p, const YAML::Node& n, const S
       spec.vehicle.track = shape.width - 0.2;
       spec.vehicle.rear_overhang = shape.rear_overhang;
       spec.vehicle.max_steering_angle_deg = 35.0;
-      if (const YAML::Node st = a["start"]) {
-        p.keys(st, {"x", "y", "yaw_deg"}, f + ".start");
-        spec.start = SE2(p.numberOr(st, "x", f + ".start", 0.0), p.numberOr(st, "y", f + ".start", 0.0),
-                         p.numberOr(st, "yaw_deg", f + ".start", 0.0) * kDeg);
-      }
+      if (const YAML::Node st = a["start"]) spec.start = parseStart(p, st, f + ".start");
       const YAML::Node sp = p.required(a, "speed", f);
       p.keys(sp, {"max", "mean"}, f + ".speed");
       spec.speed.max_speed = p.positive(sp, "max", f + ".speed", 0.0);
@@ -540,11 +551,7 @@ std::vector<ActorSpec> parseActors(const Parser& p, const YAML::Node& n, const S
       }
       spec.limits.lateral_accel = 1.0;
       if (const YAML::Node l = a["limits"]) {
-        p.keys(l, {"max_steering_rate_deg_s", "accel", "decel", "lateral_accel"}, f + ".limits");
-        spec.limits.max_steering_rate =
-            p.positive(l, "max_steering_rate_deg_s", f + ".limits", spec.limits.max_steering_rate / kDeg) * kDeg;
-        spec.limits.accel = p.positive(l, "accel", f + ".limits", spec.limits.accel);
-        spec.limits.decel = p.positive(l, "decel", f + ".limits", spec.limits.decel);
+        parseLimits(p, l, f + ".limits", &spec.limits);
         spec.limits.lateral_accel = p.positive(l, "lateral_accel", f + ".limits", spec.limits.lateral_accel);
       }
       const Context c{p, spec.vehicle};
@@ -615,10 +622,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
                          "a rate from " + fmt(kMinRateHz) + " to " + fmt(kMaxRateHz) + " Hz", fmt(value));
   }
   if (const YAML::Node l = root["limits"]) {
-    p.keys(l, {"max_steering_rate_deg_s", "accel", "decel", "lateral_accel"}, "limits");
-    s.limits.max_steering_rate = p.positive(l, "max_steering_rate_deg_s", "limits", s.limits.max_steering_rate / kDeg) * kDeg;
-    s.limits.accel = p.positive(l, "accel", "limits", s.limits.accel);
-    s.limits.decel = p.positive(l, "decel", "limits", s.limits.decel);
+    parseLimits(p, l, "limits", &s.limits);
     s.limits.lateral_accel = p.nonNegative(l, "lateral_accel", "limits", 0.0);
   }
   {
@@ -638,11 +642,7 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& where,
   const bool has_path = static_cast<bool>(root["path"]), has_wp = static_cast<bool>(root["waypoints"]);
   if (has_path == has_wp) throw InputError(where, "path", "exactly one of path and waypoints", has_path ? "both" : "neither");
   if (has_path) {
-    if (const YAML::Node st = root["start"]) {
-      p.keys(st, {"x", "y", "yaw_deg"}, "start");
-      s.start = SE2(p.numberOr(st, "x", "start", 0.0), p.numberOr(st, "y", "start", 0.0),
-                    p.numberOr(st, "yaw_deg", "start", 0.0) * kDeg);
-    }
+    if (const YAML::Node st = root["start"]) s.start = parseStart(p, st, "start");
     s.manoeuvres = parsePath(c, root["path"]);
   } else {
     if (root["start"]) throw InputError(p.at(root["start"]), "start", "no start with waypoints (the first two points give it)");

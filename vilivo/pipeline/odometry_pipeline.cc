@@ -33,6 +33,16 @@ bool sameBytes(const cv::Mat& a, const cv::Mat& b) {
   return true;
 }
 
+// Every byte 0; stops at the first that is not (a live image's first row has one).
+bool allZero(const cv::Mat& m) {
+  const size_t row = m.cols * m.elemSize();
+  for (int y = 0; y < m.rows; ++y) {
+    const uint8_t* p = m.ptr<uint8_t>(y);
+    if (std::any_of(p, p + row, [](uint8_t b) { return b != 0; })) return false;
+  }
+  return true;
+}
+
 // For each camera the bird's-eye pixels whose colour and label it gives (its tap of the largest
 // weight): where a failed camera leaves the ground unobserved.
 std::vector<cv::Mat> ownedRegions(const SurroundView& view) {
@@ -147,7 +157,7 @@ std::vector<OdometryRun> runOdometryModes(const FrameSource& source, const Odome
       } else if (sameBytes(rgb, last_good[c])) {
         ++pf.frozen_images;
         alive = false;
-      } else if (cv::countNonZero(rgb.reshape(1)) == 0) {
+      } else if (allZero(rgb)) {
         ++pf.black_images;
         alive = false;
       }
