@@ -395,6 +395,8 @@ gltf_cases = [
     ("texture-bad-index", "texture", setter("materials[0].pbrMetallicRoughness.baseColorTexture.index", 5), None, None),
     ("image-bad-index", "image", setter("textures[0].source", 3), None, None),
     ("material-bad-index", "material", setter("meshes[0].primitives[0].material", 4), None, None),
+    ("roughness-above-one", "roughnessFactor", setter("materials[0].pbrMetallicRoughness.roughnessFactor", 2.5), None, None),
+    ("roughness-negative", "roughnessFactor", setter("materials[0].pbrMetallicRoughness.roughnessFactor", -0.1), None, None),
     ("node-bad-mesh", "mesh", setter("nodes[1].mesh", 9), None, None),
     ("node-cycle", "cycle", setter("nodes[1].children", [1]), None, None),
     ("node-matrix-15", "matrix", setter("nodes[1].matrix", [1] * 15), None, None),

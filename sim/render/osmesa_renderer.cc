@@ -69,6 +69,7 @@ uniform vec3 emissive;
 uniform bool has_texture;
 uniform bool has_normals;
 uniform bool sky_mesh;
+uniform bool smooth_surface;
 uniform bool lighting;
 uniform float surface;
 uniform sampler2D albedo_texture;
@@ -175,6 +176,16 @@ void main() {
       if (c <= 0.0 || dot(ng, l) <= 0.0) continue;
       E += (c / d2) * texelFetch(lamps, ivec2(1, i), 0).rgb;
     }
+    if (smooth_surface) {  // the sky in the mirror (the ray tracer's, without its occlusion ray)
+      float c = -dot(d, n);
+      vec3 r = d + 2.0 * c * n;
+      if (c > 0.0 && dot(r, ng) > 0.0) {
+        float m = 1.0 - c;
+        float F = 0.04 + 0.96 * (m * m * m * m * m);
+        albedo *= 1.0 - F;
+        L += F * sky(r);
+      }
+    }
     L += albedo / kPi * E;
   }
   radiance_label = vec4(L, surface);
@@ -272,7 +283,7 @@ struct OsMesaRenderer::Impl {
   std::vector<std::array<FaceRect, 6>> face_rect;
   std::array<CubeFace, 6> faces = cubeFaces();
   struct {
-    GLint clip_from_world, eye_W, base_colour, emissive, has_texture, has_normals, sky_mesh,
+    GLint clip_from_world, eye_W, base_colour, emissive, has_texture, has_normals, sky_mesh, smooth_surface,
         lighting, surface, albedo_texture, sky_zenith, sky_horizon, ambient, has_sun, sun_direction,
         sun_irradiance, lamp_count, lamp_radius, lamps, match_footprint, camera_axis_W, face_size,
         face_scale, theta_max, pixel_angle;
@@ -410,7 +421,7 @@ struct OsMesaRenderer::Impl {
     glDeleteShader(fs);
     const auto loc = [&](const char* name) { return glGetUniformLocation(program, name); };
     u = {loc("clip_from_world"), loc("eye_W"), loc("base_colour"), loc("emissive"),
-         loc("has_texture"), loc("has_normals"), loc("sky_mesh"), loc("lighting"), loc("surface"),
+         loc("has_texture"), loc("has_normals"), loc("sky_mesh"), loc("smooth_surface"), loc("lighting"), loc("surface"),
          loc("albedo_texture"), loc("sky_zenith"), loc("sky_horizon"), loc("ambient"),
          loc("has_sun"), loc("sun_direction"), loc("sun_irradiance"), loc("lamp_count"),
          loc("lamp_radius"), loc("lamps"), loc("match_footprint"), loc("camera_axis_W"),
@@ -568,6 +579,7 @@ struct OsMesaRenderer::Impl {
       glUniform1i(u.has_texture, textured ? 1 : 0);
       glUniform1i(u.has_normals, mesh.normals.empty() ? 0 : 1);
       glUniform1i(u.sky_mesh, mesh.semantic_class == SemanticClass::kSky ? 1 : 0);
+      glUniform1i(u.smooth_surface, mat && mat->roughness < kSmoothRoughness ? 1 : 0);
       glUniform1f(u.surface, static_cast<float>(static_cast<int>(mesh.semantic_class) + 256 * (m + 1)));
       if (textured) {
         glBindTexture(GL_TEXTURE_2D, textures[mat->base_colour_texture]);

@@ -150,6 +150,7 @@ struct Packet {
   alignas(16) float ng[3][kPacket];   // geometric normal, facing the camera
   alignas(16) float albedo[3][kPacket];
   alignas(16) float radiance[3][kPacket];    // emission, and the sky where the ray escapes
+  bool smooth[kPacket];                      // a smooth dielectric: it mirrors the sky
   alignas(16) float irradiance[3][kPacket];  // the light that needs no shadow ray
   // Light that reaches the point if the shadow ray to its source is free.
   int lights[kPacket];
@@ -263,7 +264,7 @@ void GatherHits(const Scene& scene, const EmbreeScene& bvh, Packet* P, bool has_
     V n[3] = {zero, zero, zero}, ng[3] = {zero, zero, zero}, albedo[3] = {zero, zero, zero};
     V radiance[3] = {zero, zero, zero}, t_uv[2] = {zero, zero}, Mv[6] = {zero, zero, zero, zero, zero, zero};
     VI label = hn::Set(di, static_cast<int>(SemanticClass::kSky)), key = hn::Set(di, -1);
-    M lit = hn::FirstN(d, 0), normals = hn::FirstN(d, 0);
+    M lit = hn::FirstN(d, 0), normals = hn::FirstN(d, 0), smooth = hn::FirstN(d, 0);
     const auto interpolate = [&](float a, float b, float c) {
       return hn::Add(hn::Add(hn::Mul(bw, hn::Set(d, a)), hn::Mul(bu, hn::Set(d, b))), hn::Mul(bv, hn::Set(d, c)));
     };
@@ -283,6 +284,7 @@ void GatherHits(const Scene& scene, const EmbreeScene& bvh, Packet* P, bool has_
         radiance[c] = hn::IfThenElse(in_mesh, hn::Set(d, mat ? mat->emissive[c] : 0.0f), radiance[c]);
       }
       if (!mesh.normals.empty()) normals = hn::Or(normals, in_mesh);
+      if (mat && mat->roughness < kSmoothRoughness) smooth = hn::Or(smooth, in_mesh);
       if (textured) key = hn::IfThenElse(hn::RebindMask(di, in_mesh), hn::Set(di, samplerKey(*mat)), key);
       for (M tri_left = in_mesh; !hn::AllFalse(d, tri_left);) {
         const unsigned t = rh.hit.primID[i + hn::FindFirstTrue(d, tri_left)];
@@ -304,12 +306,14 @@ void GatherHits(const Scene& scene, const EmbreeScene& bvh, Packet* P, bool has_
         }
       }
     }
-    uint8_t lit_bytes[kPacket], normal_bytes[kPacket];
+    uint8_t lit_bytes[kPacket], normal_bytes[kPacket], smooth_bytes[kPacket];
     hn::StoreU(bools(lit), d8, lit_bytes);
     hn::StoreU(bools(normals), d8, normal_bytes);
+    hn::StoreU(bools(smooth), d8, smooth_bytes);
     for (size_t k = 0; k < hn::Lanes(d); ++k) {
       P->lit[i + k] = lit_bytes[k] != 0;
       has_normals[i + k] = normal_bytes[k] != 0;
+      P->smooth[i + k] = smooth_bytes[k] != 0;
     }
     hn::StoreU(hn::TruncateTo(d8, hn::BitCast(hn::RebindToUnsigned<DI>(), label)), d8, P->label + i);
     hn::StoreU(key, di, sampler + i);
@@ -791,6 +795,62 @@ struct Renderer::Impl {
     return traced;
   }
 
+  // A smooth dielectric's mirror image of the sky: the ray reflected about the shading normal,
+  // weighted by Schlick's approximation of Fresnel's reflectance for an index of 1.5,
+  // F = F0 + (1 - F0) (1 - cos)^5 with F0 = 0.04, adds F times the sky's radiance along it where
+  // nothing in the scene is in the way (one occlusion ray a lane: what the mirror shows of the
+  // scene itself is left dark), and the diffuse part keeps 1 - F. Returns the rays traced.
+  uint64_t reflections(Packet* P) const {
+    alignas(64) int rvalid[kPacket];
+    alignas(64) RTCRay16 rr;
+    float F[kPacket];
+    int live = 0;
+    for (int i = 0; i < kPacket; ++i) {
+      rvalid[i] = 0;
+      if (!P->valid[i] || !P->lit[i] || !P->smooth[i]) continue;
+      const float dx = P->rh.ray.dir_x[i], dy = P->rh.ray.dir_y[i], dz = P->rh.ray.dir_z[i];
+      const float nx = P->n[0][i], ny = P->n[1][i], nz = P->n[2][i];
+      const float c = -(dx * nx + (dy * ny + dz * nz));  // the normal faces the camera: c >= 0
+      if (!(c > 0.0f)) continue;
+      const float rx = dx + 2.0f * c * nx, ry = dy + 2.0f * c * ny, rz = dz + 2.0f * c * nz;
+      // Below the surface's own plane the mirror sees the surface: nothing to show.
+      if (rx * P->ng[0][i] + (ry * P->ng[1][i] + rz * P->ng[2][i]) <= 0.0f) continue;
+      const float m = 1.0f - c, m2 = m * m;
+      F[i] = 0.04f + 0.96f * (m2 * m2 * m);
+      rvalid[i] = -1;
+      rr.dir_x[i] = rx;
+      rr.dir_y[i] = ry;
+      rr.dir_z[i] = rz;
+      ++live;
+    }
+    if (!live) return 0;
+    float* origin[3] = {rr.org_x, rr.org_y, rr.org_z};
+    HWY_DYNAMIC_DISPATCH(ShadowOrigins)(*P, origin);
+    for (int i = 0; i < kPacket; ++i) {
+      rr.tnear[i] = 0.0f;
+      rr.tfar[i] = rvalid[i] ? kInf : -kInf;
+      rr.mask[i] = kMaskShadow;
+      rr.flags[i] = 0;
+      rr.time[i] = 0.0f;
+      rr.id[i] = i;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    rtcOccluded16(rvalid, bvh.handle(), &ctx, &rr);
+    for (int i = 0; i < kPacket; ++i) {
+      if (!rvalid[i]) continue;
+      for (int c = 0; c < 3; ++c) P->albedo[c][i] *= 1.0f - F[i];
+      if (rr.tfar[i] < 0.0f) continue;  // the scene is in the way
+      const float rz = rr.dir_z[i];
+      for (int c = 0; c < 3; ++c) {
+        const float h = scene.sky_horizon[c], z = scene.sky_zenith[c];
+        const float sky = rz < 0.0f ? 0.6f * h : h + std::sqrt(std::max(rz, 0.0f)) * (z - h);
+        P->radiance[c][i] += F[i] * sky;
+      }
+    }
+    return static_cast<uint64_t>(live);
+  }
+
   // Radiance towards the camera: emission (or the sky) plus Lambertian reflection of the light.
   static void integrate(const Packet& P, bool lighting, float L[3][kPacket]) {
     if (!lighting) {
@@ -881,6 +941,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
     if (opt.lighting) {
       impl.light(opt.shadowed_lamps, &P);
       n_shadow += impl.shadows(&P);
+      n_shadow += impl.reflections(&P);
     }
     // The sensor, on the live lanes: their radiance moved down over the dead ones, in place.
     SensorModel::Pixels pixels;

@@ -167,6 +167,64 @@ TEST_P(BackendTest, LabelsOfABoxSceneMatchTheAnalyticAnswer) {
   }
 }
 
+// Smooth glass mirrors the sky (Schlick's Fresnel over a dark diffuse colour): a wall of it ahead
+// of the front camera is brighter than the same wall rough where its mirror image is the sky (the
+// wall above the camera), and, on the ray tracer, no brighter where the mirror looks down at the
+// ground, which hides the sky (the OpenGL backend traces no occlusion and shows the sky's horizon
+// there too).
+TEST_P(BackendTest, SmoothGlassMirrorsTheSky) {
+  const Rig& rig = smallRig();
+  const size_t front = 0;
+  const RigCamera& cam = rig.cameras[front];
+  const Eigen::Isometry3d T_W_B = pose(0.0, 0.0, 0.0);
+  const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C;
+  const float wall_x = static_cast<float>(T_W_C.translation().x()) + 3.0f;  // 3 m ahead of the lens
+  const auto render = [&](float roughness) {
+    Scene scene;
+    Material ground, glass;
+    ground.base_colour = Eigen::Vector3f::Constant(0.3f);
+    glass.base_colour = Eigen::Vector3f(0.03f, 0.035f, 0.04f);
+    glass.roughness = roughness;
+    scene.materials = {ground, glass};
+    scene.sky_zenith = Eigen::Vector3f(0.25f, 0.35f, 0.6f);
+    scene.sky_horizon = Eigen::Vector3f(0.6f, 0.65f, 0.75f);
+    addGround(&scene, -30, -30, 30, 30, 0.0f, 4, 1.0f, SemanticClass::kDrivableGround, 0, "ground");
+    addBox(&scene, {wall_x, -20.0f, 0.0f}, {wall_x + 0.3f, 20.0f, 5.0f}, SemanticClass::kWall, 1, "glass wall");
+    RenderOptions o = noiseless();
+    o.free_space = false;
+    return make(scene, rig, o)->render(T_W_B, 0).cameras[front];
+  };
+  const CameraImages rough = render(1.0f), smooth = render(0.0f);
+  const double z_cam = T_W_C.translation().z();
+  double up[2] = {0, 0}, down[2] = {0, 0};
+  int n_up = 0, n_down = 0;
+  for (int v = 0; v < rough.rgb.rows; ++v)
+    for (int u = 0; u < rough.rgb.cols; ++u) {
+      if (rough.label.at<uint8_t>(v, u) != static_cast<uint8_t>(SemanticClass::kWall)) continue;
+      Eigen::Vector3d b;
+      if (!cam.model->unproject(Eigen::Vector2d(u, v), &b)) continue;
+      const Eigen::Vector3d d = T_W_C.linear() * b;
+      if (d.x() < 0.3) continue;  // the wall's face only, not seen at grazing angles
+      const double z = z_cam + (wall_x - T_W_C.translation().x()) / d.x() * d.z();
+      const double g_rough = rough.rgb.at<cv::Vec3b>(v, u)[1], g_smooth = smooth.rgb.at<cv::Vec3b>(v, u)[1];
+      if (z > z_cam + 0.5) {
+        up[0] += g_rough, up[1] += g_smooth, ++n_up;
+      } else if (z < z_cam - 0.2 && z > 0.1) {
+        down[0] += g_rough, down[1] += g_smooth, ++n_down;
+      }
+    }
+  ASSERT_GT(n_up, 500);
+  ASSERT_GT(n_down, 500);
+  std::printf("grey above: rough %.1f smooth %.1f; below: rough %.1f smooth %.1f\n", up[0] / n_up, up[1] / n_up,
+              down[0] / n_down, down[1] / n_down);
+  EXPECT_GT(up[1] / n_up, 1.5 * up[0] / n_up);
+  if (GetParam() == RendererBackend::kEmbree) {
+    EXPECT_LE(down[1] / n_down, down[0] / n_down + 0.5);
+  } else {
+    EXPECT_GT(down[1] / n_down, 1.5 * down[0] / n_down);
+  }
+}
+
 TEST_P(BackendTest, FreeSpaceMatchesTheAnalyticFootprintWithinOneCell) {
   const Rig& rig = smallRig();
   Scene scene;

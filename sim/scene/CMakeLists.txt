@@ -20,6 +20,6 @@ target_link_libraries(vilivo_sim_scene
   PRIVATE TinyGLTF::TinyGLTF stb nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 
 vilivo_add_test(vilivo_sim_scene_test
-  SOURCES gltf_loader_test.cc scene_builder_test.cc
+  SOURCES actor_models_test.cc gltf_loader_test.cc scene_builder_test.cc
   LIBS vilivo_sim_scene opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 vilivo_add_fuzzer(gltf_loader_fuzz SOURCES gltf_loader_fuzz.cc LIBS vilivo_sim_scene)

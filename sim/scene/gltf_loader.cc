@@ -443,6 +443,11 @@ class Loader {
                std::to_string(c));
         m.base_colour[k] = static_cast<float>(c);
       }
+      const double roughness = gm.pbrMetallicRoughness.roughnessFactor;
+      if (!std::isfinite(roughness) || roughness < 0 || roughness > 1)
+        fail(label + ": pbrMetallicRoughness.roughnessFactor", "a number from 0 to 1",
+             std::to_string(roughness));
+      m.roughness = static_cast<float>(roughness);
       if (pending[i]) {
         m.base_colour_texture = texture_of_image[static_cast<size_t>(pending[i]->image)];
         m.wrap_s = pending[i]->s;

@@ -31,7 +31,13 @@ struct Material {
   WrapMode wrap_s = WrapMode::kRepeat;
   WrapMode wrap_t = WrapMode::kRepeat;
   Eigen::Vector3f emissive = Eigen::Vector3f::Zero();  // linear RGB radiance, W / (sr m^2)
+  // glTF's pbrMetallicRoughness.roughnessFactor. Below kSmoothRoughness the surface is a smooth
+  // dielectric (glass, index 1.5) that mirrors the sky by Fresnel's law over its diffuse colour;
+  // otherwise it is Lambertian (docs/renderer.md#materials).
+  float roughness = 1.0f;
 };
+
+inline constexpr float kSmoothRoughness = 0.1f;
 
 // One triangle mesh in world coordinates (node transforms applied).
 struct Mesh {

@@ -159,6 +159,8 @@ int SceneBuilder::addMaterial(const Material& material) {
                    "material " << m.name << ": base colour");
   VILIVO_CHECK_MSG(m.emissive.allFinite() && m.emissive.minCoeff() >= 0,
                    "material " << m.name << ": emissive");
+  VILIVO_CHECK_MSG(std::isfinite(m.roughness) && m.roughness >= 0 && m.roughness <= 1,
+                   "material " << m.name << ": roughness " << m.roughness << " (0 to 1)");
   if (m.base_colour_texture < 0) m.wrap_s = m.wrap_t = WrapMode::kRepeat;
   std::array<double, 3> e;
   double strength;
@@ -415,7 +417,7 @@ void SceneBuilder::write(const std::string& path) const {
     gm.pbrMetallicRoughness.baseColorFactor = {m.base_colour.x(), m.base_colour.y(),
                                                m.base_colour.z(), 1.0};
     gm.pbrMetallicRoughness.metallicFactor = 0.0;
-    gm.pbrMetallicRoughness.roughnessFactor = 1.0;
+    gm.pbrMetallicRoughness.roughnessFactor = m.roughness;
     if (m.base_colour_texture >= 0) {
       auto key = std::make_tuple(m.base_colour_texture, wrapCode(m.wrap_s), wrapCode(m.wrap_t));
       auto it = texture_index.find(key);

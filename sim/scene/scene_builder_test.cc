@@ -55,6 +55,7 @@ void expectSameScene(const Scene& a, const Scene& b) {
     const Material &x = a.materials[i], &y = b.materials[i];
     EXPECT_EQ(x.name, y.name);
     EXPECT_EQ(x.base_colour, y.base_colour);
+    EXPECT_EQ(x.roughness, y.roughness);
     EXPECT_EQ(x.base_colour_texture, y.base_colour_texture);
     EXPECT_EQ(x.wrap_s, y.wrap_s);
     EXPECT_EQ(x.wrap_t, y.wrap_t);
@@ -121,6 +122,11 @@ SceneBuilder everything() {
   int m_mat = b.addMaterial("mat", {1, 1, 1}, from_mat);
   int m_lamp = b.addMaterial("lamp", {1, 1, 1}, -1, {12.5f, 11.0f, 0.3f});  // emissive > 1
   int m_dim = b.addMaterial("dim_glow", {0.2f, 0.2f, 0.2f}, -1, {0.5f, 0.25f, 0.0f});
+  Material glass;
+  glass.name = "glass";
+  glass.base_colour = Eigen::Vector3f(0.03f, 0.035f, 0.04f);
+  glass.roughness = 0.0f;
+  int m_glass = b.addMaterial(glass);
 
   b.addGroundQuad("ground", {-20, -10}, {30, 15}, 0.0f, SemanticClass::kDrivableGround, m_ground,
                   2.5f);
@@ -136,6 +142,7 @@ SceneBuilder everything() {
             {}, {0, 1, 2, 0, 1, 3}, m_mat, mirror);
   b.addMesh("", SemanticClass::kVegetation, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}},
             {{0, 0, 2}, {0, 0, 1}, {0, 0.6f, 0.8f}}, {{0, 0}, {1, 0}, {0, 1}}, {0, 1, 2}, -1);
+  b.addBox("window", {-5, 2, 1.8f}, {2.0f, 1.5f, 0.6f}, -1.1f, SemanticClass::kVehicle, m_glass);
   b.addSun(Eigen::Vector3f(0.3f, -0.4f, 0.8f), Eigen::Vector3f(900, 850, 700));
   b.addSun(Eigen::Vector3f(0, 0, -1), Eigen::Vector3f(1, 1, 1));  // from below: antiparallel case
   b.addLamp({0, 0, 2.85f}, {40, 38, 30}, 15.0f);
@@ -178,6 +185,8 @@ TEST_F(SceneBuilderTest, SceneValuesAreTheOnesAskedFor) {
   EXPECT_EQ(s.textures[3].pixels[2], 10);
   EXPECT_EQ(s.materials[3].base_colour_texture, 3);
   EXPECT_LT((s.materials[4].emissive - Eigen::Vector3f(12.5f, 11.0f, 0.3f)).norm(), 1e-5f);
+  EXPECT_EQ(s.materials[4].roughness, 1.0f);  // rough unless asked for
+  EXPECT_EQ(s.materials[6].roughness, 0.0f);
   EXPECT_LT((s.suns[0].direction_to_light - Eigen::Vector3f(0.3f, -0.4f, 0.8f).normalized()).norm(),
             1e-6f);
   EXPECT_LT((s.suns[1].direction_to_light - Eigen::Vector3f(0, 0, -1)).norm(), 1e-6f);

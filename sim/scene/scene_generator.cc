@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "sim/scene/actor_models.h"
 #include "vilivo/core/counter_rng.h"
 #include "vilivo/core/error.h"
 
@@ -340,31 +341,28 @@ class Generator {
     b_.addMesh(name, SemanticClass::kLaneMarking, P, N, UV, {0, 1, 2, 0, 2, 3, 4, 5, 6}, mat);
   }
 
-  // A parked car: body, cabin, four wheels; size and colour from the seed.
+  // A parked car (actor_models.h's procedural car: a body type, its size and paint from the
+  // seed), centred at c and heading along yaw; the cars of a scene share their materials.
   void car(const std::string& name, Vector2f c, float yaw, int index) {
-    Random r(seed_, kCars, index);
-    static const Vector3f palette[] = {{0.8f, 0.8f, 0.8f}, {0.05f, 0.05f, 0.06f}, {0.5f, 0.05f, 0.05f},
-                                       {0.1f, 0.15f, 0.45f}, {0.45f, 0.47f, 0.5f}, {0.9f, 0.9f, 0.85f},
-                                       {0.1f, 0.3f, 0.15f}, {0.6f, 0.45f, 0.2f}};
-    const int colour = r.integer(8);
-    const float L = static_cast<float>(r.uniform(3.9, 4.9)), W = static_cast<float>(r.uniform(1.7, 1.9));
-    const float H = static_cast<float>(r.uniform(1.35, 1.7));
-    const int paint = material("car_paint_" + std::to_string(colour), palette[colour]);
-    const int glass = material("car_glass", {0.03f, 0.035f, 0.04f});
-    const int tyre = material("car_tyre", {0.02f, 0.02f, 0.02f});
-    const float cs = std::cos(yaw), sn = std::sin(yaw);
-    auto at = [&](float x, float y) { return Vector2f(c.x() + cs * x - sn * y, c.y() + sn * x + cs * y); };
-    const float hb = static_cast<float>(r.uniform(0.6, 0.75));
-    const Vector2f p0 = at(0, 0);
-    b_.addBox(name + "_body", {p0.x(), p0.y(), 0.3f + hb / 2}, {L, W, hb}, yaw, SemanticClass::kVehicle, paint);
-    const float body_top = 0.3f + hb;
-    const Vector2f pc = at(-0.1f * L, 0);
-    b_.addBox(name + "_cabin", {pc.x(), pc.y(), 0.5f * (body_top + H)}, {0.55f * L, W - 0.12f, H - body_top}, yaw,
-              SemanticClass::kVehicle, glass);
-    for (int k = 0; k < 4; ++k) {
-      const Vector2f pw = at((k < 2 ? 0.32f : -0.32f) * L, (k % 2 ? 0.5f : -0.5f) * (W - 0.22f));
-      b_.addBox(name + "_wheel" + std::to_string(k), {pw.x(), pw.y(), 0.31f}, {0.64f, 0.22f, 0.62f}, yaw,
-                SemanticClass::kVehicle, tyre);
+    CounterRng r(seed_, RandomStream::kSceneGeneration, kCars, static_cast<uint64_t>(index));
+    double u[7];
+    for (double& x : u) x = r.uniform();
+    const CarShape shape = carShapeFromUniforms(u);
+    const Scene model = proceduralCar(shape, name);
+    // The model's origin is its rear axle: its middle (bumpers included) goes to c.
+    const float mid = 0.5f * shape.length - shape.rear_overhang;
+    const Eigen::Affine3f T = Eigen::Translation3f(c.x(), c.y(), 0.0f) * Eigen::AngleAxisf(yaw, Vector3f::UnitZ()) *
+                              Eigen::Translation3f(-mid, 0.0f, 0.0f);
+    for (const Mesh& m : model.meshes) {
+      const Material& mm = model.materials[static_cast<size_t>(m.material)];
+      const std::string key = mm.name == "paint" ? "car_paint_" + std::to_string(shape.paint) : "car_" + mm.name;
+      auto it = materials_.find(key);
+      if (it == materials_.end()) {
+        Material shared = mm;
+        shared.name = key;
+        it = materials_.emplace(key, b_.addMaterial(shared)).first;
+      }
+      b_.addMesh(name + "_" + m.name.substr(0, m.name.find('/')), m.semantic_class, m.positions, m.normals, m.uvs, m.indices, it->second, T);
     }
   }
 

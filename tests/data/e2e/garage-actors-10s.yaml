@@ -20,11 +20,11 @@ actors:
   - name: leaving-car
     kind: vehicle
     start_time_s: 6
-    start: {x: -1.25, y: 7.2, yaw_deg: -90}
+    start: {x: -1.25, y: 7.0, yaw_deg: -90}
     speed: {max: 1.0}
     limits: {accel: 0.4, decel: 0.5}
     path:
-      - straight: 2.5
+      - straight: 2.3
       - arc: {radius: 4.5, angle_deg: 90}
       - straight: 18
   - name: crossing
