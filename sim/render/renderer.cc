@@ -836,6 +836,7 @@ struct Renderer::Impl {
     }
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // the mirror images of neighbouring pixels' rays
     rtcOccluded16(rvalid, bvh.handle(), &ctx, &rr);
     for (int i = 0; i < kPacket; ++i) {
       if (!rvalid[i]) continue;

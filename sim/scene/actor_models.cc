@@ -158,14 +158,19 @@ Scene proceduralCar(const CarShape& s, const std::string& name) {
   // the axles, and over each wheel a floor between the arches and the arches' roofs at the sides,
   // which follow the arch's circle in four slabs.
   const auto clipped = [&](float xa, float xb, float z) {
-    Loop full = roundedRect(x0, x1, W, z, r, 6), out;
-    for (const Vector3f& p : full)  // the plan rounded rectangle's part in [xa, xb] (it is convex)
+    // The plan rounded rectangle's part in [xa, xb] (it is convex): its vertices clamped to the
+    // cut, and of each run of vertices on a cut only the run's two ends kept.
+    const Loop full = roundedRect(x0, x1, W, z, r);
+    Loop out;
+    const size_t n = full.size();
+    const auto cut = [&](const Vector3f& p) { return p.x() <= xa ? -1 : p.x() >= xb ? 1 : 0; };
+    for (size_t i = 0; i < n; ++i) {
+      const Vector3f& p = full[i];
+      const int c = cut(p);
+      if (c != 0 && cut(full[(i + n - 1) % n]) == c && cut(full[(i + 1) % n]) == c) continue;  // inside a run
       out.emplace_back(std::clamp(p.x(), xa, xb), p.y(), z);
-    Loop unique;  // clamping piles up vertices on the cut: keep one of each
-    for (const Vector3f& p : out)
-      if (unique.empty() || (p - unique.back()).norm() > 1e-5f) unique.push_back(p);
-    while (unique.size() > 1 && (unique.front() - unique.back()).norm() <= 1e-5f) unique.pop_back();
-    return unique;
+    }
+    return out;
   };
   Part body, glasshouse, bumpers, wheels;
   addSolid(&body, {clipped(x0, -arch, g), clipped(x0, -arch, sill_top)});
