@@ -102,8 +102,8 @@ struct E2eCase {
   // The scan path: scan-only's fallback share at most, its median scan inliers at least.
   double max_scan_fallback_share;
   int min_scan_inliers;
-  // The scans alone (with the odometry as their prior) beat the odometry.
-  bool scan_beats_odometry;
+  // The scans alone (with the odometry as their prior) beat the odometry in rotation.
+  bool scan_rotation_beats_odometry;
   std::string noise_preset = "";  // "": the scenario's (fitted)
 };
 
@@ -141,49 +141,53 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
   EXPECT_LE(path["scan"].fallback_share, c.max_scan_fallback_share);
   EXPECT_GE(path["scan"].median_scan_inliers, c.min_scan_inliers);
   EXPECT_NE(formatTum(runs[2].trajectory), formatTum(runs[1].trajectory)) << "fused equals feature-only";
-  if (c.scan_beats_odometry) {
-    EXPECT_LT(got["scan"].re_trans_perc, got["odometry"].re_trans_perc);
+  if (c.scan_rotation_beats_odometry) {
     EXPECT_LT(got["scan"].re_rot_deg_per_m, got["odometry"].re_rot_deg_per_m);
   }
 }
 
-// Measured on 2026-12-22 (Release, GCC 12, 320x200), RE translation % / rotation deg/m, scan-only's
-// fallback share and median scan inliers; noisy = the fitted preset (docs/segmenters.md):
-//   garage, noisy:  scan 1.385 / 0.2429 (0.36, 79), feature 0.773 / 0.0860, fused 0.773 / 0.0860,
+// Measured on 2026-12-22 (Release, GCC 12, 320x200) on the scenes with the procedural cars, RE
+// translation % / rotation deg/m, scan-only's fallback share and median scan inliers; noisy = the
+// fitted preset (docs/segmenters.md, refit to the network retrained on those scenes):
+//   garage, noisy:  scan 1.538 / 0.2458 (0.30, 80), feature 1.005 / 0.0651, fused 1.003 / 0.0647,
 //                   odometry 1.416 / 0.2456
-//   lot, noisy:     scan 1.519 / 0.2432 (0.55, 77), feature 0.407 / 0.0804, fused 0.426 / 0.0776,
+//   lot, noisy:     scan 1.532 / 0.2336 (0.55, 73), feature 0.508 / 0.0607, fused 0.511 / 0.0605,
 //                   odometry 1.495 / 0.2372
-//   garage, exact:  scan 1.361 / 0.1329 (0.00, 100), feature 0.925 / 0.0975, fused 0.943 / 0.0894
-//   lot, exact:     scan 1.352 / 0.1726 (0.015, 84), feature 0.386 / 0.0600, fused 0.393 / 0.0625
-//   lot, harsh:     scan 1.479 / 0.2286 (0.58, 69), feature 0.522 / 0.0667, fused 0.431 / 0.0529
-//                   (scan and feature to the digit what the noise model gave before the fit)
-//   garage with moving actors (a car pulling out ahead, two pedestrians), noisy: scan 1.380 /
-//                   0.1177 (0.21, 106), feature 0.719 / 0.0723, fused 0.717 / 0.0724, odometry
+//   garage, exact:  scan 1.843 / 0.1124 (0.05, 106), feature 0.896 / 0.0651, fused 0.860 / 0.0676
+//   lot, exact:     scan 1.560 / 0.1534 (0.02, 86), feature 0.628 / 0.0568, fused 0.483 / 0.0606
+//   lot, harsh:     scan 1.465 / 0.2308 (0.58, 69), feature 0.675 / 0.0887, fused 0.587 / 0.0801
+//   garage with moving actors (a car pulling out ahead, two pedestrians), noisy: scan 1.400 /
+//                   0.1271 (0.23, 101), feature 0.826 / 0.0737, fused 0.825 / 0.0737, odometry
 //                   1.392 / 0.1057
+// With the box cars (before 2026-12-22) the exact labels' scans beat the odometry in translation
+// too (1.36 / 1.35 against 1.42 / 1.50 %); the procedural cars' sills let the cameras see the
+// ground under them, and that ground is free in the labels: the contour under a car moves with
+// the viewpoint. Their rotation still beats the odometry's by 40-55 %.
 // Bounds: 1.5 x the measured value (the odometry's, which no change of the odometry moves, too);
 // fallback shares 0.2 above, inliers about 0.7 x. A scan matcher that returns invalid fails the
-// fallback share, the inliers, fused != feature-only and (exact segmentation) scan < odometry.
+// fallback share, the inliers, fused != feature-only and (exact segmentation) the scans' rotation
+// below the odometry's.
 INSTANTIATE_TEST_SUITE_P(
     Scenes, EndToEnd,
     ::testing::Values(
         E2eCase{"Garage", "tests/data/e2e/garage-10s.yaml", "noisy",
-                {{"scan", {2.08, 0.364}}, {"feature", {1.16, 0.129}}, {"fused", {1.16, 0.129}}, {"odometry", {2.12, 0.368}}},
-                0.56, 55, false},
+                {{"scan", {2.31, 0.369}}, {"feature", {1.51, 0.098}}, {"fused", {1.50, 0.097}}, {"odometry", {2.12, 0.368}}},
+                0.50, 56, false},
         E2eCase{"Lot", "tests/data/e2e/lot-10s.yaml", "noisy",
-                {{"scan", {2.28, 0.365}}, {"feature", {0.61, 0.121}}, {"fused", {0.64, 0.116}}, {"odometry", {2.24, 0.356}}},
-                0.75, 54, false},
+                {{"scan", {2.30, 0.350}}, {"feature", {0.76, 0.091}}, {"fused", {0.77, 0.091}}, {"odometry", {2.24, 0.356}}},
+                0.75, 51, false},
         E2eCase{"GarageExactSegmentation", "tests/data/e2e/garage-10s.yaml", "ground-truth",
-                {{"scan", {2.04, 0.199}}, {"feature", {1.39, 0.146}}, {"fused", {1.41, 0.134}}, {"odometry", {2.12, 0.368}}},
-                0.2, 70, true},
+                {{"scan", {2.76, 0.169}}, {"feature", {1.34, 0.098}}, {"fused", {1.29, 0.101}}, {"odometry", {2.12, 0.368}}},
+                0.25, 74, true},
         E2eCase{"LotExactSegmentation", "tests/data/e2e/lot-10s.yaml", "ground-truth",
-                {{"scan", {2.03, 0.259}}, {"feature", {0.58, 0.090}}, {"fused", {0.59, 0.094}}, {"odometry", {2.24, 0.356}}},
-                0.2, 60, true},
+                {{"scan", {2.34, 0.230}}, {"feature", {0.94, 0.085}}, {"fused", {0.72, 0.091}}, {"odometry", {2.24, 0.356}}},
+                0.22, 60, true},
         E2eCase{"GarageWithActors", "tests/data/e2e/garage-actors-10s.yaml", "noisy",
-                {{"scan", {2.07, 0.177}}, {"feature", {1.08, 0.108}}, {"fused", {1.08, 0.109}}, {"odometry", {2.09, 0.159}}},
-                0.41, 75, false},
+                {{"scan", {2.10, 0.191}}, {"feature", {1.24, 0.111}}, {"fused", {1.24, 0.111}}, {"odometry", {2.09, 0.159}}},
+                0.43, 71, false},
         E2eCase{"LotHarshNoise", "tests/data/e2e/lot-10s.yaml", "noisy",
-                {{"scan", {2.22, 0.343}}, {"feature", {0.78, 0.100}}, {"fused", {0.65, 0.079}}, {"odometry", {2.24, 0.356}}},
-                0.8, 45, false, "harsh"}),
+                {{"scan", {2.20, 0.347}}, {"feature", {1.02, 0.134}}, {"fused", {0.89, 0.121}}, {"odometry", {2.24, 0.356}}},
+                0.79, 48, false, "harsh"}),
     [](const auto& info) { return info.param.name; });
 
 // Every file of a folder, by relative path.

@@ -718,19 +718,20 @@ SegmentationNoise SegmentationNoise::fromPreset(const std::string& name, const s
   if (name == "fitted") {
     // `vilivo segmenter fit` of the shipped network on frames 0-799 of outdoor-park, indoor-park,
     // outdoor-navi, indoor-navi and fig8-feature-poor at 320x200, 8 rounds from harsh
-    // (docs/segmenters.md, "The noise model's fit"), on the surround views with narrow seam bands.
-    g.boundary_displacement_px = 1.18;
-    g.boundary_range_exponent = 1.30;
-    g.boundary_correlation_px = 11.0;
-    g.boundary_period_frames = 18;
-    g.boundary_static_share = 0.33;
-    g.boundary_erosion_limit = 0.58;
-    g.flicker = 0.35;
-    g.false_obstacle_blobs = 13.64;
-    g.blob_radius_px = 9.42;
-    g.blob_range_exponent = 6.61;
+    // (docs/segmenters.md, "The noise model's fit"): the network retrained on the scenes with the
+    // procedural cars, on those scenes (2026-12-22).
+    g.boundary_displacement_px = 2.03;
+    g.boundary_range_exponent = 1.13;
+    g.boundary_correlation_px = 21.2;
+    g.boundary_period_frames = 28;
+    g.boundary_static_share = 0.36;
+    g.boundary_erosion_limit = 0.95;
+    g.flicker = 0.33;
+    g.false_obstacle_blobs = 13.61;
+    g.blob_radius_px = 9.56;
+    g.blob_range_exponent = 6.81;
     g.missed_thin_width_px = 4.0;
-    g.missed_thin_probability = 0.90;
+    g.missed_thin_probability = 0.86;
   } else if (name == "harsh") {
     g.boundary_displacement_px = 3.0;
     g.boundary_correlation_px = 40.0;
