@@ -160,10 +160,10 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
 //                   0.1271 (0.23, 101), feature 0.826 / 0.0737, fused 0.825 / 0.0737, odometry
 //                   1.392 / 0.1057
 // With the box cars (before 2026-12-22) the exact labels' scans beat the odometry in translation
-// too (1.36 / 1.35 against 1.42 / 1.50 %); the likely cause: the procedural cars' sills let the
-// cameras see the ground under them, that ground is free in the labels, and how far under a car
-// the free space reaches changes with the viewpoint. Their rotation still beats the odometry's by
-// 35-55 %.
+// too (1.36 / 1.35 against 1.42 / 1.50 %). The cause is not known yet (docs/results-discussion.md
+// a: the whole sequences show it too, with every segmenter); the ground under the body is not it
+// alone, since the box cars stood higher off it (0.3 m). Their rotation still beats the
+// odometry's by 35-55 %.
 // Bounds: 1.5 x the measured value (the odometry's, which no change of the odometry moves, too);
 // fallback shares 0.2 above, inliers about 0.7 x. A scan matcher that returns invalid fails the
 // fallback share, the inliers, fused != feature-only and (exact segmentation) the scans' rotation
