@@ -160,9 +160,10 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
 //                   0.1271 (0.23, 101), feature 0.826 / 0.0737, fused 0.825 / 0.0737, odometry
 //                   1.392 / 0.1057
 // With the box cars (before 2026-12-22) the exact labels' scans beat the odometry in translation
-// too (1.36 / 1.35 against 1.42 / 1.50 %). The cause is not known yet (docs/results-discussion.md
-// a: the whole sequences show it too, with every segmenter); the ground under the body is not it
-// alone, since the box cars stood higher off it (0.3 m). Their rotation still beats the
+// too (1.36 / 1.35 against 1.42 / 1.50 %). The cause: the ground the cameras see under the
+// procedural cars' bodies is free in the labels, and how far under a car it reaches changes with
+// the viewpoint (docs/segmenters.md, "What the study shows", 2: with the bodies down to the ground
+// the lot's labelled scans drift 0.97 % instead of 2.72 %). Their rotation still beats the
 // odometry's by 35-55 %.
 // Bounds: 1.5 x the measured value (the odometry's, which no change of the odometry moves, too);
 // fallback shares 0.2 above, inliers about 0.7 x. A scan matcher that returns invalid fails the
