@@ -102,8 +102,8 @@ struct E2eCase {
   // The scan path: scan-only's fallback share at most, its median scan inliers at least.
   double max_scan_fallback_share;
   int min_scan_inliers;
-  // The scans alone (with the odometry as their prior) beat the odometry in rotation.
-  bool scan_rotation_beats_odometry;
+  // The scans alone (with the odometry as their prior) beat the odometry in translation and rotation.
+  bool scan_beats_odometry;
   std::string noise_preset = "";  // "": the scenario's (fitted)
 };
 
@@ -141,55 +141,55 @@ TEST_P(EndToEnd, EveryModeWithinItsMeasuredRelativeError) {
   EXPECT_LE(path["scan"].fallback_share, c.max_scan_fallback_share);
   EXPECT_GE(path["scan"].median_scan_inliers, c.min_scan_inliers);
   EXPECT_NE(formatTum(runs[2].trajectory), formatTum(runs[1].trajectory)) << "fused equals feature-only";
-  if (c.scan_rotation_beats_odometry) {
+  if (c.scan_beats_odometry) {
+    EXPECT_LT(got["scan"].re_trans_perc, got["odometry"].re_trans_perc);
     EXPECT_LT(got["scan"].re_rot_deg_per_m, got["odometry"].re_rot_deg_per_m);
   }
 }
 
-// Measured on 2026-12-22 (Release, GCC 12, 320x200) on the scenes with the procedural cars, RE
-// translation % / rotation deg/m, scan-only's fallback share and median scan inliers; noisy = the
-// fitted preset (docs/segmenters.md, refit to the network retrained on those scenes):
-//   garage, noisy:  scan 1.538 / 0.2458 (0.30, 80), feature 1.005 / 0.0651, fused 1.003 / 0.0647,
+// Measured on 2026-12-25 (Release, GCC 12, 320x200) on the scenes with the procedural cars, with
+// labels whose ground under an object is the object's, RE translation % / rotation deg/m,
+// scan-only's fallback share and median scan inliers; noisy = the fitted preset (docs/segmenters.md,
+// refit to the network retrained on those labels):
+//   garage, noisy:  scan 1.451 / 0.2385 (0.42, 86), feature 0.868 / 0.0754, fused 0.868 / 0.0754,
 //                   odometry 1.416 / 0.2456
-//   lot, noisy:     scan 1.532 / 0.2336 (0.55, 73), feature 0.508 / 0.0607, fused 0.511 / 0.0605,
+//   lot, noisy:     scan 1.526 / 0.2414 (0.46, 74), feature 0.463 / 0.0680, fused 0.464 / 0.0593,
 //                   odometry 1.495 / 0.2372
-//   garage, exact:  scan 1.843 / 0.1124 (0.05, 106), feature 0.896 / 0.0651, fused 0.860 / 0.0676
-//   lot, exact:     scan 1.560 / 0.1534 (0.02, 86), feature 0.628 / 0.0568, fused 0.483 / 0.0606
-//   lot, harsh:     scan 1.465 / 0.2308 (0.58, 69), feature 0.675 / 0.0887, fused 0.587 / 0.0801
-//   garage with moving actors (a car pulling out ahead, two pedestrians), noisy: scan 1.400 /
-//                   0.1271 (0.23, 101), feature 0.826 / 0.0737, fused 0.825 / 0.0737, odometry
+//   garage, exact:  scan 1.094 / 0.1335 (0, 115), feature 0.815 / 0.0743, fused 0.857 / 0.0621
+//   lot, exact:     scan 1.171 / 0.1448 (0, 99), feature 0.525 / 0.0481, fused 0.526 / 0.0477
+//   lot, harsh:     scan 1.519 / 0.2242 (0.49, 79), feature 0.520 / 0.0683, fused 0.519 / 0.0683
+//   garage with moving actors (a car pulling out ahead, two pedestrians), noisy: scan 1.514 /
+//                   0.1108 (0.13, 117), feature 0.793 / 0.0714, fused 0.792 / 0.0714, odometry
 //                   1.392 / 0.1057
-// With the box cars (before 2026-12-22) the exact labels' scans beat the odometry in translation
-// too (1.36 / 1.35 against 1.42 / 1.50 %). The cause: the ground the cameras see under the
-// procedural cars' bodies is free in the labels, and how far under a car it reaches changes with
-// the viewpoint (docs/segmenters.md, "What the study shows", 2: with the bodies down to the ground
-// the lot's labelled scans drift 0.97 % instead of 2.72 %). Their rotation still beats the
-// odometry's by 35-55 %.
+// With exact labels the scans beat the odometry in translation and rotation again (1.09 / 1.17
+// against 1.42 / 1.50 %); with labels that called the ground seen under the cars' bodies free
+// (before 2026-12-25) they did not (1.84 / 1.56 %), and the noise model's scans still do not (the
+// noisy cases: within 3 % of the odometry, their rotation no better, 42-46 % of frames rejected).
 // Bounds: 1.5 x the measured value (the odometry's, which no change of the odometry moves, too);
 // fallback shares 0.2 above, inliers about 0.7 x. A scan matcher that returns invalid fails the
-// fallback share, the inliers, fused != feature-only and (exact segmentation) the scans' rotation
-// below the odometry's.
+// fallback share, the inliers, fused != feature-only and (exact segmentation) the scans below the
+// odometry.
 INSTANTIATE_TEST_SUITE_P(
     Scenes, EndToEnd,
     ::testing::Values(
         E2eCase{"Garage", "tests/data/e2e/garage-10s.yaml", "noisy",
-                {{"scan", {2.31, 0.369}}, {"feature", {1.51, 0.098}}, {"fused", {1.50, 0.097}}, {"odometry", {2.12, 0.368}}},
-                0.50, 56, false},
+                {{"scan", {2.18, 0.358}}, {"feature", {1.30, 0.113}}, {"fused", {1.30, 0.113}}, {"odometry", {2.12, 0.368}}},
+                0.62, 60, false},
         E2eCase{"Lot", "tests/data/e2e/lot-10s.yaml", "noisy",
-                {{"scan", {2.30, 0.350}}, {"feature", {0.76, 0.091}}, {"fused", {0.77, 0.091}}, {"odometry", {2.24, 0.356}}},
-                0.75, 51, false},
+                {{"scan", {2.29, 0.362}}, {"feature", {0.69, 0.102}}, {"fused", {0.70, 0.089}}, {"odometry", {2.24, 0.356}}},
+                0.66, 52, false},
         E2eCase{"GarageExactSegmentation", "tests/data/e2e/garage-10s.yaml", "ground-truth",
-                {{"scan", {2.76, 0.169}}, {"feature", {1.34, 0.098}}, {"fused", {1.29, 0.101}}, {"odometry", {2.12, 0.368}}},
-                0.25, 74, true},
+                {{"scan", {1.64, 0.200}}, {"feature", {1.22, 0.111}}, {"fused", {1.29, 0.093}}, {"odometry", {2.12, 0.368}}},
+                0.20, 80, true},
         E2eCase{"LotExactSegmentation", "tests/data/e2e/lot-10s.yaml", "ground-truth",
-                {{"scan", {2.34, 0.230}}, {"feature", {0.94, 0.085}}, {"fused", {0.72, 0.091}}, {"odometry", {2.24, 0.356}}},
-                0.22, 60, true},
+                {{"scan", {1.76, 0.217}}, {"feature", {0.79, 0.072}}, {"fused", {0.79, 0.072}}, {"odometry", {2.24, 0.356}}},
+                0.20, 69, true},
         E2eCase{"GarageWithActors", "tests/data/e2e/garage-actors-10s.yaml", "noisy",
-                {{"scan", {2.10, 0.191}}, {"feature", {1.24, 0.111}}, {"fused", {1.24, 0.111}}, {"odometry", {2.09, 0.159}}},
-                0.43, 71, false},
+                {{"scan", {2.27, 0.166}}, {"feature", {1.19, 0.107}}, {"fused", {1.19, 0.107}}, {"odometry", {2.09, 0.159}}},
+                0.33, 82, false},
         E2eCase{"LotHarshNoise", "tests/data/e2e/lot-10s.yaml", "noisy",
-                {{"scan", {2.20, 0.347}}, {"feature", {1.02, 0.134}}, {"fused", {0.89, 0.121}}, {"odometry", {2.24, 0.356}}},
-                0.79, 48, false, "harsh"}),
+                {{"scan", {2.28, 0.336}}, {"feature", {0.78, 0.102}}, {"fused", {0.78, 0.102}}, {"odometry", {2.24, 0.356}}},
+                0.69, 55, false, "harsh"}),
     [](const auto& info) { return info.param.name; });
 
 // Every file of a folder, by relative path.

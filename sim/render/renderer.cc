@@ -852,6 +852,54 @@ struct Renderer::Impl {
     return static_cast<uint64_t>(live);
   }
 
+  // The ground a camera sees under an object (a car's floor above its sills, a pedestrian's body
+  // between the legs) is not free space: the exact free space (freeSpaceRows) calls a point free
+  // only when nothing stands on it below the clearance height, and the labels say the same, so
+  // that their free space ends at the object's outline on the ground whatever the viewpoint (the
+  // ground seen under a body reaches clearance * d / (H - clearance) past the outline from a camera
+  // at height H and distance d, which biased the scans read from the labels). A lane whose surface
+  // is drivable takes the class of the first surface a vertical ray meets above it, from kLift
+  // above the hit (past markings and decals laid on the ground) up to the clearance; returns the
+  // rays traced.
+  uint64_t footprints(float clearance, Packet* P) const {
+    constexpr float kLift = 0.05f;
+    alignas(64) int fvalid[kPacket];
+    alignas(64) RTCRayHit16 up;
+    int live = 0;
+    for (int i = 0; i < kPacket; ++i) {
+      fvalid[i] = 0;
+      up.ray.tfar[i] = -kInf;
+      up.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      up.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      if (!P->valid[i] || !P->lit[i] || !isFreeSpace(static_cast<SemanticClass>(P->label[i]))) continue;
+      up.ray.org_x[i] = P->p[0][i];
+      up.ray.org_y[i] = P->p[1][i];
+      up.ray.org_z[i] = P->p[2][i] + kLift;
+      up.ray.dir_x[i] = 0.0f;
+      up.ray.dir_y[i] = 0.0f;
+      up.ray.dir_z[i] = 1.0f;
+      up.ray.tnear[i] = 0.0f;
+      up.ray.tfar[i] = clearance - kLift;
+      up.ray.mask[i] = kMaskFreeSpace;
+      up.ray.flags[i] = 0;
+      up.ray.time[i] = 0.0f;
+      up.ray.id[i] = i;
+      fvalid[i] = -1;
+      ++live;
+    }
+    if (!live) return 0;
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // parallel rays from neighbouring points
+    rtcIntersect16(fvalid, bvh.handle(), &ctx, &up);
+    for (int i = 0; i < kPacket; ++i) {
+      if (!fvalid[i] || up.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+      const SemanticClass above = scene.meshes[up.hit.geomID[i]].semantic_class;
+      if (!isFreeSpace(above)) P->label[i] = static_cast<uint8_t>(above);
+    }
+    return static_cast<uint64_t>(live);
+  }
+
   // Radiance towards the camera: emission (or the sky) plus Lambertian reflection of the light.
   static void integrate(const Packet& P, bool lighting, float L[3][kPacket]) {
     if (!lighting) {
@@ -930,7 +978,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
   const uint64_t noise_prefix = job.noise_prefix;
   CameraImages& out = *job.out;
   const int tiles_x = job.tiles_x;
-  uint64_t n_primary = 0, n_shadow = 0;
+  uint64_t n_primary = 0, n_shadow = 0, n_footprint = 0;
   // Two packets in flight: packet j is traced and its texels addressed (prefetched) before the
   // shading of packet j - 1 finishes, so that the texels arrive while the CPU traces rays.
   Packet packets[2];
@@ -987,6 +1035,7 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
       ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
       rtcIntersect16(P.valid, impl.bvh.handle(), &ctx, &P.rh);
       impl.surface(&P);
+      n_footprint += impl.footprints(opt.free_space_clearance, &P);
     }
     if (pending) finish(*pending);
     pending = active > 0 ? &P : nullptr;
@@ -994,22 +1043,25 @@ void Renderer::renderTiles(const CameraJob& job, int first, int last, RenderStat
   if (pending) finish(*pending);
   stats->primary_rays += n_primary;
   stats->shadow_rays += n_shadow;
+  stats->footprint_rays += n_footprint;
 }
 
 CameraImages Renderer::renderCamera(size_t camera, const Eigen::Isometry3d& T_W_B,
                                     uint64_t frame_index, RenderStats* stats) const {
   CameraImages out;
   const CameraJob job = cameraJob(camera, T_W_B, frame_index, CameraConditions(), &out);
-  std::atomic<uint64_t> primary{0}, shadow{0};
+  std::atomic<uint64_t> primary{0}, shadow{0}, footprint{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, job.tiles), [&](const tbb::blocked_range<int>& r) {
     RenderStats s;
     renderTiles(job, r.begin(), r.end(), &s);
     primary += s.primary_rays;
     shadow += s.shadow_rays;
+    footprint += s.footprint_rays;
   });
   if (stats) {
     stats->primary_rays += primary;
     stats->shadow_rays += shadow;
+    stats->footprint_rays += footprint;
   }
   return out;
 }
@@ -1104,7 +1156,7 @@ RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_in
   }
   if (options_.free_space) f.free_space = newFreeSpace();
   const int items = first_item.back() + f.free_space.rows;
-  std::atomic<uint64_t> primary{0}, shadow{0};
+  std::atomic<uint64_t> primary{0}, shadow{0}, footprint{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, items), [&](const tbb::blocked_range<int>& r) {
     RenderStats s;
     for (int item = r.begin(); item < r.end();) {
@@ -1120,10 +1172,12 @@ RenderedFrame Renderer::render(const Eigen::Isometry3d& T_W_B, uint64_t frame_in
     }
     primary += s.primary_rays;
     shadow += s.shadow_rays;
+    footprint += s.footprint_rays;
   });
   if (stats) {
     stats->primary_rays += primary;
     stats->shadow_rays += shadow;
+    stats->footprint_rays += footprint;
   }
   return f;
 }

@@ -26,7 +26,8 @@ namespace vilivo::sim {
 
 struct RenderStats {
   uint64_t primary_rays = 0;
-  uint64_t shadow_rays = 0;
+  uint64_t shadow_rays = 0;     // towards lights, and the mirrors' occlusion rays
+  uint64_t footprint_rays = 0;  // up from the drivable ground a camera sees (the labels' footprints)
 };
 
 class Renderer final : public FrameRenderer {

@@ -40,7 +40,7 @@ void renderFrames(benchmark::State& state, const char* rig_path, const sim::Scen
   }
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(frame), benchmark::Counter::kIsRate);
   state.counters["Mrays/s"] = benchmark::Counter(
-      static_cast<double>(stats.primary_rays + stats.shadow_rays) * 1e-6, benchmark::Counter::kIsRate);
+      static_cast<double>(stats.primary_rays + stats.shadow_rays + stats.footprint_rays) * 1e-6, benchmark::Counter::kIsRate);
   state.counters["shadow/primary"] =
       static_cast<double>(stats.shadow_rays) / static_cast<double>(std::max<uint64_t>(stats.primary_rays, 1));
 }

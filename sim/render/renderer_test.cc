@@ -105,9 +105,12 @@ TEST_P(BackendTest, MarkerLandsWhereTheCameraModelProjects) {
   }
 }
 
-// The class of the first surface along a ray, for a ground plane and one box, computed directly.
+// The label of a ray, for a ground plane and one box, computed directly: the class of the first
+// surface along it, except that ground under the box (a body raised off the ground, seen through
+// the gap beneath it) is the box's, as nothing may stand on free space below the clearance.
+// `under` counts the rays that see such ground.
 SemanticClass analyticLabel(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
-                            const Eigen::Vector3d& hi, double ground_half) {
+                            const Eigen::Vector3d& hi, double ground_half, bool* under = nullptr) {
   double t_box = std::numeric_limits<double>::infinity();
   double t0 = 0.0, t1 = t_box;
   bool hit = true;
@@ -120,51 +123,82 @@ SemanticClass analyticLabel(const Eigen::Vector3d& o, const Eigen::Vector3d& d, 
   }
   if (hit) t_box = t0;
   double t_ground = std::numeric_limits<double>::infinity();
+  bool covered = false;
   if (d.z() < 0) {
     const double t = -o.z() / d.z();
     const Eigen::Vector3d p = o + t * d;
     if (std::abs(p.x()) <= ground_half && std::abs(p.y()) <= ground_half) t_ground = t;
+    covered = p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y() && lo.z() < 2.0;
   }
   if (std::isinf(t_box) && std::isinf(t_ground)) return SemanticClass::kSky;
-  return t_box < t_ground ? SemanticClass::kVehicle : SemanticClass::kDrivableGround;
+  if (t_box < t_ground) return SemanticClass::kVehicle;
+  if (under) *under = covered;
+  return covered ? SemanticClass::kVehicle : SemanticClass::kDrivableGround;
 }
 
-TEST_P(BackendTest, LabelsOfABoxSceneMatchTheAnalyticAnswer) {
+// Every camera's labels, away from class edges, against analyticLabel() for one box on a ground
+// plane; returns how many of the compared pixels see the ground under the box.
+int expectAnalyticLabels(const FrameRenderer& renderer, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   const Rig& rig = smallRig();
-  const Eigen::Vector3d lo(7.0, -1.0, 0.0), hi(9.0, 1.5, 1.4);  // ahead of the front camera
-  Scene scene;
-  scene.materials.push_back(Material{});
-  addGround(&scene, -30, -30, 30, 30, 0.0f, 4, 1.0f, SemanticClass::kDrivableGround, 0, "ground");
-  addBox(&scene, lo.cast<float>(), hi.cast<float>(), SemanticClass::kVehicle, 0, "box");
   const Eigen::Isometry3d T_W_B = pose(0.5, 0.2, 0.1);
-  const RenderedFrame frame = make(scene, rig, noiseless())->render(T_W_B, 0);
+  const RenderedFrame frame = renderer.render(T_W_B, 0);
+  int seen_under = 0;
   for (size_t ci = 0; ci < rig.cameras.size(); ++ci) {
     const RigCamera& cam = rig.cameras[ci];
     const CameraImages& img = frame.cameras[ci];
     const Eigen::Isometry3d T_W_C = T_W_B * cam.T_B_C;
     const int W = img.label.cols, H = img.label.rows;
-    cv::Mat expected(H, W, CV_8UC1, cv::Scalar(0));
+    cv::Mat expected(H, W, CV_8UC1, cv::Scalar(0)), under(H, W, CV_8UC1, cv::Scalar(0));
     for (int v = 0; v < H; ++v)
       for (int u = 0; u < W; ++u) {
         Eigen::Vector3d b;
         if (!cam.model->unproject(Eigen::Vector2d(u, v), &b)) continue;
+        bool covered = false;
         expected.at<uint8_t>(v, u) = static_cast<uint8_t>(
-            analyticLabel(T_W_C.translation(), T_W_C.linear() * b, lo, hi, 30.0));
+            analyticLabel(T_W_C.translation(), T_W_C.linear() * b, lo, hi, 30.0, &covered));
+        under.at<uint8_t>(v, u) = covered;
       }
     int compared = 0, wrong = 0;
     for (int v = 1; v < H - 1; ++v)
       for (int u = 1; u < W - 1; ++u) {
         const uint8_t e = expected.at<uint8_t>(v, u);
-        bool edge = false;  // a pixel next to a change of class is allowed either answer
+        bool edge = false;  // a pixel next to a change of class (or of cover) is allowed either answer
         for (int dv = -1; dv <= 1; ++dv)
-          for (int du = -1; du <= 1; ++du) edge |= expected.at<uint8_t>(v + dv, u + du) != e;
+          for (int du = -1; du <= 1; ++du)
+            edge |= expected.at<uint8_t>(v + dv, u + du) != e || under.at<uint8_t>(v + dv, u + du) != under.at<uint8_t>(v, u);
         if (edge) continue;
         ++compared;
+        seen_under += under.at<uint8_t>(v, u);
         wrong += img.label.at<uint8_t>(v, u) != e;
       }
     EXPECT_GT(compared, W * H / 2) << cam.name;
     EXPECT_EQ(wrong, 0) << cam.name;
   }
+  return seen_under;
+}
+
+Scene boxOnGround(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  Scene scene;
+  scene.materials.push_back(Material{});
+  addGround(&scene, -30, -30, 30, 30, 0.0f, 4, 1.0f, SemanticClass::kDrivableGround, 0, "ground");
+  addBox(&scene, lo.cast<float>(), hi.cast<float>(), SemanticClass::kVehicle, 0, "box");
+  return scene;
+}
+
+TEST_P(BackendTest, LabelsOfABoxSceneMatchTheAnalyticAnswer) {
+  const Eigen::Vector3d lo(7.0, -1.0, 0.0), hi(9.0, 1.5, 1.4);  // ahead of the front camera
+  const Scene scene = boxOnGround(lo, hi);
+  EXPECT_EQ(expectAnalyticLabels(*make(scene, smallRig(), noiseless()), lo, hi), 0);
+}
+
+// A body 0.3 m off the ground (a car's between its wheels): the ground the cameras see under it
+// is labelled as the body, so that the labels' free space ends at its outline on the ground as
+// the exact free space does, wherever the camera is. Without the rule the compared pixels under
+// it (several hundred) would be drivable ground.
+TEST_P(BackendTest, GroundUnderARaisedBodyIsTheBodys) {
+  const Eigen::Vector3d lo(4.0, -1.0, 0.3), hi(6.5, 1.0, 1.4);  // ahead of the front camera
+  const Scene scene = boxOnGround(lo, hi);
+  EXPECT_GT(expectAnalyticLabels(*make(scene, smallRig(), noiseless()), lo, hi), 300);
 }
 
 // Smooth glass mirrors the sky (Schlick's Fresnel over a dark diffuse colour): a wall of it ahead

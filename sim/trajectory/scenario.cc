@@ -718,20 +718,20 @@ SegmentationNoise SegmentationNoise::fromPreset(const std::string& name, const s
   if (name == "fitted") {
     // `vilivo segmenter fit` of the shipped network on frames 0-799 of outdoor-park, indoor-park,
     // outdoor-navi, indoor-navi and fig8-feature-poor at 320x200, 8 rounds from harsh
-    // (docs/segmenters.md, "The noise model's fit"): the network retrained on the scenes with the
-    // procedural cars, on those scenes (2026-12-22).
-    g.boundary_displacement_px = 2.03;
-    g.boundary_range_exponent = 1.13;
-    g.boundary_correlation_px = 21.2;
-    g.boundary_period_frames = 28;
-    g.boundary_static_share = 0.36;
-    g.boundary_erosion_limit = 0.95;
-    g.flicker = 0.33;
-    g.false_obstacle_blobs = 13.61;
-    g.blob_radius_px = 9.56;
-    g.blob_range_exponent = 6.81;
+    // (docs/segmenters.md, "The noise model's fit"): the network retrained on labels whose ground
+    // under an object is the object's, on the scenes with the procedural cars (2026-12-25).
+    g.boundary_displacement_px = 2.78;
+    g.boundary_range_exponent = 0.51;
+    g.boundary_correlation_px = 22.7;
+    g.boundary_period_frames = 43;
+    g.boundary_static_share = 0.30;
+    g.boundary_erosion_limit = 1.00;
+    g.flicker = 0.66;
+    g.false_obstacle_blobs = 9.54;
+    g.blob_radius_px = 7.43;
+    g.blob_range_exponent = 6.15;
     g.missed_thin_width_px = 4.0;
-    g.missed_thin_probability = 0.86;
+    g.missed_thin_probability = 0.63;
   } else if (name == "harsh") {
     g.boundary_displacement_px = 3.0;
     g.boundary_correlation_px = 40.0;
