@@ -10,6 +10,7 @@ add_library(vilivo_sim_render
   embree_scene.cc
   fisheye_rays.cc
   frame_renderer.cc
+  ground_cover.cc
   osmesa_renderer.cc
   renderer.cc
   sensor_model.cc
@@ -30,5 +31,5 @@ if(VILIVO_BUILD_BENCHMARKS)
 endif()
 
 vilivo_add_test(vilivo_sim_render_test
-  SOURCES renderer_test.cc sensor_model_test.cc texture_test.cc
+  SOURCES ground_cover_test.cc renderer_test.cc sensor_model_test.cc texture_test.cc
   LIBS vilivo_sim_render TBB::tbb)

@@ -19,6 +19,7 @@
 #include <string>
 
 #include "sim/render/fisheye_rays.h"
+#include "sim/render/ground_cover.h"
 #include "vilivo/core/bev_grid.h"
 #include "vilivo/core/error.h"
 
@@ -263,92 +264,6 @@ struct FaceImages {
 // little over half.
 struct FaceRect {
   int x = 0, y = 0, w = 0, h = 0;
-};
-
-// What stands over the ground, for the labels' footprints (the reference's footprints(), by
-// geometry instead of rays): the triangles of the meshes a free-space ray meets (all but ground,
-// markings, ceiling and sky) on a 2D grid of their bounding boxes; a drivable point takes the class
-// of the lowest triangle straight above it, between kLift and the clearance over it. Triangles
-// seen edge-on from above (walls' faces) are left out: a vertical ray only grazes them.
-class GroundCover final {
- public:
-  static constexpr float kLift = 0.05f;  // as the reference's
-
-  GroundCover(const Scene& scene, float clearance) : clearance_(clearance) {
-    Eigen::Vector2f lo(kInf, kInf), hi(-kInf, -kInf);
-    for (size_t m = 0; m < scene.meshes.size(); ++m) {
-      const Mesh& mesh = scene.meshes[m];
-      const SemanticClass c = mesh.semantic_class;
-      if (isFreeSpace(c) || c == SemanticClass::kCeiling || c == SemanticClass::kSky) continue;
-      for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-        Triangle tri;
-        for (int k = 0; k < 3; ++k) tri.v[k] = mesh.positions[mesh.indices[t + k]];
-        const Eigen::Vector2f e1 = (tri.v[1] - tri.v[0]).head<2>(), e2 = (tri.v[2] - tri.v[0]).head<2>();
-        tri.area2 = e1.x() * e2.y() - e1.y() * e2.x();
-        if (std::abs(tri.area2) < 1e-9f) continue;
-        tri.cls = c;
-        tris_.push_back(tri);
-        for (int k = 0; k < 3; ++k) {
-          lo = lo.cwiseMin(tri.v[k].head<2>());
-          hi = hi.cwiseMax(tri.v[k].head<2>());
-        }
-      }
-    }
-    if (tris_.empty()) return;
-    lo_ = lo;
-    nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / kCell)));
-    ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / kCell)));
-    cells_.resize(static_cast<size_t>(nx_) * ny_);
-    for (size_t i = 0; i < tris_.size(); ++i) {
-      const Triangle& t = tris_[i];
-      const Eigen::Vector2f a = t.v[0].head<2>().cwiseMin(t.v[1].head<2>()).cwiseMin(t.v[2].head<2>());
-      const Eigen::Vector2f b = t.v[0].head<2>().cwiseMax(t.v[1].head<2>()).cwiseMax(t.v[2].head<2>());
-      const int x0 = cellX(a.x()), x1 = cellX(b.x()), y0 = cellY(a.y()), y1 = cellY(b.y());
-      for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x) cells_[static_cast<size_t>(y) * nx_ + x].push_back(static_cast<uint32_t>(i));
-    }
-  }
-
-  // The class of what stands over the ground point p (world), if anything does.
-  std::optional<SemanticClass> above(const Eigen::Vector3f& p) const {
-    if (cells_.empty()) return std::nullopt;
-    const float fx = (p.x() - lo_.x()) / kCell, fy = (p.y() - lo_.y()) / kCell;
-    if (!(fx >= 0.0f && fy >= 0.0f && fx < nx_ && fy < ny_)) return std::nullopt;
-    float lowest = p.z() + clearance_;
-    std::optional<SemanticClass> found;
-    for (uint32_t i : cells_[static_cast<size_t>(static_cast<int>(fy)) * nx_ + static_cast<int>(fx)]) {
-      const Triangle& t = tris_[i];
-      // Barycentric coordinates of p's column in the triangle's plan.
-      const Eigen::Vector2f q = p.head<2>() - t.v[0].head<2>();
-      const Eigen::Vector2f e1 = (t.v[1] - t.v[0]).head<2>(), e2 = (t.v[2] - t.v[0]).head<2>();
-      const float b1 = (q.x() * e2.y() - q.y() * e2.x()) / t.area2;
-      const float b2 = (e1.x() * q.y() - e1.y() * q.x()) / t.area2;
-      if (b1 < 0.0f || b2 < 0.0f || b1 + b2 > 1.0f) continue;
-      const float z = t.v[0].z() + b1 * (t.v[1].z() - t.v[0].z()) + b2 * (t.v[2].z() - t.v[0].z());
-      if (z > p.z() + kLift && z < lowest) {
-        lowest = z;
-        found = t.cls;
-      }
-    }
-    return found;
-  }
-
- private:
-  static constexpr float kCell = 0.5f;
-  static constexpr float kInf = std::numeric_limits<float>::infinity();
-  struct Triangle {
-    Eigen::Vector3f v[3];
-    float area2 = 0.0f;
-    SemanticClass cls = SemanticClass::kInvalid;
-  };
-  int cellX(float x) const { return std::clamp(static_cast<int>((x - lo_.x()) / kCell), 0, nx_ - 1); }
-  int cellY(float y) const { return std::clamp(static_cast<int>((y - lo_.y()) / kCell), 0, ny_ - 1); }
-
-  float clearance_;
-  std::vector<Triangle> tris_;
-  Eigen::Vector2f lo_ = Eigen::Vector2f::Zero();
-  int nx_ = 0, ny_ = 0;
-  std::vector<std::vector<uint32_t>> cells_;
 };
 
 }  // namespace
@@ -781,7 +696,7 @@ struct OsMesaRenderer::Impl {
                                    static_cast<uint64_t>(y) * W + x, out.rgb.ptr<uint8_t>(y) + 3 * x);
         const float label = surface < 0.0f ? -1.0f : std::fmod(surface, 256.0f);
         SemanticClass cls = label < 0.0f ? SemanticClass::kSky : static_cast<SemanticClass>(std::lround(label));
-        if (isFreeSpace(cls)) {  // the ground under an object is the object's (as the reference's labels)
+        if (isFreeSpace(cls)) {  // the ground under an object is the object's (ground_cover.h)
           const Eigen::Vector3f p_W = eye_W + images[k].range[nearest] * (R_W_C * r.bearing(x, y));
           if (const std::optional<SemanticClass> above = cover.above(p_W)) cls = *above;
         }

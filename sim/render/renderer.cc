@@ -21,6 +21,7 @@
 #include <limits>
 
 #include "sim/render/embree_scene.h"
+#include "sim/render/ground_cover.h"
 #include "sim/render/fisheye_rays.h"
 #include "sim/render/texture.h"
 #include "vilivo/core/bev_grid.h"
@@ -656,9 +657,10 @@ struct Renderer::Impl {
   std::vector<CameraRays> rays;
   std::vector<size_t> camera_rays;  // of each camera, an index into rays
   LampGrid lamps;
+  GroundCover cover;  // where footprints() need not look
 
-  Impl(const Scene& s, const Rig& rig, float lamp_radius, const std::vector<size_t>& moving)
-      : scene(s), bvh(s, moving), lamps(s.lamps, lamp_radius) {
+  Impl(const Scene& s, const Rig& rig, float lamp_radius, float clearance, const std::vector<size_t>& moving)
+      : scene(s), bvh(s, moving), lamps(s.lamps, lamp_radius), cover(s, clearance, moving) {
     textures.reserve(s.textures.size());
     for (const TextureImage& t : s.textures) textures.emplace_back(t);
     const auto same_lens = [](const CameraModel& a, const CameraModel& b) {
@@ -860,9 +862,10 @@ struct Renderer::Impl {
   // at height H and distance d, which biased the scans read from the labels). A lane whose surface
   // is drivable takes the class of the first surface a vertical ray meets above it, from kLift
   // above the hit (past markings and decals laid on the ground) up to the clearance; returns the
-  // rays traced.
+  // rays traced. Lanes where nothing stands in plan (GroundCover::mayCover(), most of an open lot's
+  // ground) trace none: the same labels at 40-50 % of the rays.
   uint64_t footprints(float clearance, Packet* P) const {
-    constexpr float kLift = 0.05f;
+    constexpr float kLift = GroundCover::kLift;
     alignas(64) int fvalid[kPacket];
     alignas(64) RTCRayHit16 up;
     int live = 0;
@@ -872,6 +875,7 @@ struct Renderer::Impl {
       up.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
       up.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
       if (!P->valid[i] || !P->lit[i] || !isFreeSpace(static_cast<SemanticClass>(P->label[i]))) continue;
+      if (!cover.mayCover(P->p[0][i], P->p[1][i])) continue;
       up.ray.org_x[i] = P->p[0][i];
       up.ray.org_y[i] = P->p[1][i];
       up.ray.org_z[i] = P->p[2][i] + kLift;
@@ -919,10 +923,13 @@ Renderer::Renderer(const Scene& scene, const Rig& rig, const RenderOptions& opti
     : rig_(rig), options_(options) {
   VILIVO_CHECK(options.shadowed_lamps >= 0 && options.shadowed_lamps <= 8);
   FlushDenormals ftz;
-  impl_ = std::make_unique<Impl>(scene, rig, options.lamp_radius, options.moving_meshes);
+  impl_ = std::make_unique<Impl>(scene, rig, options.lamp_radius, options.free_space_clearance, options.moving_meshes);
 }
 
-void Renderer::updateMovingMeshes() { impl_->bvh.update(); }
+void Renderer::updateMovingMeshes() {
+  impl_->bvh.update();
+  impl_->cover.update();
+}
 
 Renderer::~Renderer() = default;
 
