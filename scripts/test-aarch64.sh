@@ -25,7 +25,7 @@ arm=(qemu-aarch64 -L "$sysroot")
 # and the tests that render full scenes (minutes under emulation; the byte check below renders one).
 echo "== aarch64 unit tests under qemu"
 (cd build-aarch64 && ctest --output-on-failure -j "$(nproc)" -L unit \
-   -R '^(Camera|Rig|CounterRng|Simd|FileIo|PathPolicy|Yaml|Se2|Tum|PngDecoder|PngEncoder|RunDeflate|ExactGrey|ExactResize|MaskedOrb|NoisySegmenter|RunComponents|BandedDistance|SurroundView|LaserScan|VirtualLidar|Texture|SensorModel|RendererTest)')
+   -R '^(Camera|Rig|CounterRng|Simd|FileIo|PathPolicy|Yaml|Se2|Tum|PngDecoder|PngEncoder|RunDeflate|ExactGrey|ExactResize|MaskedOrb|NoisySegmenter|RunComponents|BandedDistance|SurroundView|LaserScan|VirtualLidar|Texture|SensorModel|RendererTest|GroundCover)')
 
 echo "== the determinism scene on x86 and on aarch64 (tests/data/e2e/garage-4s.yaml, 320x200)"
 work="$(mktemp -d)"

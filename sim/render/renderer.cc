@@ -863,7 +863,8 @@ struct Renderer::Impl {
   // is drivable takes the class of the first surface a vertical ray meets above it, from kLift
   // above the hit (past markings and decals laid on the ground) up to the clearance; returns the
   // rays traced. Lanes where nothing stands in plan (GroundCover::mayCover(), most of an open lot's
-  // ground) trace none: the same labels at 40-50 % of the rays.
+  // ground) trace none, which changes no label (the rule costs 6.6 % of the lot's frame with the
+  // grid, 8.5 % without it; docs/benchmarks.md).
   uint64_t footprints(float clearance, Packet* P) const {
     constexpr float kLift = GroundCover::kLift;
     alignas(64) int fvalid[kPacket];
