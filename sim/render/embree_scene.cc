@@ -56,8 +56,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, const std::vector<size_t>& moving) 
     const bool emissive = mesh.material >= 0 && scene.materials[mesh.material].emissive.maxCoeff() > 0.0f;
     unsigned mask = kMaskCamera;
     if (!emissive && mesh.semantic_class != SemanticClass::kSky) mask |= kMaskShadow;
-    if (mesh.semantic_class != SemanticClass::kCeiling && mesh.semantic_class != SemanticClass::kSky)
-      mask |= kMaskFreeSpace;
+    if (isOnGround(mesh.semantic_class)) mask |= kMaskFreeSpace;
     rtcSetGeometryMask(geom, mask);
     if (moves[m]) rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_REFIT);
     rtcCommitGeometry(geom);

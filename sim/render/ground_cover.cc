@@ -6,10 +6,6 @@
 
 namespace vilivo::sim {
 
-bool standsOnGround(SemanticClass c) {
-  return !isFreeSpace(c) && c != SemanticClass::kCeiling && c != SemanticClass::kSky && c != SemanticClass::kInvalid;
-}
-
 namespace {
 
 // A plan box grown by a centimetre, so that a point on a triangle's edge is inside whatever the

@@ -2,8 +2,8 @@
 // object is the object's; docs/renderer.md, "Labels") needs, for a point on the ground, the
 // lowest surface straight above it below the free-space clearance.
 //
-// The triangles of the meshes that stand on the ground (all but the drivable classes, the ceiling
-// and the sky) are binned by their bounding boxes on a plan grid of 0.5 m cells. Two uses:
+// The triangles of the meshes that stand on the ground (standsOnGround(): all but the drivable
+// classes, the ceiling and the sky) are binned by their bounding boxes on a plan grid of 0.5 m cells. Two uses:
 //  - mayCover(): whether any triangle could be above a point, for the ray tracer to skip the
 //    vertical ray where nothing is (conservative: a point that a ray would find covered always
 //    answers true); the meshes that move between frames are kept out of the grid and tested by
@@ -61,8 +61,5 @@ class GroundCover final {
   std::vector<uint32_t> first_, tri_index_;
   std::vector<uint8_t> touched_;
 };
-
-// Whether a class stands on the ground for the footprint rule (and for the exact free space).
-bool standsOnGround(SemanticClass c);
 
 }  // namespace vilivo::sim

@@ -571,8 +571,7 @@ struct OsMesaRenderer::Impl {
     for (int pass = 0; pass < (bev ? 2 : 1); ++pass)
     for (size_t m = 0; m < scene.meshes.size(); ++m) {
       const Mesh& mesh = scene.meshes[m];
-      if (bev && (mesh.semantic_class == SemanticClass::kCeiling || mesh.semantic_class == SemanticClass::kSky))
-        continue;
+      if (bev && !isOnGround(mesh.semantic_class)) continue;
       if (bev && isFreeSpace(mesh.semantic_class) != (pass == 0)) continue;
       glDepthFunc(bev && pass == 1 ? GL_GEQUAL : GL_GREATER);
       const Material* mat = mesh.material >= 0 ? &scene.materials[mesh.material] : nullptr;

@@ -900,7 +900,7 @@ struct Renderer::Impl {
     for (int i = 0; i < kPacket; ++i) {
       if (!fvalid[i] || up.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
       const SemanticClass above = scene.meshes[up.hit.geomID[i]].semantic_class;
-      if (!isFreeSpace(above)) P->label[i] = static_cast<uint8_t>(above);
+      if (standsOnGround(above)) P->label[i] = static_cast<uint8_t>(above);
     }
     return static_cast<uint64_t>(live);
   }

@@ -33,6 +33,17 @@ inline bool isFreeSpace(SemanticClass c) {
   return c == SemanticClass::kDrivableGround || c == SemanticClass::kLaneMarking;
 }
 
+// What the free space is made of: everything on the ground, drivable or standing on it, not the
+// ceiling above nor the sky (the surfaces that the exact free space's vertical rays meet).
+inline bool isOnGround(SemanticClass c) { return c != SemanticClass::kCeiling && c != SemanticClass::kSky; }
+
+// An obstacle to free space: on the ground and not drivable (a parked car, a wall, a kerb, a
+// pedestrian). What collisions test, what an actor may be, what the labels' footprint rule looks
+// for above the ground.
+inline bool standsOnGround(SemanticClass c) {
+  return isOnGround(c) && !isFreeSpace(c) && c != SemanticClass::kInvalid;
+}
+
 // The names used in scene files: invalid, drivable_ground, lane_marking, curb, wall, pillar,
 // vehicle, vegetation, other_obstacle, ceiling, sky, pedestrian.
 const char* semanticClassName(SemanticClass c);

@@ -14,11 +14,6 @@ namespace {
 
 constexpr double kCell = 1.0;
 
-bool isObstacleClass(SemanticClass c) {
-  return !(isFreeSpace(c) || c == SemanticClass::kCeiling || c == SemanticClass::kSky ||
-           c == SemanticClass::kInvalid);
-}
-
 // The footprint's corners in W, counter-clockwise.
 std::array<Eigen::Vector2d, 4> footprint(const SE2& T, const VehicleParams& v, double margin) {
   const double y = 0.5 * v.width + margin;
@@ -90,7 +85,7 @@ ObstacleMap::ObstacleMap(const Scene& scene, double min_height, double max_heigh
   Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     const Mesh& mesh = scene.meshes[m];
-    if (!isObstacleClass(mesh.semantic_class)) continue;
+    if (!standsOnGround(mesh.semantic_class)) continue;
     const int id = static_cast<int>(names_.size());
     names_.push_back(mesh.name);
     for (size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {

@@ -524,7 +524,7 @@ std::vector<ActorSpec> parseActors(const Parser& p, const YAML::Node& n, const S
     if (a["class"]) {
       const std::string c = p.string(a["class"], f + ".class");
       const std::optional<SemanticClass> cls = semanticClassFromName(c);
-      if (!cls || isFreeSpace(*cls) || *cls == SemanticClass::kSky || *cls == SemanticClass::kCeiling)
+      if (!cls || !standsOnGround(*cls))
         throw InputError(p.at(a["class"]), f + ".class", "the class of something that stands on the ground (vehicle, pedestrian, other_obstacle, ...)",
                          "'" + c + "'");
       spec.semantic_class = *cls;
